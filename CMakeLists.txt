@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because VTK's FindMPI chain needs the C component (reference-engineering.md pitfall 2).
+project(motionstyle VERSION 0.1.0 LANGUAGES C CXX)
+
+option(MS_BUILD_STUDIO "Build the Qt 6 + VTK studio (motionstyle-studio)" ON)
+option(MS_BUILD_TESTS "Build the Qt Test suites" ON)
+option(MS_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(MS_STRICT_BUILD "Treat warnings as errors" OFF)
+set(MS_SANITIZER "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for our own targets only (third-party headers come in as SYSTEM includes).
+add_library(ms_warnings INTERFACE)
+target_compile_options(ms_warnings INTERFACE -Wall -Wextra -Wshadow=local -Wnon-virtual-dtor
+                       $<$<BOOL:${MS_STRICT_BUILD}>:-Werror>)
+if(MS_SANITIZER)
+  add_compile_options(-fsanitize=${MS_SANITIZER} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MS_SANITIZER})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(assimp 5.2 REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+qt_standard_project_setup()
+
+if(MS_BUILD_STUDIO)
+  find_package(MPI REQUIRED COMPONENTS C)   # before VTK (pitfall 2)
+  # Only VTK's non-Qt modules: Debian builds VTK's Qt support against Qt 5 (pitfall 1).
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonColor CommonDataModel CommonExecutionModel CommonTransforms
+    FiltersCore FiltersSources FiltersGeneral
+    RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
+endif()
+
+# Dependencies point one way: io <- model, io <- render <- widgets <- app.
+add_subdirectory(io)
+add_subdirectory(model)
+if(MS_BUILD_STUDIO)
+  add_subdirectory(render)
+  add_subdirectory(widgets)
+endif()
+add_subdirectory(app)
+
+if(MS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+message(STATUS "motionstyle: studio=${MS_BUILD_STUDIO} tests=${MS_BUILD_TESTS} fuzzers=${MS_BUILD_FUZZERS} "
+               "strict=${MS_STRICT_BUILD} sanitizer='${MS_SANITIZER}' build type=${CMAKE_BUILD_TYPE}")

@@ -1,0 +1,12 @@
+# ms_io: the clip model, rotation maths, BVH reader/writer and Assimp import/export. No Qt.
+add_library(ms_io STATIC
+  error.cpp
+  rotation.cpp
+  clip.cpp
+  kinematics.cpp
+  file_io.cpp
+  bvh_reader.cpp
+  bvh_writer.cpp
+)
+target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings)

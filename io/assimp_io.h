@@ -1,0 +1,29 @@
+#pragma once
+// Skeletal animation in and out through Assimp 5.2 (FBX, glTF 2, Collada, and BVH for comparison).
+// Only this header's .cpp files include Assimp.
+
+#include "io/clip.h"
+#include "io/error.h"
+
+#include <filesystem>
+#include <string>
+
+namespace ms::io {
+
+struct AssimpImportOptions {
+    // Frame rate of the clip made from the (sparse, uneven) animation keys; 0 takes the file's own
+    // rate (mTicksPerSecond, 30 when the file gives none).
+    double fps = 0.0;
+    int animationIndex = 0; // which aiAnimation to take
+};
+
+// Imports the skeleton (the animated nodes and their ancestors, with Assimp's FBX pivot helper
+// nodes collapsed into their joint) and samples its animation on a fixed frame grid. A file with no
+// skeleton or no animation gets a clear message.
+Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImportOptions& options = {});
+
+// Exports a clip as an animated node hierarchy with Assimp. formatId is an Assimp exporter id:
+// "gltf2", "glb2" (exact) or "fbx" (written as ASCII FBX, the only FBX that Assimp reads back).
+Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, const std::string& formatId);
+
+} // namespace ms::io

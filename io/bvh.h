@@ -1,0 +1,44 @@
+#pragma once
+// BVH reading and writing. The reader follows reference-field.md C1: per-joint channel order, 0-6
+// channels on any joint in any order, named or unnamed End Sites, several ROOTs (all read), names
+// with spaces/':'/'.', any line ends, a UTF-8 BOM, keywords in any case, locale-free numbers.
+
+#include "io/clip.h"
+#include "io/error.h"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace ms::io {
+
+struct BvhReadOptions {
+    // Used when the file says "Frame Time: 0" (or negative); a warning is recorded.
+    double fallbackFrameTime = 1.0 / 30.0;
+    // Hierarchy nesting deeper than this is refused (no real skeleton comes close).
+    int maxDepth = 256;
+};
+
+// Reads a BVH file. On failure the Error names the file, line and column of the first problem and
+// what was expected there. Frames beyond the declared count are kept with a warning; fewer frames
+// than declared is an error (a truncated file).
+Result<Clip> readBvh(const std::filesystem::path& file, const BvhReadOptions& options = {});
+
+// Same, from text in memory; sourceName only appears in error messages.
+Result<Clip> parseBvh(std::string_view text, const std::filesystem::path& sourceName,
+                      const BvhReadOptions& options = {});
+
+struct BvhWriteOptions {
+    // Digits after the decimal point; -1 writes the shortest text that reads back to the same double.
+    int decimals = -1;
+};
+
+// BVH text for any clip: channels as read when the clip still has them (exact round trip), else
+// derived from its transforms in each joint's own channel layout. LF line ends, tab indentation.
+std::string formatBvh(const Clip& clip, const BvhWriteOptions& options = {});
+
+// Writes formatBvh() to a file (through a temporary file renamed into place, so a failed write
+// never leaves half a file behind).
+Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options = {});
+
+} // namespace ms::io

@@ -1,0 +1,119 @@
+#include "io/bvh.h"
+#include "io/file_io.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace ms::io {
+
+namespace {
+
+class Writer {
+public:
+    explicit Writer(const BvhWriteOptions& options) : m_options(options) { m_out.reserve(1 << 16); }
+
+    void number(double v)
+    {
+        if (v == 0.0)
+            v = 0.0; // no "-0"
+        char buffer[64];
+        const auto result = m_options.decimals < 0
+                                ? std::to_chars(buffer, buffer + sizeof buffer, v)
+                                : std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed,
+                                                m_options.decimals);
+        m_out.append(buffer, result.ptr);
+    }
+    void text(std::string_view s) { m_out += s; }
+    void indent(int depth) { m_out.append(std::size_t(depth), '\t'); }
+    std::string take() { return std::move(m_out); }
+
+private:
+    const BvhWriteOptions& m_options;
+    std::string m_out;
+};
+
+// Writes joint j and its subtree; appends the joints in file (depth-first) order to `order`.
+void writeJoint(Writer& w, const Skeleton& sk, const std::vector<std::vector<int>>& children, int j, int depth,
+                std::vector<int>& order)
+{
+    order.push_back(j);
+    const Joint& joint = sk.joints[j];
+    w.indent(depth);
+    if (joint.isEndSite) {
+        w.text(joint.name.empty() ? "End Site\n" : "End Site " + joint.name + "\n");
+    } else {
+        w.text(joint.parent < 0 ? "ROOT " : "JOINT ");
+        w.text(joint.name);
+        w.text("\n");
+    }
+    w.indent(depth);
+    w.text("{\n");
+    w.indent(depth + 1);
+    w.text("OFFSET");
+    for (int i = 0; i < 3; ++i) {
+        w.text(" ");
+        w.number(joint.offset[i]);
+    }
+    w.text("\n");
+    if (!joint.isEndSite) {
+        w.indent(depth + 1);
+        w.text("CHANNELS ");
+        w.text(std::to_string(joint.channels.size()));
+        for (Channel c : joint.channels) {
+            w.text(" ");
+            w.text(toString(c));
+        }
+        w.text("\n");
+    }
+    for (int c : children[j])
+        writeJoint(w, sk, children, c, depth + 1, order);
+    w.indent(depth);
+    w.text("}\n");
+}
+
+} // namespace
+
+std::string formatBvh(const Clip& clip, const BvhWriteOptions& options)
+{
+    const Skeleton& sk = clip.skeleton;
+    std::vector<std::vector<int>> children(sk.joints.size());
+    for (int j = 0; j < sk.size(); ++j)
+        if (sk.joints[j].parent >= 0)
+            children[sk.joints[j].parent].push_back(j);
+
+    Writer w(options);
+    w.text("HIERARCHY\n");
+    std::vector<int> order; // the file's joint order; the skeleton's may differ (e.g. breadth-first)
+    for (int root : sk.roots())
+        writeJoint(w, sk, children, root, 0, order);
+    w.text("MOTION\nFrames: ");
+    w.text(std::to_string(clip.frameCount));
+    w.text("\nFrame Time: ");
+    w.number(clip.frameTime);
+    w.text("\n");
+
+    const ChannelMatrix channels = channelMatrix(clip);
+    const std::vector<int> offsets = sk.channelOffsets();
+    for (Eigen::Index f = 0; f < channels.rows(); ++f) {
+        bool first = true;
+        for (int j : order) {
+            for (std::size_t k = 0; k < sk.joints[j].channels.size(); ++k) {
+                if (!first)
+                    w.text(" ");
+                first = false;
+                w.number(channels(f, offsets[j] + Eigen::Index(k)));
+            }
+        }
+        w.text("\n");
+    }
+    return w.take();
+}
+
+Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options)
+{
+    if (const std::string problem = clip.skeleton.validate(); !problem.empty())
+        return makeError(Error::Kind::Unsupported, "cannot write BVH: " + problem, file);
+    return writeFileAtomically(file, formatBvh(clip, options));
+}
+
+} // namespace ms::io

@@ -1,0 +1,199 @@
+#include "io/clip.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace ms::io {
+
+namespace {
+constexpr std::string_view kChannelNames[] = {"Xposition", "Yposition", "Zposition",
+                                              "Xrotation", "Yrotation", "Zrotation"};
+
+bool equalsIgnoreCase(std::string_view a, std::string_view b)
+{
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+               return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+           });
+}
+} // namespace
+
+std::string_view toString(Channel channel) { return kChannelNames[int(channel)]; }
+
+std::optional<Channel> channelFromName(std::string_view name)
+{
+    for (int i = 0; i < 6; ++i)
+        if (equalsIgnoreCase(name, kChannelNames[i]))
+            return Channel(i);
+    return std::nullopt;
+}
+
+int Skeleton::channelCount() const
+{
+    int n = 0;
+    for (const Joint& j : joints)
+        n += int(j.channels.size());
+    return n;
+}
+
+int Skeleton::jointCountWithoutEndSites() const
+{
+    return int(std::count_if(joints.begin(), joints.end(), [](const Joint& j) { return !j.isEndSite; }));
+}
+
+std::vector<int> Skeleton::roots() const
+{
+    std::vector<int> out;
+    for (int i = 0; i < size(); ++i)
+        if (joints[i].parent < 0)
+            out.push_back(i);
+    return out;
+}
+
+int Skeleton::find(std::string_view name) const
+{
+    for (int i = 0; i < size(); ++i)
+        if (joints[i].name == name)
+            return i;
+    return -1;
+}
+
+std::vector<int> Skeleton::channelOffsets() const
+{
+    std::vector<int> out(joints.size());
+    int n = 0;
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+        out[i] = n;
+        n += int(joints[i].channels.size());
+    }
+    return out;
+}
+
+std::optional<RotationOrder> Skeleton::rotationOrder(int joint) const
+{
+    Axis axes[3];
+    int n = 0;
+    for (Channel c : joints[joint].channels) {
+        if (isPosition(c))
+            continue;
+        if (n == 3)
+            return std::nullopt;
+        axes[n++] = axisOf(c);
+    }
+    if (n != 3)
+        return std::nullopt;
+    return rotationOrderFromAxes(axes[0], axes[1], axes[2]);
+}
+
+std::string Skeleton::validate() const
+{
+    for (int i = 0; i < size(); ++i) {
+        const Joint& j = joints[i];
+        if (j.parent >= i)
+            return "joint '" + j.name + "' comes before its parent";
+        if (j.parent >= 0 && joints[j.parent].isEndSite)
+            return "end site '" + joints[j.parent].name + "' has a child";
+        if (j.isEndSite && !j.channels.empty())
+            return "end site '" + j.name + "' has channels";
+        if (j.channels.size() > 6)
+            return "joint '" + j.name + "' has more than 6 channels";
+    }
+    return {};
+}
+
+void Clip::resetTransforms(int frames)
+{
+    frameCount = frames;
+    const std::size_t n = std::size_t(frames) * skeleton.size();
+    translations.resize(n);
+    rotations.assign(n, Eigen::Quaterniond::Identity());
+    for (int f = 0; f < frames; ++f)
+        for (int j = 0; j < skeleton.size(); ++j)
+            translation(f, j) = skeleton.joints[j].offset;
+}
+
+void applyChannelRow(Clip& clip, int frame, const double* row)
+{
+    const Skeleton& sk = clip.skeleton;
+    for (int j = 0; j < sk.size(); ++j) {
+        const Joint& joint = sk.joints[j];
+        Eigen::Vector3d t = joint.offset;
+        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        for (Channel c : joint.channels) {
+            const double v = *row++;
+            if (isPosition(c))
+                t[int(axisOf(c))] = v;
+            else
+                q = q * axisRotation(axisOf(c), degToRad(v));
+        }
+        clip.translation(frame, j) = t;
+        clip.rotation(frame, j) = q;
+    }
+}
+
+void channelRowFromTransforms(const Clip& clip, int frame, const double* previousRow, double* row)
+{
+    const Skeleton& sk = clip.skeleton;
+    for (int j = 0; j < sk.size(); ++j) {
+        const Joint& joint = sk.joints[j];
+        const Eigen::Vector3d& t = clip.translation(frame, j);
+        const Eigen::Quaterniond& q = clip.rotation(frame, j);
+
+        // Rotation channels in listed order; a joint with an incomplete order gets the angles of the
+        // full order that starts with its axes (lossy for the missing axis, which such files cannot hold).
+        Axis listed[3] = {Axis::X, Axis::Y, Axis::Z};
+        int rotIndex[3] = {-1, -1, -1};
+        int nRot = 0;
+        for (int k = 0; k < int(joint.channels.size()); ++k) {
+            const Channel c = joint.channels[k];
+            if (isPosition(c)) {
+                row[k] = t[int(axisOf(c))];
+            } else if (nRot < 3) {
+                listed[nRot] = axisOf(c);
+                rotIndex[nRot++] = k;
+            } else {
+                row[k] = 0.0;
+            }
+        }
+        if (nRot > 0) {
+            // Complete the order with the unused axes.
+            bool used[3] = {false, false, false};
+            for (int r = 0; r < nRot; ++r)
+                used[int(listed[r])] = true;
+            int fill = nRot;
+            for (int a = 0; a < 3 && fill < 3; ++a)
+                if (!used[a])
+                    listed[fill++] = Axis(a);
+            const auto order = rotationOrderFromAxes(listed[0], listed[1], listed[2]);
+            Eigen::Vector3d angles;
+            if (!order) {
+                angles.setZero(); // repeated axes (proper Euler): cannot be derived, written as zero
+            } else if (previousRow) {
+                Eigen::Vector3d prev(0, 0, 0);
+                for (int r = 0; r < nRot; ++r)
+                    prev[r] = degToRad(previousRow[rotIndex[r]]);
+                angles = quaternionToEulerNear(q, *order, prev);
+            } else {
+                angles = quaternionToEuler(q, *order);
+            }
+            for (int r = 0; r < nRot; ++r)
+                row[rotIndex[r]] = radToDeg(angles[r]);
+        }
+        row += joint.channels.size();
+        if (previousRow)
+            previousRow += joint.channels.size();
+    }
+}
+
+ChannelMatrix channelMatrix(const Clip& clip)
+{
+    const int cols = clip.skeleton.channelCount();
+    if (clip.sourceChannels.rows() == clip.frameCount && clip.sourceChannels.cols() == cols)
+        return clip.sourceChannels;
+    ChannelMatrix out(clip.frameCount, cols);
+    for (int f = 0; f < clip.frameCount; ++f)
+        channelRowFromTransforms(clip, f, f > 0 ? out.row(f - 1).data() : nullptr, out.row(f).data());
+    return out;
+}
+
+} // namespace ms::io

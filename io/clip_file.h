@@ -1,0 +1,29 @@
+#pragma once
+// Format-independent entry points: pick the reader or writer from the file name.
+
+#include "io/clip.h"
+#include "io/error.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ms::io {
+
+enum class ClipFormat { Bvh, Fbx, Gltf, Glb, Collada, Other };
+
+// From the extension, case-insensitive: .bvh, .fbx, .gltf, .glb, .dae; Other for the rest.
+ClipFormat formatFromPath(const std::filesystem::path& file);
+std::string_view toString(ClipFormat format);
+
+// Reads BVH with our reader and everything else through Assimp.
+Result<Clip> readClip(const std::filesystem::path& file);
+
+// Writes BVH with our writer, glTF/GLB/FBX through Assimp's exporters. Other formats are refused
+// with a message listing the ones that carry skeletal animation.
+Status writeClip(const Clip& clip, const std::filesystem::path& file);
+
+// The extensions writeClip accepts, for help texts and file dialogs.
+std::vector<std::string> writableExtensions();
+
+} // namespace ms::io

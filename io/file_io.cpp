@@ -1,0 +1,65 @@
+#include "io/file_io.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+
+namespace ms::io {
+
+Result<std::string> readFileBytes(const std::filesystem::path& file)
+{
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        return makeError(Error::Kind::Io, "is a folder, not a file", file);
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f)
+        return makeError(Error::Kind::Io, std::string("cannot open: ") + std::strerror(errno), file);
+    std::string bytes;
+    char buffer[1 << 16];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+        bytes.append(buffer, n);
+    const bool failed = std::ferror(f) != 0;
+    std::fclose(f);
+    if (failed)
+        return makeError(Error::Kind::Io, "read error", file);
+    return bytes;
+}
+
+std::filesystem::path temporarySibling(const std::filesystem::path& file)
+{
+    static thread_local std::mt19937 rng{std::random_device{}()};
+    std::filesystem::path tmp = file;
+    tmp += ".tmp" + std::to_string(rng() % 1000000);
+    return tmp;
+}
+
+Status replaceFile(const std::filesystem::path& temporary, const std::filesystem::path& file)
+{
+    std::error_code ec;
+    std::filesystem::rename(temporary, file, ec);
+    if (ec) {
+        std::filesystem::remove(temporary, ec);
+        return makeError(Error::Kind::Io, "cannot write: " + ec.message(), file);
+    }
+    return Ok{};
+}
+
+Status writeFileAtomically(const std::filesystem::path& file, std::string_view bytes)
+{
+    const std::filesystem::path tmp = temporarySibling(file);
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f)
+        return makeError(Error::Kind::Io, std::string("cannot write: ") + std::strerror(errno), file);
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    const bool closed = std::fclose(f) == 0;
+    if (!ok || !closed) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        return makeError(Error::Kind::Io, "cannot write (disk full?)", file);
+    }
+    return replaceFile(tmp, file);
+}
+
+} // namespace ms::io

@@ -1,0 +1,25 @@
+#pragma once
+// Whole-file reads and crash-safe writes shared by the readers and writers.
+
+#include "io/error.h"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace ms::io {
+
+// Reads a whole file into memory; the Error says why it could not (missing, a folder, unreadable).
+Result<std::string> readFileBytes(const std::filesystem::path& file);
+
+// Writes bytes to `file` through a temporary sibling renamed into place, so that a failed write
+// never leaves half a file behind or destroys the previous one.
+Status writeFileAtomically(const std::filesystem::path& file, std::string_view bytes);
+
+// "~/.../name.tmp1234" beside `file`, for writers that must let a library write the file itself.
+std::filesystem::path temporarySibling(const std::filesystem::path& file);
+
+// Renames a finished temporary file onto `file`; removes the temporary on failure.
+Status replaceFile(const std::filesystem::path& temporary, const std::filesystem::path& file);
+
+} // namespace ms::io

@@ -1,0 +1,233 @@
+#include "io/kinematics.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace ms::io {
+
+void forwardKinematics(const Clip& clip, int frame, GlobalPose& out)
+{
+    const Skeleton& sk = clip.skeleton;
+    out.rotations.resize(sk.joints.size());
+    out.positions.resize(sk.joints.size());
+    for (int j = 0; j < sk.size(); ++j) {
+        const int p = sk.joints[j].parent;
+        const Eigen::Quaterniond& q = clip.rotation(frame, j);
+        const Eigen::Vector3d& t = clip.translation(frame, j);
+        if (p < 0) {
+            out.rotations[j] = q;
+            out.positions[j] = t;
+        } else {
+            out.rotations[j] = out.rotations[p] * q;
+            out.positions[j] = out.positions[p] + out.rotations[p] * t;
+        }
+    }
+}
+
+GlobalPose forwardKinematics(const Clip& clip, int frame)
+{
+    GlobalPose pose;
+    forwardKinematics(clip, frame, pose);
+    return pose;
+}
+
+Clip resample(const Clip& clip, double fps)
+{
+    Clip out;
+    out.skeleton = clip.skeleton;
+    out.sourcePath = clip.sourcePath;
+    out.sourceFormat = clip.sourceFormat;
+    out.warnings = clip.warnings;
+    out.frameTime = 1.0 / fps;
+    if (clip.frameCount == 0) {
+        out.resetTransforms(0);
+        return out;
+    }
+    // Frames that fit in the duration, with a small tolerance so 2752 frames at 120 fps -> 688 at 30.
+    const int frames = int(std::floor(clip.duration() * fps + 1e-6)) + 1;
+    out.resetTransforms(frames);
+    const int J = clip.skeleton.size();
+    for (int f = 0; f < frames; ++f) {
+        const double src = std::min(f * out.frameTime / clip.frameTime, double(clip.frameCount - 1));
+        const int a = int(std::floor(src));
+        const int b = std::min(a + 1, clip.frameCount - 1);
+        const double t = src - a;
+        for (int j = 0; j < J; ++j) {
+            out.translation(f, j) = (1.0 - t) * clip.translation(a, j) + t * clip.translation(b, j);
+            out.rotation(f, j) = slerpShortest(clip.rotation(a, j), clip.rotation(b, j), t);
+        }
+    }
+    return out;
+}
+
+namespace {
+std::string lower(std::string_view s)
+{
+    std::string out(s);
+    for (char& c : out)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+// The name with its side marker swapped, or empty when it has none. Works on the original spelling
+// so that the partner is found by exact name.
+std::string swapSide(const std::string& name)
+{
+    struct Pattern { std::string_view a, b; };
+    // Whole words first, then single-letter markers at the start or end, with a separator.
+    static const Pattern words[] = {{"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
+    for (const auto& [a, b] : words) {
+        if (auto pos = name.find(a); pos != std::string::npos)
+            return name.substr(0, pos) + std::string(b) + name.substr(pos + a.size());
+        if (auto pos = name.find(b); pos != std::string::npos)
+            return name.substr(0, pos) + std::string(a) + name.substr(pos + b.size());
+    }
+    static const std::string_view seps = "_.: -";
+    const std::size_t n = name.size();
+    if (n >= 2) {
+        const char last = name[n - 1];
+        if (seps.find(name[n - 2]) != std::string_view::npos) {
+            const char swapped = last == 'L' ? 'R' : last == 'R' ? 'L' : last == 'l' ? 'r' : last == 'r' ? 'l' : 0;
+            if (swapped)
+                return name.substr(0, n - 1) + swapped;
+        }
+        const char first = name[0];
+        if (seps.find(name[1]) != std::string_view::npos || (std::isupper(static_cast<unsigned char>(name[1])) &&
+                                                             (first == 'L' || first == 'R'))) {
+            const char swapped = first == 'L' ? 'R' : first == 'R' ? 'L' : first == 'l' ? 'r' : first == 'r' ? 'l' : 0;
+            if (swapped)
+                return std::string(1, swapped) + name.substr(1);
+        }
+    }
+    return {};
+}
+} // namespace
+
+std::vector<int> mirrorPairs(const Skeleton& skeleton)
+{
+    std::vector<int> pairs(skeleton.joints.size());
+    for (int j = 0; j < skeleton.size(); ++j) {
+        pairs[j] = j;
+        const Joint& joint = skeleton.joints[j];
+        std::string partner = swapSide(joint.name);
+        if (joint.isEndSite && partner.empty() && joint.parent >= 0) {
+            // Unnamed end sites pair through their parents.
+            const int parentPartner = pairs[joint.parent];
+            for (int k = 0; k < skeleton.size(); ++k)
+                if (skeleton.joints[k].isEndSite && skeleton.joints[k].parent == parentPartner && parentPartner != joint.parent)
+                    pairs[j] = k;
+            continue;
+        }
+        if (partner.empty())
+            continue;
+        const int k = skeleton.find(partner);
+        if (k >= 0)
+            pairs[j] = k;
+    }
+    // Keep only symmetric pairs.
+    for (int j = 0; j < skeleton.size(); ++j)
+        if (pairs[pairs[j]] != j)
+            pairs[j] = j;
+    return pairs;
+}
+
+Axis mirrorAxis(const Skeleton& skeleton)
+{
+    const std::vector<int> pairs = mirrorPairs(skeleton);
+    double error[3] = {0, 0, 0};
+    bool any = false;
+    for (int j = 0; j < skeleton.size(); ++j) {
+        if (pairs[j] == j)
+            continue;
+        any = true;
+        const Eigen::Vector3d& a = skeleton.joints[j].offset;
+        const Eigen::Vector3d& b = skeleton.joints[pairs[j]].offset;
+        for (int axis = 0; axis < 3; ++axis) {
+            Eigen::Vector3d reflected = a;
+            reflected[axis] = -reflected[axis];
+            error[axis] += (reflected - b).norm();
+        }
+    }
+    if (!any)
+        return Axis::X;
+    return Axis(std::min_element(error, error + 3) - error);
+}
+
+Clip mirror(const Clip& clip)
+{
+    Clip out = clip;
+    out.sourceChannels.resize(0, 0);
+    const std::vector<int> pairs = mirrorPairs(clip.skeleton);
+    const int k = int(mirrorAxis(clip.skeleton));
+    const int J = clip.skeleton.size();
+    // Conjugating a rotation by the reflection S keeps the quaternion's component along the mirror
+    // axis and negates the other two; translations are simply reflected.
+    for (int f = 0; f < clip.frameCount; ++f) {
+        for (int j = 0; j < J; ++j) {
+            const int src = pairs[j];
+            Eigen::Vector3d t = clip.translation(f, src);
+            t[k] = -t[k];
+            const Eigen::Quaterniond& q = clip.rotation(f, src);
+            Eigen::Vector3d v(-q.x(), -q.y(), -q.z());
+            v[k] = -v[k];
+            out.translation(f, j) = t;
+            out.rotation(f, j) = quatFromWxyz(q.w(), v.x(), v.y(), v.z());
+        }
+    }
+    // Rest offsets: a joint keeps its own offset where the skeleton is symmetric; reflected otherwise
+    // would change the skeleton, so offsets stay. Translations above already carry the motion.
+    return out;
+}
+
+std::string_view toString(LengthUnit unit)
+{
+    switch (unit) {
+    case LengthUnit::Metre: return "m";
+    case LengthUnit::Centimetre: return "cm";
+    case LengthUnit::Inch: return "inch";
+    case LengthUnit::CmuUnit: return "CMU units";
+    case LengthUnit::Unknown: return "unknown";
+    }
+    return "unknown";
+}
+
+double metresPerUnit(LengthUnit unit)
+{
+    switch (unit) {
+    case LengthUnit::Metre: return 1.0;
+    case LengthUnit::Centimetre: return 0.01;
+    case LengthUnit::Inch: return 0.0254;
+    case LengthUnit::CmuUnit: return 0.0254 / 0.45; // the ASF length unit: 1/0.45 inch
+    case LengthUnit::Unknown: return 1.0;
+    }
+    return 1.0;
+}
+
+double standingHeight(const Clip& clip)
+{
+    if (clip.frameCount == 0)
+        return 0.0;
+    const GlobalPose pose = forwardKinematics(clip, 0);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Eigen::Vector3d& p : pose.positions) {
+        lo = std::min(lo, p.y());
+        hi = std::max(hi, p.y());
+    }
+    return pose.positions.empty() ? 0.0 : hi - lo;
+}
+
+LengthUnit guessUnit(double h)
+{
+    if (h >= 1.2 && h <= 2.2)
+        return LengthUnit::Metre;
+    if (h >= 120 && h <= 220)
+        return LengthUnit::Centimetre;
+    if (h >= 47 && h <= 87)
+        return LengthUnit::Inch;
+    if (h >= 20 && h <= 40)
+        return LengthUnit::CmuUnit;
+    return LengthUnit::Unknown;
+}
+
+} // namespace ms::io

@@ -1,0 +1,46 @@
+#pragma once
+// Operations on whole clips: forward kinematics, resampling, mirroring, height and unit guesses.
+
+#include "io/clip.h"
+
+#include <string>
+#include <vector>
+
+namespace ms::io {
+
+struct GlobalPose {
+    std::vector<Eigen::Quaterniond> rotations; // per joint, world frame
+    std::vector<Eigen::Vector3d> positions;    // per joint, world frame, file units
+};
+
+// World rotations and positions of every joint (end sites included) at one frame, in one loop
+// over the parent-before-child order.
+void forwardKinematics(const Clip& clip, int frame, GlobalPose& out);
+GlobalPose forwardKinematics(const Clip& clip, int frame);
+
+// The clip resampled to `fps` frames per second over the same duration: slerp for rotations, lerp
+// for translations. Clears sourceChannels. fps must be > 0.
+Clip resample(const Clip& clip, double fps);
+
+// Left/right partner of each joint by name (Left/Right, L/R, _l/_r, .L/.R ...); itself when none.
+std::vector<int> mirrorPairs(const Skeleton& skeleton);
+
+// The reflection axis that maps the skeleton's left rest offsets onto its right ones (X for CMU,
+// Z for Bandai-Namco's bone-aligned frames), found from the pairs; X when there are no pairs.
+Axis mirrorAxis(const Skeleton& skeleton);
+
+// The clip mirrored left to right: each joint takes its partner's motion reflected across `axis`
+// (mirrorAxis() by default), so the skeleton's rest offsets stay as they are. Clears sourceChannels.
+Clip mirror(const Clip& clip);
+
+enum class LengthUnit { Metre, Centimetre, Inch, CmuUnit, Unknown };
+std::string_view toString(LengthUnit unit);
+double metresPerUnit(LengthUnit unit); // 1 for Unknown
+
+// Height of the first frame, max y - min y over all joints (Y up), file units.
+double standingHeight(const Clip& clip);
+
+// Unit from the standing height of a human: 1.2-2.2 m, 120-220 cm, 47-87 in, 20-40 CMU units.
+LengthUnit guessUnit(double standingHeight);
+
+} // namespace ms::io

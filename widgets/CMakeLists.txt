@@ -1,0 +1,1 @@
+# ms_widgets: panels and the main window.
