@@ -1,0 +1,42 @@
+# Qt Test suites. Labels: unit (no display, no shared data), gui (needs an X server: run ctest under
+# xvfb-run), data (reads ../shared/data; registered only where that folder exists).
+
+set(MS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Bandai-Namco data for the 'data' tests")
+set(MS_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian's assimp-testmodels")
+
+# ms_add_qtest(NAME n SOURCES a.cpp... LIBS l... LABELS unit|gui|data [ENV K=V...])
+function(ms_add_qtest)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Qt6::Test ms_warnings)
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${T_NAME} PRIVATE
+    MS_SHARED_DATA="${MS_SHARED_DATA}" MS_ASSIMP_MODELS="${MS_ASSIMP_MODELS}"
+    MS_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set(env ${T_ENV})
+  if(NOT "gui" IN_LIST T_LABELS)
+    list(APPEND env QT_QPA_PLATFORM=offscreen)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}" TIMEOUT 600)
+endfunction()
+
+set(MS_HAVE_SHARED_DATA OFF)
+if(EXISTS "${MS_SHARED_DATA}/bandai-namco")
+  set(MS_HAVE_SHARED_DATA ON)
+endif()
+message(STATUS "motionstyle tests: data tests ${MS_HAVE_SHARED_DATA} (${MS_SHARED_DATA})")
+
+# --- io -------------------------------------------------------------------------------------------
+ms_add_qtest(NAME tst_rotation SOURCES io/tst_rotation.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_kinematics SOURCES io/tst_kinematics.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_bvh_reader SOURCES io/tst_bvh_reader.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_bvh_round_trip SOURCES io/tst_bvh_round_trip.cpp LIBS ms_io LABELS unit)
+if(MS_HAVE_SHARED_DATA)
+  ms_add_qtest(NAME tst_bandai_data SOURCES io/tst_bandai_data.cpp LIBS ms_io LABELS data)
+endif()
+
+# --- cli ------------------------------------------------------------------------------------------
+add_subdirectory(cli)
+
+# --- more suites are added below, one ms_add_qtest call each -----------------------------------
