@@ -7,6 +7,9 @@ add_library(ms_io STATIC
   file_io.cpp
   bvh_reader.cpp
   bvh_writer.cpp
+  clip_file.cpp
+  assimp_import.cpp
+  assimp_export.cpp
 )
 target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings)
+target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings assimp::assimp)

@@ -149,7 +149,7 @@ private:
         }
         if (!std::isfinite(out)) {
             m_p = start;
-            error = errorHere("expected a finite " + std::string(what) + ", found " + describe(peekToken()));
+            error = errorHere("expected " + std::string(what) + " (a finite number), found " + describe(peekToken()));
             return false;
         }
         m_p = ptr;

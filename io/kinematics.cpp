@@ -62,14 +62,6 @@ Clip resample(const Clip& clip, double fps)
 }
 
 namespace {
-std::string lower(std::string_view s)
-{
-    std::string out(s);
-    for (char& c : out)
-        c = char(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-}
-
 // The name with its side marker swapped, or empty when it has none. Works on the original spelling
 // so that the partner is found by exact name.
 std::string swapSide(const std::string& name)
@@ -83,21 +75,23 @@ std::string swapSide(const std::string& name)
         if (auto pos = name.find(b); pos != std::string::npos)
             return name.substr(0, pos) + std::string(a) + name.substr(pos + b.size());
     }
+    // A lone L/R between separators ("Bip01 L Thigh", "Shoulder_L", "thigh.L"), or a leading L/R
+    // before a capital ("LHipJoint").
     static const std::string_view seps = "_.: -";
+    auto isSep = [](char c) { return seps.find(c) != std::string_view::npos; };
     const std::size_t n = name.size();
-    if (n >= 2) {
-        const char last = name[n - 1];
-        if (seps.find(name[n - 2]) != std::string_view::npos) {
-            const char swapped = last == 'L' ? 'R' : last == 'R' ? 'L' : last == 'l' ? 'r' : last == 'r' ? 'l' : 0;
-            if (swapped)
-                return name.substr(0, n - 1) + swapped;
-        }
-        const char first = name[0];
-        if (seps.find(name[1]) != std::string_view::npos || (std::isupper(static_cast<unsigned char>(name[1])) &&
-                                                             (first == 'L' || first == 'R'))) {
-            const char swapped = first == 'L' ? 'R' : first == 'R' ? 'L' : first == 'l' ? 'r' : first == 'r' ? 'l' : 0;
-            if (swapped)
-                return std::string(1, swapped) + name.substr(1);
+    for (std::size_t i = 0; i < n && n >= 2; ++i) {
+        const char c = name[i];
+        const char swapped = c == 'L' ? 'R' : c == 'R' ? 'L' : c == 'l' ? 'r' : c == 'r' ? 'l' : 0;
+        if (!swapped)
+            continue;
+        const bool startsWord = i == 0 || isSep(name[i - 1]);
+        const bool endsWord = i + 1 == n || isSep(name[i + 1]) ||
+                              (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
+        if (startsWord && endsWord) {
+            std::string out = name;
+            out[i] = swapped;
+            return out;
         }
     }
     return {};
@@ -175,8 +169,13 @@ Clip mirror(const Clip& clip)
             out.rotation(f, j) = quatFromWxyz(q.w(), v.x(), v.y(), v.z());
         }
     }
-    // Rest offsets: a joint keeps its own offset where the skeleton is symmetric; reflected otherwise
-    // would change the skeleton, so offsets stay. Translations above already carry the motion.
+    // The skeleton is mirrored with the motion, so the result is exact whatever the rig's local
+    // axes; for a symmetric rig (CMU) the offsets come out unchanged.
+    for (int j = 0; j < J; ++j) {
+        Eigen::Vector3d offset = clip.skeleton.joints[pairs[j]].offset;
+        offset[k] = -offset[k];
+        out.skeleton.joints[j].offset = offset;
+    }
     return out;
 }
 
@@ -206,15 +205,23 @@ double metresPerUnit(LengthUnit unit)
 
 double standingHeight(const Clip& clip)
 {
-    if (clip.frameCount == 0)
-        return 0.0;
-    const GlobalPose pose = forwardKinematics(clip, 0);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const Eigen::Vector3d& p : pose.positions) {
-        lo = std::min(lo, p.y());
-        hi = std::max(hi, p.y());
+    // The tallest vertical extent over (up to 256 evenly spaced) frames: robust to clips that start
+    // crouched or mid-stride, and unaffected by jumps because each frame is measured on its own.
+    double tallest = 0.0;
+    const int samples = std::min(clip.frameCount, 256);
+    GlobalPose pose;
+    for (int s = 0; s < samples; ++s) {
+        const int frame = samples > 1 ? int(std::lround(double(s) * (clip.frameCount - 1) / (samples - 1))) : 0;
+        forwardKinematics(clip, frame, pose);
+        double lo = INFINITY, hi = -INFINITY;
+        for (const Eigen::Vector3d& p : pose.positions) {
+            lo = std::min(lo, p.y());
+            hi = std::max(hi, p.y());
+        }
+        if (!pose.positions.empty())
+            tallest = std::max(tallest, hi - lo);
     }
-    return pose.positions.empty() ? 0.0 : hi - lo;
+    return tallest;
 }
 
 LengthUnit guessUnit(double h)

@@ -25,19 +25,20 @@ Clip resample(const Clip& clip, double fps);
 // Left/right partner of each joint by name (Left/Right, L/R, _l/_r, .L/.R ...); itself when none.
 std::vector<int> mirrorPairs(const Skeleton& skeleton);
 
-// The reflection axis that maps the skeleton's left rest offsets onto its right ones (X for CMU,
-// Z for Bandai-Namco's bone-aligned frames), found from the pairs; X when there are no pairs.
+// The reflection axis that best maps the skeleton's left rest offsets onto its right ones (X for
+// CMU), found from the pairs; X when there are no pairs.
 Axis mirrorAxis(const Skeleton& skeleton);
 
-// The clip mirrored left to right: each joint takes its partner's motion reflected across `axis`
-// (mirrorAxis() by default), so the skeleton's rest offsets stay as they are. Clears sourceChannels.
+// The clip mirrored left to right across mirrorAxis(): joint j takes its partner's rotations,
+// translations and rest offset, reflected. World positions come out exactly reflected for any rig;
+// a symmetric rig keeps its offsets. Clears sourceChannels.
 Clip mirror(const Clip& clip);
 
 enum class LengthUnit { Metre, Centimetre, Inch, CmuUnit, Unknown };
 std::string_view toString(LengthUnit unit);
 double metresPerUnit(LengthUnit unit); // 1 for Unknown
 
-// Height of the first frame, max y - min y over all joints (Y up), file units.
+// Standing height: the largest per-frame max y - min y over all joints (Y up), file units.
 double standingHeight(const Clip& clip);
 
 // Unit from the standing height of a human: 1.2-2.2 m, 120-220 cm, 47-87 in, 20-40 CMU units.

@@ -31,6 +31,11 @@ std::string_view toString(RotationOrder order)
     return "?";
 }
 
+std::string_view toString(Axis axis)
+{
+    return std::string_view("XYZ").substr(std::size_t(axis), 1);
+}
+
 std::optional<RotationOrder> rotationOrderFromAxes(Axis a1, Axis a2, Axis a3)
 {
     for (RotationOrder order : kAllRotationOrders) {

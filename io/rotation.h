@@ -28,6 +28,8 @@ inline constexpr std::array<RotationOrder, 6> kAllRotationOrders{
 std::array<Axis, 3> axesOf(RotationOrder order);
 // "ZXY" etc.
 std::string_view toString(RotationOrder order);
+// "X", "Y" or "Z".
+std::string_view toString(Axis axis);
 // The order whose axes are a1 a2 a3; nullopt when they repeat.
 std::optional<RotationOrder> rotationOrderFromAxes(Axis a1, Axis a2, Axis a3);
 

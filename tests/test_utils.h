@@ -37,3 +37,16 @@ inline double rotationDistance(const Eigen::Quaterniond& a, const Eigen::Quatern
 }
 
 } // namespace ms::test
+
+
+#include "io/kinematics.h"
+#include "io/rotation.h"
+
+namespace ms::test {
+// QCOMPARE cannot print enum classes in Qt 6.4; compare their names instead.
+template <class Enum>
+QString name(Enum e)
+{
+    return QString::fromUtf8(ms::io::toString(e).data(), qsizetype(ms::io::toString(e).size()));
+}
+} // namespace ms::test

@@ -1,0 +1,39 @@
+#pragma once
+// The `motionstyle` command line: one function per command. Exit status 0 on success, 1 when the
+// work failed, 2 for bad usage; errors are one line on stderr ("motionstyle: error: ...").
+
+#include <string>
+#include <vector>
+
+namespace ms::cli {
+
+enum ExitCode { kOk = 0, kFailed = 1, kUsage = 2 };
+
+int runInfo(const std::vector<std::string>& args);
+int runConvert(const std::vector<std::string>& args);
+
+// Prints "motionstyle: error: <message>" on stderr and returns `code`.
+int fail(const std::string& message, int code = kFailed);
+
+// A tiny argument scanner: flags with or without a value, and positionals, in any order.
+class Arguments {
+public:
+    // `valued` lists the flags that take a value ("--fps"); every other "--x" is a switch.
+    Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
+              const std::vector<std::string>& valued);
+    bool ok() const { return m_error.empty(); }
+    const std::string& error() const { return m_error; }
+    bool has(const std::string& flag) const;
+    std::string value(const std::string& flag, const std::string& fallback = {}) const;
+    const std::vector<std::string>& positionals() const { return m_positionals; }
+
+private:
+    std::vector<std::pair<std::string, std::string>> m_flags;
+    std::vector<std::string> m_positionals;
+    std::string m_error;
+};
+
+// Parses a positive finite number; false on anything else.
+bool parsePositive(const std::string& text, double& out);
+
+} // namespace ms::cli

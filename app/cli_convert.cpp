@@ -1,0 +1,58 @@
+// motionstyle convert IN OUT [--fps N] [--mirror]
+
+#include "cli.h"
+
+#include "io/clip_file.h"
+#include "io/kinematics.h"
+
+#include <cstdio>
+#include <string>
+
+namespace ms::cli {
+
+namespace {
+constexpr const char* kHelp =
+    "usage: motionstyle convert IN OUT [--fps N] [--mirror]\n"
+    "\n"
+    "Reads IN (BVH, FBX, glTF, Collada) and writes OUT; the format follows OUT's extension:\n"
+    ".bvh (exact: an unedited BVH is written back channel for channel), .gltf/.glb (exact timing),\n"
+    ".fbx (ASCII FBX through Assimp).\n"
+    "\n"
+    "  --fps N    resample to N frames per second (slerp) over the same duration\n"
+    "  --mirror   swap left and right (joints paired by name: Left/Right, _L/_R, ...)\n";
+} // namespace
+
+int runConvert(const std::vector<std::string>& argv)
+{
+    const Arguments args(argv, {"--mirror", "--help"}, {"--fps"});
+    if (args.has("--help")) {
+        std::fputs(kHelp, stdout);
+        return kOk;
+    }
+    if (!args.ok())
+        return fail(args.error() + " (see 'motionstyle convert --help')", kUsage);
+    if (args.positionals().size() != 2)
+        return fail("convert takes IN and OUT (see 'motionstyle convert --help')", kUsage);
+    double fps = 0;
+    if (args.has("--fps") && !parsePositive(args.value("--fps"), fps))
+        return fail("--fps needs a positive number, got '" + args.value("--fps") + "'", kUsage);
+
+    const std::string in = args.positionals()[0], out = args.positionals()[1];
+    if (io::formatFromPath(out) == io::ClipFormat::Other || io::formatFromPath(out) == io::ClipFormat::Collada)
+        return fail(out + ": cannot write this format; use .bvh, .gltf, .glb or .fbx", kUsage);
+    Result<io::Clip> loaded = io::readClip(in);
+    if (!loaded)
+        return fail(toDisplayString(loaded.error()));
+    io::Clip clip = std::move(*loaded);
+    for (const std::string& warning : clip.warnings)
+        std::fprintf(stderr, "motionstyle: warning: %s: %s\n", in.c_str(), warning.c_str());
+    if (fps > 0)
+        clip = io::resample(clip, fps);
+    if (args.has("--mirror"))
+        clip = io::mirror(clip);
+    if (const Status written = io::writeClip(clip, out); !written)
+        return fail(toDisplayString(written.error()));
+    return kOk;
+}
+
+} // namespace ms::cli

@@ -1,0 +1,145 @@
+// motionstyle info CLIP [--json]
+
+#include "cli.h"
+#include "json_writer.h"
+
+#include "io/clip_file.h"
+#include "io/kinematics.h"
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+namespace ms::cli {
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: motionstyle info CLIP [--json]\n"
+    "\n"
+    "Describes a motion clip (BVH, FBX, glTF, Collada): format, joints and their names, roots,\n"
+    "channel orders, frame count, fps, duration, standing height and the guessed length unit.\n"
+    "\n"
+    "  --json   print one JSON object instead of text\n";
+
+// "ZXY" for a joint with three rotation channels, the raw channel letters otherwise ("Z", "XZX").
+std::string rotationLabel(const io::Joint& joint)
+{
+    std::string label;
+    for (io::Channel c : joint.channels)
+        if (!io::isPosition(c))
+            label += "XYZ"[int(io::axisOf(c))];
+    return label.empty() ? "none" : label;
+}
+
+} // namespace
+
+int runInfo(const std::vector<std::string>& argv)
+{
+    const Arguments args(argv, {"--json", "--help"}, {});
+    if (args.has("--help")) {
+        std::fputs(kHelp, stdout);
+        return kOk;
+    }
+    if (!args.ok())
+        return fail(args.error() + " (see 'motionstyle info --help')", kUsage);
+    if (args.positionals().size() != 1)
+        return fail("info takes one clip (see 'motionstyle info --help')", kUsage);
+
+    const std::string path = args.positionals()[0];
+    const Result<io::Clip> loaded = io::readClip(path);
+    if (!loaded)
+        return fail(toDisplayString(loaded.error()));
+    const io::Clip& clip = *loaded;
+    const io::Skeleton& sk = clip.skeleton;
+
+    const double height = io::standingHeight(clip);
+    const io::LengthUnit unit = io::guessUnit(height);
+    std::vector<std::string> names, roots;
+    std::map<std::string, int> orders, layouts; // rotation order / channel count -> joints
+    int endSites = 0;
+    for (const io::Joint& j : sk.joints) {
+        if (j.isEndSite) {
+            ++endSites;
+            continue;
+        }
+        names.push_back(j.name);
+        if (j.parent < 0)
+            roots.push_back(j.name);
+        ++orders[rotationLabel(j)];
+        ++layouts[std::to_string(j.channels.size())];
+    }
+
+    if (args.has("--json")) {
+        JsonWriter w;
+        w.beginObject();
+        w.key("file").value(path);
+        w.key("format").value(clip.sourceFormat);
+        w.key("joints").value(int(names.size()));
+        w.key("endSites").value(endSites);
+        w.key("jointNames").beginArray();
+        for (const std::string& n : names)
+            w.value(n);
+        w.endArray();
+        w.key("roots").beginArray();
+        for (const std::string& r : roots)
+            w.value(r);
+        w.endArray();
+        w.key("rotationOrders").beginObject();
+        for (const auto& [order, count] : orders)
+            w.key(order).value(count);
+        w.endObject();
+        w.key("channelsPerJoint").beginObject();
+        for (const auto& [n, count] : layouts)
+            w.key(n).value(count);
+        w.endObject();
+        w.key("channels").value(sk.channelCount());
+        w.key("frames").value(clip.frameCount);
+        w.key("fps").value(clip.fps());
+        w.key("frameTime").value(clip.frameTime);
+        w.key("duration").value(clip.duration());
+        w.key("standingHeight").value(height);
+        w.key("unit").value(io::toString(unit));
+        w.key("standingHeightMetres").value(unit == io::LengthUnit::Unknown ? -1.0 : height * io::metresPerUnit(unit));
+        w.key("warnings").beginArray();
+        for (const std::string& warning : clip.warnings)
+            w.value(warning);
+        w.endArray();
+        w.endObject();
+        std::printf("%s\n", w.str().c_str());
+        return kOk;
+    }
+
+    std::printf("file:       %s\n", path.c_str());
+    std::printf("format:     %s\n", clip.sourceFormat.c_str());
+    std::printf("joints:     %zu (+%d end sites)\n", names.size(), endSites);
+    std::printf("roots:     ");
+    for (const std::string& r : roots)
+        std::printf(" %s", r.c_str());
+    std::printf("\nrotations: ");
+    for (const auto& [order, count] : orders)
+        std::printf(" %s on %d joint%s", order.c_str(), count, count == 1 ? "" : "s");
+    std::printf("\nchannels:   %d (", sk.channelCount());
+    bool first = true;
+    for (const auto& [n, count] : layouts) {
+        std::printf("%s%s on %d joint%s", first ? "" : ", ", n.c_str(), count, count == 1 ? "" : "s");
+        first = false;
+    }
+    std::printf(")\nframes:     %d\n", clip.frameCount);
+    std::printf("fps:        %.6g (frame time %.7g s)\n", clip.fps(), clip.frameTime);
+    std::printf("duration:   %.3f s\n", clip.duration());
+    if (unit == io::LengthUnit::Unknown)
+        std::printf("height:     %.4g file units (unit unknown)\n", height);
+    else
+        std::printf("height:     %.4g %s = %.2f m\n", height, std::string(io::toString(unit)).c_str(),
+                    height * io::metresPerUnit(unit));
+    std::printf("joint names:");
+    for (const std::string& n : names)
+        std::printf(" %s", n.c_str());
+    std::printf("\n");
+    for (const std::string& warning : clip.warnings)
+        std::printf("warning:    %s\n", warning.c_str());
+    return kOk;
+}
+
+} // namespace ms::cli

@@ -1,0 +1,129 @@
+// motionstyle: the command line for scripts and pipelines.
+
+#include "cli.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace ms::cli {
+
+namespace {
+
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(const std::vector<std::string>&);
+};
+
+constexpr Command kCommands[] = {
+    {"info", "describe a clip: skeleton, channels, frames, fps, height, unit", runInfo},
+    {"convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert},
+};
+
+void printUsage(std::FILE* out)
+{
+    std::fprintf(out, "usage: motionstyle COMMAND [ARGS...]\n\ncommands:\n");
+    for (const Command& c : kCommands)
+        std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+    std::fprintf(out, "\n'motionstyle COMMAND --help' describes one command.\n");
+}
+
+} // namespace
+
+int fail(const std::string& message, int code)
+{
+    std::fprintf(stderr, "motionstyle: error: %s\n", message.c_str());
+    return code;
+}
+
+Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
+                     const std::vector<std::string>& valued)
+{
+    auto contains = [](const std::vector<std::string>& list, const std::string& s) {
+        for (const std::string& x : list)
+            if (x == s)
+                return true;
+        return false;
+    };
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+            std::string name = a, inlineValue;
+            bool hasInline = false;
+            if (const auto eq = a.find('='); eq != std::string::npos) {
+                name = a.substr(0, eq);
+                inlineValue = a.substr(eq + 1);
+                hasInline = true;
+            }
+            if (contains(valued, name)) {
+                if (!hasInline) {
+                    if (i + 1 >= args.size()) {
+                        m_error = name + " needs a value";
+                        return;
+                    }
+                    inlineValue = args[++i];
+                }
+                m_flags.emplace_back(name, inlineValue);
+            } else if (contains(switches, name) && !hasInline) {
+                m_flags.emplace_back(name, "");
+            } else {
+                m_error = "unknown option '" + a + "'";
+                return;
+            }
+        } else {
+            m_positionals.push_back(a);
+        }
+    }
+}
+
+bool Arguments::has(const std::string& flag) const
+{
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            return true;
+    return false;
+}
+
+std::string Arguments::value(const std::string& flag, const std::string& fallback) const
+{
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            return v;
+    return fallback;
+}
+
+bool parsePositive(const std::string& text, double& out)
+{
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+    return ec == std::errc() && ptr == end && std::isfinite(out) && out > 0;
+}
+
+} // namespace ms::cli
+
+int main(int argc, char** argv)
+{
+    using namespace ms::cli;
+    if (argc < 2) {
+        printUsage(stderr);
+        return kUsage;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+        printUsage(stdout);
+        return kOk;
+    }
+    if (name == "--version") {
+        std::printf("motionstyle 0.1.0\n");
+        return kOk;
+    }
+    const std::vector<std::string> args(argv + 2, argv + argc);
+    for (const Command& c : kCommands)
+        if (name == c.name)
+            return c.run(args);
+    return fail("unknown command '" + name + "' (see 'motionstyle --help')", kUsage);
+}

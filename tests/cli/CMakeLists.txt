@@ -1,0 +1,9 @@
+# The motionstyle command line, run as a user would: exit codes, stdout, stderr, files written.
+ms_add_qtest(NAME tst_cli SOURCES tst_cli.cpp LIBS ms_io LABELS unit)
+target_compile_definitions(tst_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_cli motionstyle)
+if(MS_HAVE_SHARED_DATA)
+  # The same suite's Bandai-Namco cases, which read ../shared/data.
+  add_test(NAME tst_cli_data COMMAND tst_cli bandaiClipInfo bandaiConvertRoundTrip)
+  set_tests_properties(tst_cli_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1")
+endif()
