@@ -1,6 +1,7 @@
 #include "io/kinematics.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cctype>
 #include <cmath>
 
@@ -13,6 +14,7 @@ void forwardKinematics(const Clip& clip, int frame, GlobalPose& out)
     out.positions.resize(sk.joints.size());
     for (int j = 0; j < sk.size(); ++j) {
         const int p = sk.joints[j].parent;
+        assert(p < j && "parents come before children (Skeleton::validate)");
         const Eigen::Quaterniond& q = clip.rotation(frame, j);
         const Eigen::Vector3d& t = clip.translation(frame, j);
         if (p < 0) {
