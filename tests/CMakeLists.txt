@@ -17,6 +17,8 @@ function(ms_add_qtest)
   set(env ${T_ENV})
   if(NOT "gui" IN_LIST T_LABELS)
     list(APPEND env QT_QPA_PLATFORM=offscreen)
+  elseif(MS_SANITIZER)
+    list(APPEND env ASAN_OPTIONS=detect_leaks=0)  # Mesa and libdbus leak under Xvfb (pitfall 21)
   endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}" TIMEOUT 600)
 endfunction()
@@ -40,3 +42,7 @@ endif()
 add_subdirectory(cli)
 
 # --- more suites are added below, one ms_add_qtest call each -----------------------------------
+if(MS_BUILD_STUDIO)
+  ms_add_qtest(NAME tst_studio SOURCES gui/tst_studio.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
+  set_tests_properties(tst_studio PROPERTIES SKIP_RETURN_CODE 77) # 77: no X display
+endif()

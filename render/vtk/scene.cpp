@@ -1,0 +1,128 @@
+#include "render/vtk/scene.h"
+
+#include "render/vtk/ground.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkLightKit.h>
+#include <vtkRenderer.h>
+
+#include <cmath>
+
+namespace ms::render {
+
+namespace {
+
+constexpr double kViewAngle = 45.0;                // degrees, vertical
+constexpr double kDefaultDistance = 3.6;           // metres for one character (C6: about 4)
+constexpr double kElevation = 0.33;                // radians above the horizontal
+constexpr double kAzimuthFromSide = 0.5;           // radians from the side toward the front (a 3/4 view)
+constexpr double kGroundHalfExtent = 40.0;         // metres
+constexpr double kBackgroundTop[3] = {0.96, 0.97, 0.985};
+
+} // namespace
+
+Scene::Scene()
+{
+    // A light gradient that meets the floor's far tone at the horizon.
+    double bottom[3];
+    groundHorizonColour(bottom);
+    m_renderer->GradientBackgroundOn();
+    m_renderer->SetBackground(bottom);
+    m_renderer->SetBackground2(kBackgroundTop[0], kBackgroundTop[1], kBackgroundTop[2]);
+
+    // Key, fill, back and head lights that follow the camera: shapes read in depth from any side.
+    m_lights->SetKeyLightIntensity(0.95);
+    m_lights->SetKeyLightWarmth(0.56);
+    m_lights->SetKeyToFillRatio(3.0);
+    m_lights->SetKeyToHeadRatio(6.0);
+    m_lights->SetKeyToBackRatio(3.0);
+    m_lights->AddLightsToRenderer(m_renderer);
+
+    m_ground = makeGroundActor(kGroundHalfExtent);
+    m_renderer->AddActor(m_ground);
+
+    vtkCamera* camera = m_renderer->GetActiveCamera();
+    camera->SetViewAngle(kViewAngle);
+    camera->ParallelProjectionOff();
+    frameAll(16.0 / 9.0);
+}
+
+Scene::~Scene() = default;
+
+int Scene::addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour)
+{
+    auto geometry = std::make_shared<const SkeletonGeometry>(std::move(clip));
+    m_clips.push_back(std::make_unique<SkeletonActor>(std::move(geometry), colour));
+    m_clips.back()->addTo(m_renderer);
+    m_clips.back()->setFrame(m_frame);
+    return int(m_clips.size()) - 1;
+}
+
+void Scene::removeClip(int index)
+{
+    if (index < 0 || index >= clipCount())
+        return;
+    m_clips[std::size_t(index)]->removeFrom(m_renderer);
+    m_clips.erase(m_clips.begin() + index);
+}
+
+void Scene::clearClips()
+{
+    for (auto& c : m_clips)
+        c->removeFrom(m_renderer);
+    m_clips.clear();
+}
+
+void Scene::setFrame(int frame)
+{
+    m_frame = std::max(0, frame);
+    for (auto& c : m_clips)
+        c->setFrame(m_frame);
+}
+
+Eigen::AlignedBox3d Scene::bounds() const
+{
+    Eigen::AlignedBox3d box;
+    for (const auto& c : m_clips) {
+        const std::vector<Eigen::Vector3d>& p = c->jointPositions();
+        for (int j : c->geometry().drawnJoints())
+            if (std::size_t(j) < p.size())
+                box.extend(p[std::size_t(j)]);
+    }
+    return box;
+}
+
+void Scene::frameAll(double aspect)
+{
+    Eigen::Vector3d target(0.0, 0.9, 0.0);
+    Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+    double radius = 1.0;
+    const Eigen::AlignedBox3d box = bounds();
+    if (!box.isEmpty()) {
+        target = box.center();
+        target.y() = std::max(target.y(), 0.3);
+        radius = std::max(0.5 * box.diagonal().norm(), 0.5);
+        left = m_clips.front()->geometry().leftAxis(m_clips.front()->jointPositions());
+    }
+    // Facing = left x up (a character facing +Z has its left hand at +X).
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d forward = left.cross(up).normalized();
+    const Eigen::Vector3d horizontal = std::cos(kAzimuthFromSide) * left + std::sin(kAzimuthFromSide) * forward;
+    const Eigen::Vector3d direction = std::cos(kElevation) * horizontal + std::sin(kElevation) * up;
+
+    // Fit the bounding sphere into the narrower of the two view angles.
+    const double vHalf = 0.5 * kViewAngle * io::kPi / 180.0;
+    const double hHalf = std::atan(std::tan(vHalf) * std::max(aspect, 0.1));
+    const double fit = 1.15 * radius / std::sin(std::min(vHalf, hHalf));
+    const double distance = std::max(kDefaultDistance, fit);
+
+    const Eigen::Vector3d eye = target + distance * direction;
+    vtkCamera* camera = m_renderer->GetActiveCamera();
+    camera->SetFocalPoint(target.data());
+    camera->SetPosition(eye.data());
+    camera->SetViewUp(0.0, 1.0, 0.0);
+    m_renderer->ResetCameraClippingRange();
+}
+
+} // namespace ms::render
