@@ -7,14 +7,15 @@
 #include "io/rotation.h"
 
 #include <assimp/Exporter.hpp>
-#include <assimp/material.h>
 #include <assimp/scene.h>
 
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <memory>
 #include <string_view>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace ms::io {
@@ -26,10 +27,13 @@ constexpr std::size_t kMaxNameLength = 1000; // aiString holds at most 1023 byte
 aiQuaternion toAi(const Eigen::Quaterniond& q)
 {
     const auto wxyz = quatToWxyz(q.normalized());
-    return {ai_real(wxyz[0]), ai_real(wxyz[1]), ai_real(wxyz[2]), ai_real(wxyz[3])};
+    return { ai_real(wxyz[0]), ai_real(wxyz[1]), ai_real(wxyz[2]), ai_real(wxyz[3]) };
 }
 
-aiVector3D toAi(const Eigen::Vector3d& v) { return {ai_real(v.x()), ai_real(v.y()), ai_real(v.z())}; }
+aiVector3D toAi(const Eigen::Vector3d& v)
+{
+    return { ai_real(v.x()), ai_real(v.y()), ai_real(v.z()) };
+}
 
 // Node names must be unique and non-empty: channels find their node by name.
 std::vector<std::string> nodeNames(const Skeleton& sk, std::string& rootName)
@@ -49,7 +53,8 @@ std::vector<std::string> nodeNames(const Skeleton& sk, std::string& rootName)
         std::string name = joint.name;
         // Unnamed BVH end sites get Assimp's own BVH name for them, so an import shows the same tree.
         if (name.empty())
-            name = joint.isEndSite && joint.parent >= 0 ? "EndSite_" + names[joint.parent] : "joint" + std::to_string(j);
+            name
+                = joint.isEndSite && joint.parent >= 0 ? "EndSite_" + names[joint.parent] : "joint" + std::to_string(j);
         names[j] = claim(name);
     }
     rootName = claim("RootNode");
@@ -59,7 +64,6 @@ std::vector<std::string> nodeNames(const Skeleton& sk, std::string& rootName)
 struct ExportTarget {
     std::string assimpId;
     bool keyTimesInSeconds = false; // FBX/Collada exporters ignore mTicksPerSecond (C2)
-    bool keysPerFrameForScaling = false;
 };
 
 std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target)
@@ -70,17 +74,14 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     std::string rootName;
     const std::vector<std::string> names = nodeNames(sk, rootName);
 
+    // No meshes and no materials: 5.2's gltf2, glb2 and fbxa exporters accept that (tried; an unused
+    // default material would only end up in the files).
     auto scene = std::make_unique<aiScene>();
-    // Exporters look up materials even without meshes; one default material keeps them happy.
-    scene->mNumMaterials = 1;
-    scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
-    const aiString materialName("DefaultMaterial");
-    scene->mMaterials[0]->AddProperty(&materialName, AI_MATKEY_NAME);
 
     // Nodes: rest translation = offset, rest rotation = frame 0's (a clip has no other rest rotation).
     scene->mRootNode = new aiNode(rootName);
-    std::vector<std::unique_ptr<aiNode>> owned(std::size_t(J));
-    std::vector<std::vector<aiNode*>> children(std::size_t(J) + 1); // [J] is the root node
+    std::vector<std::unique_ptr<aiNode>> owned(static_cast<std::size_t>(J));
+    std::vector<std::vector<aiNode*>> children(static_cast<std::size_t>(J) + 1); // [J] is the root node
     for (int j = 0; j < J; ++j) {
         owned[j] = std::make_unique<aiNode>(names[j]);
         const Eigen::Quaterniond q = F > 0 ? clip.rotation(0, j) : Eigen::Quaterniond::Identity();
@@ -106,11 +107,13 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     // One channel per joint with channels (end sites stay static nodes, so they import as end sites).
     const double fps = clip.fps();
     auto* anim = new aiAnimation();
-    scene->mAnimations = new aiAnimation*[1]{anim};
+    scene->mAnimations = new aiAnimation* [1] { anim };
     scene->mNumAnimations = 1;
     const std::string animName = clip.sourcePath.empty() ? "motion" : clip.sourcePath.stem().string();
     anim->mName = aiString(animName.substr(0, kMaxNameLength));
     anim->mTicksPerSecond = target.keyTimesInSeconds ? 1.0 : fps;
+    // FBX: the exporter writes the stack's LocalStop as whole seconds (int(mDuration) / int(tps)), which
+    // makes Assimp's importer drop every key after it; fixFbxTiming() writes the exact value afterwards.
     anim->mDuration = target.keyTimesInSeconds ? (F - 1) / fps : double(F - 1);
     const auto keyTime = [&](int f) { return target.keyTimesInSeconds ? f / fps : double(f); };
 
@@ -136,13 +139,77 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
             previous = q;
             ch->mRotationKeys[f] = aiQuatKey(keyTime(f), toAi(q));
         }
-        const int scalingKeys = target.keysPerFrameForScaling ? F : 1;
-        ch->mNumScalingKeys = unsigned(scalingKeys);
-        ch->mScalingKeys = new aiVectorKey[std::size_t(scalingKeys)];
-        for (int f = 0; f < scalingKeys; ++f)
-            ch->mScalingKeys[f] = aiVectorKey(keyTime(f), aiVector3D(1, 1, 1));
+        ch->mNumScalingKeys = 1; // a clip has no scale
+        ch->mScalingKeys = new aiVectorKey[1] { aiVectorKey(0.0, aiVector3D(1, 1, 1)) };
     }
     return scene;
+}
+
+// Assimp 5.2's ASCII FBX writer always says 24 fps (TimeMode 11), a one-second time span and a stack
+// ending at a whole second (int(mDuration) / int(mTicksPerSecond) seconds, which also divides by zero
+// for a rate below 1); Assimp's importer then reads the clip at 24 ticks per second and drops the keys
+// after that second. Measured on CMU 01_01 (2752 frames at 120 fps, 22.92 s): it came back as 529
+// frames at 24 fps, 22.0 s, 2641 of 2752 keys per channel. The key times themselves are right (in
+// seconds, C2), so the timing lines are rewritten here: the clip's frame rate, and the span and stack
+// ending at the last key; the same clip then comes back with 2752 frames at 120 fps. Lines it does not
+// recognise are left alone (the file stays what Assimp wrote).
+Status fixFbxTiming(const std::filesystem::path& file, double fps, int frames)
+{
+    Result<std::string> bytes = readFileBytes(file);
+    if (!bytes)
+        return bytes.error();
+    const std::string& text = *bytes;
+    if (text.compare(0, 5, "; FBX") != 0)
+        return Ok {}; // not the ASCII writer's output
+
+    // FBX time modes (FbxTime::EMode) Assimp's importer maps back to a rate; anything else is custom (14).
+    struct Mode {
+        double fps;
+        int code;
+    };
+    constexpr Mode kModes[]
+        = { { 120, 1 }, { 100, 2 }, { 60, 3 }, { 50, 4 }, { 48, 5 }, { 30, 6 }, { 25, 10 }, { 24, 11 }, { 1000, 12 } };
+    int mode = 14;
+    for (const Mode& m : kModes)
+        if (std::abs(fps - m.fps) <= 1e-9 * m.fps)
+            mode = m.code;
+    constexpr double kFbxTicksPerSecond = 46186158000.0;
+    const long long stop = std::llround((frames - 1) / fps * kFbxTicksPerSecond);
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.17g", fps);
+
+    const std::pair<std::string_view, std::string> patches[] = {
+        { "P: \"TimeMode\", \"enum\"", std::to_string(mode) },
+        { "P: \"CustomFrameRate\", \"double\"", mode == 14 ? std::string(rate) : std::string("-1") },
+        { "P: \"TimeSpanStop\", \"KTime\"", std::to_string(stop) },
+        { "P: \"LocalStop\", \"KTime\"", std::to_string(stop) },
+        { "P: \"ReferenceStop\", \"KTime\"", std::to_string(stop) },
+    };
+    std::string out;
+    out.reserve(text.size() + 256);
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        end = end == std::string::npos ? text.size() : end + 1;
+        std::string_view line(text.data() + pos, end - pos);
+        const std::size_t first = line.find_first_not_of(" \t");
+        const std::size_t comma = line.rfind(',');
+        bool patched = false;
+        if (first != std::string_view::npos && comma != std::string_view::npos && line.substr(first, 2) == "P:") {
+            for (const auto& [prefix, value] : patches) {
+                if (line.substr(first, prefix.size()) == prefix) {
+                    out.append(line.substr(0, comma + 1));
+                    out.append(" ").append(value).append("\n");
+                    patched = true;
+                    break;
+                }
+            }
+        }
+        if (!patched)
+            out.append(line);
+        pos = end;
+    }
+    return writeFileAtomically(file, out);
 }
 
 std::string checkClip(const Clip& clip)
@@ -163,8 +230,8 @@ std::string checkClip(const Clip& clip)
         if (!joint.offset.allFinite())
             return "joint '" + joint.name + "' has a non-finite offset";
     for (std::size_t i = 0; i < n; ++i)
-        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite() ||
-            clip.rotations[i].norm() < 1e-12)
+        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite()
+            || clip.rotations[i].norm() < 1e-12)
             return "frame " + std::to_string(i / std::size_t(sk.size())) + " holds a non-finite transform";
     return {};
 }
@@ -186,10 +253,9 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
         // Binary FBX from Assimp 5.2 does not read back (C2); ASCII does, with key times in seconds.
         target.assimpId = "fbxa";
         target.keyTimesInSeconds = true;
-        target.keysPerFrameForScaling = true;
     } else {
-        return makeError(Error::Kind::Unsupported,
-                         "cannot export as '" + formatId + "': the formats are gltf2, glb2 and fbx", file);
+        return makeError(
+            Error::Kind::Unsupported, "cannot export as '" + formatId + "': the formats are gltf2, glb2 and fbx", file);
     }
     if (std::string problem = checkClip(clip); !problem.empty())
         return makeError(Error::Kind::Model, "cannot export: " + problem, file);
@@ -205,8 +271,8 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
     // private sibling folder under the final name, and the results are renamed into place afterwards.
     const std::filesystem::path staging = temporarySibling(file);
     if (!std::filesystem::create_directory(staging, ec))
-        return makeError(Error::Kind::Io, "cannot write: " + (ec ? ec.message() : std::string("staging folder exists")),
-                         file);
+        return makeError(
+            Error::Kind::Io, "cannot write: " + (ec ? ec.message() : std::string("staging folder exists")), file);
     const std::filesystem::path staged = staging / file.filename();
 
     std::string exportError;
@@ -228,6 +294,14 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
     if (!std::filesystem::is_regular_file(staged, ec)) {
         removeAll(staging);
         return makeError(Error::Kind::Io, "Assimp reported success but wrote no file (" + target.assimpId + ")", file);
+    }
+
+    if (target.assimpId == "fbxa") {
+        const Status fixed = fixFbxTiming(staged, clip.fps(), clip.frameCount);
+        if (!fixed) {
+            removeAll(staging);
+            return makeError(Error::Kind::Io, "cannot write: " + fixed.error().message, file);
+        }
     }
 
     // Companion files first, the main file last: a reader never sees the new file without its buffers.

@@ -44,9 +44,9 @@ namespace {
 using Matrix4 = Eigen::Matrix4d;
 
 struct Trs {
-    Eigen::Vector3d t{0, 0, 0};
+    Eigen::Vector3d t { 0, 0, 0 };
     Eigen::Quaterniond r = Eigen::Quaterniond::Identity();
-    Eigen::Vector3d s{1, 1, 1};
+    Eigen::Vector3d s { 1, 1, 1 };
 };
 
 Matrix4 toEigen(const aiMatrix4x4& m)
@@ -118,8 +118,7 @@ struct Track {
     bool used = false;
 };
 
-template <class Key>
-void sortByTime(std::vector<Key>& keys)
+template <class Key> void sortByTime(std::vector<Key>& keys)
 {
     const auto earlier = [](const Key& a, const Key& b) { return a.time < b.time; };
     if (!std::is_sorted(keys.begin(), keys.end(), earlier))
@@ -139,7 +138,7 @@ std::vector<VecKey> readVecKeys(const aiVectorKey* keys, unsigned count, int& dr
             ++dropped;
             continue;
         }
-        out.push_back({k.mTime, v});
+        out.push_back({ k.mTime, v });
     }
     sortByTime(out);
     return out;
@@ -160,19 +159,17 @@ std::vector<QuatKey> readQuatKeys(const aiQuatKey* keys, unsigned count, int& dr
             continue;
         }
         q.coeffs() /= n;
-        out.push_back({k.mTime, q});
+        out.push_back({ k.mTime, q });
     }
     sortByTime(out);
     return out;
 }
 
 // Index of the first key later than t (keys non-empty, t strictly inside their range).
-template <class Key>
-std::size_t nextKey(const std::vector<Key>& keys, double t)
+template <class Key> std::size_t nextKey(const std::vector<Key>& keys, double t)
 {
-    return std::size_t(std::upper_bound(keys.begin(), keys.end(), t,
-                                        [](double x, const Key& k) { return x < k.time; }) -
-                       keys.begin());
+    return std::size_t(std::upper_bound(keys.begin(), keys.end(), t, [](double x, const Key& k) { return x < k.time; })
+        - keys.begin());
 }
 
 // Linear between keys, held before the first and after the last (Assimp's DEFAULT pre/post state).
@@ -220,8 +217,8 @@ struct LogicalNode {
     std::vector<int> children;
     std::vector<Part> parts; // helper parts in parent-to-child order, then the node itself (FBX C4 step 3)
     bool animated = false;
-    bool bone = false;          // skins a mesh
-    bool holder = false;        // holds meshes, or is a camera or light
+    bool bone = false; // skins a mesh
+    bool holder = false; // holds meshes, or is a camera or light
     bool cameraOrLight = false;
 };
 
@@ -236,13 +233,19 @@ bool splitHelperName(std::string_view name, std::string_view& base, std::string_
     return true;
 }
 
-bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool startsWith(std::string_view s, std::string_view prefix)
+{
+    return s.substr(0, prefix.size()) == prefix;
+}
 bool endsWith(std::string_view s, std::string_view suffix)
 {
     return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
 
-std::string_view nameOf(const aiNode* node) { return {node->mName.C_Str(), node->mName.length}; }
+std::string_view nameOf(const aiNode* node)
+{
+    return { node->mName.C_Str(), node->mName.length };
+}
 
 struct SceneTree {
     std::vector<LogicalNode> nodes; // [0] is the scene root; parents before children (depth-first)
@@ -263,7 +266,7 @@ Part makePart(const aiNode* node)
 SceneTree buildTree(const aiNode* root)
 {
     SceneTree tree;
-    std::unordered_set<const aiNode*> seen{root}; // a malformed scene could share or loop nodes
+    std::unordered_set<const aiNode*> seen { root }; // a malformed scene could share or loop nodes
 
     const auto addNode = [&](std::vector<const aiNode*> chain, const aiNode* node, int parent) {
         LogicalNode ln;
@@ -298,7 +301,7 @@ SceneTree buildTree(const aiNode* root)
         for (unsigned i = node->mNumChildren; i-- > 0;) {
             const aiNode* c = node->mChildren[i];
             if (c && seen.insert(c).second)
-                stack.push_back({c, parent});
+                stack.push_back({ c, parent });
         }
     };
 
@@ -314,13 +317,13 @@ SceneTree buildTree(const aiNode* root)
         }
         // Geometric*Inverse helpers sit between X and X's children only to undo X's geometric transform:
         // X's children hang from X directly here.
-        if (startsWith(part, "Geometric") && endsWith(part, "Inverse") && item.parent >= 0 &&
-            tree.nodes[item.parent].name == base) {
+        if (startsWith(part, "Geometric") && endsWith(part, "Inverse") && item.parent >= 0
+            && tree.nodes[item.parent].name == base) {
             pushChildren(node, item.parent);
             continue;
         }
         // A chain: single-child helpers named after the same X, ending at the node named X.
-        std::vector<const aiNode*> chain{node};
+        std::vector<const aiNode*> chain { node };
         const aiNode* terminal = nullptr;
         for (const aiNode* cur = node; cur->mNumChildren == 1 && cur->mChildren && cur->mChildren[0];) {
             const aiNode* next = cur->mChildren[0];
@@ -414,21 +417,20 @@ std::optional<double> inferFrameRate(std::vector<double> times)
 namespace detail {
 
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
-                           const std::string& formatName)
+    const std::string& formatName)
 {
     if (!scene.mRootNode)
         return makeError(Error::Kind::Parse, "has no node hierarchy", file);
     if (scene.mNumAnimations == 0 || !scene.mAnimations)
         return makeError(Error::Kind::Unsupported,
-                         "has no animation (Assimp found " + std::to_string(scene.mNumMeshes) +
-                             " meshes and no animation in it)",
-                         file);
-    if (options.animationIndex < 0 || unsigned(options.animationIndex) >= scene.mNumAnimations ||
-        !scene.mAnimations[options.animationIndex])
+            "has no animation (Assimp found " + std::to_string(scene.mNumMeshes) + " meshes and no animation in it)",
+            file);
+    if (options.animationIndex < 0 || unsigned(options.animationIndex) >= scene.mNumAnimations
+        || !scene.mAnimations[options.animationIndex])
         return makeError(Error::Kind::Usage,
-                         "has no animation " + std::to_string(options.animationIndex) + " (it has " +
-                             std::to_string(scene.mNumAnimations) + ")",
-                         file);
+            "has no animation " + std::to_string(options.animationIndex) + " (it has "
+                + std::to_string(scene.mNumAnimations) + ")",
+            file);
     if (!(options.fps >= 0) || !std::isfinite(options.fps))
         return makeError(Error::Kind::Usage, "the frame rate must be 0 (the file's) or positive", file);
 
@@ -436,6 +438,9 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     const bool bvh = formatName == "BVH (Assimp)";
     const bool timeInMilliseconds = formatName == "glTF" || formatName == "Collada";
     std::vector<std::string> warnings;
+    if (scene.mNumAnimations > 1)
+        warnings.push_back("the file has " + std::to_string(scene.mNumAnimations) + " animations; this is number "
+            + std::to_string(options.animationIndex) + " ('" + anim.mName.C_Str() + "')");
 
     // Tracks, first channel per node name (Assimp binds one channel per node).
     std::vector<Track> tracks;
@@ -462,8 +467,8 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     SceneTree tree = buildTree(scene.mRootNode);
     std::vector<LogicalNode>& nodes = tree.nodes;
     if (tree.brokenChains > 0)
-        warnings.push_back(std::to_string(tree.brokenChains) +
-                           " FBX pivot helper nodes were not in a chain Assimp makes and were kept as joints");
+        warnings.push_back(std::to_string(tree.brokenChains)
+            + " FBX pivot helper nodes were not in a chain Assimp makes and were kept as joints");
 
     for (Track& t : tracks) {
         const auto it = tree.byName.find(t.name);
@@ -521,8 +526,8 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
         const LogicalNode& ln = nodes[k];
         const int p = ln.parent;
         if (needed[k]) {
-            const int neededChildren = int(std::count_if(ln.children.begin(), ln.children.end(),
-                                                         [&](int c) { return needed[c] != 0; }));
+            const int neededChildren
+                = int(std::count_if(ln.children.begin(), ln.children.end(), [&](int c) { return needed[c] != 0; }));
             folded[k] = folded[p] && !ln.animated && !ln.bone && neededChildren == 1;
             selected[k] = !folded[k];
         } else {
@@ -556,19 +561,19 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
         joint.name = nodes[k].name.empty() ? "node" + std::to_string(k) : nodes[k].name;
         if (!usedNames.insert(joint.name).second) {
             std::string unique;
-            for (int i = 2; !usedNames.insert(unique = joint.name + "_" + std::to_string(i)).second; ++i) {
-            }
+            for (int i = 2; !usedNames.insert(unique = joint.name + "_" + std::to_string(i)).second; ++i) { }
             warnings.push_back("a second joint named '" + joint.name + "' was renamed '" + unique + "'");
             joint.name = unique;
         }
         const int p = k == 0 ? -1 : nodes[k].parent;
         joint.parent = p >= 0 ? jointOf[p] : -1;
-        joint.isEndSite = !needed[k] && std::none_of(nodes[k].children.begin(), nodes[k].children.end(),
-                                                     [&](int c) { return selected[c] != 0; });
+        joint.isEndSite = !needed[k] && std::none_of(nodes[k].children.begin(), nodes[k].children.end(), [&](int c) {
+            return selected[c] != 0;
+        });
         jointOf[k] = clip.skeleton.size();
         nodeOf.push_back(k);
-        prefix.push_back(joint.parent < 0 && p >= 0 && folded[p] ? std::optional<Matrix4>(foldedWorld[p])
-                                                                  : std::nullopt);
+        prefix.push_back(
+            joint.parent < 0 && p >= 0 && folded[p] ? std::optional<Matrix4>(foldedWorld[p]) : std::nullopt);
         clip.skeleton.joints.push_back(std::move(joint));
     }
     const int J = clip.skeleton.size();
@@ -613,14 +618,16 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
             fps = tps;
         }
     }
-    // Float key times (glTF, Collada) make a whole number of frames come out a hair short.
-    const double epsilon = timeInMilliseconds ? 1e-3 : 1e-6;
+    // Frames that fit in the duration. Key times and rates stored as floats (glTF and Collada times, an
+    // FBX custom frame rate) make a whole number of frames come out up to ~1e-4 frames short, hence a
+    // tolerance wider than 1e-6; a last frame at most 1e-3 frames past the end just holds the last key.
+    const double epsilon = 1e-3;
     const double frameSpan = (end - start) / tps * fps;
     if (!std::isfinite(frameSpan) || frameSpan < 0 || (frameSpan + 1.0) * double(J) > 2e7)
         return makeError(Error::Kind::Unsupported,
-                         "animation is too long to sample (" + numberText(frameSpan + 1) + " frames at " +
-                             numberText(fps) + " fps, " + std::to_string(J) + " joints)",
-                         file);
+            "animation is too long to sample (" + numberText(frameSpan + 1) + " frames at " + numberText(fps) + " fps, "
+                + std::to_string(J) + " joints)",
+            file);
     const int frames = int(std::floor(frameSpan + epsilon)) + 1;
     const double ticksPerFrame = tps / fps;
     clip.frameTime = 1.0 / fps;
@@ -696,15 +703,14 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
         Joint& joint = clip.skeleton.joints[j];
         const std::string& name = joint.name;
         if (maxNonUniform[j] > 1e-4)
-            warnings.push_back("joint '" + name + "' has non-uniform scale; only its mean is kept, so positions " +
-                               "below it are approximate");
+            warnings.push_back("joint '" + name + "' has non-uniform scale; only its mean is kept, so positions "
+                + "below it are approximate");
         else if (mirrored[j])
-            warnings.push_back("joint '" + name + "' is mirrored (negative scale): positions below it are kept, " +
-                               "orientations are not mirrored");
+            warnings.push_back("joint '" + name + "' is mirrored (negative scale): positions below it are kept, "
+                + "orientations are not mirrored");
         else if (maxScaleError[j] > 1e-6)
-            warnings.push_back("joint '" + name + "' is scaled (x" + numberText(scaleSeen[j]) + "); " +
-                               (hasChildren[j] ? "the scale is baked into the offsets below it"
-                                               : "the scale of a leaf is ignored"));
+            warnings.push_back("joint '" + name + "' is scaled (x" + numberText(scaleSeen[j]) + "); "
+                + (hasChildren[j] ? "the scale is baked into the offsets below it" : "the scale of a leaf is ignored"));
 
         if (joint.isEndSite) {
             for (int f = 0; f < frames; ++f)
@@ -717,10 +723,10 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
         for (int f = 0; f < frames && !moves; ++f)
             moves = (clip.translation(f, j) - joint.offset).cwiseAbs().maxCoeff() > tolerance;
         if (moves) {
-            joint.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                              Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+            joint.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                Channel::Xrotation, Channel::Yrotation };
         } else {
-            joint.channels = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+            joint.channels = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
             for (int f = 0; f < frames; ++f)
                 clip.translation(f, j) = joint.offset;
         }

@@ -19,6 +19,6 @@ inline constexpr const char* kFbxHelperTag = "_$AssimpFbx$_";
 // spacing), "BVH (Assimp)" ignores the importer's synthetic mesh, any other takes mTicksPerSecond as the
 // frame rate. `file` only appears in messages and Clip::sourcePath.
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
-                           const std::string& formatName);
+    const std::string& formatName);
 
 } // namespace ms::io::detail

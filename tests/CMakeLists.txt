@@ -9,7 +9,7 @@ function(ms_add_qtest)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Qt6::Test ms_warnings)
-  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
     MS_SHARED_DATA="${MS_SHARED_DATA}" MS_ASSIMP_MODELS="${MS_ASSIMP_MODELS}"
     MS_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output")
@@ -46,3 +46,4 @@ if(MS_BUILD_STUDIO)
   ms_add_qtest(NAME tst_studio SOURCES gui/tst_studio.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
   set_tests_properties(tst_studio PROPERTIES SKIP_RETURN_CODE 77) # 77: no X display
 endif()
+ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)

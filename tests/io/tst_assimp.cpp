@@ -1,0 +1,768 @@
+// Import and export through Assimp 5.2 (io/assimp_io.h) against Debian's assimp-testmodels: error
+// messages, the skeleton Assimp's node tree gives, FBX pivot helper chains collapsed without moving any
+// joint, BVH through Assimp against our own reader, and glTF/GLB/FBX round trips.
+//
+// World transforms are checked against a small reference animator over Assimp's own, uncollapsed node
+// tree (each animated node's matrix replaced by its keys' T*R*S at a tick, multiplied up the parents).
+// Assimp keeps scale in those matrices while a Clip bakes uniform scale into offsets, so rotations are
+// compared after dividing the matrix by its uniform scale.
+
+#include "io/assimp_io.h"
+#include "io/assimp_scene.h"
+#include "io/bvh.h"
+#include "io/kinematics.h"
+#include "test_utils.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
+#include <QObject>
+#include <QTest>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace ms;
+using namespace ms::io;
+
+namespace {
+
+std::filesystem::path sample(const char* relative)
+{
+    return ms::test::assimpModels() / relative;
+}
+
+std::string display(const Error& e)
+{
+    return toDisplayString(e);
+}
+
+QString text(const std::string& s)
+{
+    return QString::fromStdString(s);
+}
+
+bool contains(const std::string& haystack, const std::string& needle)
+{
+    return haystack.find(needle) != std::string::npos;
+}
+
+Clip importOrFail(const std::filesystem::path& file, const AssimpImportOptions& options = {})
+{
+    auto clip = importWithAssimp(file, options);
+    if (!clip)
+        qFatal("%s", display(clip.error()).c_str());
+    return std::move(*clip);
+}
+
+// ---- reference animator on Assimp's node tree ------------------------------------------------------
+
+Eigen::Matrix4d toEigen(const aiMatrix4x4& m)
+{
+    Eigen::Matrix4d out;
+    for (unsigned r = 0; r < 4; ++r)
+        for (unsigned c = 0; c < 4; ++c)
+            out(r, c) = m[r][c];
+    return out;
+}
+
+Eigen::Vector3d sampleKeys(const aiVectorKey* keys, unsigned n, double t)
+{
+    const auto v = [&](unsigned i) { return Eigen::Vector3d(keys[i].mValue.x, keys[i].mValue.y, keys[i].mValue.z); };
+    if (t <= keys[0].mTime)
+        return v(0);
+    for (unsigned i = 1; i < n; ++i)
+        if (t < keys[i].mTime) {
+            const double u = (t - keys[i - 1].mTime) / (keys[i].mTime - keys[i - 1].mTime);
+            return (1 - u) * v(i - 1) + u * v(i);
+        }
+    return v(n - 1);
+}
+
+Eigen::Quaterniond sampleKeys(const aiQuatKey* keys, unsigned n, double t)
+{
+    const auto q = [&](unsigned i) {
+        return quatFromWxyz(keys[i].mValue.w, keys[i].mValue.x, keys[i].mValue.y, keys[i].mValue.z).normalized();
+    };
+    if (t <= keys[0].mTime)
+        return q(0);
+    for (unsigned i = 1; i < n; ++i)
+        if (t < keys[i].mTime) {
+            const double u = (t - keys[i - 1].mTime) / (keys[i].mTime - keys[i - 1].mTime);
+            return q(i - 1).slerp(u, q(i));
+        }
+    return q(n - 1);
+}
+
+struct Animator {
+    const aiScene* scene = nullptr;
+    const aiAnimation* anim = nullptr;
+
+    // Assimp binds a channel to the first node of that name (aiNode::FindNode).
+    const aiNodeAnim* channelOf(const aiNode* node) const
+    {
+        for (unsigned c = 0; anim && c < anim->mNumChannels; ++c)
+            if (anim->mChannels[c]->mNodeName == node->mName)
+                return scene->mRootNode->FindNode(node->mName) == node ? anim->mChannels[c] : nullptr;
+        return nullptr;
+    }
+
+    Eigen::Matrix4d local(const aiNode* node, double tick) const
+    {
+        const aiNodeAnim* ch = channelOf(node);
+        if (!ch)
+            return toEigen(node->mTransformation);
+        aiVector3D s, t;
+        aiQuaternion r;
+        node->mTransformation.Decompose(s, r, t); // kinds without keys keep the node's own value
+        Eigen::Vector3d pos(t.x, t.y, t.z), scale(s.x, s.y, s.z);
+        Eigen::Quaterniond rot = quatFromWxyz(r.w, r.x, r.y, r.z);
+        if (ch->mNumPositionKeys)
+            pos = sampleKeys(ch->mPositionKeys, ch->mNumPositionKeys, tick);
+        if (ch->mNumRotationKeys)
+            rot = sampleKeys(ch->mRotationKeys, ch->mNumRotationKeys, tick);
+        if (ch->mNumScalingKeys)
+            scale = sampleKeys(ch->mScalingKeys, ch->mNumScalingKeys, tick);
+        Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+        m.topLeftCorner<3, 3>() = rot.normalized().toRotationMatrix() * scale.asDiagonal();
+        m.topRightCorner<3, 1>() = pos;
+        return m;
+    }
+
+    Eigen::Matrix4d world(const aiNode* node, double tick) const
+    {
+        Eigen::Matrix4d m = local(node, tick);
+        for (const aiNode* p = node->mParent; p; p = p->mParent)
+            m = local(p, tick) * m;
+        return m;
+    }
+};
+
+// Empty when joint j of `pose` sits where Assimp's world matrix `w` puts it (positions within `tolerance`,
+// rotations within 1e-5 once the matrix's uniform scale is divided out); else what differs.
+QByteArray worldMismatch(const GlobalPose& pose, int j, const Eigen::Matrix4d& w, double tolerance)
+{
+    const Eigen::Vector3d p = w.topRightCorner<3, 1>();
+    Eigen::Matrix3d a = w.topLeftCorner<3, 3>();
+    a /= std::cbrt(a.determinant());
+    const double dp = (pose.positions[j] - p).cwiseAbs().maxCoeff();
+    const double dr = (pose.rotations[j].toRotationMatrix() - a).cwiseAbs().maxCoeff();
+    if (dp <= tolerance && dr <= 1e-5)
+        return {};
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+        "joint %d: position off by %.3g (ours %.6g %.6g %.6g, Assimp %.6g %.6g %.6g), rotation by %.3g", j, dp,
+        pose.positions[j].x(), pose.positions[j].y(), pose.positions[j].z(), p.x(), p.y(), p.z(), dr);
+    return buf;
+}
+
+// ---- hand-built scenes ---------------------------------------------------------------------------
+
+aiMatrix4x4 trs(const aiVector3D& t, const aiQuaternion& r = aiQuaternion(), const aiVector3D& s = aiVector3D(1, 1, 1))
+{
+    return aiMatrix4x4(s, r, t);
+}
+
+aiQuaternion axisAngle(float x, float y, float z, float degrees)
+{
+    return aiQuaternion(aiVector3D(x, y, z).Normalize(), float(degToRad(degrees)));
+}
+
+aiNode* makeNode(const char* name, const aiMatrix4x4& m, const std::vector<aiNode*>& children = {})
+{
+    auto* n = new aiNode(name);
+    n->mTransformation = m;
+    if (!children.empty()) {
+        n->mNumChildren = unsigned(children.size());
+        n->mChildren = new aiNode*[children.size()];
+        for (std::size_t i = 0; i < children.size(); ++i) {
+            n->mChildren[i] = children[i];
+            children[i]->mParent = n;
+        }
+    }
+    return n;
+}
+
+aiNodeAnim* makeChannel(
+    const char* node, const std::vector<aiVectorKey>& positions, const std::vector<aiQuatKey>& rotations)
+{
+    auto* ch = new aiNodeAnim();
+    ch->mNodeName = aiString(node);
+    if (!positions.empty()) {
+        ch->mNumPositionKeys = unsigned(positions.size());
+        ch->mPositionKeys = new aiVectorKey[positions.size()];
+        std::copy(positions.begin(), positions.end(), ch->mPositionKeys);
+    }
+    if (!rotations.empty()) {
+        ch->mNumRotationKeys = unsigned(rotations.size());
+        ch->mRotationKeys = new aiQuatKey[rotations.size()];
+        std::copy(rotations.begin(), rotations.end(), ch->mRotationKeys);
+    }
+    return ch;
+}
+
+void addAnimation(aiScene& scene, double ticksPerSecond, double duration, const std::vector<aiNodeAnim*>& channels)
+{
+    auto* anim = new aiAnimation();
+    anim->mTicksPerSecond = ticksPerSecond;
+    anim->mDuration = duration;
+    anim->mNumChannels = unsigned(channels.size());
+    anim->mChannels = new aiNodeAnim*[channels.size()];
+    std::copy(channels.begin(), channels.end(), anim->mChannels);
+    delete[] scene.mAnimations;
+    scene.mAnimations = new aiAnimation* [1] { anim };
+    scene.mNumAnimations = 1;
+}
+
+// Root -> Armature (static, rotated, scale 100) -> Hips as an FBX pivot chain with animated Translation
+// and Rotation parts, a pivot, Pre/PostRotation and a geometric translation (whose inverse sits between
+// Hips and its children, as Assimp places it) -> Spine (animated) -> Spine_end, and LeftLeg (a static
+// Translation/PreRotation chain with an animated rotation on the node itself). 10 ticks per second.
+std::unique_ptr<aiScene> pivotScene()
+{
+    const char* tag = "_$AssimpFbx$_";
+    const auto helper = [&](const char* joint, const char* part) { return std::string(joint) + tag + part; };
+    aiNode* spine = makeNode("Spine", trs({ 0, 1, 0 }), { makeNode("Spine_end", trs({ 0, 1, 0 })) });
+    aiNode* leftLeg = makeNode(helper("LeftLeg", "Translation").c_str(), trs({ 0.2f, -1, 0 }),
+        { makeNode(helper("LeftLeg", "PreRotation").c_str(), trs({ 0, 0, 0 }, axisAngle(0, 0, 1, 180)),
+            { makeNode("LeftLeg", trs({ 0, 0, 0 })) }) });
+    aiNode* hips = makeNode("Hips", aiMatrix4x4(),
+        { makeNode(helper("Hips", "GeometricTranslationInverse").c_str(), trs({ 0, 0, -5 }), { spine, leftLeg }) });
+    aiNode* chain = hips;
+    chain = makeNode(helper("Hips", "GeometricTranslation").c_str(), trs({ 0, 0, 5 }), { chain });
+    chain = makeNode(helper("Hips", "RotationPivotInverse").c_str(), trs({ -0.5f, 0, 0 }), { chain });
+    chain = makeNode(helper("Hips", "PostRotation").c_str(), trs({ 0, 0, 0 }, axisAngle(1, 0, 0, -10)), { chain });
+    chain = makeNode(helper("Hips", "Rotation").c_str(), aiMatrix4x4(), { chain });
+    chain = makeNode(helper("Hips", "PreRotation").c_str(), trs({ 0, 0, 0 }, axisAngle(0, 0, 1, 30)), { chain });
+    chain = makeNode(helper("Hips", "RotationPivot").c_str(), trs({ 0.5f, 0, 0 }), { chain });
+    chain = makeNode(helper("Hips", "Translation").c_str(), trs({ 1, 2, 3 }), { chain });
+    aiNode* armature = makeNode("Armature", trs({ 0, 0, 0 }, axisAngle(1, 0, 0, -90), { 100, 100, 100 }), { chain });
+
+    auto scene = std::make_unique<aiScene>();
+    scene->mRootNode = makeNode("RootNode", aiMatrix4x4(), { armature });
+    addAnimation(*scene, 10.0, 10.0,
+        { makeChannel(
+              helper("Hips", "Translation").c_str(), { aiVectorKey(0, { 1, 2, 3 }), aiVectorKey(10, { 2, 2, 4 }) }, {}),
+            makeChannel(helper("Hips", "Rotation").c_str(), {},
+                { aiQuatKey(0, aiQuaternion()), aiQuatKey(10, axisAngle(0, 1, 0, 90)) }),
+            makeChannel("Spine", {}, { aiQuatKey(2, aiQuaternion()), aiQuatKey(8, axisAngle(1, 0, 0, 45)) }),
+            makeChannel(
+                "LeftLeg", {}, { aiQuatKey(0, axisAngle(1, 0, 0, 20)), aiQuatKey(10, axisAngle(1, 0, 0, -20)) }) });
+    return scene;
+}
+
+// A Bandai-Namco-like clip: six channels on every joint, moving translations, one end site, 30 fps.
+Clip bandaiLikeClip()
+{
+    struct Spec {
+        const char* name;
+        int parent;
+        Eigen::Vector3d offset;
+    };
+    const Spec specs[] = {
+        { "Hips", -1, { 0, 95, 0 } },
+        { "Spine", 0, { 0, 10, 1 } },
+        { "Chest", 1, { 0, 15, -1 } },
+        { "Neck", 2, { 0, 20, 0 } },
+        { "Head", 3, { 0, 10, 2 } },
+        { "", 4, { 0, 15, 0 } },
+        { "Shoulder_L", 2, { 5, 15, 0 } },
+        { "UpperArm_L", 6, { 12, 0, 0 } },
+        { "LowerArm_L", 7, { 25, 0, 0 } },
+        { "Hand_L", 8, { 22, 0, 0 } },
+        { "UpperLeg_R", 0, { -9, -5, 0 } },
+        { "LowerLeg_R", 10, { 0, -42, 0 } },
+        { "Foot_R", 11, { 0, -40, -3 } },
+    };
+    Clip clip;
+    for (const Spec& s : specs) {
+        Joint j;
+        j.name = s.name;
+        j.parent = s.parent;
+        j.offset = s.offset;
+        j.isEndSite = std::string(s.name).empty();
+        if (!j.isEndSite)
+            j.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                Channel::Yrotation, Channel::Xrotation };
+        clip.skeleton.joints.push_back(j);
+    }
+    clip.frameTime = 1.0 / 30.0;
+    clip.sourceFormat = "generated";
+    const int frames = 90;
+    clip.resetTransforms(frames);
+    for (int f = 0; f < frames; ++f)
+        for (int j = 0; j < clip.skeleton.size(); ++j) {
+            if (clip.skeleton.joints[j].isEndSite)
+                continue;
+            const double t = 0.1 * f + j;
+            clip.translation(f, j)
+                = specs[j].offset + Eigen::Vector3d(0.5 * std::sin(t), 0.3 * std::cos(t), 0.2 * std::sin(2 * t));
+            clip.rotation(f, j) = eulerToQuaternion(
+                { 0.6 * std::sin(t), 0.4 * std::cos(0.7 * t), 0.9 * std::sin(0.5 * t) }, RotationOrder::Zyx);
+        }
+    return clip;
+}
+
+// The name a joint has after an export: unnamed end sites are written with Assimp's BVH name for them.
+std::string exportedName(const Skeleton& sk, int j)
+{
+    const Joint& joint = sk.joints[j];
+    return joint.name.empty() && joint.isEndSite ? "EndSite_" + sk.joints[joint.parent].name : joint.name;
+}
+
+} // namespace
+
+class TestAssimp : public QObject
+{
+    Q_OBJECT
+private slots:
+    // invalid input first
+    void missingFileIsNamed();
+    void folderIsRefused();
+    void garbageFileIsNamed();
+    void staticSceneHasNoAnimation();
+    void animationIndexOutOfRange();
+    void sceneWithoutAnimatedNodes();
+    void exportToMissingFolderFails();
+    void exportRejectsUnknownFormatAndEmptyClips();
+    // import
+    void animationWithSkeleton();
+    void pivotChainsOfSampleFileCollapse();
+    void animatedPivotChainsCollapse();
+    void otherAnimatedSamplesImport_data();
+    void otherAnimatedSamplesImport();
+    void bvhThroughAssimpMatchesOwnReader();
+    // export
+    void exportRoundTrip_data();
+    void exportRoundTrip();
+    void exportWritesNoTemporaryFiles();
+};
+
+void TestAssimp::missingFileIsNamed()
+{
+    const auto file = ms::test::outputDir("assimp") / "no_such_file.fbx";
+    std::filesystem::remove(file);
+    const auto clip = importWithAssimp(file);
+    QVERIFY(!clip);
+    QCOMPARE(int(clip.error().kind), int(Error::Kind::Io));
+    QVERIFY2(contains(display(clip.error()), "no_such_file.fbx"), display(clip.error()).c_str());
+}
+
+void TestAssimp::folderIsRefused()
+{
+    const auto clip = importWithAssimp(ms::test::outputDir("assimp"));
+    QVERIFY(!clip);
+    QCOMPARE(int(clip.error().kind), int(Error::Kind::Io));
+}
+
+void TestAssimp::garbageFileIsNamed()
+{
+    const auto dir = ms::test::outputDir("assimp");
+    std::mt19937 rng(7);
+    for (const char* name : { "garbage.fbx", "garbage.gltf", "garbage.bvh", "empty.glb" }) {
+        const auto file = dir / name;
+        {
+            std::ofstream out(file, std::ios::binary);
+            if (std::string(name) != "empty.glb")
+                for (int i = 0; i < 4096; ++i)
+                    out.put(char(rng() & 0xff));
+        }
+        const auto clip = importWithAssimp(file);
+        QVERIFY2(!clip, name);
+        qInfo("%s", display(clip.error()).c_str());
+        QCOMPARE(int(clip.error().kind), int(Error::Kind::Parse));
+        QVERIFY2(contains(display(clip.error()), name), display(clip.error()).c_str());
+        QVERIFY(contains(clip.error().message, "Assimp"));
+    }
+}
+
+void TestAssimp::staticSceneHasNoAnimation()
+{
+    for (const char* name : { "FBX/box.fbx", "FBX/cubes_with_mirroring_and_pivot.fbx" }) {
+        const auto clip = importWithAssimp(sample(name));
+        QVERIFY2(!clip, name);
+        QVERIFY2(contains(clip.error().message, "has no animation"), display(clip.error()).c_str());
+        QVERIFY(contains(display(clip.error()), std::filesystem::path(name).filename().string()));
+    }
+}
+
+void TestAssimp::animationIndexOutOfRange()
+{
+    AssimpImportOptions options;
+    options.animationIndex = 3;
+    const auto clip = importWithAssimp(sample("FBX/animation_with_skeleton.fbx"), options);
+    QVERIFY(!clip);
+    QCOMPARE(int(clip.error().kind), int(Error::Kind::Usage));
+    options.animationIndex = 0;
+    options.fps = -5;
+    QVERIFY(!importWithAssimp(sample("FBX/animation_with_skeleton.fbx"), options));
+}
+
+void TestAssimp::sceneWithoutAnimatedNodes()
+{
+    auto scene = std::make_unique<aiScene>();
+    scene->mRootNode = makeNode("RootNode", aiMatrix4x4(), { makeNode("A", trs({ 1, 0, 0 })) });
+    addAnimation(*scene, 30, 10, { makeChannel("NotInTheScene", { aiVectorKey(0, { 0, 0, 0 }) }, {}) });
+    const auto clip = detail::clipFromScene(*scene, {}, "hand-built.fbx", "FBX");
+    QVERIFY(!clip);
+    QVERIFY2(contains(clip.error().message, "has no skeleton (no animated nodes)"), display(clip.error()).c_str());
+}
+
+void TestAssimp::exportToMissingFolderFails()
+{
+    const Clip clip = bandaiLikeClip();
+    const auto file = ms::test::outputDir("assimp") / "no_such_folder" / "out.gltf";
+    std::filesystem::remove_all(file.parent_path());
+    for (const char* id : { "gltf2", "glb2", "fbx" }) {
+        const Status st = exportWithAssimp(clip, file, id);
+        QVERIFY2(!st, id);
+        QCOMPARE(int(st.error().kind), int(Error::Kind::Io));
+        QVERIFY2(contains(display(st.error()), "out.gltf"), display(st.error()).c_str());
+    }
+    QVERIFY(!std::filesystem::exists(file.parent_path()));
+}
+
+void TestAssimp::exportRejectsUnknownFormatAndEmptyClips()
+{
+    const auto dir = ms::test::outputDir("assimp");
+    const Status unknown = exportWithAssimp(bandaiLikeClip(), dir / "out.obj", "obj");
+    QVERIFY(!unknown);
+    QCOMPARE(int(unknown.error().kind), int(Error::Kind::Unsupported));
+    QVERIFY(!std::filesystem::exists(dir / "out.obj"));
+
+    Clip empty;
+    const Status noJoints = exportWithAssimp(empty, dir / "empty.gltf", "gltf2");
+    QVERIFY(!noJoints);
+    Clip noFrames = bandaiLikeClip();
+    noFrames.resetTransforms(0);
+    QVERIFY(!exportWithAssimp(noFrames, dir / "empty.gltf", "gltf2"));
+    QVERIFY(!std::filesystem::exists(dir / "empty.gltf"));
+}
+
+void TestAssimp::animationWithSkeleton()
+{
+    const auto file = sample("FBX/animation_with_skeleton.fbx");
+    const Clip clip = importOrFail(file);
+    const Skeleton& sk = clip.skeleton;
+    QString names;
+    for (const Joint& j : sk.joints)
+        names += QString::fromStdString(j.name) + (j.isEndSite ? "(end) " : " ");
+    qInfo() << "joints:" << sk.size() << "frames:" << clip.frameCount << "fps:" << clip.fps() << names;
+    for (const std::string& w : clip.warnings)
+        qInfo("warning: %s", w.c_str());
+
+    // What Assimp's own tree says: the channels' nodes and their ancestors below the root, plus the
+    // static leaves below them (Blender's "_end" bones).
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(file.string(), 0);
+    QVERIFY(scene && scene->mNumAnimations == 1);
+    const aiAnimation* anim = scene->mAnimations[0];
+    std::set<std::string> expected;
+    for (unsigned c = 0; c < anim->mNumChannels; ++c)
+        for (const aiNode* n = scene->mRootNode->FindNode(anim->mChannels[c]->mNodeName); n && n != scene->mRootNode;
+             n = n->mParent) {
+            expected.insert(n->mName.C_Str());
+            for (unsigned k = 0; k < n->mNumChildren; ++k)
+                if (n->mChildren[k]->mNumChildren == 0 && n->mChildren[k]->mNumMeshes == 0)
+                    expected.insert(n->mChildren[k]->mName.C_Str());
+        }
+    std::set<std::string> got;
+    for (const Joint& j : sk.joints)
+        got.insert(j.name);
+    QVERIFY(got == expected);
+
+    const std::vector<std::string> order
+        = { "Armature", "Bone", "Bone.001", "Bone.002", "Bone.003", "Bone.004", "Bone.005", "Bone.006", "Bone.006_end",
+              "Bone.007", "Bone.008", "Bone.009", "Bone.010", "Bone.011", "Bone.012", "Bone.013", "Bone.013_end" };
+    QCOMPARE(sk.size(), 17);
+    for (int j = 0; j < sk.size(); ++j)
+        QCOMPARE(sk.joints[j].name, order[j]);
+    QVERIFY(sk.joints[8].isEndSite && sk.joints[16].isEndSite);
+    QVERIFY(sk.roots() == std::vector<int> { 0 });
+    QCOMPARE(sk.joints[0].channels.size(), std::size_t(6));
+    QCOMPARE(sk.joints[sk.find("Bone.005")].channels.size(), std::size_t(3));
+
+    // 20 ticks at 24 per second -> 21 frames at 24 fps.
+    QCOMPARE(anim->mTicksPerSecond, 24.0);
+    QCOMPARE(anim->mDuration, 20.0);
+    QCOMPARE(clip.frameCount, 21);
+    QCOMPARE(clip.fps(), 24.0);
+    QCOMPARE(clip.sourceFormat, std::string("FBX"));
+    QVERIFY(clip.sourceChannels.size() == 0);
+
+    QCOMPARE(text(sk.validate()), QString());
+    for (int j = 0; j < sk.size(); ++j)
+        QVERIFY(sk.joints[j].parent < j);
+
+    // Bone.005 has 14 keys: it really moves.
+    const int b5 = sk.find("Bone.005");
+    QVERIFY(ms::test::rotationDistance(clip.rotation(0, b5), clip.rotation(10, b5)) > 0.01);
+
+    // The Armature's scale 100 is baked into the offsets below it, so every joint sits exactly where
+    // Assimp's world matrices put it, at every frame (one tick per frame).
+    QVERIFY(std::any_of(clip.warnings.begin(), clip.warnings.end(),
+        [](const std::string& w) { return contains(w, "'Armature' is scaled"); }));
+    const Animator animator { scene, anim };
+    for (int f : { 0, 5, 10, 13, 20 }) {
+        const GlobalPose pose = forwardKinematics(clip, f);
+        for (int j = 0; j < sk.size(); ++j) {
+            const aiNode* node = scene->mRootNode->FindNode(sk.joints[j].name.c_str());
+            QVERIFY(node);
+            const QByteArray why = worldMismatch(pose, j, animator.world(node, f), 1e-6 * 4000);
+            QVERIFY2(why.isEmpty(), why.constData());
+        }
+    }
+}
+
+void TestAssimp::pivotChainsOfSampleFileCollapse()
+{
+    // The only sample with pivot chains is static; give it an animation on one helper part (keys start at
+    // the part's own value) and compare with Assimp's world matrices of the uncollapsed chain.
+    Assimp::Importer importer;
+    importer.ReadFile(sample("FBX/cubes_with_mirroring_and_pivot.fbx").string(), 0);
+    std::unique_ptr<aiScene> scene(importer.GetOrphanedScene());
+    QVERIFY(scene);
+    const char* part = "Cube1_$AssimpFbx$_Translation";
+    const aiNode* helper = scene->mRootNode->FindNode(part);
+    QVERIFY(helper);
+    const aiNode* cube1 = helper; // the chain's end: the real Cube1 (the file has a second, plain Cube1)
+    while (cube1 && std::string(cube1->mName.C_Str()) != "Cube1")
+        cube1 = cube1->mNumChildren == 1 ? cube1->mChildren[0] : nullptr;
+    QVERIFY(cube1);
+    const aiVector3D t0(helper->mTransformation.a4, helper->mTransformation.b4, helper->mTransformation.c4);
+    addAnimation(
+        *scene, 10, 10, { makeChannel(part, { aiVectorKey(0, t0), aiVectorKey(10, t0 + aiVector3D(1, 2, 0)) }, {}) });
+
+    const auto result = detail::clipFromScene(*scene, {}, "cubes_with_mirroring_and_pivot.fbx", "FBX");
+    QVERIFY2(result, result ? "" : display(result.error()).c_str());
+    const Clip& clip = *result;
+    for (const Joint& j : clip.skeleton.joints) {
+        qInfo("joint %s", j.name.c_str());
+        QVERIFY2(!contains(j.name, "$AssimpFbx$"), j.name.c_str());
+    }
+    // Cube3 is a static single-child ancestor: folded into Cube1, the only joint.
+    QCOMPARE(clip.skeleton.size(), 1);
+    QCOMPARE(clip.skeleton.joints[0].name, std::string("Cube1"));
+    QCOMPARE(clip.frameCount, 11);
+
+    // Rest: the offset of the (root) joint is Assimp's static world position of Cube1.
+    const Animator still { scene.get(), nullptr };
+    const Eigen::Matrix4d rest = still.world(cube1, 0);
+    QVERIFY(ms::test::near(clip.skeleton.joints[0].offset, rest.topRightCorner<3, 1>(), 1e-5));
+    const Animator animator { scene.get(), scene->mAnimations[0] };
+    for (int f : { 0, 4, 10 }) {
+        const QByteArray why = worldMismatch(forwardKinematics(clip, f), 0, animator.world(cube1, f), 1e-5);
+        QVERIFY2(why.isEmpty(), why.constData());
+    }
+    const QByteArray why = worldMismatch(forwardKinematics(clip, 0), 0, rest, 1e-5);
+    QVERIFY2(why.isEmpty(), why.constData());
+}
+
+void TestAssimp::animatedPivotChainsCollapse()
+{
+    const std::unique_ptr<aiScene> scene = pivotScene();
+    const auto result = detail::clipFromScene(*scene, {}, "hand-built.fbx", "FBX");
+    QVERIFY2(result, result ? "" : display(result.error()).c_str());
+    const Clip& clip = *result;
+    const Skeleton& sk = clip.skeleton;
+
+    // The static Armature (and the root) fold into Hips; the chains become their joints.
+    QCOMPARE(sk.size(), 4);
+    QCOMPARE(sk.joints[0].name, std::string("Hips"));
+    QCOMPARE(sk.joints[1].name, std::string("Spine"));
+    QCOMPARE(sk.joints[2].name, std::string("Spine_end"));
+    QCOMPARE(sk.joints[3].name, std::string("LeftLeg"));
+    QCOMPARE(sk.joints[1].parent, 0);
+    QCOMPARE(sk.joints[2].parent, 1);
+    QCOMPARE(sk.joints[3].parent, 0);
+    QVERIFY(sk.joints[2].isEndSite);
+    QCOMPARE(sk.joints[0].channels.size(), std::size_t(6));
+    QCOMPARE(sk.joints[1].channels.size(), std::size_t(3));
+    QCOMPARE(sk.joints[3].channels.size(), std::size_t(3));
+    QCOMPARE(clip.frameCount, 11);
+    QCOMPARE(clip.fps(), 10.0);
+
+    // Each joint against Assimp's node of the same name; Hips against the node its children hang from
+    // (after the geometric inverse), since geometric transforms only place Hips' own meshes.
+    const Animator animator { scene.get(), scene->mAnimations[0] };
+    const aiNode* nodes[] = { scene->mRootNode->FindNode("Hips_$AssimpFbx$_GeometricTranslationInverse"),
+        scene->mRootNode->FindNode("Spine"), scene->mRootNode->FindNode("Spine_end"),
+        scene->mRootNode->FindNode("LeftLeg") };
+    for (int f = 0; f < clip.frameCount; ++f) {
+        const GlobalPose pose = forwardKinematics(clip, f);
+        for (int j = 0; j < sk.size(); ++j) {
+            const QByteArray why = worldMismatch(pose, j, animator.world(nodes[j], f), 1e-5);
+            QVERIFY2(why.isEmpty(),
+                (sk.joints[j].name + " at frame " + std::to_string(f) + ": " + why.toStdString()).c_str());
+        }
+    }
+    // The rotation pivot makes Hips' translation move with its rotation even between translation keys.
+    QVERIFY(!ms::test::near(clip.translation(3, 0),
+        clip.translation(0, 0) + 0.3 * (clip.translation(10, 0) - clip.translation(0, 0)), 1e-3));
+}
+
+void TestAssimp::otherAnimatedSamplesImport_data()
+{
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<int>("joints");
+    QTest::addColumn<int>("frames");
+    QTest::addColumn<double>("fps");
+    QTest::newRow("huesitos.fbx") << "FBX/huesitos.fbx" << 12 << 40 << 25.0;
+    // Collada and glTF count ticks in ms: the rate comes from the key spacing.
+    QTest::newRow("box_nested_animation.dae") << "Collada/box_nested_animation.dae" << 1 << 40 << 24.0;
+    QTest::newRow("simple_skin.gltf") << "glTF2/simple_skin/simple_skin.gltf" << 2 << 12 << 2.0;
+}
+
+void TestAssimp::otherAnimatedSamplesImport()
+{
+    QFETCH(QString, file);
+    QFETCH(int, joints);
+    QFETCH(int, frames);
+    QFETCH(double, fps);
+    const Clip clip = importOrFail(sample(file.toUtf8().constData()));
+    QCOMPARE(clip.skeleton.size(), joints);
+    QCOMPARE(clip.frameCount, frames);
+    QCOMPARE(clip.fps(), fps);
+    QCOMPARE(text(clip.skeleton.validate()), QString());
+}
+
+void TestAssimp::bvhThroughAssimpMatchesOwnReader()
+{
+    const auto file = sample("BVH/01_01.bvh");
+    const auto ours = readBvh(file);
+    QVERIFY(ours);
+    const Clip assimp = importOrFail(file);
+    QCOMPARE(assimp.sourceFormat, std::string("BVH (Assimp)"));
+    // Assimp's synthetic skeleton mesh is not part of the skeleton; end sites come back as EndSite_<joint>.
+    QCOMPARE(assimp.skeleton.size(), ours->skeleton.size());
+    QCOMPARE(assimp.frameCount, ours->frameCount);
+    QCOMPARE(assimp.frameCount, 2752);
+    QVERIFY(std::abs(assimp.fps() - ours->fps()) < 1e-4);
+    for (int j = 0; j < ours->skeleton.size(); ++j) {
+        QCOMPARE(assimp.skeleton.joints[j].name, exportedName(ours->skeleton, j));
+        QCOMPARE(assimp.skeleton.joints[j].parent, ours->skeleton.joints[j].parent);
+        QCOMPARE(assimp.skeleton.joints[j].isEndSite, ours->skeleton.joints[j].isEndSite);
+    }
+    for (int f : { 0, 1000 }) {
+        const GlobalPose a = forwardKinematics(assimp, f), b = forwardKinematics(*ours, f);
+        for (int j = 0; j < ours->skeleton.size(); ++j)
+            QVERIFY2(ms::test::near(a.positions[j], b.positions[j], 0.01),
+                (ours->skeleton.joints[j].name + " at frame " + std::to_string(f)).c_str());
+    }
+}
+
+void TestAssimp::exportRoundTrip_data()
+{
+    QTest::addColumn<QString>("clipName");
+    QTest::addColumn<QString>("formatId");
+    QTest::addColumn<QString>("fileName");
+    for (const char* clip : { "cmu", "bandai-like" }) {
+        QTest::addRow("%s gltf2", clip) << clip << "gltf2" << QString("%1.gltf").arg(clip);
+        QTest::addRow("%s glb2", clip) << clip << "glb2" << QString("%1.glb").arg(clip);
+        QTest::addRow("%s fbx", clip) << clip << "fbx" << QString("%1.fbx").arg(clip);
+    }
+}
+
+void TestAssimp::exportRoundTrip()
+{
+    QFETCH(QString, clipName);
+    QFETCH(QString, formatId);
+    QFETCH(QString, fileName);
+    Clip original;
+    if (clipName == "cmu") {
+        auto read = readBvh(sample("BVH/01_01.bvh"));
+        QVERIFY(read);
+        original = std::move(*read);
+    } else {
+        original = bandaiLikeClip();
+    }
+    const auto file = ms::test::outputDir("assimp") / fileName.toStdString();
+    const Status st = exportWithAssimp(original, file, formatId.toStdString());
+    QVERIFY2(st, st ? "" : display(st.error()).c_str());
+    const Clip back = importOrFail(file);
+
+    // Same joints by name (unnamed end sites come back as EndSite_<parent>), same parents, end sites
+    // still end sites, six channels exactly where the translation moves.
+    const Skeleton& a = original.skeleton;
+    const Skeleton& b = back.skeleton;
+    QCOMPARE(b.size(), a.size());
+    std::vector<int> match(std::size_t(a.size()), -1);
+    for (int j = 0; j < a.size(); ++j) {
+        match[j] = b.find(exportedName(a, j));
+        QVERIFY2(match[j] >= 0, exportedName(a, j).c_str());
+        QCOMPARE(b.joints[match[j]].isEndSite, a.joints[j].isEndSite);
+        QCOMPARE(b.joints[match[j]].parent < 0 ? std::string() : b.joints[b.joints[match[j]].parent].name,
+            a.joints[j].parent < 0 ? std::string() : exportedName(a, a.joints[j].parent));
+        const bool moves = a.joints[j].channels.size() == 6;
+        if (!a.joints[j].isEndSite)
+            QCOMPARE(b.joints[match[j]].channels.size(), std::size_t(moves || a.joints[j].parent < 0 ? 6 : 3));
+        QVERIFY(ms::test::near(b.joints[match[j]].offset, a.joints[j].offset, 1e-4));
+    }
+
+    // Timing: glTF stores seconds (the rate comes back from the key spacing); FBX after the seconds fix
+    // (C2) and the rewritten time mode and stack end (see fixFbxTiming in assimp_export.cpp).
+    qInfo("%s: %d frames at %.6f fps -> %d frames at %.6f fps (%.6f s -> %.6f s)", qPrintable(formatId),
+        original.frameCount, original.fps(), back.frameCount, back.fps(), original.duration(), back.duration());
+    QCOMPARE(back.frameCount, original.frameCount);
+    QVERIFY(std::abs(back.fps() - original.fps()) < 1e-5 * original.fps());
+    QVERIFY(std::abs(back.duration() - original.duration()) < original.frameTime);
+
+    // World positions at every frame. Measured worst errors (file units, CMU ~ 20 units tall, Bandai-like
+    // in cm): glTF/GLB 1.2e-4 (CMU) and 5e-5 (Bandai-like), float storage only. FBX 1.2e-3 (CMU, at a few
+    // frames; mean 4e-6) and 2.3e-4: Assimp's FBX writer stores rotations as Euler angles decomposed per
+    // key, and its reader merges the curves' key times, so a few keys are interpolated across an Euler
+    // wrap over a tiny time step.
+    const double tolerance = formatId == "fbx" ? 5e-3 : 1e-3;
+    double worst = 0;
+    int worstFrame = 0;
+    GlobalPose pa, pb;
+    for (int f = 0; f < original.frameCount; ++f) {
+        forwardKinematics(original, f, pa);
+        forwardKinematics(back, f, pb);
+        for (int j = 0; j < a.size(); ++j) {
+            const double e = (pa.positions[j] - pb.positions[match[j]]).cwiseAbs().maxCoeff();
+            if (e > worst) {
+                worst = e;
+                worstFrame = f;
+            }
+        }
+    }
+    qInfo("worst position error %.3g (frame %d)", worst, worstFrame);
+    QVERIFY2(worst < tolerance, qPrintable(QString::number(worst)));
+}
+
+void TestAssimp::exportWritesNoTemporaryFiles()
+{
+    const auto dir = ms::test::outputDir("assimp") / "clean";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const Clip clip = bandaiLikeClip();
+    QVERIFY(exportWithAssimp(clip, dir / "walk.gltf", "gltf2"));
+    QVERIFY(exportWithAssimp(clip, dir / "walk.glb", "glb2"));
+    QVERIFY(exportWithAssimp(clip, dir / "walk.fbx", "fbx"));
+    QVERIFY(exportWithAssimp(clip, dir / "walk.fbx", "fbx")); // replaces the previous file
+    std::set<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        files.insert(entry.path().filename().string());
+    QVERIFY(files == (std::set<std::string> { "walk.bin", "walk.fbx", "walk.glb", "walk.gltf" }));
+    // The .gltf names its buffer after the final file, not the staging name.
+    std::ifstream in(dir / "walk.gltf");
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    QVERIFY(contains(json, "\"walk.bin\""));
+    // ASCII FBX (binary FBX from Assimp 5.2 does not read back), with the clip's own frame rate.
+    std::ifstream fbx(dir / "walk.fbx");
+    std::string head(5, '\0');
+    fbx.read(head.data(), 5);
+    QCOMPARE(head, std::string("; FBX"));
+}
+
+QTEST_APPLESS_MAIN(TestAssimp)
+#include "tst_assimp.moc"
