@@ -231,6 +231,8 @@ std::optional<Error> Parser::parseJoint(int parent, bool endSite, int depth)
         name.remove_suffix(1);
         while (!name.empty() && isBlank(name.back()))
             name.remove_suffix(1);
+        if (!name.empty() && name.back() == '{')
+            return errorHere("expected one '{' after the name of joint '" + std::string(name.substr(0, name.size() - 1)) + "'");
     }
     if (name.empty() && !endSite)
         return errorHere("expected a joint name");
@@ -332,9 +334,15 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     // The declared count is not trusted for allocation: every value takes at least two bytes.
     const std::size_t remaining = std::size_t(m_end - m_p);
     const std::size_t plausible = channels > 0 ? remaining / (2 * std::size_t(channels)) + 1 : 0;
-    if (channels == 0 && declared * std::max(1, m_skeleton.size()) > 50'000'000)
-        return makeError(Error::Kind::Parse, "frame count " + std::to_string(declared) + " is not plausible", m_name,
-                         framesLine, framesCol);
+    // Every frame costs a transform per joint (end sites included) whatever the file holds, so the
+    // product is capped before anything is allocated from it.
+    constexpr std::int64_t kMaxTransforms = 20'000'000; // e.g. 100k frames of a 200-joint rig
+    const std::int64_t joints = std::max(1, m_skeleton.size());
+    if (declared > kMaxTransforms / joints)
+        return makeError(Error::Kind::Parse,
+                         "frame count " + std::to_string(declared) + " x " + std::to_string(joints) +
+                             " joints is larger than this reader accepts",
+                         m_name, framesLine, framesCol);
     std::vector<double> values;
     values.reserve(std::min<std::size_t>(std::size_t(declared), plausible) * std::size_t(channels));
 
@@ -372,9 +380,11 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
             m_warnings.push_back("Frames: says " + std::to_string(declared) + " but the file has " +
                                  std::to_string(frames) + " frames; all were read");
     }
-    if (frames > std::int64_t(1) << 30)
-        return makeError(Error::Kind::Parse, "frame count " + std::to_string(frames) + " is not plausible", m_name,
-                         framesLine, framesCol);
+    if (frames > kMaxTransforms / joints)
+        return makeError(Error::Kind::Parse,
+                         "the file has " + std::to_string(frames) + " frames x " + std::to_string(joints) +
+                             " joints, more than this reader accepts",
+                         m_name, framesLine, framesCol);
     if (frames == 0)
         m_warnings.push_back("the file has no frames (skeleton only)");
 

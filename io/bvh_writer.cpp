@@ -33,6 +33,23 @@ private:
 };
 
 // Writes joint j and its subtree; appends the joints in file (depth-first) order to `order`.
+// A name the reader gives back unchanged: one line, trimmed, not ending in the '{' that may follow
+// a name on its line; empty names (from other formats) become "joint<N>".
+std::string writableName(const std::string& name, int index)
+{
+    std::string out = name;
+    for (char& c : out)
+        if (c == '\n' || c == '\r' || c == '\t' || c == '\v' || c == '\f')
+            c = ' ';
+    while (!out.empty() && out.back() == ' ')
+        out.pop_back();
+    while (!out.empty() && out.front() == ' ')
+        out.erase(out.begin());
+    if (!out.empty() && out.back() == '{')
+        out.back() = '_';
+    return out.empty() ? "joint" + std::to_string(index) : out;
+}
+
 void writeJoint(Writer& w, const Skeleton& sk, const std::vector<std::vector<int>>& children, int j, int depth,
                 std::vector<int>& order)
 {
@@ -40,10 +57,10 @@ void writeJoint(Writer& w, const Skeleton& sk, const std::vector<std::vector<int
     const Joint& joint = sk.joints[j];
     w.indent(depth);
     if (joint.isEndSite) {
-        w.text(joint.name.empty() ? "End Site\n" : "End Site " + joint.name + "\n");
+        w.text(joint.name.empty() ? "End Site\n" : "End Site " + writableName(joint.name, j) + "\n");
     } else {
         w.text(joint.parent < 0 ? "ROOT " : "JOINT ");
-        w.text(joint.name);
+        w.text(writableName(joint.name, j));
         w.text("\n");
     }
     w.indent(depth);

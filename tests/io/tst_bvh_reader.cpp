@@ -97,6 +97,7 @@ private slots:
     void acceptsNamedEndSitesAndBracesOnTheNameLine();
     void readsSeveralRoots();
     void keepsNamesWithSpacesColonsAndDots();
+    void writerKeepsNamesReadable();
     void lineEndsDoNotMatter_data();
     void lineEndsDoNotMatter();
     void acceptsBomLowerCaseKeywordsAndNumberForms();
@@ -153,7 +154,20 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addRow("comma decimal") << withLine(19, "0 90,5 0 0 0 0 10 20 30") << "found '90,5'" << 19;
     QTest::addRow("fewer frames than declared") << withLine(17, "Frames: 3") << "file ends after 2 frames, expected 3 (Frames: on line 17)" << 21;
     QTest::addRow("absurd frame count") << withLine(17, "Frames: 99999999999999")
-                                        << "file ends after 2 frames, expected 99999999999999" << 21;
+                                        << "frame count 99999999999999 x 3 joints is larger than this reader accepts" << 17;
+    // Found by fuzzing (tests/fuzz/found/): an int64-sized count on a skeleton without channels, a
+    // huge count of empty frames, and a second brace after a name.
+    QTest::addRow("no channels, int64 frame count")
+        << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\n"
+                      "Frames: 9223372036854775807\nFrame Time: 0.01\n")
+        << "is larger than this reader accepts" << 12;
+    QTest::addRow("no channels, 36 million frames")
+        << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 36736744\nFrame Time: 0.1\n")
+        << "frame count 36736744 x 1 joints is larger than this reader accepts" << 8;
+    QTest::addRow("two braces after a name") << withLine(6, "\tJOINT Spine{\t{") << "expected one '{' after the name of joint 'Spine'" << 6;
+    QTest::addRow("no channels, trailing data")
+        << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n")
+        << "expected end of file (the skeleton has no channels), found '1'" << 9;
     QTest::addRow("frame count overflow") << withLine(17, "Frames: 999999999999999999999")
                                           << "expected a frame count, found '999999999999999999999'" << 17;
     QTest::addRow("absurd nesting") << deepHierarchy(2000) << "hierarchy nested deeper than 256 joints" << 0;
@@ -288,6 +302,21 @@ void TestBvhReader::keepsNamesWithSpacesColonsAndDots()
     // And they survive writing.
     const Clip back = parseOrFail(QByteArray::fromStdString(formatBvh(clip)));
     QCOMPARE(back.skeleton.joints[1].name, std::string("Bip01 L Thigh.001"));
+}
+
+void TestBvhReader::writerKeepsNamesReadable()
+{
+    // Names from other formats may be empty, hold line breaks or end in '{'; the writer turns them into
+    // names the reader gives back unchanged.
+    Clip clip = parseOrFail(base());
+    clip.skeleton.joints[0].name = "Hips{";
+    clip.skeleton.joints[1].name = "";
+    clip.skeleton.joints[2].name = "tip\nend";
+    const Clip back = parseOrFail(QByteArray::fromStdString(formatBvh(clip)));
+    QCOMPARE(back.skeleton.joints[0].name, std::string("Hips_"));
+    QCOMPARE(back.skeleton.joints[1].name, std::string("joint1"));
+    QCOMPARE(back.skeleton.joints[2].name, std::string("tip end"));
+    QVERIFY(back.sourceChannels == clip.sourceChannels);
 }
 
 void TestBvhReader::lineEndsDoNotMatter_data()
