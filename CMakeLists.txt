@@ -19,8 +19,8 @@ endif()
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM includes).
 add_library(ms_warnings INTERFACE)
-target_compile_options(ms_warnings INTERFACE -Wall -Wextra -Wshadow=local -Wnon-virtual-dtor
-                       $<$<BOOL:${MS_STRICT_BUILD}>:-Werror>)
+target_compile_options(ms_warnings INTERFACE -Wall -Wextra -Wnon-virtual-dtor
+                       $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local> $<$<BOOL:${MS_STRICT_BUILD}>:-Werror>)
 if(MS_SANITIZER)
   add_compile_options(-fsanitize=${MS_SANITIZER} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${MS_SANITIZER})

@@ -336,9 +336,11 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     const std::size_t plausible = channels > 0 ? remaining / (2 * std::size_t(channels)) + 1 : 0;
     // Every frame costs a transform per joint (end sites included) whatever the file holds, so the
     // product is capped before anything is allocated from it.
-    constexpr std::int64_t kMaxTransforms = 20'000'000; // e.g. 100k frames of a 200-joint rig
+    // A skeleton without channels has no data lines, so nothing in the file backs its frame count.
+    constexpr std::int64_t kMaxTransforms = 10'000'000; // e.g. 100k frames (14 min at 120 fps) x 100 joints
+    constexpr std::int64_t kMaxEmptyFrames = 100'000;
     const std::int64_t joints = std::max(1, m_skeleton.size());
-    if (declared > kMaxTransforms / joints)
+    if (declared > kMaxTransforms / joints || (channels == 0 && declared > kMaxEmptyFrames))
         return makeError(Error::Kind::Parse,
                          "frame count " + std::to_string(declared) + " x " + std::to_string(joints) +
                              " joints is larger than this reader accepts",

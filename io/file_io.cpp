@@ -15,8 +15,17 @@ Result<std::string> readFileBytes(const std::filesystem::path& file)
     std::FILE* f = std::fopen(file.c_str(), "rb");
     if (!f)
         return makeError(Error::Kind::Io, std::string("cannot open: ") + std::strerror(errno), file);
+    // One allocation of the file's size and one read: the reader's throughput depends on it.
     std::string bytes;
-    char buffer[1 << 16];
+    if (std::fseek(f, 0, SEEK_END) == 0) {
+        const long size = std::ftell(f);
+        if (size > 0)
+            bytes.resize(std::size_t(size));
+        std::rewind(f);
+    }
+    std::size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
+    bytes.resize(got);
+    char buffer[1 << 16]; // the rest, for files that grew or whose size is unknown (pipes)
     std::size_t n = 0;
     while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
         bytes.append(buffer, n);

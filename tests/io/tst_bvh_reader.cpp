@@ -164,6 +164,9 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addRow("no channels, 36 million frames")
         << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 36736744\nFrame Time: 0.1\n")
         << "frame count 36736744 x 1 joints is larger than this reader accepts" << 8;
+    QTest::addRow("no channels, 20 million frames")
+        << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 19999999\nFrame Time: 0.1\n")
+        << "frame count 19999999 x 1 joints is larger than this reader accepts" << 8;
     QTest::addRow("two braces after a name") << withLine(6, "\tJOINT Spine{\t{") << "expected one '{' after the name of joint 'Spine'" << 6;
     QTest::addRow("no channels, trailing data")
         << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n")
