@@ -364,8 +364,12 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                 if (m_p >= m_end || isNewline(*m_p))
                     return errorHere("frame " + std::to_string(frames + 1) + " (line " + std::to_string(rowLine) +
                                      ") has " + std::to_string(c) + " values, expected " + std::to_string(channels));
+                // Fast path for a plain number; anything else goes through number() for its message.
                 double v;
-                if (!number(v, error, "a channel value"))
+                const auto [ptr, ec] = std::from_chars(m_p, m_end, v);
+                if (ec == std::errc() && (ptr == m_end || isSpace(*ptr)) && std::isfinite(v))
+                    m_p = ptr;
+                else if (!number(v, error, "a channel value"))
                     return error;
                 values.push_back(v);
             }

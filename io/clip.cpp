@@ -112,22 +112,38 @@ void Clip::resetTransforms(int frames)
             translation(f, j) = skeleton.joints[j].offset;
 }
 
+namespace {
+// q * (cos, sin * axis): the product with a single-axis rotation written out (a third of the work of
+// a general quaternion product; this runs for every channel of every frame a reader reads).
+inline void multiplyByAxisRotation(double& w, double& x, double& y, double& z, Axis axis, double c, double s)
+{
+    const double w0 = w, x0 = x, y0 = y, z0 = z;
+    switch (axis) {
+    case Axis::X: w = w0 * c - x0 * s; x = x0 * c + w0 * s; y = y0 * c + z0 * s; z = z0 * c - y0 * s; break;
+    case Axis::Y: w = w0 * c - y0 * s; x = x0 * c - z0 * s; y = y0 * c + w0 * s; z = z0 * c + x0 * s; break;
+    case Axis::Z: w = w0 * c - z0 * s; x = x0 * c + y0 * s; y = y0 * c - x0 * s; z = z0 * c + w0 * s; break;
+    }
+}
+} // namespace
+
 void applyChannelRow(Clip& clip, int frame, const double* row)
 {
     const Skeleton& sk = clip.skeleton;
     for (int j = 0; j < sk.size(); ++j) {
         const Joint& joint = sk.joints[j];
         Eigen::Vector3d t = joint.offset;
-        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        double w = 1, x = 0, y = 0, z = 0;
         for (Channel c : joint.channels) {
             const double v = *row++;
-            if (isPosition(c))
+            if (isPosition(c)) {
                 t[int(axisOf(c))] = v;
-            else
-                q = q * axisRotation(axisOf(c), degToRad(v));
+            } else {
+                const double half = 0.5 * degToRad(v);
+                multiplyByAxisRotation(w, x, y, z, axisOf(c), std::cos(half), std::sin(half));
+            }
         }
         clip.translation(frame, j) = t;
-        clip.rotation(frame, j) = q;
+        clip.rotation(frame, j) = quatFromWxyz(w, x, y, z);
     }
 }
 
