@@ -47,3 +47,7 @@ if(MS_BUILD_STUDIO)
   set_tests_properties(tst_studio PROPERTIES SKIP_RETURN_CODE 77) # 77: no X display
 endif()
 ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)
+add_subdirectory(bench)
+if(MS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
