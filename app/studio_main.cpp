@@ -1,5 +1,6 @@
 // motionstyle-studio: the Qt 6 + VTK authoring app. Also a headless renderer for checks and docs:
 //   motionstyle-studio walk.bvh --screenshot walk.png --frame 100 --size 1280x720
+//   motionstyle-studio a.bvh b.bvh c.bvh d.bvh --grid 4 --screenshot grid.png
 
 #include "render/palette.h"
 #include "render/scene_view.h"
@@ -21,12 +22,14 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: motionstyle-studio [CLIP...] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
+    "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
     "\n"
     "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio.\n"
     "\n"
     "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
-    "  --frame N             frame index to show (default 0)\n"
+    "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
+    "                        highest-rate clip, other clips show their frame nearest that time)\n"
+    "  --grid N              N viewports (1 to 9); clips go to viewports 1, 2, ... in order\n"
     "  --size WxH            screenshot size in pixels (default 1280x720)\n"
     "  -h, --help            show this help\n"
     "\n"
@@ -36,6 +39,7 @@ struct Options {
     std::vector<std::string> clips;
     std::string screenshot;
     int frame = 0;
+    int grid = 1;
     int width = 1280;
     int height = 720;
     bool help = false;
@@ -83,6 +87,14 @@ bool parseOptions(int argc, char** argv, Options& o)
                 fail("--frame expects a frame index >= 0, got '" + std::string(v) + "'");
                 return false;
             }
+        } else if (a == "--grid") {
+            const char* v = value("--grid");
+            if (!v)
+                return false;
+            if (!parseInt(v, o.grid) || o.grid < 1 || o.grid > 9) {
+                fail("--grid expects 1 to 9 viewports, got '" + std::string(v) + "'");
+                return false;
+            }
         } else if (a == "--size") {
             const char* v = value("--size");
             if (!v)
@@ -121,13 +133,15 @@ int takeScreenshot(const Options& o)
     view.setAttribute(Qt::WA_DontShowOnScreen);
     const qreal dpr = view.devicePixelRatioF();
     view.resize(qRound(o.width / dpr), qRound(o.height / dpr));
+    view.setGridSize(o.grid);
+    view.setActiveCellFrameVisible(false);
     for (std::size_t i = 0; i < o.clips.size(); ++i) {
         auto clip = ms::widgets::loadClipFile(QString::fromLocal8Bit(o.clips[i].c_str()));
         if (!clip) {
             fail(ms::toDisplayString(clip.error()));
             return 1;
         }
-        view.addClip(*clip, ms::render::clipColour(int(i)));
+        view.addClipToCell(int(i) % o.grid, *clip, ms::render::clipColour(int(i)));
     }
     if (!o.clips.empty() && o.frame >= view.frameCount())
         std::fprintf(stderr, "motionstyle-studio: warning: frame %d is past the end (%d frames); showing the last\n",
@@ -183,7 +197,9 @@ int main(int argc, char** argv)
     QStringList clips;
     for (const std::string& c : options.clips)
         clips << QString::fromLocal8Bit(c.c_str());
-    const int loaded = window.openFiles(clips);
+    if (options.grid > 1)
+        window.setGridSize(options.grid);
+    const int loaded = window.openFiles(clips, /*distribute=*/options.grid > 1);
     if (loaded < clips.size())
         fail(window.lastError().isEmpty() ? std::string("a clip failed to load") : window.lastError().toStdString());
     window.setFrame(options.frame);

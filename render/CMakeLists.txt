@@ -1,6 +1,7 @@
 # ms_render: the VTK scene and the Qt 6 GL widget that hosts it. VTK is PRIVATE: no public header
 # includes it (render/vtk/ holds the VTK-facing internals).
 add_library(ms_render STATIC
+  motion_analysis.cpp
   palette.cpp
   skeleton_geometry.cpp
   scene_view.cpp

@@ -42,12 +42,18 @@ endif()
 add_subdirectory(cli)
 
 # --- more suites are added below, one ms_add_qtest call each -----------------------------------
-if(MS_BUILD_STUDIO)
-  ms_add_qtest(NAME tst_studio SOURCES gui/tst_studio.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
-  set_tests_properties(tst_studio PROPERTIES SKIP_RETURN_CODE 77) # 77: no X display
-endif()
-ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)
 add_subdirectory(bench)
 if(MS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+if(MS_BUILD_STUDIO)
+  ms_add_qtest(NAME tst_studio SOURCES gui/tst_studio.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
+  set_tests_properties(tst_studio PROPERTIES SKIP_RETURN_CODE 77) # 77: no X display
+  if(MS_HAVE_SHARED_DATA)
+    add_test(NAME tst_studio_data COMMAND tst_studio bandaiReferenceRootIsNotDrawn)
+    set_tests_properties(tst_studio_data PROPERTIES LABELS "gui;data" ENVIRONMENT "QT_QPA_PLATFORM=xcb;MS_DATA_TESTS=1")
+  endif()
+  add_subdirectory(gui)
+endif()
+ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)
+

@@ -3,6 +3,7 @@
 add_library(ms_widgets STATIC
   clip_loader.cpp
   main_window.cpp
+  timeline.cpp
   message_bar.cpp
 )
 target_include_directories(ms_widgets PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <vtkLightKit.h>
 #include <vtkRenderer.h>
 
+
 #include <cmath>
 
 namespace ms::render {
@@ -30,6 +31,7 @@ Scene::Scene()
     m_renderer->GradientBackgroundOn();
     m_renderer->SetBackground(bottom);
     m_renderer->SetBackground2(kBackgroundTop[0], kBackgroundTop[1], kBackgroundTop[2]);
+    m_renderer->SetBackgroundAlpha(1.0); // opaque image: SceneView needs no alpha pass
 
     // Key, fill, back and head lights that follow the camera: shapes read in depth from any side.
     m_lights->SetKeyLightIntensity(0.95);
@@ -54,8 +56,14 @@ int Scene::addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour)
 {
     auto geometry = std::make_shared<const SkeletonGeometry>(std::move(clip));
     m_clips.push_back(std::make_unique<SkeletonActor>(std::move(geometry), colour));
-    m_clips.back()->addTo(m_renderer);
-    m_clips.back()->setFrame(m_frame);
+    SkeletonActor& actor = *m_clips.back();
+    actor.setInPlace(m_inPlace);
+    actor.setTrajectoryVisible(m_showTrajectory);
+    actor.setContactsVisible(m_showContacts);
+    actor.addTo(m_renderer);
+    const double ft = actor.geometry().clip().frameTime;
+    actor.setFrame(ft > 0 ? int(std::floor(m_time / ft + 0.5)) : m_frame);
+    m_haveFollowAnchor = false;
     return int(m_clips.size()) - 1;
 }
 
@@ -65,6 +73,7 @@ void Scene::removeClip(int index)
         return;
     m_clips[std::size_t(index)]->removeFrom(m_renderer);
     m_clips.erase(m_clips.begin() + index);
+    m_haveFollowAnchor = false;
 }
 
 void Scene::clearClips()
@@ -72,13 +81,102 @@ void Scene::clearClips()
     for (auto& c : m_clips)
         c->removeFrom(m_renderer);
     m_clips.clear();
+    m_haveFollowAnchor = false;
 }
 
 void Scene::setFrame(int frame)
 {
     m_frame = std::max(0, frame);
+    const double ft = minFrameTime();
+    m_time = ft > 0 ? m_frame * ft : 0.0;
     for (auto& c : m_clips)
         c->setFrame(m_frame);
+    applyFollow();
+}
+
+void Scene::setTime(double seconds)
+{
+    m_time = std::max(0.0, seconds);
+    const double ft = minFrameTime();
+    m_frame = ft > 0 ? int(std::floor(m_time / ft + 0.5)) : 0;
+    for (auto& c : m_clips) {
+        const double cft = c->geometry().clip().frameTime;
+        c->setFrame(cft > 0 ? int(std::floor(m_time / cft + 0.5)) : 0);
+    }
+    applyFollow();
+}
+
+double Scene::duration() const
+{
+    double d = 0.0;
+    for (const auto& c : m_clips)
+        d = std::max(d, c->geometry().clip().duration());
+    return d;
+}
+
+double Scene::minFrameTime() const
+{
+    double ft = 0.0;
+    for (const auto& c : m_clips) {
+        const double f = c->geometry().clip().frameTime;
+        if (f > 0 && (ft == 0.0 || f < ft))
+            ft = f;
+    }
+    return ft;
+}
+
+void Scene::setInPlace(bool inPlace)
+{
+    m_inPlace = inPlace;
+    for (auto& c : m_clips)
+        c->setInPlace(inPlace);
+    m_haveFollowAnchor = false;
+}
+
+void Scene::setTrajectoryVisible(bool visible)
+{
+    m_showTrajectory = visible;
+    for (auto& c : m_clips)
+        c->setTrajectoryVisible(visible);
+}
+
+void Scene::setContactsVisible(bool visible)
+{
+    m_showContacts = visible;
+    for (auto& c : m_clips)
+        c->setContactsVisible(visible);
+}
+
+void Scene::setFollowRoot(bool follow, bool drivesCamera)
+{
+    m_follow = follow;
+    m_followDrivesCamera = drivesCamera;
+    m_haveFollowAnchor = false;
+    applyFollow();
+}
+
+void Scene::applyFollow()
+{
+    if (!m_follow || !m_followDrivesCamera || m_clips.empty())
+        return;
+    const SkeletonActor& first = *m_clips.front();
+    const std::size_t centre = std::size_t(first.geometry().centreJoint());
+    if (centre >= first.jointPositions().size())
+        return;
+    const Eigen::Vector3d now = first.jointPositions()[centre];
+    if (m_haveFollowAnchor) {
+        Eigen::Vector3d delta = now - m_followAnchor;
+        delta.y() = 0.0;
+        vtkCamera* camera = m_renderer->GetActiveCamera();
+        double p[3], f[3];
+        camera->GetPosition(p);
+        camera->GetFocalPoint(f);
+        camera->SetPosition(p[0] + delta.x(), p[1], p[2] + delta.z());
+        camera->SetFocalPoint(f[0] + delta.x(), f[1], f[2] + delta.z());
+        m_renderer->ResetCameraClippingRange();
+    }
+    m_followAnchor = now;
+    m_haveFollowAnchor = true;
 }
 
 Eigen::AlignedBox3d Scene::bounds() const
@@ -93,18 +191,25 @@ Eigen::AlignedBox3d Scene::bounds() const
     return box;
 }
 
-void Scene::frameAll(double aspect)
+Eigen::Vector3d Scene::leftAxis() const
+{
+    if (m_clips.empty())
+        return Eigen::Vector3d::UnitX();
+    return m_clips.front()->geometry().leftAxis(m_clips.front()->jointPositions());
+}
+
+void Scene::frameAll(double aspect) { frameBox(aspect, bounds(), leftAxis()); }
+
+void Scene::frameBox(double aspect, const Eigen::AlignedBox3d& box, const Eigen::Vector3d& left)
 {
     Eigen::Vector3d target(0.0, 0.9, 0.0);
-    Eigen::Vector3d left = Eigen::Vector3d::UnitX();
     double radius = 1.0;
-    const Eigen::AlignedBox3d box = bounds();
     if (!box.isEmpty()) {
         target = box.center();
         target.y() = std::max(target.y(), 0.3);
         radius = std::max(0.5 * box.diagonal().norm(), 0.5);
-        left = m_clips.front()->geometry().leftAxis(m_clips.front()->jointPositions());
     }
+    m_haveFollowAnchor = false;
     // Facing = left x up (a character facing +Z has its left hand at +X).
     const Eigen::Vector3d up = Eigen::Vector3d::UnitY();
     const Eigen::Vector3d forward = left.cross(up).normalized();
@@ -123,6 +228,7 @@ void Scene::frameAll(double aspect)
     camera->SetPosition(eye.data());
     camera->SetViewUp(0.0, 1.0, 0.0);
     m_renderer->ResetCameraClippingRange();
+    applyFollow(); // re-anchor
 }
 
 } // namespace ms::render

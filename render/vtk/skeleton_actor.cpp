@@ -13,6 +13,10 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyLine.h>
+#include <vtkCellArray.h>
+#include <vtkRegularPolygonSource.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
@@ -29,6 +33,10 @@ namespace {
 constexpr double kShadowGrey[3] = {0.58, 0.59, 0.61};
 // Shadows sit this far above the floor (metres) to stay clear of depth fighting.
 constexpr double kShadowLift = 0.003;
+// The trajectory and the contact discs sit a little higher still.
+constexpr double kTrajectoryLift = 0.012;
+constexpr double kMarkerLift = 0.009;
+constexpr double kMarkerRadius = 0.075; // metres
 
 // The right side a shade darker than the clip colour (left and centre keep it), so crossing limbs
 // separate and mirrored mappings show (reference-field.md C6).
@@ -182,6 +190,48 @@ SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, c
     m_boneShadow->PickableOff();
     m_jointShadow->PickableOff();
 
+    // Root trajectory: the centre joint's path projected onto the floor, at most ~2000 points.
+    m_analysis = analyseClip(*m_geometry);
+    {
+        const std::vector<Eigen::Vector3d>& path = m_analysis.rootPath;
+        const std::size_t step = std::max<std::size_t>(1, path.size() / 2000);
+        vtkNew<vtkPoints> points;
+        for (std::size_t i = 0; i < path.size(); i += step)
+            points->InsertNextPoint(path[i].x(), kTrajectoryLift, path[i].z());
+        if (!path.empty() && (path.size() - 1) % step != 0)
+            points->InsertNextPoint(path.back().x(), kTrajectoryLift, path.back().z());
+        vtkNew<vtkCellArray> lines;
+        lines->InsertNextCell(points->GetNumberOfPoints());
+        for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+            lines->InsertCellPoint(i);
+        vtkNew<vtkPolyData> data;
+        data->SetPoints(points);
+        data->SetLines(lines);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputData(data);
+        m_trajectory->SetMapper(mapper);
+        m_trajectory->GetProperty()->LightingOff();
+        m_trajectory->GetProperty()->SetLineWidth(2.0f);
+        m_trajectory->PickableOff();
+    }
+    // Contact discs, one per foot joint, flat on the floor.
+    for (std::size_t k = 0; k < m_analysis.feet.size(); ++k) {
+        vtkNew<vtkRegularPolygonSource> disc;
+        disc->SetNumberOfSides(20);
+        disc->SetRadius(m_analysis.feet[k].toe ? 0.8 * kMarkerRadius : kMarkerRadius);
+        disc->SetNormal(0.0, 1.0, 0.0);
+        disc->SetCenter(0.0, 0.0, 0.0);
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputConnection(disc->GetOutputPort());
+        auto actor = vtkSmartPointer<vtkActor>::New();
+        actor->SetMapper(mapper);
+        actor->GetProperty()->LightingOff();
+        actor->PickableOff();
+        actor->VisibilityOff();
+        m_contactMarkers.push_back(actor);
+    }
+    setColour(colour);
+
     setFrame(0);
 }
 
@@ -189,16 +239,22 @@ SkeletonActor::~SkeletonActor() = default;
 
 void SkeletonActor::addTo(vtkRenderer* renderer)
 {
+    renderer->AddActor(m_trajectory);
     renderer->AddActor(m_boneShadow);
     renderer->AddActor(m_jointShadow);
+    for (auto& m : m_contactMarkers)
+        renderer->AddActor(m);
     renderer->AddActor(m_bones);
     renderer->AddActor(m_joints);
 }
 
 void SkeletonActor::removeFrom(vtkRenderer* renderer)
 {
+    renderer->RemoveActor(m_trajectory);
     renderer->RemoveActor(m_boneShadow);
     renderer->RemoveActor(m_jointShadow);
+    for (auto& m : m_contactMarkers)
+        renderer->RemoveActor(m);
     renderer->RemoveActor(m_bones);
     renderer->RemoveActor(m_joints);
 }
@@ -213,6 +269,14 @@ void SkeletonActor::setFrame(int frame)
     m_geometry->jointPositions(frame, m_positions, m_scratch);
     if (m_positions.empty())
         return;
+    if (m_inPlace) {
+        const int centre = m_geometry->centreJoint();
+        const double yaw = std::size_t(centre) < m_scratch.rotations.size()
+                               ? yawOf(m_scratch.rotations[std::size_t(centre)])
+                               : 0.0;
+        makeInPlace(m_positions, centre, yaw);
+    }
+    updateContactMarkers();
 
     const std::vector<Bone>& bones = m_geometry->bones();
     for (std::size_t i = 0; i < bones.size(); ++i) {
@@ -251,12 +315,64 @@ void SkeletonActor::setColour(const QColor& colour)
     fillColours(m_jointColours, colour, m_geometry->jointSides());
     m_boneData->Modified();
     m_jointData->Modified();
+    const QColor path = colour.darker(115);
+    m_trajectory->GetProperty()->SetColor(path.redF(), path.greenF(), path.blueF());
+    for (std::size_t k = 0; k < m_contactMarkers.size(); ++k) {
+        // Left discs in the clip colour, right ones darker (as the bones): which foot is planted shows.
+        const QColor c = m_analysis.feet[k].side == BodySide::Right ? colour.darker(160) : colour.darker(120);
+        m_contactMarkers[k]->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
+    }
 }
 
 void SkeletonActor::setVisible(bool visible)
 {
+    m_visible = visible;
     for (vtkActor* a : {m_bones.Get(), m_joints.Get(), m_boneShadow.Get(), m_jointShadow.Get()})
         a->SetVisibility(visible);
+    updateOverlayVisibility();
+}
+
+void SkeletonActor::setInPlace(bool inPlace)
+{
+    if (inPlace == m_inPlace)
+        return;
+    m_inPlace = inPlace;
+    const int frame = m_frame;
+    m_frame = -1; // force the pose update
+    setFrame(std::max(0, frame));
+    updateOverlayVisibility();
+}
+
+void SkeletonActor::setTrajectoryVisible(bool visible)
+{
+    m_showTrajectory = visible;
+    updateOverlayVisibility();
+}
+
+void SkeletonActor::setContactsVisible(bool visible)
+{
+    m_showContacts = visible;
+    updateContactMarkers();
+}
+
+void SkeletonActor::updateOverlayVisibility()
+{
+    m_trajectory->SetVisibility(m_visible && m_showTrajectory && !m_inPlace);
+    updateContactMarkers();
+}
+
+void SkeletonActor::updateContactMarkers()
+{
+    for (std::size_t k = 0; k < m_contactMarkers.size(); ++k) {
+        const FootTrack& t = m_analysis.feet[k];
+        const bool on = m_visible && m_showContacts && m_frame >= 0 && std::size_t(m_frame) < t.contact.size() &&
+                        t.contact[std::size_t(m_frame)] && std::size_t(t.joint) < m_positions.size();
+        m_contactMarkers[k]->SetVisibility(on);
+        if (on) {
+            const Eigen::Vector3d& p = m_positions[std::size_t(t.joint)];
+            m_contactMarkers[k]->SetPosition(p.x(), kMarkerLift, p.z());
+        }
+    }
 }
 
 } // namespace ms::render

@@ -2,11 +2,13 @@
 // VTK side of one clip: bones and joints as instanced glyphs plus a flattened copy as a contact
 // shadow. Internal to render/ (included only by render/*.cpp).
 
+#include "render/motion_analysis.h"
 #include "render/skeleton_geometry.h"
 
 #include <QColor>
 
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
 
 #include <memory>
 #include <vector>
@@ -40,15 +42,32 @@ public:
     void setColour(const QColor& colour);
     QColor colour() const { return m_colour; }
     void setVisible(bool visible);
+    bool visible() const { return m_visible; }
+
+    // In place: the centre joint stays at x = z = 0 and the root's yaw is removed (see makeInPlace).
+    void setInPlace(bool inPlace);
+    bool inPlace() const { return m_inPlace; }
+    // The root's path on the floor (hidden in place) and discs under feet in contact.
+    void setTrajectoryVisible(bool visible);
+    void setContactsVisible(bool visible);
+    const ClipAnalysis& analysis() const { return m_analysis; }
 
     const SkeletonGeometry& geometry() const { return *m_geometry; }
     // Joint positions (metres) of the current frame.
     const std::vector<Eigen::Vector3d>& jointPositions() const { return m_positions; }
 
 private:
+    void updateContactMarkers();
+    void updateOverlayVisibility();
+
     std::shared_ptr<const SkeletonGeometry> m_geometry;
+    ClipAnalysis m_analysis;
     QColor m_colour;
     int m_frame = -1;
+    bool m_visible = true;
+    bool m_inPlace = false;
+    bool m_showTrajectory = true;
+    bool m_showContacts = true;
     std::vector<Eigen::Vector3d> m_positions;
     io::GlobalPose m_scratch;
 
@@ -70,6 +89,8 @@ private:
     vtkNew<vtkActor> m_boneShadow;
     vtkNew<vtkActor> m_jointShadow;
     vtkNew<vtkMatrix4x4> m_flatten;
+    vtkNew<vtkActor> m_trajectory;
+    std::vector<vtkSmartPointer<vtkActor>> m_contactMarkers; // one per FootTrack
 };
 
 } // namespace ms::render

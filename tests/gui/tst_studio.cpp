@@ -94,12 +94,12 @@ class TestStudio : public QObject
 private slots:
     void initTestCase();
     void skeletonGeometrySkipsReferenceLinks();
+    void bandaiReferenceRootIsNotDrawn();
     void dropLoadsClip();
     void dropGarbageShowsErrorAndKeepsClip();
     void renderShowsSkeleton();
     void frameChangesImage();
     void dragOrbitsCamera();
-    void renderTiming();
     void cleanupTestCase();
 
 private:
@@ -147,11 +147,17 @@ void TestStudio::skeletonGeometrySkipsReferenceLinks()
         QVERIFY(b.radius > 0.0 && b.radius <= ms::render::kMaxBoneRadius);
     }
     QVERIFY(cmuGeometry.bones().size() >= 20);
+}
 
+// Bandai-Namco's static joint_Root would draw a stick from the origin to the hips. Reads
+// ../shared/data: runs as the ctest 'tst_studio_data' (label data).
+void TestStudio::bandaiReferenceRootIsNotDrawn()
+{
+    if (!qEnvironmentVariableIsSet("MS_DATA_TESTS"))
+        QSKIP("reads ../shared/data: run as the 'data' test tst_studio_data");
     const std::filesystem::path bandaiDir = ms::test::sharedData() / "bandai-namco" / "dataset-2" / "data";
     const std::filesystem::path bandai = bandaiDir / "dataset-2_run_normal_002.bvh";
-    if (!std::filesystem::exists(bandai))
-        QSKIP("no Bandai-Namco data in ../shared/data");
+    QVERIFY2(std::filesystem::exists(bandai), bandai.c_str());
     auto clip = ms::widgets::loadClipFile(QString::fromStdString(bandai.string()));
     QVERIFY2(clip.ok(), clip.ok() ? "" : ms::toDisplayString(clip.error()).c_str());
     const ms::render::SkeletonGeometry geometry(*clip);
@@ -261,60 +267,6 @@ void TestStudio::dragOrbitsCamera()
     QVERIFY2((after - before).length() > 0.1, "a left drag should orbit the camera");
     // The orbit keeps the camera above the floor.
     QVERIFY(after.y() > 0.0f);
-}
-
-// Not a pass/fail check: prints what one frame costs at 1280x720 (machine load skews it) so that
-// regressions in the per-frame path are noticed in the log.
-void TestStudio::renderTiming()
-{
-    auto clip = ms::widgets::loadClipFile(m_bvh);
-    QVERIFY(clip.ok());
-    ms::render::SceneView view;
-    view.resize(1280, 720);
-    // Wall time (median of single frames) and process CPU time (llvmpipe's threads included, which
-    // other load on a shared machine barely changes).
-    struct Cost {
-        double wallMs, cpuMs;
-    };
-    auto cpuNow = [] {
-        timespec t{};
-        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-        return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
-    };
-    auto msPerFrame = [&](bool moveSkeleton) {
-        (void)view.renderImage(); // warm up: shaders, buffers
-        std::vector<double> times;
-        const int n = 15;
-        const double cpu0 = cpuNow();
-        for (int i = 0; i < n; ++i) {
-            if (moveSkeleton)
-                view.setFrame(100 + 7 * i);
-            QElapsedTimer timer;
-            timer.start();
-            (void)view.renderImage();
-            times.push_back(double(timer.nsecsElapsed()) / 1e6);
-        }
-        const double cpu = (cpuNow() - cpu0) / n;
-        std::sort(times.begin(), times.end());
-        return Cost{times[times.size() / 2], cpu};
-    };
-    auto report = [](const char* what, Cost c) { qInfo("%s: %.1f ms wall, %.1f ms CPU", what, c.wallMs, c.cpuMs); };
-    report("empty scene, renderImage at 1280x720", msPerFrame(false));
-    view.addClip(*clip, ms::render::clipColour(0));
-    report("1 clip, same frame", msPerFrame(false));
-    report("1 clip, new frame each time", msPerFrame(true));
-    view.setAntiAliasing(false);
-    report("1 clip, new frame, no FXAA", msPerFrame(true));
-    view.setAntiAliasing(true);
-    for (int i = 1; i < 8; ++i)
-        view.addClip(*clip, ms::render::clipColour(i));
-    report("8 clips, new frame each time", msPerFrame(true));
-
-    QElapsedTimer timer;
-    timer.start();
-    for (int i = 0; i < 100; ++i)
-        view.setFrame(200 + i);
-    qInfo("8 clips, setFrame alone: %.3f ms", double(timer.nsecsElapsed()) / 1e6 / 100);
 }
 
 void TestStudio::cleanupTestCase() { m_window.reset(); }

@@ -1,0 +1,17 @@
+# The studio's GUI tests, render tests and fps benchmark (included from tests/CMakeLists.txt when
+# MS_BUILD_STUDIO is on).
+
+# Benchmark, not a ctest: xvfb-run -a -s "-screen 0 1920x1080x24" build/bin/bench_studio_fps
+add_executable(bench_studio_fps bench_studio_fps.cpp)
+target_link_libraries(bench_studio_fps PRIVATE ms_widgets ms_render ms_io ms_warnings)
+target_compile_definitions(bench_studio_fps PRIVATE
+  MS_SHARED_DATA="${MS_SHARED_DATA}" MS_ASSIMP_MODELS="${MS_ASSIMP_MODELS}")
+
+# GUI tests under Xvfb (skipped with code 77 without a display).
+ms_add_qtest(NAME tst_studio_ui SOURCES tst_studio_ui.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
+set_tests_properties(tst_studio_ui PROPERTIES SKIP_RETURN_CODE 77)
+
+# Render tests against tests/baselines/*.png (F3D's protocol; see tst_render.cpp).
+ms_add_qtest(NAME tst_render SOURCES tst_render.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
+target_compile_definitions(tst_render PRIVATE MS_BASELINE_DIR="${PROJECT_SOURCE_DIR}/tests/baselines")
+set_tests_properties(tst_render PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,202 @@
+// Render tests against baseline images, following F3D's protocol: fixed size, device pixel ratio 1, a
+// tolerance; a missing baseline writes the output and fails; a mismatch saves the output and a
+// difference image. Baselines live in tests/baselines/ (review a new one by eye before adding it).
+//
+// Tolerance: a pixel matches when every channel differs by at most kChannelTolerance; an image
+// matches when at least kMatchingShare of its pixels do. Every image must also not be blank (enough
+// pixels far from the background).
+
+#include "render/palette.h"
+#include "render/scene_view.h"
+#include "test_utils.h"
+#include "widgets/clip_loader.h"
+
+#include <QApplication>
+#include <QFile>
+#include <QImage>
+#include <QSurfaceFormat>
+#include <QTest>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+namespace {
+
+constexpr int kChannelTolerance = 8;
+constexpr double kMatchingShare = 0.99;
+
+std::filesystem::path baselineDir()
+{
+    return MS_BASELINE_DIR;
+}
+
+std::shared_ptr<const ms::io::Clip> load(const std::filesystem::path& path)
+{
+    auto clip = ms::widgets::loadClipFile(QString::fromStdString(path.string()));
+    return clip ? *clip : nullptr;
+}
+
+// Share of pixels clearly off the floor and sky (saturated: a skeleton, a trajectory, a marker).
+double saturatedShare(const QImage& image)
+{
+    qint64 n = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+            if (QColor::fromRgb(image.pixel(x, y)).hsvSaturationF() > 0.35)
+                ++n;
+    return double(n) / (double(image.width()) * image.height());
+}
+
+} // namespace
+
+class TestRender : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void singleClip();
+    void inPlace();
+    void grid4();
+
+private:
+    // Renders `view` and compares it with baseline `name`.png.
+    void compare(ms::render::SceneView& view, const QString& name);
+    std::filesystem::path m_bvh;
+};
+
+void TestRender::initTestCase()
+{
+    m_bvh = ms::test::assimpModels() / "BVH";
+    if (!std::filesystem::exists(m_bvh / "01_01.bvh"))
+        QSKIP("assimp-testmodels is not installed");
+}
+
+void TestRender::compare(ms::render::SceneView& view, const QString& name)
+{
+    QCOMPARE(view.devicePixelRatioF(), 1.0);
+    const QImage image = view.renderImage().convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(image.size(), view.size());
+    const std::filesystem::path outDir = ms::test::outputDir("render");
+    const QString outPath = QString::fromStdString((outDir / (name.toStdString() + ".png")).string());
+    const QString basePath = QString::fromStdString((baselineDir() / (name.toStdString() + ".png")).string());
+
+    const double saturated = saturatedShare(image);
+    if (saturated < 0.003)
+        image.save(outPath);
+    QVERIFY2(saturated >= 0.003,
+        qPrintable(QStringLiteral("blank render (%1 % coloured), saved %2").arg(100 * saturated).arg(outPath)));
+
+    if (!QFile::exists(basePath)) {
+        image.save(outPath);
+        QFAIL(qPrintable(QStringLiteral("no baseline %1; wrote the output to %2 (look at it, then copy it there)")
+                             .arg(basePath, outPath)));
+    }
+    const QImage baseline = QImage(basePath).convertToFormat(QImage::Format_RGB32);
+    if (baseline.size() != image.size()) {
+        image.save(outPath);
+        QFAIL(qPrintable(QStringLiteral("baseline %1 is %2x%3, output %4x%5 (saved %6)")
+                             .arg(basePath)
+                             .arg(baseline.width())
+                             .arg(baseline.height())
+                             .arg(image.width())
+                             .arg(image.height())
+                             .arg(outPath)));
+    }
+    QImage diff(image.size(), QImage::Format_RGB32);
+    qint64 matching = 0;
+    int worst = 0;
+    for (int y = 0; y < image.height(); ++y) {
+        const auto* a = reinterpret_cast<const QRgb*>(image.constScanLine(y));
+        const auto* b = reinterpret_cast<const QRgb*>(baseline.constScanLine(y));
+        auto* d = reinterpret_cast<QRgb*>(diff.scanLine(y));
+        for (int x = 0; x < image.width(); ++x) {
+            const int dr = std::abs(qRed(a[x]) - qRed(b[x])), dg = std::abs(qGreen(a[x]) - qGreen(b[x])),
+                      db = std::abs(qBlue(a[x]) - qBlue(b[x]));
+            const int m = std::max({ dr, dg, db });
+            worst = std::max(worst, m);
+            if (m <= kChannelTolerance)
+                ++matching;
+            d[x] = qRgb(std::min(255, dr * 8), std::min(255, dg * 8), std::min(255, db * 8));
+        }
+    }
+    const double share = double(matching) / (double(image.width()) * image.height());
+    if (share < kMatchingShare) {
+        image.save(outPath);
+        const QString diffPath = QString::fromStdString((outDir / (name.toStdString() + ".diff.png")).string());
+        diff.save(diffPath);
+        QFAIL(
+            qPrintable(QStringLiteral("%1: %2 % of pixels within +-%3 (need %4 %), worst %5; output %6, difference %7")
+                           .arg(name)
+                           .arg(100 * share, 0, 'f', 2)
+                           .arg(kChannelTolerance)
+                           .arg(100 * kMatchingShare)
+                           .arg(worst)
+                           .arg(outPath, diffPath)));
+    }
+}
+
+void TestRender::singleClip()
+{
+    ms::render::SceneView view;
+    view.resize(320, 240);
+    view.setLabelsVisible(false); // fonts are not what these tests check
+    view.addClip(load(m_bvh / "01_01.bvh"), ms::render::clipColour(0));
+    view.setFrame(100);
+    view.frameAll();
+    compare(view, QStringLiteral("single_01_01_f100"));
+}
+
+void TestRender::inPlace()
+{
+    ms::render::SceneView view;
+    view.resize(320, 240);
+    view.setLabelsVisible(false);
+    view.setInPlace(true);
+    view.addClip(load(m_bvh / "01_01.bvh"), ms::render::clipColour(0));
+    view.setFrame(1200);
+    view.frameAll();
+    compare(view, QStringLiteral("inplace_01_01_f1200"));
+}
+
+void TestRender::grid4()
+{
+    ms::render::SceneView view;
+    view.resize(400, 300);
+    view.setLabelsVisible(false);
+    view.setActiveCellFrameVisible(false);
+    view.setGridSize(4);
+    const char* files[] = { "01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh", "01_01.bvh" };
+    for (int i = 0; i < 4; ++i)
+        view.addClipToCell(i, load(m_bvh / files[i]), ms::render::clipColour(i));
+    view.setFrame(100);
+    view.frameAll();
+    compare(view, QStringLiteral("grid4_f100"));
+}
+
+int main(int argc, char** argv)
+{
+    if (!qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsEmpty("DISPLAY")) {
+        std::fprintf(stderr, "tst_render: needs an X display; run under xvfb-run -a -s \"-screen 0 1920x1080x24\"\n");
+        return 77;
+    }
+    // Device pixel ratio 1 whatever the environment says (F3D's protocol: fixed pixels).
+    qputenv("QT_ENABLE_HIGHDPI_SCALING", "0");
+    qputenv("QT_SCALE_FACTOR", "1");
+    qunsetenv("QT_SCREEN_SCALE_FACTORS");
+    const QByteArray home = QByteArray::fromStdString((ms::test::outputDir("render") / "home").string());
+    if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) {
+        const QByteArray runtime = home + "/runtime";
+        std::filesystem::create_directories(runtime.toStdString());
+        std::filesystem::permissions(runtime.toStdString(), std::filesystem::perms::owner_all);
+        qputenv("XDG_RUNTIME_DIR", runtime);
+    }
+    QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
+    QApplication app(argc, argv);
+    TestRender test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_render.moc"
