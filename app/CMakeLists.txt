@@ -1,5 +1,6 @@
-add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp json_writer.cpp)
-target_link_libraries(motionstyle PRIVATE ms_io ms_warnings)
+add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp json_writer.cpp
+  cli_train.cpp cli_evaluate.cpp)
+target_link_libraries(motionstyle PRIVATE ms_io ms_model ms_warnings)
 
 # The Qt 6 + VTK studio (VTK arrives through ms_render, privately).
 if(MS_BUILD_STUDIO)

@@ -11,6 +11,8 @@ enum ExitCode { kOk = 0, kFailed = 1, kUsage = 2 };
 
 int runInfo(const std::vector<std::string>& args);
 int runConvert(const std::vector<std::string>& args);
+int runTrain(const std::vector<std::string>& args);
+int runEvaluate(const std::vector<std::string>& args);
 
 // Prints "motionstyle: error: <message>" on stderr and returns `code`.
 int fail(const std::string& message, int code = kFailed);

@@ -22,6 +22,8 @@ struct Command {
 constexpr Command kCommands[] = {
     {"info", "describe a clip: skeleton, channels, frames, fps, height, unit", runInfo},
     {"convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert},
+    {"train", "train the motion autoencoder (AE/VAE) or the global motion regressor", runTrain},
+    {"evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", runEvaluate},
 };
 
 void printUsage(std::FILE* out)

@@ -57,3 +57,5 @@ if(MS_BUILD_STUDIO)
 endif()
 ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)
 
+# --- model ----------------------------------------------------------------------------------------
+add_subdirectory(model)

@@ -1,0 +1,221 @@
+// motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] ...
+
+#include "cli.h"
+
+#include "model/dataset.h"
+#include "model/motion_model.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace ms::cli {
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] [options]\n"
+    "\n"
+    "Trains the motion autoencoder (ae; --vae for the VAE variant) or the global motion regressor (gmr)\n"
+    "on folders of BVH clips (Bandai-Namco layout with JSON labels, a CSV/JSON manifest, or plain\n"
+    "folders). Features are cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
+    "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
+    "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
+    "\n"
+    "  --data DIR          a folder or manifest; repeat it or list several after it\n"
+    "  --out MODEL         the model file to write (.msm)\n"
+    "  --steps N           total optimisation steps (default 20000)\n"
+    "  --resume            continue from MODEL.last.msm / MODEL.opt.pt\n"
+    "  --vae               train the VAE variant (with ae)\n"
+    "  --batch N           batch size (default 16)\n"
+    "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
+    "  --windows A,B       training window lengths in frames, multiples of 4 (default 64,32)\n"
+    "  --validate-every N  validation interval in steps (default 500)\n"
+    "  --log-every N       progress line interval in steps (default 50)\n"
+    "  --seed N            random seed (default 1)\n"
+    "  --threads N         torch threads (default 2)\n"
+    "  --latent N, --hidden1 N, --hidden2 N   network sizes (default 512, 384, 512: the paper's)\n"
+    "  --bf16              bfloat16 autocast on the CPU\n"
+    "  --no-mirror         no mirror augmentation\n"
+    "  --max-minutes X     stop with a checkpoint after X minutes of wall time\n"
+    "  --cache DIR         feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
+    "  --half              store the weights as float16\n";
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop = true; }
+
+bool parseInt(const std::string& s, int& out)
+{
+    double d = 0;
+    if (!parsePositive(s, d) || d != double(int(d)))
+        return false;
+    out = int(d);
+    return true;
+}
+
+std::string timestamp()
+{
+    std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%H:%M:%S", std::gmtime(&t));
+    return buf;
+}
+
+} // namespace
+
+int runTrain(const std::vector<std::string>& argv)
+{
+    const Arguments args(argv, {"--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half"},
+                         {"--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every",
+                          "--log-every", "--seed", "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes",
+                          "--cache"});
+    if (args.has("--help")) {
+        std::fputs(kHelp, stdout);
+        return kOk;
+    }
+    if (!args.ok())
+        return fail(args.error() + " (see 'motionstyle train --help')", kUsage);
+    if (args.positionals().empty())
+        return fail("train needs 'ae' or 'gmr' (see 'motionstyle train --help')", kUsage);
+    const std::string what = args.positionals()[0];
+    if (what != "ae" && what != "gmr")
+        return fail("train knows 'ae' and 'gmr', not '" + what + "'", kUsage);
+    if (what == "gmr" && args.has("--vae"))
+        return fail("--vae applies to 'train ae' only", kUsage);
+
+    // --data may be repeated and may be followed by more folders (the extra positionals).
+    std::vector<std::filesystem::path> inputs;
+    for (std::size_t i = 0; i + 1 < argv.size(); ++i)
+        if (argv[i] == "--data")
+            inputs.emplace_back(argv[i + 1]);
+        else if (argv[i].rfind("--data=", 0) == 0)
+            inputs.emplace_back(argv[i].substr(7));
+    for (std::size_t i = 1; i < args.positionals().size(); ++i)
+        inputs.emplace_back(args.positionals()[i]);
+    if (inputs.empty())
+        return fail("train needs --data DIR", kUsage);
+    if (!args.has("--out"))
+        return fail("train needs --out MODEL", kUsage);
+
+    model::TrainOptions o;
+    o.kind = what == "gmr" ? model::NetKind::Gmr : args.has("--vae") ? model::NetKind::Vae : model::NetKind::Ae;
+    o.out = args.value("--out");
+    o.resume = args.has("--resume");
+    o.bf16 = args.has("--bf16");
+    o.storeHalf = args.has("--half");
+    struct IntFlag { const char* name; int* target; };
+    int seed = 1;
+    const IntFlag ints[] = {{"--steps", &o.steps}, {"--batch", &o.batch}, {"--validate-every", &o.validateEvery},
+                            {"--log-every", &o.logEvery}, {"--seed", &seed}, {"--threads", &o.threads},
+                            {"--latent", &o.sizes.latent}, {"--hidden1", &o.sizes.hidden1},
+                            {"--hidden2", &o.sizes.hidden2}};
+    for (const IntFlag& f : ints)
+        if (args.has(f.name) && !parseInt(args.value(f.name), *f.target))
+            return fail(std::string(f.name) + " needs a positive integer, not '" + args.value(f.name) + "'", kUsage);
+    o.seed = static_cast<unsigned long long>(seed);
+    if (args.has("--lr") && !parsePositive(args.value("--lr"), o.learningRate))
+        return fail("--lr needs a positive number", kUsage);
+    if (args.has("--max-minutes") && !parsePositive(args.value("--max-minutes"), o.maxMinutes))
+        return fail("--max-minutes needs a positive number", kUsage);
+    if (args.has("--windows")) {
+        o.windows.clear();
+        std::string s = args.value("--windows");
+        std::size_t pos = 0;
+        while (pos <= s.size()) {
+            const std::size_t comma = std::min(s.find(',', pos), s.size());
+            int w = 0;
+            if (!parseInt(s.substr(pos, comma - pos), w) || w % 4 != 0 || w < 8)
+                return fail("--windows needs multiples of 4, at least 8, separated by commas", kUsage);
+            o.windows.push_back(w);
+            pos = comma + 1;
+        }
+        // The longest window gets 3/4 of the batches, the others share the rest.
+        o.windowWeights.assign(o.windows.size(), o.windows.size() > 1 ? 0.25 / double(o.windows.size() - 1) : 1.0);
+        if (o.windows.size() > 1)
+            o.windowWeights[std::size_t(std::max_element(o.windows.begin(), o.windows.end()) - o.windows.begin())] = 0.75;
+    }
+    const std::filesystem::path cache = args.has("--cache") ? std::filesystem::path(args.value("--cache"))
+                                                            : model::defaultCacheDir();
+
+    auto log = [](const std::string& line) {
+        std::printf("[%s] %s\n", timestamp().c_str(), line.c_str());
+        std::fflush(stdout);
+    };
+    log("reading clips (feature cache " + cache.string() + ")");
+    Result<model::LoadedDataset> loaded = model::loadDataset(inputs, cache);
+    if (!loaded)
+        return fail(toDisplayString(loaded.error()));
+    model::LoadedDataset& ds = *loaded;
+    for (const std::string& s : ds.skipped)
+        log("skipped " + s);
+    if (ds.features.empty())
+        return fail("no usable clips in the data folders");
+
+    const int minWindow = *std::min_element(o.windows.begin(), o.windows.end());
+    model::TrainingSet set;
+    std::map<std::string, int> perSplit;
+    std::set<std::string> sources, contents, styles;
+    std::vector<int> lengths;
+    int tooShort = 0;
+    for (const model::FeatureClip& f : ds.features) {
+        sources.insert(f.entry->source);
+        if (!f.entry->content.empty())
+            contents.insert(f.entry->content);
+        if (!f.entry->style.empty())
+            styles.insert(f.entry->style);
+        lengths.push_back(f.rows + 1);
+        ++perSplit[model::toString(f.entry->split)];
+        if (f.rows < minWindow) {
+            ++tooShort;
+            continue;
+        }
+        if (f.entry->split == model::Split::Train) {
+            set.train.push_back(f);
+            if (!args.has("--no-mirror")) {
+                model::FeatureClip m = f;
+                m.mirrored = true;
+                model::mirrorFeatures(m.data.data(), m.rows);
+                set.train.push_back(std::move(m));
+            }
+        } else if (f.entry->split == model::Split::Val) {
+            set.val.push_back(f);
+        }
+    }
+    const model::LengthStats ls = model::lengthStats(lengths);
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%d clips (train %d, val %d, test %d); frames min %.0f p10 %.1f median %.1f p90 %.1f max %.0f, "
+                  "%lld in all; %d clips shorter than %d+1 frames are not used",
+                  ls.clips, perSplit["train"], perSplit["val"], perSplit["test"], ls.min, ls.p10, ls.median, ls.p90,
+                  ls.max, ls.totalFrames, tooShort, minWindow);
+    log(buf);
+    set.sources.assign(sources.begin(), sources.end());
+    set.contentLabels.assign(contents.begin(), contents.end());
+    set.styleLabels.assign(styles.begin(), styles.end());
+    set.splitFile = o.out.string() + ".split.csv";
+    if (Status st = model::writeSplitFile(ds.entries, set.splitFile); !st)
+        return fail(toDisplayString(st.error()));
+    log("split written to " + set.splitFile);
+
+    std::vector<const model::FeatureClip*> statClips;
+    for (const model::FeatureClip& f : set.train)
+        statClips.push_back(&f);
+    set.norm = model::computeNormalisation(statClips); // training split only, mirrors included
+
+    o.stop = &g_stop;
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    Result<model::TrainReport> r = model::train(set, o, log);
+    if (!r)
+        return fail(toDisplayString(r.error()));
+    std::snprintf(buf, sizeof buf, "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s",
+                  r->steps, r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, o.out.c_str());
+    log(buf);
+    return kOk;
+}
+
+} // namespace ms::cli

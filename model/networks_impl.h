@@ -1,0 +1,77 @@
+#pragma once
+// Internal: the LibTorch modules. Included only by model/*.cpp (never by a public header).
+
+#include "model/motion_model.h"
+
+#include <torch/torch.h>
+
+namespace ms::model::detail {
+
+struct EncoderOut {
+    torch::Tensor z, mu, logvar; // mu/logvar undefined for the AE
+};
+
+class MotionEncoderImpl : public torch::nn::Module {
+public:
+    MotionEncoderImpl(const NetSizes& s, bool vae);
+    // x: (B, 256, T) with T a multiple of 4 -> z (B, dz, T / 4). `sample`: VAE draws z, else z = mu.
+    EncoderOut forward(const torch::Tensor& x, bool sample);
+
+private:
+    bool m_vae;
+    int m_latent;
+    torch::nn::Conv1d e1{nullptr}, e2{nullptr}, e3{nullptr};
+    torch::nn::Dropout drop1{nullptr}, drop2{nullptr};
+};
+TORCH_MODULE(MotionEncoder);
+
+class MotionDecoderImpl : public torch::nn::Module {
+public:
+    explicit MotionDecoderImpl(const NetSizes& s);
+    torch::Tensor forward(const torch::Tensor& z); // (B, dz, Tz) -> (B, 260, 4 Tz)
+
+private:
+    torch::nn::Conv1d d1{nullptr}, d2{nullptr}, d3{nullptr}, d4{nullptr};
+};
+TORCH_MODULE(MotionDecoder);
+
+class GlobalRegressorImpl : public torch::nn::Module {
+public:
+    explicit GlobalRegressorImpl(const NetSizes& s);
+    torch::Tensor forward(const torch::Tensor& x); // (B, 254, T) -> (B, 2, T)
+
+private:
+    torch::nn::Conv1d r1{nullptr}, r2{nullptr}, r3{nullptr}, r4{nullptr};
+};
+TORCH_MODULE(GlobalRegressor);
+
+// All networks of one model kind, with the normalisation as buffers.
+struct Networks {
+    NetKind kind = NetKind::Ae;
+    NetSizes sizes;
+    MotionEncoder encoder{nullptr};
+    MotionDecoder decoder{nullptr};
+    GlobalRegressor regressor{nullptr};
+    torch::Tensor mean, std; // (260)
+
+    Networks(NetKind k, const NetSizes& s);
+    std::vector<torch::Tensor> parameters() const;
+    std::vector<std::pair<std::string, torch::Tensor>> namedParameters() const;
+    void train(bool on);
+    long long parameterCount() const;
+};
+
+void xavierInit(torch::nn::Module& m);
+// (B, C, T) -> replicate-padded to paddedLength(T).
+torch::Tensor padTime(const torch::Tensor& x);
+// (B, 260, T) normalised features -> network inputs.
+torch::Tensor aeInput(const torch::Tensor& x);  // channels [0, 256)
+torch::Tensor gmrInput(const torch::Tensor& x); // channels {0} + [3, 256)
+
+// Weights and sizes to/from a ModelFile (the header keys net.*).
+void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf);
+Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file);
+
+NetKind kindFromString(const std::string& s, bool* ok);
+
+} // namespace ms::model::detail

@@ -1,0 +1,285 @@
+// The networks, the model file and training: shapes, padding, file round trip and errors, and a
+// tiny training run that must lower the loss within seconds.
+
+#include "model/model_file.h"
+#include "model/motion_model.h"
+
+#include "../test_utils.h"
+
+#include <QTest>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+using namespace ms;
+using namespace ms::model;
+
+namespace {
+
+// Smooth random raw features: sinusoids per channel, so that they are learnable.
+FeatureClip syntheticClip(int rows, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1, 1);
+    FeatureClip c;
+    c.rows = rows;
+    c.data.resize(std::size_t(rows) * kFeatureDim);
+    std::vector<float> amp(kFeatureDim), freq(kFeatureDim), phase(kFeatureDim);
+    for (int d = 0; d < kFeatureDim; ++d) {
+        amp[std::size_t(d)] = 2 * u(rng);
+        freq[std::size_t(d)] = 0.05f + 0.1f * std::abs(u(rng));
+        phase[std::size_t(d)] = 3 * u(rng);
+    }
+    for (int t = 0; t < rows; ++t)
+        for (int d = 0; d < kFeatureDim; ++d)
+            c.data[std::size_t(t) * kFeatureDim + std::size_t(d)] =
+                amp[std::size_t(d)] * std::sin(freq[std::size_t(d)] * float(t) + phase[std::size_t(d)]);
+    return c;
+}
+
+NetSizes tinySizes()
+{
+    NetSizes s;
+    s.hidden1 = 32;
+    s.hidden2 = 32;
+    s.latent = 16;
+    s.gmr1 = 32;
+    s.gmr2 = 16;
+    s.gmr3 = 16;
+    return s;
+}
+
+std::string readLog(const std::vector<std::string>& lines, const std::string& prefix)
+{
+    for (const std::string& l : lines)
+        if (l.rfind(prefix, 0) == 0)
+            return l;
+    return {};
+}
+
+} // namespace
+
+class TestNetworks : public QObject
+{
+    Q_OBJECT
+private slots:
+    void modelFileRejectsBadInput_data();
+    void modelFileRejectsBadInput();
+    void modelFileRoundTrip();
+    void anyLengthIsPaddedAndTrimmed_data();
+    void anyLengthIsPaddedAndTrimmed();
+    void paperSizes();
+    void tinyTrainingLowersTheLoss_data();
+    void tinyTrainingLowersTheLoss();
+    void resumeContinuesTheRun();
+};
+
+void TestNetworks::modelFileRejectsBadInput_data()
+{
+    QTest::addColumn<int>("damage");
+    QTest::addColumn<QString>("messagePart");
+    QTest::addRow("not a model file") << 0 << "no MSMODEL signature";
+    QTest::addRow("other format version") << 1 << "format version 7; this build reads version 1";
+    QTest::addRow("flipped byte") << 2 << "damaged: checksum mismatch";
+    QTest::addRow("truncated") << 3 << "damaged";
+}
+
+void TestNetworks::modelFileRejectsBadInput()
+{
+    QFETCH(int, damage);
+    QFETCH(QString, messagePart);
+    MotionModel m = MotionModel::create(NetKind::Ae, tinySizes(), 1);
+    std::string bytes = encodeModelFile(m.toFile());
+    switch (damage) {
+    case 0: bytes = "BVH HIERARCHY ROOT"; break;
+    case 1: bytes[8] = 7; break;
+    case 2: bytes[bytes.size() / 2] ^= 0x40; break;
+    case 3: bytes.resize(bytes.size() - 100); break;
+    }
+    const std::filesystem::path file = test::outputDir("tst_networks") / "bad.msm";
+    std::ofstream(file, std::ios::binary) << bytes;
+    Result<MotionModel> loaded = MotionModel::load(file, 1);
+    QVERIFY(!loaded);
+    const std::string text = toDisplayString(loaded.error());
+    QVERIFY2(text.find(messagePart.toStdString()) != std::string::npos, text.c_str());
+    QVERIFY2(text.find("bad.msm") != std::string::npos, text.c_str());
+}
+
+void TestNetworks::modelFileRoundTrip()
+{
+    for (NetKind kind : {NetKind::Ae, NetKind::Vae, NetKind::Gmr}) {
+        MotionModel m = MotionModel::create(kind, tinySizes(), 3);
+        ModelFile f = m.toFile();
+        f.contentLabels = {"walk", "run"};
+        f.styleLabels = {"normal", "old age"};
+        f.header["train.sources"] = "dataset-2";
+        f.skeleton.offsets[3] = Eigen::Vector3d(1.5, -2.25, 0.125);
+        const std::filesystem::path file = test::outputDir("tst_networks") / (std::string(toString(kind)) + ".msm");
+        QVERIFY(saveModelFile(f, file).ok());
+        Result<MotionModel> back = MotionModel::load(file, 1);
+        QVERIFY2(back.ok(), back ? "" : toDisplayString(back.error()).c_str());
+        QCOMPARE(int(back->kind()), int(kind));
+        QCOMPARE(back->parameterCount(), m.parameterCount());
+        QCOMPARE(back->file().contentLabels, f.contentLabels);
+        QCOMPARE(back->file().styleLabels, f.styleLabels);
+        QCOMPARE(back->file().get("train.sources"), std::string("dataset-2"));
+        QCOMPARE(back->file().skeleton.names, f.skeleton.names);
+        QCOMPARE(back->file().skeleton.parents, f.skeleton.parents);
+        QVERIFY(back->file().skeleton.offsets[3] == f.skeleton.offsets[3]);
+        // Same outputs bit for bit.
+        const FeatureClip c = syntheticClip(37, 5);
+        if (kind == NetKind::Gmr) {
+            QCOMPARE(*back->predictRootVelocity(c.data.data(), c.rows), *m.predictRootVelocity(c.data.data(), c.rows));
+        } else {
+            QCOMPARE(*back->reconstruct(c.data.data(), c.rows), *m.reconstruct(c.data.data(), c.rows));
+        }
+        // float16 storage: same shapes, values within half precision.
+        for (NamedTensor& t : f.tensors)
+            t.storeHalf = t.name.rfind("norm.", 0) != 0;
+        const std::string half = encodeModelFile(f);
+        QVERIFY(half.size() < encodeModelFile(m.toFile()).size() * 6 / 10);
+        Result<ModelFile> h = decodeModelFile(half, "half.msm");
+        QVERIFY(h.ok());
+        for (std::size_t i = 0; i < f.tensors.size(); ++i)
+            for (std::size_t k = 0; k < f.tensors[i].values.size(); ++k)
+                QVERIFY(std::abs(h->tensors[i].values[k] - f.tensors[i].values[k]) <= 1e-3f * (1 + std::abs(f.tensors[i].values[k])));
+    }
+}
+
+void TestNetworks::anyLengthIsPaddedAndTrimmed_data()
+{
+    QTest::addColumn<int>("rows");
+    for (int r : {1, 2, 3, 4, 5, 7, 8, 9, 31, 64, 65, 117})
+        QTest::addRow("%d rows", r) << r;
+}
+
+void TestNetworks::anyLengthIsPaddedAndTrimmed()
+{
+    QFETCH(int, rows);
+    QCOMPARE(paddedLength(rows) % 4, 0);
+    QVERIFY(paddedLength(rows) >= std::max(rows, 8));
+    QVERIFY(paddedLength(rows) < std::max(rows, 8) + 4);
+    const MotionModel ae = MotionModel::create(NetKind::Ae, tinySizes(), 1);
+    const MotionModel gmr = MotionModel::create(NetKind::Gmr, tinySizes(), 1);
+    const FeatureClip c = syntheticClip(rows, 2);
+    Result<std::vector<float>> y = ae.reconstruct(c.data.data(), rows);
+    QVERIFY(y.ok());
+    QCOMPARE(int(y->size()), rows * kFeatureDim);
+    for (float v : *y)
+        QVERIFY(std::isfinite(v));
+    int latentFrames = 0;
+    Result<std::vector<float>> z = ae.encode(c.data.data(), rows, &latentFrames);
+    QVERIFY(z.ok());
+    QCOMPARE(latentFrames, paddedLength(rows) / 4);
+    QCOMPARE(int(z->size()), 16 * latentFrames);
+    Result<std::vector<float>> v = gmr.predictRootVelocity(c.data.data(), rows);
+    QVERIFY(v.ok());
+    QCOMPARE(int(v->size()), rows * 2);
+    // The wrong network for the call is an error, not a crash.
+    QVERIFY(!gmr.reconstruct(c.data.data(), rows));
+    QVERIFY(!ae.predictRootVelocity(c.data.data(), rows));
+}
+
+void TestNetworks::paperSizes()
+{
+    // reference-model.md sections 2 and 3: encoder 1,148,288 (AE) / 1,410,944 (VAE), decoder 2,264,196,
+    // regressor 882,816.
+    QCOMPARE(MotionModel::create(NetKind::Ae, NetSizes{}, 1).parameterCount(), 1148288LL + 2264196LL);
+    QCOMPARE(MotionModel::create(NetKind::Vae, NetSizes{}, 1).parameterCount(), 1410944LL + 2264196LL);
+    QCOMPARE(MotionModel::create(NetKind::Gmr, NetSizes{}, 1).parameterCount(), 882816LL);
+}
+
+void TestNetworks::tinyTrainingLowersTheLoss_data()
+{
+    QTest::addColumn<int>("kind");
+    QTest::addRow("ae") << int(NetKind::Ae);
+    QTest::addRow("vae") << int(NetKind::Vae);
+    QTest::addRow("gmr") << int(NetKind::Gmr);
+}
+
+void TestNetworks::tinyTrainingLowersTheLoss()
+{
+    QFETCH(int, kind);
+    TrainingSet set;
+    for (unsigned i = 0; i < 6; ++i)
+        set.train.push_back(syntheticClip(40 + int(i) * 7, i));
+    set.val.push_back(syntheticClip(50, 99));
+    std::vector<const FeatureClip*> ptrs;
+    for (const FeatureClip& c : set.train)
+        ptrs.push_back(&c);
+    set.norm = computeNormalisation(ptrs);
+    TrainOptions o;
+    o.kind = NetKind(kind);
+    o.sizes = tinySizes();
+    o.steps = 150;
+    o.batch = 8;
+    o.learningRate = 2e-3;
+    o.windows = {32, 16};
+    o.windowWeights = {0.75, 0.25};
+    o.validateEvery = 50;
+    o.logEvery = 10;
+    o.threads = 1;
+    o.out = test::outputDir("tst_networks") / (std::string("tiny-") + toString(o.kind) + ".msm");
+    std::vector<std::string> lines;
+    QElapsedTimer timer;
+    timer.start();
+    Result<TrainReport> r = train(set, o, [&](const std::string& l) { lines.push_back(l); });
+    QVERIFY2(r.ok(), r ? "" : r.error().message.c_str());
+    QVERIFY2(timer.elapsed() < 30000, "the tiny run took more than 30 s");
+    QCOMPARE(r->steps, 150);
+    // Progress lines carry step, loss, steps/s and ETA.
+    const std::string first = readLog(lines, "step 10/150");
+    const std::string last = readLog(lines, "step 150/150");
+    QVERIFY2(!first.empty() && !last.empty(), "no progress lines");
+    QVERIFY(first.find("steps/s") != std::string::npos && first.find("ETA") != std::string::npos);
+    const double lossFirst = std::stod(first.substr(first.find("loss ") + 5));
+    const double lossLast = std::stod(last.substr(last.find("loss ") + 5));
+    QVERIFY2(lossLast < 0.7 * lossFirst, qPrintable(QString("loss %1 -> %2").arg(lossFirst).arg(lossLast)));
+    // The best checkpoint exists and loads.
+    Result<MotionModel> best = MotionModel::load(o.out, 1);
+    QVERIFY(best.ok());
+    QCOMPARE(best->file().getInt("train.best_step"), r->bestStep);
+    QVERIFY(std::filesystem::exists(o.out.string() + ".last.msm"));
+    QVERIFY(std::filesystem::exists(o.out.string() + ".opt.pt"));
+}
+
+void TestNetworks::resumeContinuesTheRun()
+{
+    TrainingSet set;
+    for (unsigned i = 0; i < 4; ++i)
+        set.train.push_back(syntheticClip(48, i));
+    set.val.push_back(syntheticClip(40, 42));
+    std::vector<const FeatureClip*> ptrs;
+    for (const FeatureClip& c : set.train)
+        ptrs.push_back(&c);
+    set.norm = computeNormalisation(ptrs);
+    TrainOptions o;
+    o.sizes = tinySizes();
+    o.steps = 40;
+    o.batch = 4;
+    o.windows = {32};
+    o.windowWeights = {1.0};
+    o.validateEvery = 20;
+    o.logEvery = 20;
+    o.threads = 1;
+    o.out = test::outputDir("tst_networks") / "resume.msm";
+    Result<TrainReport> a = train(set, o, [](const std::string&) {});
+    QVERIFY(a.ok());
+    o.steps = 80;
+    o.resume = true;
+    std::vector<std::string> lines;
+    Result<TrainReport> b = train(set, o, [&](const std::string& l) { lines.push_back(l); });
+    QVERIFY2(b.ok(), b ? "" : b.error().message.c_str());
+    QCOMPARE(b->steps, 80);
+    QVERIFY(!readLog(lines, "resumed from").empty());
+    QVERIFY(!readLog(lines, "step 60/80").empty());
+    QVERIFY(readLog(lines, "step 20/80").empty()); // it did not start over
+    // Resuming a different kind is refused.
+    o.kind = NetKind::Gmr;
+    Result<TrainReport> c = train(set, o, [](const std::string&) {});
+    QVERIFY(!c.ok());
+}
+
+QTEST_GUILESS_MAIN(TestNetworks)
+#include "tst_networks.moc"
