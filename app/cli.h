@@ -27,6 +27,8 @@ public:
     const std::string& error() const { return m_error; }
     bool has(const std::string& flag) const;
     std::string value(const std::string& flag, const std::string& fallback = {}) const;
+    // Every value of a flag that may be repeated ("--data a --data b"), in order.
+    std::vector<std::string> values(const std::string& flag) const;
     const std::vector<std::string>& positionals() const { return m_positionals; }
 
 private:

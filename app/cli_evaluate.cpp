@@ -80,11 +80,8 @@ int runEvaluate(const std::vector<std::string>& argv)
     if (!args.has("--model"))
         return fail("evaluate needs --model MODEL", kUsage);
     std::vector<std::filesystem::path> inputs;
-    for (std::size_t i = 0; i + 1 < argv.size(); ++i)
-        if (argv[i] == "--data")
-            inputs.emplace_back(argv[i + 1]);
-        else if (argv[i].rfind("--data=", 0) == 0)
-            inputs.emplace_back(argv[i].substr(7));
+    for (const std::string& dir : args.values("--data"))
+        inputs.emplace_back(dir);
     for (std::size_t i = 1; i < args.positionals().size(); ++i)
         inputs.emplace_back(args.positionals()[i]);
     if (inputs.empty())

@@ -98,6 +98,15 @@ std::string Arguments::value(const std::string& flag, const std::string& fallbac
     return fallback;
 }
 
+std::vector<std::string> Arguments::values(const std::string& flag) const
+{
+    std::vector<std::string> out;
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            out.push_back(v);
+    return out;
+}
+
 bool parsePositive(const std::string& text, double& out)
 {
     const char* end = text.data() + text.size();

@@ -8,6 +8,7 @@
 
 #include "render/palette.h"
 #include "render/scene_view.h"
+#include "gui/gui_test_main.h"
 #include "test_utils.h"
 #include "widgets/clip_loader.h"
 
@@ -177,22 +178,12 @@ void TestRender::grid4()
 
 int main(int argc, char** argv)
 {
-    if (!qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsEmpty("DISPLAY")) {
-        std::fprintf(stderr, "tst_render: needs an X display; run under xvfb-run -a -s \"-screen 0 1920x1080x24\"\n");
-        return 77;
-    }
     // Device pixel ratio 1 whatever the environment says (F3D's protocol: fixed pixels).
     qputenv("QT_ENABLE_HIGHDPI_SCALING", "0");
     qputenv("QT_SCALE_FACTOR", "1");
     qunsetenv("QT_SCREEN_SCALE_FACTORS");
-    const QByteArray home = QByteArray::fromStdString((ms::test::outputDir("render") / "home").string());
-    if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) {
-        const QByteArray runtime = home + "/runtime";
-        std::filesystem::create_directories(runtime.toStdString());
-        std::filesystem::permissions(runtime.toStdString(), std::filesystem::perms::owner_all);
-        qputenv("XDG_RUNTIME_DIR", runtime);
-    }
-    QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
+    if (!ms::test::prepareGuiTest("render"))
+        return ms::test::kNoDisplay;
     QApplication app(argc, argv);
     TestRender test;
     QTEST_SET_MAIN_SOURCE_PATH

@@ -4,6 +4,7 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "render/skeleton_geometry.h"
+#include "gui/gui_test_main.h"
 #include "test_utils.h"
 #include "widgets/clip_loader.h"
 #include "widgets/main_window.h"
@@ -273,20 +274,8 @@ void TestStudio::cleanupTestCase() { m_window.reset(); }
 
 int main(int argc, char** argv)
 {
-    if (!qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsEmpty("DISPLAY")) {
-        std::fprintf(stderr, "tst_studio: needs an X display; run under xvfb-run -a -s \"-screen 0 1920x1080x24\"\n");
-        return 77; // ctest reports it as skipped
-    }
-    // Keep recent files and the runtime dir out of the user's home.
-    const QByteArray home = QByteArray::fromStdString((ms::test::outputDir("studio") / "home").string());
-    qputenv("XDG_CONFIG_HOME", home + "/config");
-    if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) {
-        const QByteArray runtime = home + "/runtime";
-        std::filesystem::create_directories(runtime.toStdString());
-        std::filesystem::permissions(runtime.toStdString(), std::filesystem::perms::owner_all);
-        qputenv("XDG_RUNTIME_DIR", runtime);
-    }
-    QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
+    if (!ms::test::prepareGuiTest("studio"))
+        return ms::test::kNoDisplay;
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("MotionStyleTest"));
     QApplication::setApplicationName(QStringLiteral("tst_studio"));

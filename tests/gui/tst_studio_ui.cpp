@@ -2,6 +2,7 @@
 // Run with: xvfb-run -a -s "-screen 0 1920x1080x24" ctest -R tst_studio_ui
 
 #include "render/scene_view.h"
+#include "gui/gui_test_main.h"
 #include "test_utils.h"
 #include "widgets/main_window.h"
 #include "widgets/message_bar.h"
@@ -382,20 +383,8 @@ void TestStudioUi::cleanupTestCase()
 
 int main(int argc, char** argv)
 {
-    if (!qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsEmpty("DISPLAY")) {
-        std::fprintf(
-            stderr, "tst_studio_ui: needs an X display; run under xvfb-run -a -s \"-screen 0 1920x1080x24\"\n");
-        return 77;
-    }
-    const QByteArray home = QByteArray::fromStdString((ms::test::outputDir("studio_ui") / "home").string());
-    qputenv("XDG_CONFIG_HOME", home + "/config");
-    if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) {
-        const QByteArray runtime = home + "/runtime";
-        std::filesystem::create_directories(runtime.toStdString());
-        std::filesystem::permissions(runtime.toStdString(), std::filesystem::perms::owner_all);
-        qputenv("XDG_RUNTIME_DIR", runtime);
-    }
-    QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
+    if (!ms::test::prepareGuiTest("studio_ui"))
+        return ms::test::kNoDisplay;
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("MotionStyleTest"));
     QApplication::setApplicationName(QStringLiteral("tst_studio_ui"));
