@@ -37,6 +37,10 @@ private:
     std::string m_error;
 };
 
+// The data folders of train/evaluate: every --data value, then the positionals after the first
+// (so "--data a b c" takes all three).
+std::vector<std::string> dataFolders(const Arguments& args);
+
 // Parses a positive finite number; false on anything else.
 bool parsePositive(const std::string& text, double& out);
 

@@ -80,10 +80,8 @@ int runEvaluate(const std::vector<std::string>& argv)
     if (!args.has("--model"))
         return fail("evaluate needs --model MODEL", kUsage);
     std::vector<std::filesystem::path> inputs;
-    for (const std::string& dir : args.values("--data"))
+    for (const std::string& dir : dataFolders(args))
         inputs.emplace_back(dir);
-    for (std::size_t i = 1; i < args.positionals().size(); ++i)
-        inputs.emplace_back(args.positionals()[i]);
     if (inputs.empty())
         return fail("evaluate needs --data DIR", kUsage);
     const std::string split = args.value("--split", "auto");

@@ -89,10 +89,8 @@ int runTrain(const std::vector<std::string>& argv)
 
     // --data may be repeated and may be followed by more folders (the extra positionals).
     std::vector<std::filesystem::path> inputs;
-    for (const std::string& dir : args.values("--data"))
+    for (const std::string& dir : dataFolders(args))
         inputs.emplace_back(dir);
-    for (std::size_t i = 1; i < args.positionals().size(); ++i)
-        inputs.emplace_back(args.positionals()[i]);
     if (inputs.empty())
         return fail("train needs --data DIR", kUsage);
     if (!args.has("--out"))

@@ -107,6 +107,15 @@ std::vector<std::string> Arguments::values(const std::string& flag) const
     return out;
 }
 
+std::vector<std::string> dataFolders(const Arguments& args)
+{
+    std::vector<std::string> out = args.values("--data");
+    const auto& positionals = args.positionals();
+    if (positionals.size() > 1)
+        out.insert(out.end(), positionals.begin() + 1, positionals.end());
+    return out;
+}
+
 bool parsePositive(const std::string& text, double& out)
 {
     const char* end = text.data() + text.size();

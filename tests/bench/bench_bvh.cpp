@@ -19,6 +19,7 @@
 // names above (for profiling one of them, e.g. under callgrind). Exit status: 0, 2 when our reader
 // failed on a file, 64 on a usage error.
 
+#include "app/json_writer.h"
 #include "io/bvh.h"
 #include "io/file_io.h"
 
@@ -88,28 +89,7 @@ bool hasBvhExtension(const fs::path& p)
     return ext == ".bvh";
 }
 
-std::string jsonString(std::string_view s)
-{
-    std::string out = "\"";
-    for (char c : s) {
-        switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\r': out += "\\r"; break;
-        case '\t': out += "\\t"; break;
-        default:
-            if (static_cast<unsigned char>(c) < 0x20) {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", unsigned(static_cast<unsigned char>(c)));
-                out += buf;
-            } else {
-                out += c;
-            }
-        }
-    }
-    return out + "\"";
-}
+std::string jsonString(std::string_view s) { return ms::cli::jsonEscape(s); }
 
 std::string fmt(const char* format, double v)
 {
