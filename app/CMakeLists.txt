@@ -1,6 +1,15 @@
-add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp json_writer.cpp
-  cli_train.cpp cli_evaluate.cpp)
-target_link_libraries(motionstyle PRIVATE ms_io ms_model ms_warnings)
+# The command line: motionstyle (clip commands, no LibTorch) and motionstyle-model (the model
+# commands, which motionstyle starts in its place), sharing the argument scanner and JSON writer.
+add_library(ms_cli STATIC cli_common.cpp json_writer.cpp)
+target_link_libraries(ms_cli PRIVATE ms_warnings)
+
+add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp)
+target_link_libraries(motionstyle PRIVATE ms_cli ms_io ms_warnings)
+
+add_executable(motionstyle-model motionstyle_model_main.cpp cli_train.cpp cli_evaluate.cpp
+  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_bench.cpp)
+target_link_libraries(motionstyle-model PRIVATE ms_cli ms_io ms_model ms_warnings)
+add_dependencies(motionstyle motionstyle-model) # building motionstyle gives every command
 
 # The Qt 6 + VTK studio (VTK arrives through ms_render, privately).
 if(MS_BUILD_STUDIO)

@@ -13,6 +13,10 @@ int runInfo(const std::vector<std::string>& args);
 int runConvert(const std::vector<std::string>& args);
 int runTrain(const std::vector<std::string>& args);
 int runEvaluate(const std::vector<std::string>& args);
+int runEvaluateStylizer(const std::vector<std::string>& args); // argv[0] == "stylizer"
+int runStylize(const std::vector<std::string>& args);
+int runStyles(const std::vector<std::string>& args);
+int runBench(const std::vector<std::string>& args);
 
 // Prints "motionstyle: error: <message>" on stderr and returns `code`.
 int fail(const std::string& message, int code = kFailed);

@@ -1,10 +1,13 @@
-// motionstyle evaluate ae --model MODEL --data DIR... [--gmr GMR] [--split S] [--window N] [--json]
+// motionstyle evaluate [ae] [--model MODEL] --data DIR... [--gmr GMR] [--clips LIST] [--split S] [--json]
 
 #include "cli.h"
 #include "json_writer.h"
 
 #include "model/dataset.h"
 #include "model/motion_model.h"
+#include "model/stylizer.h"
+
+#include "io/file_io.h"
 
 #include <chrono>
 #include <cmath>
@@ -19,9 +22,12 @@ namespace ms::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: motionstyle evaluate ae --model MODEL --data DIR... [--gmr GMR] [--split S] [--window N] [--json]\n"
+    "usage: motionstyle evaluate [ae] [--model MODEL] --data DIR... [--gmr GMR] [--clips LIST] [--split S]\n"
+    "                            [--window N] [--json]\n"
+    "       motionstyle evaluate stylizer --help\n"
     "\n"
-    "Measures a trained autoencoder (AE or VAE model file) and the global motion regressor on clips.\n"
+    "Measures a trained autoencoder (AE or VAE model file; default: the shipped ae.msm) and the global\n"
+    "motion regressor on clips.\n"
     "\n"
     "  MPJPE (mm): every clip is encoded and decoded whole (any length; padded inside, trimmed back).\n"
     "    Joint positions are the decoded root-relative positions (ric): each joint relative to the\n"
@@ -31,9 +37,11 @@ constexpr const char* kHelp =
     "    integrated with the true heading over non-overlapping windows of N frames (default 64) that\n"
     "    start at the true root position; mean XZ distance over the window's frames and all windows.\n"
     "\n"
-    "  --model MODEL  an ae/vae model file (.msm)\n"
+    "  --model MODEL  an ae/vae model file (.msm; default: the shipped autoencoder)\n"
     "  --gmr GMR      the regressor (default: gmr.msm next to MODEL, when present)\n"
     "  --data DIR     folders or manifests; repeat it or list several after it\n"
+    "  --clips LIST   only the clips a split file (name,split,... as train writes it) lists, each in\n"
+    "                 the split the file gives it: results that more data in the folders never change\n"
     "  --split S      test, val, train or all; default: test for the model's training sources\n"
     "                 (its split rule), all clips for other sources (unseen data)\n"
     "  --window N     root-error window in frames (default 64)\n"
@@ -68,19 +76,25 @@ bool parseInt(const std::string& s, int& out)
 
 int runEvaluate(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--json", "--per-content"}, {"--model", "--gmr", "--data", "--split", "--window", "--cache", "--threads"});
+    if (!argv.empty() && argv[0] == "stylizer")
+        return runEvaluateStylizer(argv);
+    const Arguments args(argv, {"--help", "--json", "--per-content"}, {"--model", "--gmr", "--data", "--split", "--window", "--cache", "--threads", "--clips"});
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
     }
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle evaluate --help')", kUsage);
-    if (args.positionals().empty() || args.positionals()[0] != "ae")
-        return fail("evaluate needs 'ae' (see 'motionstyle evaluate --help')", kUsage);
-    if (!args.has("--model"))
-        return fail("evaluate needs --model MODEL", kUsage);
+    // "ae" is optional (the model file says what it is); the other positionals follow --data.
+    std::vector<std::string> positionals = args.positionals();
+    if (!positionals.empty() && (positionals[0] == "ae" || positionals[0] == "vae"))
+        positionals.erase(positionals.begin());
+    else if (!positionals.empty() && !args.has("--data"))
+        return fail("evaluate knows 'ae', not '" + positionals[0] + "' (see 'motionstyle evaluate --help')", kUsage);
     std::vector<std::filesystem::path> inputs;
-    for (const std::string& dir : dataFolders(args))
+    for (const std::string& dir : args.values("--data"))
+        inputs.emplace_back(dir);
+    for (const std::string& dir : positionals)
         inputs.emplace_back(dir);
     if (inputs.empty())
         return fail("evaluate needs --data DIR", kUsage);
@@ -94,7 +108,8 @@ int runEvaluate(const std::vector<std::string>& argv)
         return fail("--threads needs a positive integer", kUsage);
     const bool json = args.has("--json");
 
-    const std::filesystem::path modelPath = args.value("--model");
+    const std::filesystem::path modelPath = args.has("--model") ? std::filesystem::path(args.value("--model"))
+                                                                : model::modelDirectory() / model::kAutoencoderFile;
     Result<model::MotionModel> ae = model::MotionModel::load(modelPath, threads);
     if (!ae)
         return fail(toDisplayString(ae.error()));
@@ -118,6 +133,23 @@ int runEvaluate(const std::vector<std::string>& argv)
     Result<model::LoadedDataset> loaded = model::loadDataset(inputs, cache);
     if (!loaded)
         return fail(toDisplayString(loaded.error()));
+    // --clips: name -> split from the list file.
+    std::map<std::string, std::string> listed;
+    if (args.has("--clips")) {
+        Result<std::string> text = io::readFileBytes(args.value("--clips"));
+        if (!text)
+            return fail(toDisplayString(text.error()));
+        std::istringstream in(*text);
+        std::string line;
+        while (std::getline(in, line)) {
+            if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0)
+                continue;
+            const auto a = line.find(','), b = line.find(',', a + 1);
+            if (a == std::string::npos || b == std::string::npos)
+                return fail(args.value("--clips") + ": expected 'name,split,...' lines, not '" + line + "'");
+            listed[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
+        }
+    }
     std::set<std::string> trainedOn;
     {
         std::stringstream ss(ae->file().get("train.sources"));
@@ -131,10 +163,17 @@ int runEvaluate(const std::vector<std::string>& argv)
     using L = model::FeatureLayout;
     for (const model::FeatureClip& f : loaded->features) {
         const model::ClipEntry& e = *f.entry;
+        std::string entrySplit = model::toString(e.split);
+        if (!listed.empty()) {
+            const auto it = listed.find(e.name);
+            if (it == listed.end())
+                continue;
+            entrySplit = it->second;
+        }
         std::string want = split;
         if (want == "auto")
             want = trainedOn.count(e.source) ? "test" : "all";
-        if (want != "all" && want != model::toString(e.split))
+        if (want != "all" && want != entrySplit)
             continue;
         const bool perContent = args.has("--per-content");
         SetResult& r = results[e.source + "/" + want + (perContent ? "/" + e.content : std::string())];
@@ -186,10 +225,17 @@ int runEvaluate(const std::vector<std::string>& argv)
     if (json) {
         JsonWriter w;
         w.beginObject();
-        w.key("model").value(modelPath.string());
+        // Paths relative to the model's folder, so that the output can be kept beside the models.
+        const std::filesystem::path base = std::filesystem::absolute(modelPath).parent_path();
+        auto relative = [&](const std::filesystem::path& p) {
+            return p.empty() ? std::string() : std::filesystem::absolute(p).lexically_relative(base).string();
+        };
+        w.key("model").value(relative(modelPath));
         w.key("kind").value(model::toString(ae->kind()));
         w.key("modelSteps").value(ae->file().getInt("train.steps"));
-        w.key("gmr").value(gmrPath.string());
+        w.key("gmr").value(relative(gmrPath));
+        if (args.has("--clips"))
+            w.key("clips").value(relative(args.value("--clips")));
         w.key("gmrSteps").value(gmr ? gmr->file().getInt("train.steps") : 0);
         w.key("rootWindow").value(window);
         w.key("mpjpeAlignment").value("root-relative heading-frame positions (ric), per frame");

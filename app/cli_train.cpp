@@ -1,9 +1,10 @@
-// motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] ...
+// motionstyle train ae|gmr|stylizer --data DIR... --out MODEL [--steps N] [--resume] [--vae] ...
 
 #include "cli.h"
 
 #include "model/dataset.h"
 #include "model/motion_model.h"
+#include "model/stylizer.h"
 
 #include <atomic>
 #include <csignal>
@@ -19,23 +20,29 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] [options]\n"
+    "       motionstyle train stylizer --ae MODEL --data DIR... [--unsupervised] --out MODEL [--steps N]\n"
+    "                                  [--resume] [--bf16] [options]\n"
     "\n"
-    "Trains the motion autoencoder (ae; --vae for the VAE variant) or the global motion regressor (gmr)\n"
-    "on folders of BVH clips (Bandai-Namco layout with JSON labels, a CSV/JSON manifest, or plain\n"
+    "Trains the motion autoencoder (ae; --vae for the VAE variant), the global motion regressor (gmr)\n"
+    "or the latent stylizer (stylizer: on the codes of the frozen autoencoder given by --ae; supervised\n"
+    "by the clips' style labels unless --unsupervised) on folders of BVH clips (Bandai-Namco layout with JSON labels, a CSV/JSON manifest, or plain\n"
     "folders). Features are cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
     "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
     "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
     "\n"
     "  --data DIR          a folder or manifest; repeat it or list several after it\n"
     "  --out MODEL         the model file to write (.msm)\n"
-    "  --steps N           total optimisation steps (default 20000)\n"
+    "  --steps N           total optimisation steps (default 20000; stylizer 6000)\n"
     "  --resume            continue from MODEL.last.msm / MODEL.opt.pt\n"
     "  --vae               train the VAE variant (with ae)\n"
+    "  --ae MODEL          the frozen autoencoder the stylizer works on (with stylizer)\n"
+    "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
+    "  --window N          the stylizer's training window in frames, a multiple of 8 (default 64)\n"
     "  --batch N           batch size (default 16)\n"
     "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
     "  --windows A,B       training window lengths in frames, multiples of 4 (default 64,32)\n"
-    "  --validate-every N  validation interval in steps (default 500)\n"
-    "  --log-every N       progress line interval in steps (default 50)\n"
+    "  --validate-every N  validation interval in steps (default 500; stylizer 250)\n"
+    "  --log-every N       progress line interval in steps (default 50; stylizer 25)\n"
     "  --seed N            random seed (default 1)\n"
     "  --threads N         torch threads (default 2)\n"
     "  --latent N, --hidden1 N, --hidden2 N   network sizes (default 512, 384, 512: the paper's)\n"
@@ -69,10 +76,10 @@ std::string timestamp()
 
 int runTrain(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half"},
+    const Arguments args(argv, {"--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised"},
                          {"--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every",
                           "--log-every", "--seed", "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes",
-                          "--cache"});
+                          "--cache", "--ae", "--window"});
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -80,12 +87,17 @@ int runTrain(const std::vector<std::string>& argv)
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle train --help')", kUsage);
     if (args.positionals().empty())
-        return fail("train needs 'ae' or 'gmr' (see 'motionstyle train --help')", kUsage);
+        return fail("train needs 'ae', 'gmr' or 'stylizer' (see 'motionstyle train --help')", kUsage);
     const std::string what = args.positionals()[0];
-    if (what != "ae" && what != "gmr")
-        return fail("train knows 'ae' and 'gmr', not '" + what + "'", kUsage);
-    if (what == "gmr" && args.has("--vae"))
+    if (what != "ae" && what != "gmr" && what != "stylizer")
+        return fail("train knows 'ae', 'gmr' and 'stylizer', not '" + what + "'", kUsage);
+    if (what != "ae" && args.has("--vae"))
         return fail("--vae applies to 'train ae' only", kUsage);
+    const bool stylizer = what == "stylizer";
+    if (stylizer && !args.has("--ae"))
+        return fail("train stylizer needs --ae MODEL (the autoencoder it works on)", kUsage);
+    if (!stylizer && (args.has("--ae") || args.has("--unsupervised") || args.has("--window")))
+        return fail("--ae, --unsupervised and --window apply to 'train stylizer' only", kUsage);
 
     // --data may be repeated and may be followed by more folders (the extra positionals).
     std::vector<std::filesystem::path> inputs;
@@ -112,10 +124,39 @@ int runTrain(const std::vector<std::string>& argv)
         if (args.has(f.name) && !parseInt(args.value(f.name), *f.target))
             return fail(std::string(f.name) + " needs a positive integer, not '" + args.value(f.name) + "'", kUsage);
     o.seed = static_cast<unsigned long long>(seed);
+    model::StylizerTrainOptions so;
+    so.supervised = !args.has("--unsupervised");
+    so.autoencoder = args.value("--ae");
+    so.out = o.out;
+    so.resume = o.resume;
+    so.bf16 = o.bf16;
+    so.storeHalf = o.storeHalf;
+    so.seed = o.seed;
+    so.threads = o.threads;
+    if (args.has("--steps"))
+        so.steps = o.steps;
+    if (args.has("--batch"))
+        so.batch = o.batch;
+    if (args.has("--validate-every"))
+        so.validateEvery = o.validateEvery;
+    if (args.has("--log-every"))
+        so.logEvery = o.logEvery;
+    if (args.has("--latent") || args.has("--hidden1") || args.has("--hidden2")) {
+        // Small stylizers for tests: every width scales with --hidden1 (the latent comes from the AE).
+        const int h = o.sizes.hidden1;
+        so.sizes = {0, h, h, h, h, h, h, h, h};
+    }
+    if (args.has("--window") && (!parseInt(args.value("--window"), so.window) || so.window % 8 != 0 || so.window < 16))
+        return fail("--window needs a multiple of 8, at least 16", kUsage);
+    if (stylizer && (so.batch % 2 != 0))
+        return fail("--batch must be even for the stylizer (items are swapped in pairs)", kUsage);
     if (args.has("--lr") && !parsePositive(args.value("--lr"), o.learningRate))
         return fail("--lr needs a positive number", kUsage);
     if (args.has("--max-minutes") && !parsePositive(args.value("--max-minutes"), o.maxMinutes))
         return fail("--max-minutes needs a positive number", kUsage);
+    if (o.learningRate > 0)
+        so.learningRate = o.learningRate;
+    so.maxMinutes = o.maxMinutes;
     if (args.has("--windows")) {
         o.windows.clear();
         std::string s = args.value("--windows");
@@ -150,7 +191,7 @@ int runTrain(const std::vector<std::string>& argv)
     if (ds.features.empty())
         return fail("no usable clips in the data folders");
 
-    const int minWindow = *std::min_element(o.windows.begin(), o.windows.end());
+    const int minWindow = stylizer ? so.window : *std::min_element(o.windows.begin(), o.windows.end());
     model::TrainingSet set;
     std::map<std::string, int> perSplit;
     std::set<std::string> sources, contents, styles;
@@ -195,6 +236,21 @@ int runTrain(const std::vector<std::string>& argv)
     if (Status st = model::writeSplitFile(ds.entries, set.splitFile); !st)
         return fail(toDisplayString(st.error()));
     log("split written to " + set.splitFile);
+
+    if (stylizer) {
+        so.stop = &g_stop;
+        std::signal(SIGINT, onSignal);
+        std::signal(SIGTERM, onSignal);
+        Result<model::StylizerTrainReport> r = model::trainStylizer(set, so, log);
+        if (!r)
+            return fail(toDisplayString(r.error()));
+        std::snprintf(buf, sizeof buf,
+                      "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s",
+                      r->steps, r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0,
+                      so.out.c_str());
+        log(buf);
+        return kOk;
+    }
 
     std::vector<const model::FeatureClip*> statClips;
     for (const model::FeatureClip& f : set.train)

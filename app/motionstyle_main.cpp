@@ -1,12 +1,17 @@
 // motionstyle: the command line for scripts and pipelines.
+//
+// The clip commands (info, convert) run here and never load LibTorch, whose start-up alone costs
+// about 0.7 s. The model commands run in the companion program motionstyle-model (same arguments),
+// which this program starts in its place.
 
 #include "cli.h"
 
-#include <charconv>
-#include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace ms::cli {
@@ -16,14 +21,17 @@ namespace {
 struct Command {
     const char* name;
     const char* summary;
-    int (*run)(const std::vector<std::string>&);
+    int (*run)(const std::vector<std::string>&); // nullptr: a model command (motionstyle-model)
 };
 
 constexpr Command kCommands[] = {
     {"info", "describe a clip: skeleton, channels, frames, fps, height, unit", runInfo},
     {"convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert},
-    {"train", "train the motion autoencoder (AE/VAE) or the global motion regressor", runTrain},
-    {"evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", runEvaluate},
+    {"stylize", "restyle a clip from a reference clip, a style label or the style prior", nullptr},
+    {"styles", "list the style labels of the shipped stylizer", nullptr},
+    {"train", "train the autoencoder (AE/VAE), the global motion regressor or the stylizer", nullptr},
+    {"evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", nullptr},
+    {"bench", "time the stylizer pipeline and report its peak memory", nullptr},
 };
 
 void printUsage(std::FILE* out)
@@ -34,94 +42,18 @@ void printUsage(std::FILE* out)
     std::fprintf(out, "\n'motionstyle COMMAND --help' describes one command.\n");
 }
 
+// motionstyle-model beside this program (build tree) or in ../lib/motionstyle (installed).
+std::filesystem::path modelProgram()
+{
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+    for (const std::filesystem::path& p : {dir / "motionstyle-model", dir / ".." / "lib" / "motionstyle" / "motionstyle-model"})
+        if (::access(p.c_str(), X_OK) == 0)
+            return p;
+    return {};
+}
+
 } // namespace
-
-int fail(const std::string& message, int code)
-{
-    std::fprintf(stderr, "motionstyle: error: %s\n", message.c_str());
-    return code;
-}
-
-Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
-                     const std::vector<std::string>& valued)
-{
-    auto contains = [](const std::vector<std::string>& list, const std::string& s) {
-        for (const std::string& x : list)
-            if (x == s)
-                return true;
-        return false;
-    };
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
-            std::string name = a, inlineValue;
-            bool hasInline = false;
-            if (const auto eq = a.find('='); eq != std::string::npos) {
-                name = a.substr(0, eq);
-                inlineValue = a.substr(eq + 1);
-                hasInline = true;
-            }
-            if (contains(valued, name)) {
-                if (!hasInline) {
-                    if (i + 1 >= args.size()) {
-                        m_error = name + " needs a value";
-                        return;
-                    }
-                    inlineValue = args[++i];
-                }
-                m_flags.emplace_back(name, inlineValue);
-            } else if (contains(switches, name) && !hasInline) {
-                m_flags.emplace_back(name, "");
-            } else {
-                m_error = "unknown option '" + a + "'";
-                return;
-            }
-        } else {
-            m_positionals.push_back(a);
-        }
-    }
-}
-
-bool Arguments::has(const std::string& flag) const
-{
-    for (const auto& [name, v] : m_flags)
-        if (name == flag)
-            return true;
-    return false;
-}
-
-std::string Arguments::value(const std::string& flag, const std::string& fallback) const
-{
-    for (const auto& [name, v] : m_flags)
-        if (name == flag)
-            return v;
-    return fallback;
-}
-
-std::vector<std::string> Arguments::values(const std::string& flag) const
-{
-    std::vector<std::string> out;
-    for (const auto& [name, v] : m_flags)
-        if (name == flag)
-            out.push_back(v);
-    return out;
-}
-
-std::vector<std::string> dataFolders(const Arguments& args)
-{
-    std::vector<std::string> out = args.values("--data");
-    const auto& positionals = args.positionals();
-    if (positionals.size() > 1)
-        out.insert(out.end(), positionals.begin() + 1, positionals.end());
-    return out;
-}
-
-bool parsePositive(const std::string& text, double& out)
-{
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, out);
-    return ec == std::errc() && ptr == end && std::isfinite(out) && out > 0;
-}
 
 } // namespace ms::cli
 
@@ -142,8 +74,18 @@ int main(int argc, char** argv)
         return kOk;
     }
     const std::vector<std::string> args(argv + 2, argv + argc);
-    for (const Command& c : kCommands)
-        if (name == c.name)
+    for (const Command& c : kCommands) {
+        if (name != c.name)
+            continue;
+        if (c.run)
             return c.run(args);
+        const std::filesystem::path program = modelProgram();
+        if (program.empty())
+            return fail("'" + name + "' needs motionstyle-model, which is not installed beside motionstyle");
+        std::fflush(stdout);
+        argv[0] = const_cast<char*>("motionstyle");
+        ::execv(program.c_str(), argv);
+        return fail("cannot start " + program.string() + ": " + std::strerror(errno));
+    }
     return fail("unknown command '" + name + "' (see 'motionstyle --help')", kUsage);
 }

@@ -8,8 +8,16 @@ add_library(ms_model STATIC
   model_file.cpp
   networks.cpp
   trainer.cpp
+  stylizer_networks.cpp
+  stylizer_trainer.cpp
+  stylizer.cpp
+  foot_cleanup.cpp
+  synthetic_clip.cpp
 )
 target_link_libraries(ms_model PUBLIC ms_io PRIVATE ms_warnings ${TORCH_LIBRARIES})
 # Only the torch translation units pay for the torch flags; the Eigen-only files stay light.
 separate_arguments(ms_torch_flags UNIX_COMMAND "${TORCH_CXX_FLAGS}")
 target_compile_options(ms_model PRIVATE ${ms_torch_flags})
+# A build-tree run finds the shipped models in the source tree (model/stylizer.cpp, modelDirectory()).
+set_source_files_properties(stylizer.cpp PROPERTIES
+  COMPILE_DEFINITIONS "MS_SOURCE_MODELS_DIR=\"${PROJECT_SOURCE_DIR}/resources/models\"")

@@ -222,6 +222,32 @@ std::string sourceNameOf(const fs::path& input)
     return p.filename().string();
 }
 
+// The labels of e.file from the JSON file beside it ({"content": i, "style": j}: indices into the
+// cfg names, or names), when there is one.
+Status readLabels(const std::vector<std::string>& contents, const std::vector<std::string>& styles, ClipEntry& e)
+{
+    fs::path label = e.file;
+    label.replace_extension(".json");
+    if (!fs::exists(label))
+        return Ok{};
+    Result<std::string> text = io::readFileBytes(label);
+    JsonValue v;
+    if (!text || !JsonParser(*text).parse(v) || v.type != JsonValue::Type::Object)
+        return makeError(Error::Kind::Parse, "the label file is not a JSON object", label);
+    auto name = [&](const char* key, const std::vector<std::string>& names) -> std::string {
+        const JsonValue* x = v.find(key);
+        if (!x)
+            return {};
+        if (x->type == JsonValue::Type::String)
+            return x->text;
+        const int i = int(x->number);
+        return (i >= 0 && i < int(names.size())) ? names[std::size_t(i)] : std::to_string(i);
+    };
+    e.content = name("content", contents);
+    e.style = name("style", styles);
+    return Ok{};
+}
+
 Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
 {
     const fs::path cfg = findCfg(dir);
@@ -245,25 +271,8 @@ Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
         e.file = it->path();
         e.name = it->path().stem().string();
         e.source = source;
-        fs::path label = it->path();
-        label.replace_extension(".json");
-        if (fs::exists(label)) {
-            Result<std::string> text = io::readFileBytes(label);
-            JsonValue v;
-            if (!text || !JsonParser(*text).parse(v) || v.type != JsonValue::Type::Object)
-                return makeError(Error::Kind::Parse, "the label file is not a JSON object", label);
-            auto name = [&](const char* key, const std::vector<std::string>& names) -> std::string {
-                const JsonValue* x = v.find(key);
-                if (!x)
-                    return {};
-                if (x->type == JsonValue::Type::String)
-                    return x->text;
-                const int i = int(x->number);
-                return (i >= 0 && i < int(names.size())) ? names[std::size_t(i)] : std::to_string(i);
-            };
-            e.content = name("content", contents);
-            e.style = name("style", styles);
-        }
+        if (Status st = readLabels(contents, styles, e); !st)
+            return st;
         out.push_back(std::move(e));
     }
     return Ok{};
@@ -350,6 +359,21 @@ Split splitOfName(const std::string& stem)
 {
     const std::uint64_t bucket = fnv1a(stem) % 100;
     return bucket < 80 ? Split::Train : bucket < 90 ? Split::Val : Split::Test;
+}
+
+Result<ClipEntry> describeClip(const fs::path& file)
+{
+    ClipEntry e;
+    e.file = file;
+    e.name = file.stem().string();
+    e.split = splitOfName(e.name);
+    const fs::path cfg = findCfg(fs::absolute(file).parent_path());
+    e.source = cfg.empty() ? std::string() : sourceNameOf(cfg.parent_path());
+    const std::vector<std::string> contents = cfg.empty() ? std::vector<std::string>{} : readLabelNames(cfg / "content_label.txt");
+    const std::vector<std::string> styles = cfg.empty() ? std::vector<std::string>{} : readLabelNames(cfg / "style_label.txt");
+    if (Status st = readLabels(contents, styles, e); !st)
+        return st.error();
+    return e;
 }
 
 Result<std::vector<ClipEntry>> scanInputs(const std::vector<fs::path>& inputs)

@@ -39,6 +39,9 @@ struct ClipEntry {
 // All clips of the inputs, sorted by name (then path). Errors name the unreadable input.
 Result<std::vector<ClipEntry>> scanInputs(const std::vector<std::filesystem::path>& inputs);
 
+// One clip file with the labels of its Bandai-Namco JSON file and cfg folder, when it has them.
+Result<ClipEntry> describeClip(const std::filesystem::path& file);
+
 // Writes "name,split,source,content,style,file" lines, one per clip, for review.
 Status writeSplitFile(const std::vector<ClipEntry>& clips, const std::filesystem::path& file);
 

@@ -23,15 +23,13 @@ int paddedLength(int frames) { return std::max(8, (frames + 3) / 4 * 4); }
 
 namespace detail {
 
-namespace {
 torch::Tensor lrelu(const torch::Tensor& x) { return F::leaky_relu(x, F::LeakyReLUFuncOptions().negative_slope(0.2)); }
 torch::Tensor reflect1(const torch::Tensor& x) { return F::pad(x, F::PadFuncOptions({1, 1}).mode(torch::kReflect)); }
 torch::Tensor up2(const torch::Tensor& x) { return x.repeat_interleave(2, /*dim=*/2); } // nearest x2
-torch::nn::Conv1d conv(int in, int out, int k, int stride = 1, int pad = 0, bool bias = true)
+torch::nn::Conv1d conv(int in, int out, int k, int stride, int pad, bool bias)
 {
     return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, k).stride(stride).padding(pad).bias(bias));
 }
-} // namespace
 
 NetKind kindFromString(const std::string& s, bool* ok)
 {

@@ -62,6 +62,12 @@ struct Networks {
 };
 
 void xavierInit(torch::nn::Module& m);
+// Layer pieces shared by every network of the project: LeakyReLU(0.2), reflection padding of one
+// frame on each side, nearest-neighbour upsampling x2 in time, a Conv1d.
+torch::Tensor lrelu(const torch::Tensor& x);
+torch::Tensor reflect1(const torch::Tensor& x);
+torch::Tensor up2(const torch::Tensor& x);
+torch::nn::Conv1d conv(int in, int out, int k, int stride = 1, int pad = 0, bool bias = true);
 // (B, C, T) -> replicate-padded to paddedLength(T).
 torch::Tensor padTime(const torch::Tensor& x);
 // (B, 260, T) normalised features -> network inputs.
@@ -73,5 +79,18 @@ void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf);
 Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file);
 
 NetKind kindFromString(const std::string& s, bool* ok);
+
+// bfloat16 autocast on the CPU for the scope's lifetime (a no-op when `on` is false).
+class AutocastScope {
+public:
+    explicit AutocastScope(bool on);
+    ~AutocastScope();
+    AutocastScope(const AutocastScope&) = delete;
+    AutocastScope& operator=(const AutocastScope&) = delete;
+
+private:
+    bool m_on;
+};
+
 
 } // namespace ms::model::detail

@@ -1,6 +1,7 @@
 // Training loops of the autoencoder (AE / VAE) and the global motion regressor.
 
 #include "model/networks_impl.h"
+#include "model/training_impl.h"
 
 #include <ATen/autocast_mode.h>
 
@@ -21,56 +22,15 @@ struct Pool {
     std::vector<double> cumulative;  // cumulative crop counts (rows - window + 1)
 };
 
-struct NormClip {
-    int rows = 0;
-    std::vector<float> data; // rows x 260, normalised
-};
-
-std::vector<NormClip> normalise(const std::vector<FeatureClip>& clips, const Normalisation& norm)
-{
-    std::vector<NormClip> out;
-    out.reserve(clips.size());
-    for (const FeatureClip& c : clips) {
-        NormClip n;
-        n.rows = c.rows;
-        n.data.resize(c.data.size());
-        for (int t = 0; t < c.rows; ++t)
-            for (int d = 0; d < kFeatureDim; ++d) {
-                const std::size_t i = std::size_t(t) * kFeatureDim + std::size_t(d);
-                n.data[i] = (c.data[i] - norm.mean[std::size_t(d)]) / norm.std[std::size_t(d)];
-            }
-        out.push_back(std::move(n));
-    }
-    return out;
-}
-
-// (B, 260, T) from crops (clip, start).
-torch::Tensor makeBatch(const std::vector<NormClip>& clips, const std::vector<std::pair<int, int>>& crops, int T)
-{
-    torch::Tensor b = torch::empty({std::int64_t(crops.size()), T, kFeatureDim}, torch::kFloat32);
-    float* dst = b.data_ptr<float>();
-    for (std::size_t i = 0; i < crops.size(); ++i) {
-        const NormClip& c = clips[std::size_t(crops[i].first)];
-        std::memcpy(dst + i * std::size_t(T) * kFeatureDim, c.data.data() + std::size_t(crops[i].second) * kFeatureDim,
-                    std::size_t(T) * kFeatureDim * sizeof(float));
-    }
-    return b.transpose(1, 2).contiguous();
-}
-
 struct Losses {
     torch::Tensor total, rec, reg;
 };
-
-torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b) { return torch::smooth_l1_loss(a, b); }
 
 Losses computeLoss(Networks& n, const torch::Tensor& batch, const TrainOptions& o, bool training, bool bf16,
                    std::mt19937_64* rng)
 {
     Losses l;
-    if (bf16) {
-        at::autocast::set_cpu_enabled(true);
-        at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
-    }
+    const AutocastScope autocast(bf16);
     if (n.kind == NetKind::Gmr) {
         torch::Tensor x = gmrInput(batch);
         if (training && rng && std::uniform_real_distribution<double>(0, 1)(*rng) < o.noiseProb) {
@@ -95,32 +55,7 @@ Losses computeLoss(Networks& n, const torch::Tensor& batch, const TrainOptions& 
         }
         l.total = l.rec + l.reg;
     }
-    if (bf16) {
-        at::autocast::set_cpu_enabled(false);
-        at::autocast::clear_cache();
-    }
     return l;
-}
-
-std::string formatDuration(double s)
-{
-    if (!(s >= 0) || s > 1e7)
-        return "?";
-    const int t = int(s + 0.5);
-    char buf[32];
-    if (t >= 3600)
-        std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
-    else
-        std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
-    return buf;
-}
-
-std::string joinInts(const std::vector<int>& v)
-{
-    std::string s;
-    for (std::size_t i = 0; i < v.size(); ++i)
-        s += (i ? "," : "") + std::to_string(v[i]);
-    return s;
 }
 
 } // namespace
@@ -391,5 +326,79 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         return makeError(Error::Kind::Model, std::string("training failed: ") + e.what());
     }
 }
+
+namespace detail {
+
+std::vector<NormClip> normalise(const std::vector<FeatureClip>& clips, const Normalisation& norm)
+{
+    std::vector<NormClip> out;
+    out.reserve(clips.size());
+    for (const FeatureClip& c : clips) {
+        NormClip n;
+        n.rows = c.rows;
+        n.data.resize(c.data.size());
+        for (int t = 0; t < c.rows; ++t)
+            for (int d = 0; d < kFeatureDim; ++d) {
+                const std::size_t i = std::size_t(t) * kFeatureDim + std::size_t(d);
+                n.data[i] = (c.data[i] - norm.mean[std::size_t(d)]) / norm.std[std::size_t(d)];
+            }
+        out.push_back(std::move(n));
+    }
+    return out;
+}
+
+// (B, 260, T) from crops (clip, start).
+torch::Tensor makeBatch(const std::vector<NormClip>& clips, const std::vector<std::pair<int, int>>& crops, int T)
+{
+    torch::Tensor b = torch::empty({std::int64_t(crops.size()), T, kFeatureDim}, torch::kFloat32);
+    float* dst = b.data_ptr<float>();
+    for (std::size_t i = 0; i < crops.size(); ++i) {
+        const NormClip& c = clips[std::size_t(crops[i].first)];
+        std::memcpy(dst + i * std::size_t(T) * kFeatureDim, c.data.data() + std::size_t(crops[i].second) * kFeatureDim,
+                    std::size_t(T) * kFeatureDim * sizeof(float));
+    }
+    return b.transpose(1, 2).contiguous();
+}
+
+torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b) { return torch::smooth_l1_loss(a, b); }
+
+std::string formatDuration(double s)
+{
+    if (!(s >= 0) || s > 1e7)
+        return "?";
+    const int t = int(s + 0.5);
+    char buf[32];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
+    return buf;
+}
+
+std::string joinInts(const std::vector<int>& v)
+{
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        s += (i ? "," : "") + std::to_string(v[i]);
+    return s;
+}
+
+AutocastScope::AutocastScope(bool on) : m_on(on)
+{
+    if (m_on) {
+        at::autocast::set_cpu_enabled(true);
+        at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+    }
+}
+
+AutocastScope::~AutocastScope()
+{
+    if (m_on) {
+        at::autocast::set_cpu_enabled(false);
+        at::autocast::clear_cache();
+    }
+}
+
+} // namespace detail
 
 } // namespace ms::model

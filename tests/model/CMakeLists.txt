@@ -3,16 +3,22 @@ ms_add_qtest(NAME tst_features SOURCES tst_features.cpp LIBS ms_model LABELS uni
 if(MS_HAVE_SHARED_DATA)
   # The same suite's Bandai-Namco case, which reads ../shared/data.
   add_test(NAME tst_features_data COMMAND tst_features recoversBandaiClips)
-  set_tests_properties(tst_features_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1")
+  set_tests_properties(tst_features_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
 ms_add_qtest(NAME tst_networks SOURCES tst_networks.cpp LIBS ms_model LABELS unit)
 # train/evaluate through the motionstyle executable.
-ms_add_qtest(NAME tst_model_cli SOURCES tst_model_cli.cpp LIBS ms_model LABELS unit)
+# Several small trainings run as processes: allow more than Qt Test's 5 minutes per test function on a
+# loaded 2-core machine.
+ms_add_qtest(NAME tst_model_cli SOURCES tst_model_cli.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
 target_compile_definitions(tst_model_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>"
                            MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
 add_dependencies(tst_model_cli motionstyle)
 if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_model_cli_data COMMAND tst_model_cli shippedModelsReproduceTheCard)
   set_tests_properties(tst_model_cli_data PROPERTIES LABELS data TIMEOUT 900
-                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1")
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
+  add_test(NAME tst_stylize_data COMMAND tst_model_cli shippedStylizersOnABandaiWalk)
+  set_tests_properties(tst_stylize_data PROPERTIES LABELS data TIMEOUT 900
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
+ms_add_qtest(NAME tst_stylizer SOURCES tst_stylizer.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)

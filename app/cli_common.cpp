@@ -1,0 +1,99 @@
+// What every motionstyle command shares: the error line and the argument scanner.
+
+#include "cli.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace ms::cli {
+
+int fail(const std::string& message, int code)
+{
+    std::fprintf(stderr, "motionstyle: error: %s\n", message.c_str());
+    return code;
+}
+
+Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
+                     const std::vector<std::string>& valued)
+{
+    auto contains = [](const std::vector<std::string>& list, const std::string& s) {
+        for (const std::string& x : list)
+            if (x == s)
+                return true;
+        return false;
+    };
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+            std::string name = a, inlineValue;
+            bool hasInline = false;
+            if (const auto eq = a.find('='); eq != std::string::npos) {
+                name = a.substr(0, eq);
+                inlineValue = a.substr(eq + 1);
+                hasInline = true;
+            }
+            if (contains(valued, name)) {
+                if (!hasInline) {
+                    if (i + 1 >= args.size()) {
+                        m_error = name + " needs a value";
+                        return;
+                    }
+                    inlineValue = args[++i];
+                }
+                m_flags.emplace_back(name, inlineValue);
+            } else if (contains(switches, name) && !hasInline) {
+                m_flags.emplace_back(name, "");
+            } else {
+                m_error = "unknown option '" + a + "'";
+                return;
+            }
+        } else {
+            m_positionals.push_back(a);
+        }
+    }
+}
+
+bool Arguments::has(const std::string& flag) const
+{
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            return true;
+    return false;
+}
+
+std::string Arguments::value(const std::string& flag, const std::string& fallback) const
+{
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            return v;
+    return fallback;
+}
+
+std::vector<std::string> Arguments::values(const std::string& flag) const
+{
+    std::vector<std::string> out;
+    for (const auto& [name, v] : m_flags)
+        if (name == flag)
+            out.push_back(v);
+    return out;
+}
+
+std::vector<std::string> dataFolders(const Arguments& args)
+{
+    std::vector<std::string> out = args.values("--data");
+    const auto& positionals = args.positionals();
+    if (positionals.size() > 1)
+        out.insert(out.end(), positionals.begin() + 1, positionals.end());
+    return out;
+}
+
+bool parsePositive(const std::string& text, double& out)
+{
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+    return ec == std::errc() && ptr == end && std::isfinite(out) && out > 0;
+}
+
+} // namespace ms::cli

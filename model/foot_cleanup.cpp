@@ -1,0 +1,189 @@
+// Foot-skate clean-up (contact-locked ankles, analytic two-bone IK) and the skating measure.
+
+#include "model/foot_cleanup.h"
+
+#include "io/kinematics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ms::model {
+
+namespace {
+
+constexpr int kMinRun = 3;   // contact runs shorter than this are dropped, gaps shorter are filled
+constexpr int kBlend = 5;    // frames to blend a lock in and out
+constexpr double kContactProbability = 0.5;
+
+// Leg chains in model-skeleton slots: hip (upper leg), knee, ankle, toe.
+constexpr std::array<std::array<int, 4>, 2> kLegs{{{1, 2, 3, 4}, {5, 6, 7, 8}}};
+
+void debounce(std::vector<bool>& on)
+{
+    const int n = int(on.size());
+    auto runs = [&](bool value, auto&& apply) {
+        for (int i = 0; i < n;) {
+            if (on[std::size_t(i)] != value) {
+                ++i;
+                continue;
+            }
+            int j = i;
+            while (j < n && on[std::size_t(j)] == value)
+                ++j;
+            apply(i, j);
+            i = j;
+        }
+    };
+    // Fill short gaps between contacts, then drop short contacts.
+    runs(false, [&](int a, int b) {
+        if (a > 0 && b < n && b - a < kMinRun)
+            std::fill(on.begin() + a, on.begin() + b, true);
+    });
+    runs(true, [&](int a, int b) {
+        if (b - a < kMinRun)
+            std::fill(on.begin() + a, on.begin() + b, false);
+    });
+}
+
+double smoothstep(double s)
+{
+    s = std::clamp(s, 0.0, 1.0);
+    return s * s * (3 - 2 * s);
+}
+
+Eigen::Quaterniond rotationBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to)
+{
+    if (from.norm() < 1e-9 || to.norm() < 1e-9)
+        return Eigen::Quaterniond::Identity();
+    return Eigen::Quaterniond::FromTwoVectors(from, to);
+}
+
+} // namespace
+
+FootContacts plantedFeet(const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted,
+                         const ContactThresholds& thresholds)
+{
+    FootContacts out;
+    out.planted.assign(std::size_t(std::max(0, clip.frameCount)), {false, false});
+    Result<PoseFeatures> f = computeFeatures(clip, thresholds);
+    if (!f || f->frames != clip.frameCount)
+        return out;
+    using L = FeatureLayout;
+    for (int foot = 0; foot < 2; ++foot) {
+        std::vector<bool> on(out.planted.size(), false);
+        for (int t = 0; t < clip.frameCount; ++t) {
+            const int row = std::min(t, int(f->rows.rows()) - 1); // the last frame repeats the last row
+            const bool byPosition = f->rows(row, L::contacts + 2 * foot) > 0.5f;
+            const bool byModel = predicted.empty() || (t < int(predicted.size()) &&
+                                                       predicted[std::size_t(t)][std::size_t(2 * foot)] > kContactProbability);
+            on[std::size_t(t)] = byPosition && byModel;
+        }
+        debounce(on);
+        for (std::size_t t = 0; t < on.size(); ++t)
+            out.planted[t][std::size_t(foot)] = on[t];
+    }
+    return out;
+}
+
+void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
+{
+    const int F = clip.frameCount;
+    if (clip.skeleton.size() < kJoints || int(contacts.planted.size()) != F || F < 2)
+        return;
+    std::vector<io::GlobalPose> poses(static_cast<std::size_t>(F));
+    for (int f = 0; f < F; ++f)
+        io::forwardKinematics(clip, f, poses[std::size_t(f)]);
+
+    for (int foot = 0; foot < 2; ++foot) {
+        const auto [hip, knee, ankle, toe] = kLegs[std::size_t(foot)];
+        (void)toe;
+        // Lock targets and blend weights per frame.
+        std::vector<Eigen::Vector3d> target(static_cast<std::size_t>(F));
+        std::vector<double> weight(std::size_t(F), 0.0);
+        for (int a = 0; a < F;) {
+            if (!contacts.planted[std::size_t(a)][std::size_t(foot)]) {
+                ++a;
+                continue;
+            }
+            int b = a;
+            double meanY = 0;
+            while (b < F && contacts.planted[std::size_t(b)][std::size_t(foot)])
+                meanY += poses[std::size_t(b++)].positions[std::size_t(ankle)].y();
+            meanY /= double(b - a);
+            Eigen::Vector3d lock = poses[std::size_t(a)].positions[std::size_t(ankle)];
+            lock.y() = meanY;
+            for (int t = std::max(0, a - kBlend); t < std::min(F, b + kBlend); ++t) {
+                double w = 1.0;
+                if (t < a)
+                    w = smoothstep(1.0 - double(a - t) / double(kBlend + 1));
+                else if (t >= b)
+                    w = smoothstep(1.0 - double(t - b + 1) / double(kBlend + 1));
+                if (w > weight[std::size_t(t)]) {
+                    weight[std::size_t(t)] = w;
+                    target[std::size_t(t)] = lock;
+                }
+            }
+            a = b;
+        }
+
+        for (int f = 0; f < F; ++f) {
+            const double w = weight[std::size_t(f)];
+            if (w <= 0)
+                continue;
+            io::GlobalPose& g = poses[std::size_t(f)];
+            const Eigen::Vector3d A = g.positions[std::size_t(hip)], B = g.positions[std::size_t(knee)];
+            const Eigen::Vector3d C = g.positions[std::size_t(ankle)];
+            const Eigen::Vector3d T = C + w * (target[std::size_t(f)] - C);
+            const double a = (B - A).norm(), b = (C - B).norm();
+            if (a < 1e-6 || b < 1e-6)
+                continue;
+            const double c = std::clamp((T - A).norm(), std::abs(a - b) + 1e-4, a + b - 1e-4);
+            // Knee: set the inner angle by the law of cosines, about the leg plane's normal.
+            Eigen::Vector3d axis = (A - B).cross(C - B);
+            if (axis.norm() < 1e-6) // straight leg: bend about the hip's own x axis
+                axis = g.rotations[std::size_t(hip)] * Eigen::Vector3d::UnitX();
+            axis.normalize();
+            const double beta0 = std::acos(std::clamp((A - B).normalized().dot((C - B).normalized()), -1.0, 1.0));
+            const double beta1 = std::acos(std::clamp((a * a + b * b - c * c) / (2 * a * b), -1.0, 1.0));
+            const Eigen::Quaterniond kneeTurn(Eigen::AngleAxisd(beta1 - beta0, axis));
+            const Eigen::Vector3d C1 = B + kneeTurn * (C - B);
+            // Hip: swing the whole leg so that the ankle reaches the target.
+            const Eigen::Quaterniond swing = rotationBetween(C1 - A, T - A);
+
+            const int hipParent = clip.skeleton.joints[std::size_t(hip)].parent;
+            const Eigen::Quaterniond parentG =
+                hipParent < 0 ? Eigen::Quaterniond::Identity() : g.rotations[std::size_t(hipParent)];
+            const Eigen::Quaterniond hipG = (swing * g.rotations[std::size_t(hip)]).normalized();
+            const Eigen::Quaterniond kneeG = (swing * kneeTurn * g.rotations[std::size_t(knee)]).normalized();
+            const Eigen::Quaterniond ankleG = g.rotations[std::size_t(ankle)]; // the sole keeps its orientation
+            clip.rotation(f, hip) = (parentG.conjugate() * hipG).normalized();
+            clip.rotation(f, knee) = (hipG.conjugate() * kneeG).normalized();
+            clip.rotation(f, ankle) = (kneeG.conjugate() * ankleG).normalized();
+        }
+    }
+}
+
+Result<double> footSkating(const io::Clip& clip, const ContactThresholds& thresholds)
+{
+    Result<JointTrack> track = modelJointTrack(clip);
+    if (!track)
+        return track.error();
+    Result<PoseFeatures> f = computeFeatures(clip, thresholds);
+    if (!f)
+        return f.error();
+    using L = FeatureLayout;
+    double sum = 0;
+    long long count = 0;
+    for (int t = 0; t < int(f->rows.rows()) && t + 1 < track->frames; ++t)
+        for (int k = 0; k < 4; ++k) {
+            if (f->rows(t, L::contacts + k) < 0.5f)
+                continue;
+            const int j = ModelSkeleton::kFeet[std::size_t(k)];
+            const Eigen::Vector3d d = track->position(t + 1, j) - track->position(t, j);
+            sum += std::hypot(d.x(), d.z()) * kModelFps;
+            ++count;
+        }
+    return count ? sum / double(count) : 0.0;
+}
+
+} // namespace ms::model

@@ -1,0 +1,514 @@
+// Stylizer inference: content and style codes, generation, decoding, global motion, clean-up.
+
+#include "model/foot_cleanup.h"
+#include "model/stylizer_impl.h"
+
+#include "io/kinematics.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <unistd.h>
+
+#ifndef MS_SOURCE_MODELS_DIR
+#define MS_SOURCE_MODELS_DIR ""
+#endif
+
+namespace ms::model {
+
+using namespace detail;
+
+namespace {
+
+namespace F = torch::nn::functional;
+
+// Long clips run through the content encoder and the generator in overlapping windows, so that
+// instance-norm statistics stay close to training's (64-frame windows). Lengths in latent frames
+// (4 feature rows each): clips up to kWholeLatent are taken whole.
+constexpr int kWholeLatent = 48;  // 192 frames
+constexpr int kWindowLatent = 32; // 128 frames
+constexpr int kHopLatent = 24;    // 32 frames of crossfade
+
+double msSince(std::chrono::steady_clock::time_point t)
+{
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// A seeded standard-normal vector, independent of LibTorch's global generator.
+torch::Tensor normalVector(int size, unsigned long long seed)
+{
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    torch::Tensor t = torch::empty({size}, torch::kFloat32);
+    float* p = t.data_ptr<float>();
+    for (int i = 0; i < size; ++i)
+        p[i] = n(rng);
+    return t;
+}
+
+std::filesystem::path executableDir()
+{
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::filesystem::path() : exe.parent_path();
+}
+
+} // namespace
+
+std::filesystem::path modelDirectory()
+{
+    if (const char* env = std::getenv("MOTIONSTYLE_MODELS"); env && *env)
+        return env;
+    const std::filesystem::path installed = executableDir() / ".." / "share" / "motionstyle" / "models";
+    std::error_code ec;
+    if (std::filesystem::exists(installed / kAutoencoderFile, ec))
+        return installed.lexically_normal();
+    return MS_SOURCE_MODELS_DIR;
+}
+
+StyleSource StyleSource::fromReferences(std::vector<io::Clip> clips, std::vector<std::string> labels)
+{
+    StyleSource s;
+    s.kind = Kind::Reference;
+    s.references = std::move(clips);
+    s.referenceLabels = std::move(labels);
+    return s;
+}
+
+StyleSource StyleSource::fromLabel(std::string name)
+{
+    StyleSource s;
+    s.kind = Kind::Label;
+    s.label = std::move(name);
+    return s;
+}
+
+StyleSource StyleSource::prior() { return {}; }
+
+struct Stylizer::Impl {
+    std::unique_ptr<Networks> ae, gmr;
+    std::unique_ptr<StylizerNets> nets;
+    ModelFile file;
+    bool bf16 = false;
+
+    // Content features normalised for the autoencoder, padded, and encoded.
+    struct Prepared {
+        PoseFeatures features;
+        int rows = 0;           // feature rows of the content
+        torch::Tensor z;        // (1, dz, Tz), Tz even
+        double sourceFps = kModelFps;
+        int sourceFrames = 0;
+    };
+
+    torch::Tensor normalisedRows(const PoseFeatures& f, int minRows) const
+    {
+        const int rows = int(f.rows.rows());
+        torch::Tensor x = torch::from_blob(const_cast<float*>(f.rows.data()), {rows, kFeatureDim}, torch::kFloat32);
+        x = ((x - ae->mean) / ae->std).transpose(0, 1).unsqueeze(0).contiguous();
+        // Replicate the last row up to a multiple of 8 rows (the stylizer halves the latent length).
+        const int padded = std::max(minRows, (rows + 7) / 8 * 8);
+        if (padded > rows)
+            x = F::pad(x, F::PadFuncOptions({0, padded - rows}).mode(torch::kReplicate));
+        return x;
+    }
+
+    torch::Tensor encode(const torch::Tensor& x) const
+    {
+        const AutocastScope autocast(bf16);
+        return ae->encoder->forward(aeInput(x), false).z.to(torch::kFloat32);
+    }
+
+    StyleCode styleOf(const torch::Tensor& z, int label) const
+    {
+        const AutocastScope autocast(bf16);
+        torch::Tensor oneHot;
+        if (nets->supervised()) {
+            oneHot = torch::zeros({z.size(0), std::int64_t(nets->labels.size())});
+            oneHot.select(1, label).fill_(1.0f);
+        }
+        return nets->style->forward(z, oneHot);
+    }
+
+    // The generator's output for content latents z (1, dz, Tz) and style vectors w (S, W): (S, dz, Tz).
+    torch::Tensor generate(const torch::Tensor& z, const torch::Tensor& w) const
+    {
+        const AutocastScope autocast(bf16);
+        const std::int64_t S = w.size(0), Tz = z.size(2);
+        if (Tz <= kWholeLatent) {
+            const torch::Tensor c = nets->content->forward(z);
+            return nets->generator->forward(c.expand({S, -1, -1}), w).to(torch::kFloat32);
+        }
+        // Overlapping windows, batched, blended with linear ramps over the overlaps.
+        std::vector<std::int64_t> starts;
+        for (std::int64_t s = 0;; s += kHopLatent) {
+            if (s + kWindowLatent >= Tz) {
+                starts.push_back(Tz - kWindowLatent); // Tz and the window are even: so is the start
+                break;
+            }
+            starts.push_back(s);
+        }
+        std::vector<torch::Tensor> windows;
+        for (std::int64_t s : starts)
+            windows.push_back(z.slice(2, s, s + kWindowLatent));
+        const std::int64_t W = std::int64_t(starts.size());
+        const torch::Tensor c = nets->content->forward(torch::cat(windows, 0));               // (W, C, win/2)
+        const torch::Tensor cs = c.unsqueeze(0).expand({S, -1, -1, -1}).reshape({S * W, c.size(1), c.size(2)});
+        const torch::Tensor ws = w.unsqueeze(1).expand({-1, W, -1}).reshape({S * W, w.size(1)});
+        const torch::Tensor out = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape(
+            {S, W, z.size(1), kWindowLatent});
+        torch::Tensor acc = torch::zeros({S, z.size(1), Tz});
+        torch::Tensor weight = torch::zeros({Tz});
+        const std::int64_t overlap = kWindowLatent - kHopLatent;
+        for (std::int64_t i = 0; i < W; ++i) {
+            torch::Tensor ramp = torch::ones({kWindowLatent});
+            for (std::int64_t k = 0; k < overlap; ++k) {
+                const float r = float(k + 1) / float(overlap + 1);
+                if (i > 0)
+                    ramp[k] = r;
+                if (i + 1 < W)
+                    ramp[kWindowLatent - 1 - k] = std::min(ramp[kWindowLatent - 1 - k].item<float>(), r);
+            }
+            acc.slice(2, starts[std::size_t(i)], starts[std::size_t(i)] + kWindowLatent) += out.select(1, i) * ramp;
+            weight.slice(0, starts[std::size_t(i)], starts[std::size_t(i)] + kWindowLatent) += ramp;
+        }
+        return acc / weight;
+    }
+
+    Result<Prepared> prepare(const io::Clip& clip, int minFrames, const char* what) const
+    {
+        if (clip.frameCount < minFrames)
+            return makeError(Error::Kind::Usage, std::string("a ") + what + " needs at least " +
+                                                     std::to_string(minFrames) + " frames; this one has " +
+                                                     std::to_string(clip.frameCount));
+        Result<PoseFeatures> f = computeFeatures(clip);
+        if (!f) {
+            Error e = f.error();
+            e.message = "the " + std::string(what) + " is not on the model's skeleton (" + e.message +
+                        "); clips on other skeletons need retargeting, which is not supported yet";
+            return e;
+        }
+        Prepared p;
+        p.rows = int(f->rows.rows());
+        if (p.rows < minFrames - 1)
+            return makeError(Error::Kind::Usage, std::string("a ") + what + " needs at least " +
+                                                     std::to_string(minFrames) + " frames at 30 fps");
+        p.sourceFps = clip.fps();
+        p.sourceFrames = clip.frameCount;
+        // The style encoder halves the latent length three times: give it at least 8 latent frames.
+        p.z = encode(normalisedRows(*f, 32));
+        p.features = std::move(*f);
+        return p;
+    }
+
+    int labelIndex(const std::string& name) const
+    {
+        for (std::size_t i = 0; i < nets->labels.size(); ++i)
+            if (nets->labels[i] == name)
+                return int(i);
+        return -1;
+    }
+
+    std::string labelList() const
+    {
+        std::string s;
+        for (std::size_t i = 0; i < nets->labels.size(); ++i)
+            s += (i ? ", " : "") + nets->labels[i];
+        return s;
+    }
+};
+
+Stylizer::Stylizer(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+Stylizer::Stylizer(Stylizer&&) noexcept = default;
+Stylizer& Stylizer::operator=(Stylizer&&) noexcept = default;
+Stylizer::~Stylizer() = default;
+
+Result<Stylizer> Stylizer::load(const std::filesystem::path& stylizerFile, const std::filesystem::path& aeFile,
+                                const std::filesystem::path& gmrFile, int threads)
+{
+    try {
+        if (threads > 0)
+            at::set_num_threads(threads);
+        auto impl = std::make_unique<Impl>();
+        auto read = [](const std::filesystem::path& path, const char* role,
+                       std::unique_ptr<Networks>& out) -> Status {
+            Result<ModelFile> f = loadModelFile(path);
+            if (!f)
+                return f.error();
+            Result<std::unique_ptr<Networks>> n = readNetworks(*f);
+            if (!n) {
+                Error e = n.error();
+                e.file = path;
+                return e;
+            }
+            const bool isGmr = (*n)->kind == NetKind::Gmr;
+            if (isGmr != (std::string(role) == "regressor"))
+                return makeError(Error::Kind::Model, std::string("this is not the ") + role + " model", path);
+            out = std::move(*n);
+            return Ok{};
+        };
+        if (Status st = read(aeFile, "autoencoder", impl->ae); !st)
+            return st.error();
+        if (Status st = read(gmrFile, "regressor", impl->gmr); !st)
+            return st.error();
+        Result<ModelFile> sf = loadModelFile(stylizerFile);
+        if (!sf)
+            return sf.error();
+        Result<std::unique_ptr<StylizerNets>> nets = readStylizer(*sf);
+        if (!nets) {
+            Error e = nets.error();
+            e.file = stylizerFile;
+            return e;
+        }
+        const std::string want = sf->get("stylizer.ae_fingerprint");
+        if (!want.empty() && want != weightsFingerprint(*impl->ae))
+            return makeError(Error::Kind::Model,
+                             "this stylizer was trained on a different autoencoder than " + aeFile.string() +
+                                 " (it names '" + sf->get("stylizer.ae_file") + "')",
+                             stylizerFile);
+        impl->nets = std::move(*nets);
+        impl->file = std::move(*sf);
+        impl->file.tensors.clear();
+        impl->ae->train(false);
+        impl->gmr->train(false);
+        return Stylizer(std::move(impl));
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("cannot build the stylizer: ") + e.what(), stylizerFile);
+    }
+}
+
+Result<Stylizer> Stylizer::loadShipped(bool supervised, int threads, const std::filesystem::path& folder)
+{
+    const std::filesystem::path dir = folder.empty() ? modelDirectory() : folder;
+    return load(dir / (supervised ? kSupervisedStylizerFile : kUnsupervisedStylizerFile), dir / kAutoencoderFile,
+                dir / kRegressorFile, threads);
+}
+
+bool Stylizer::supervised() const { return m_impl->nets->supervised(); }
+const std::vector<std::string>& Stylizer::labels() const { return m_impl->nets->labels; }
+const ModelFile& Stylizer::file() const { return m_impl->file; }
+void Stylizer::setBf16(bool on) { m_impl->bf16 = on; }
+
+long long Stylizer::parameterCount() const
+{
+    return m_impl->nets->parameterCount() + m_impl->ae->parameterCount() + m_impl->gmr->parameterCount();
+}
+
+Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, const StyleSource& style,
+                                                    const StylizeOptions& o, StylizeTimings* timings) const
+{
+    const Impl& im = *m_impl;
+    if (o.samples < 1 || o.samples > 64)
+        return makeError(Error::Kind::Usage, "samples must be 1 to 64");
+    if (!(o.strength >= 0 && o.strength <= 1))
+        return makeError(Error::Kind::Usage, "strength must be between 0 and 1");
+    if (!(o.towardsWeight >= 0 && o.towardsWeight <= 1))
+        return makeError(Error::Kind::Usage, "the interpolation weight must be between 0 and 1");
+    try {
+        c10::InferenceMode guard;
+        StylizeTimings tm;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto t = t0;
+        Result<Impl::Prepared> c = im.prepare(content, kMinContentFrames, "content clip");
+        if (!c)
+            return c.error();
+        tm.encodeMs = msSince(t);
+        t = std::chrono::steady_clock::now();
+
+        const int S = o.samples;
+        const int styleSize = im.nets->sizes.style;
+        const bool supervised = im.nets->supervised();
+        const int labelCount = int(im.nets->labels.size());
+
+        // Style vectors [code ; one-hot] of one source, one row per sample.
+        auto vectorsOf = [&](const StyleSource& src, unsigned long long seed, std::string* name) -> Result<torch::Tensor> {
+            torch::Tensor codes = torch::empty({S, styleSize});
+            int label = -1;
+            switch (src.kind) {
+            case StyleSource::Kind::Label: {
+                if (!supervised)
+                    return makeError(Error::Kind::Usage, "this stylizer has no labels (it is unsupervised); use a "
+                                                         "reference clip or the prior, or the supervised model");
+                label = im.labelIndex(src.label);
+                if (label < 0)
+                    return makeError(Error::Kind::Usage, "unknown style label '" + src.label + "'; the labels are: " +
+                                                             im.labelList());
+                for (int i = 0; i < S; ++i)
+                    codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
+                *name = "label " + src.label;
+                break;
+            }
+            case StyleSource::Kind::Prior: {
+                if (supervised)
+                    return makeError(Error::Kind::Usage, "prior sampling needs the unsupervised stylizer (the "
+                                                         "supervised one draws styles per label: use a label)");
+                for (int i = 0; i < S; ++i)
+                    codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
+                *name = "prior";
+                break;
+            }
+            case StyleSource::Kind::Reference: {
+                if (src.references.empty())
+                    return makeError(Error::Kind::Usage, "no reference clip");
+                std::vector<torch::Tensor> mus, vars;
+                std::vector<int> votes(std::size_t(std::max(1, labelCount)), 0);
+                for (std::size_t r = 0; r < src.references.size(); ++r) {
+                    int refLabel = 0;
+                    if (supervised) {
+                        const std::string l = r < src.referenceLabels.size() ? src.referenceLabels[r] : std::string();
+                        refLabel = im.labelIndex(l);
+                        if (refLabel < 0)
+                            return makeError(Error::Kind::Usage,
+                                             "the supervised stylizer needs each reference's style label (one of: " +
+                                                 im.labelList() + "); " +
+                                                 (l.empty() ? "reference " + std::to_string(r + 1) + " has none"
+                                                            : "'" + l + "' is not one") +
+                                                 ". The unsupervised stylizer takes any clip");
+                        ++votes[std::size_t(refLabel)];
+                    }
+                    Result<Impl::Prepared> p = im.prepare(src.references[r], kMinReferenceFrames, "style reference");
+                    if (!p)
+                        return p.error();
+                    const StyleCode sc = im.styleOf(p->z, refLabel);
+                    mus.push_back(sc.mu[0]);
+                    vars.push_back(sc.logvar[0].exp());
+                }
+                const torch::Tensor mu = torch::stack(mus).mean(0);
+                torch::Tensor var = torch::stack(vars).mean(0);
+                if (mus.size() > 1)
+                    var = var + torch::stack(mus).var(0, /*unbiased=*/false);
+                const torch::Tensor sd = var.sqrt();
+                for (int i = 0; i < S; ++i)
+                    codes[i] = (i == 0 && !o.sampleAll) ? mu : mu + sd * normalVector(styleSize, seed + std::uint64_t(i));
+                label = supervised ? int(std::max_element(votes.begin(), votes.end()) - votes.begin()) : -1;
+                *name = src.references.size() == 1 ? "reference" : "references x" + std::to_string(src.references.size());
+                break;
+            }
+            }
+            torch::Tensor oneHot;
+            if (supervised) {
+                oneHot = torch::zeros({S, labelCount});
+                oneHot.select(1, label).fill_(1.0f);
+            }
+            return im.nets->styleVector(codes, oneHot);
+        };
+
+        std::string styleName;
+        Result<torch::Tensor> w = vectorsOf(style, o.seed, &styleName);
+        if (!w)
+            return w.error();
+        torch::Tensor target = *w;
+        if (o.towards && o.towardsWeight > 0) {
+            std::string otherName;
+            Result<torch::Tensor> other = vectorsOf(*o.towards, o.seed, &otherName);
+            if (!other)
+                return other.error();
+            target = (1 - o.towardsWeight) * target + o.towardsWeight * *other;
+            styleName += " to " + otherName + " " + std::to_string(int(std::lround(100 * o.towardsWeight))) + "%";
+        }
+        if (o.strength < 1) {
+            int own = 0;
+            if (supervised) {
+                const std::string name = !o.contentLabel.empty() ? o.contentLabel
+                                         : im.labelIndex("normal") >= 0 ? "normal"
+                                                                        : im.nets->labels.front();
+                own = im.labelIndex(name);
+                if (own < 0)
+                    return makeError(Error::Kind::Usage, "unknown content style label '" + name + "'; the labels are: " +
+                                                             im.labelList());
+            }
+            const StyleCode sc = im.styleOf(c->z, own);
+            torch::Tensor oneHot;
+            if (supervised) {
+                oneHot = torch::zeros({1, labelCount});
+                oneHot.select(1, own).fill_(1.0f);
+            }
+            const torch::Tensor ownVector = im.nets->styleVector(sc.mu, oneHot);
+            target = o.strength * target + (1 - o.strength) * ownVector;
+            styleName += " at " + std::to_string(int(std::lround(100 * o.strength))) + "%";
+        }
+        tm.styleMs = msSince(t);
+        t = std::chrono::steady_clock::now();
+
+        const torch::Tensor zhat = im.generate(c->z, target);
+        tm.generateMs = msSince(t);
+        t = std::chrono::steady_clock::now();
+
+        torch::Tensor decoded;
+        {
+            const AutocastScope autocast(im.bf16);
+            decoded = im.ae->decoder->forward(zhat).to(torch::kFloat32);
+        }
+        const int rows = c->rows;
+        // (S, 260, T) raw features of the generated motion.
+        decoded = decoded.slice(2, 0, rows) * im.ae->std.view({1, -1, 1}) + im.ae->mean.view({1, -1, 1});
+        tm.decodeMs = msSince(t);
+        t = std::chrono::steady_clock::now();
+
+        // Global motion: heading from the content, pace from the regressor on the generated pose.
+        torch::Tensor contentRows = torch::from_blob(c->features.rows.data(), {rows, kFeatureDim}, torch::kFloat32)
+                                        .transpose(0, 1)
+                                        .unsqueeze(0);
+        decoded.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1)
+            .copy_(contentRows.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1).expand({S, -1, -1}));
+        {
+            torch::Tensor x = (decoded - im.gmr->mean.view({1, -1, 1})) / im.gmr->std.view({1, -1, 1});
+            x = padTime(x);
+            const AutocastScope autocast(im.bf16);
+            torch::Tensor v = im.gmr->regressor->forward(gmrInput(x)).to(torch::kFloat32).slice(2, 0, rows);
+            v = v * im.gmr->std.slice(0, 1, 3).view({1, 2, 1}) + im.gmr->mean.slice(0, 1, 3).view({1, 2, 1});
+            decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2).copy_(v);
+        }
+        const torch::Tensor out = decoded.transpose(1, 2).contiguous(); // (S, T, 260)
+        tm.globalMs = msSince(t);
+        t = std::chrono::steady_clock::now();
+
+        std::vector<StylizedClip> results;
+        for (int i = 0; i < S; ++i) {
+            PoseFeatures pf;
+            pf.frames = rows + 1;
+            pf.placement = c->features.placement;
+            pf.skeleton = c->features.skeleton;
+            pf.rows.resize(rows, kFeatureDim);
+            std::memcpy(pf.rows.data(), out[i].data_ptr<float>(), std::size_t(rows) * kFeatureDim * sizeof(float));
+            StylizedClip r;
+            r.clip = featuresToClip(pf);
+            r.clip.sourceFormat = "stylized";
+            if (o.cleanup) {
+                std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
+                for (int f = 0; f <= rows; ++f)
+                    for (int k = 0; k < 4; ++k)
+                        predicted[std::size_t(f)][std::size_t(k)] =
+                            pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
+                cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
+            }
+            // Back to the content's frame rate and frame count.
+            if (std::abs(c->sourceFps - kModelFps) > 1e-6) {
+                r.clip = io::resample(r.clip, c->sourceFps);
+                if (r.clip.frameCount != c->sourceFrames) {
+                    io::Clip fixed = r.clip;
+                    fixed.resetTransforms(c->sourceFrames);
+                    for (int f = 0; f < c->sourceFrames; ++f)
+                        for (int j = 0; j < fixed.skeleton.size(); ++j) {
+                            const int src = std::min(f, r.clip.frameCount - 1);
+                            fixed.translation(f, j) = r.clip.translation(src, j);
+                            fixed.rotation(f, j) = r.clip.rotation(src, j);
+                        }
+                    r.clip = std::move(fixed);
+                }
+            }
+            r.seed = o.seed + std::uint64_t(i);
+            r.style = styleName;
+            results.push_back(std::move(r));
+        }
+        tm.cleanupMs = msSince(t);
+        tm.totalMs = msSince(t0);
+        if (timings)
+            *timings = tm;
+        return results;
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("stylization failed: ") + e.what());
+    }
+}
+
+} // namespace ms::model

@@ -1,0 +1,481 @@
+// The stylizer's training loop on the latent codes of a frozen autoencoder.
+//
+// Per batch item: M1, a window of a training clip; M2, a window at an independent offset of the same
+// take (the clip or its mirrored copy: the same performance, so the same style). Items 2k and 2k+1
+// come from different takes, and the swap that exchanges them supplies M3, "another clip". The
+// frozen autoencoder runs in eval mode (no dropout) and gives its mean code, in training as at
+// inference. The loss is the paper's: reconstruction of both inputs in latent and motion space
+// (through the frozen decoder), swap and cycle reconstruction, KL of each style posterior to N(0, I),
+// and the homo-style KL between the posteriors of M1 and M2. The best model is chosen on the
+// validation split.
+
+#include "model/stylizer_impl.h"
+#include "model/training_impl.h"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+
+namespace ms::model {
+
+using namespace detail;
+
+namespace {
+
+struct LossTensors {
+    torch::Tensor total, recLatent, recMotion, cycLatent, cycMotion, klPrior, homo;
+};
+
+torch::Tensor klToPrior(const StyleCode& s)
+{
+    return -0.5 * torch::mean(1 + s.logvar - s.mu.pow(2) - s.logvar.exp());
+}
+
+// KL(N(mu1, var1) || N(mu2, var2)), averaged per element.
+torch::Tensor klBetween(const StyleCode& a, const StyleCode& b)
+{
+    return torch::mean(0.5 * (b.logvar - a.logvar) + (a.logvar.exp() + (a.mu - b.mu).pow(2)) / (2 * b.logvar.exp()) -
+                       0.5);
+}
+
+// The exchange of items 2k and 2k+1.
+torch::Tensor swapPairs(const torch::Tensor& t)
+{
+    const std::int64_t B = t.size(0);
+    std::vector<std::int64_t> order(static_cast<std::size_t>(B));
+    for (std::int64_t i = 0; i < B; ++i)
+        order[std::size_t(i)] = i ^ 1;
+    return t.index_select(0, torch::tensor(order, torch::kLong));
+}
+
+LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1, const torch::Tensor& m2,
+                         const torch::Tensor& label, const StylizerLossWeights& w, bool sample, bool bf16)
+{
+    const AutocastScope autocast(bf16);
+    torch::Tensor z1, z2;
+    {
+        torch::NoGradGuard frozen;
+        z1 = ae.encoder->forward(aeInput(m1), false).z.to(torch::kFloat32);
+        z2 = ae.encoder->forward(aeInput(m2), false).z.to(torch::kFloat32);
+    }
+    const torch::Tensor z3 = swapPairs(z2), m3 = swapPairs(m2);
+    const torch::Tensor l3 = label.defined() ? swapPairs(label) : label;
+    auto draw = [&](const StyleCode& s) {
+        return sample ? s.mu + torch::randn_like(s.mu) * torch::exp(0.5 * s.logvar) : s.mu;
+    };
+    auto G = [&](const torch::Tensor& c, const torch::Tensor& code, const torch::Tensor& l) {
+        return n.generator->forward(c, n.styleVector(code, l)).to(torch::kFloat32);
+    };
+
+    const torch::Tensor c1 = n.content->forward(z1), c2 = n.content->forward(z2);
+    const StyleCode s1 = n.style->forward(z1, label), s2 = n.style->forward(z2, label);
+    const torch::Tensor c3 = swapPairs(c2);
+    const StyleCode s3{swapPairs(s2.mu), swapPairs(s2.logvar)};
+
+    const torch::Tensor zr1 = G(c1, draw(s1), label), zr2 = G(c2, draw(s2), label);
+    const torch::Tensor zt = G(c2.detach(), draw(s3), l3); // content of M2, style of M3
+    const torch::Tensor ct = n.content->forward(zt);
+    const StyleCode st = n.style->forward(zt, l3);
+    const torch::Tensor zc2 = G(ct, draw({s2.mu.detach(), s2.logvar.detach()}), label); // back to M2
+    const torch::Tensor zc3 = G(c3.detach(), draw(st), l3);                             // back to M3
+
+    // One decoder call for the four latents that have motion-space targets.
+    const std::int64_t B = z1.size(0);
+    const torch::Tensor decoded = ae.decoder->forward(torch::cat({zr1, zr2, zc2, zc3}, 0)).to(torch::kFloat32);
+    const auto p = decoded.split(B, 0);
+
+    LossTensors l;
+    l.recLatent = sl1(zr1, z1) + sl1(zr2, z2);
+    l.recMotion = sl1(p[0], m1) + sl1(p[1], m2);
+    l.cycLatent = sl1(zc2, z2) + sl1(zc3, z3);
+    l.cycMotion = sl1(p[2], m2) + sl1(p[3], m3);
+    l.klPrior = klToPrior(s1) + klToPrior(s2) + klToPrior(st);
+    l.homo = klBetween(s1, s2);
+    l.total = w.reconstruction * (l.recLatent + l.recMotion) + w.cycle * (l.cycLatent + l.cycMotion) +
+              w.prior * l.klPrior + w.homoStyle * l.homo;
+    return l;
+}
+
+StylizerLosses values(const LossTensors& t)
+{
+    StylizerLosses v;
+    v.total = t.total.item<double>();
+    v.recLatent = t.recLatent.item<double>();
+    v.recMotion = t.recMotion.item<double>();
+    v.cycLatent = t.cycLatent.item<double>();
+    v.cycMotion = t.cycMotion.item<double>();
+    v.klPrior = t.klPrior.item<double>();
+    v.homoStyle = t.homo.item<double>();
+    return v;
+}
+
+void accumulate(StylizerLosses& sum, const StylizerLosses& v, double k)
+{
+    sum.total += k * v.total;
+    sum.recLatent += k * v.recLatent;
+    sum.recMotion += k * v.recMotion;
+    sum.cycLatent += k * v.cycLatent;
+    sum.cycMotion += k * v.cycMotion;
+    sum.klPrior += k * v.klPrior;
+    sum.homoStyle += k * v.homoStyle;
+}
+
+// One batch: crops for M1 and M2 (clip, first row) and the style label index of each item.
+struct BatchPlan {
+    std::vector<std::pair<int, int>> first, second;
+    std::vector<int> labels;
+};
+
+// Picks windows: clips weighted by how many windows they hold, partners of a pair from different
+// takes, M2 from a random copy (original or mirror) of M1's take at an independent offset.
+class Sampler {
+public:
+    Sampler(const std::vector<FeatureClip>& clips, int window) : m_clips(clips), m_window(window)
+    {
+        double acc = 0;
+        for (std::size_t i = 0; i < clips.size(); ++i) {
+            if (clips[i].rows < window)
+                continue;
+            m_usable.push_back(int(i));
+            acc += clips[i].rows - window + 1;
+            m_cumulative.push_back(acc);
+            m_takes[clips[i].entry].push_back(int(i));
+        }
+    }
+    bool empty() const { return m_usable.empty(); }
+    std::size_t takes() const { return m_takes.size(); }
+    std::size_t usable() const { return m_usable.size(); }
+
+    int pickClip(std::mt19937_64& rng) const
+    {
+        const double u = std::uniform_real_distribution<double>(0, m_cumulative.back())(rng);
+        const std::size_t k = std::size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), u) -
+                                          m_cumulative.begin());
+        return m_usable[std::min(k, m_usable.size() - 1)];
+    }
+    int pickStart(int clip, std::mt19937_64& rng) const
+    {
+        return std::uniform_int_distribution<int>(0, m_clips[std::size_t(clip)].rows - m_window)(rng);
+    }
+    int pickSameTake(int clip, std::mt19937_64& rng) const
+    {
+        const std::vector<int>& copies = m_takes.at(m_clips[std::size_t(clip)].entry);
+        return copies[std::uniform_int_distribution<std::size_t>(0, copies.size() - 1)(rng)];
+    }
+
+    BatchPlan plan(int batch, std::mt19937_64& rng, const std::map<std::string, int>& labelIndex) const
+    {
+        BatchPlan p;
+        for (int k = 0; k < batch / 2; ++k) {
+            const int a = pickClip(rng);
+            int b = pickClip(rng);
+            for (int tries = 0; tries < 32 && m_clips[std::size_t(b)].entry == m_clips[std::size_t(a)].entry; ++tries)
+                b = pickClip(rng);
+            for (int c : {a, b}) {
+                p.first.emplace_back(c, pickStart(c, rng));
+                const int same = pickSameTake(c, rng);
+                p.second.emplace_back(same, pickStart(same, rng));
+                auto it = labelIndex.find(m_clips[std::size_t(c)].entry->style);
+                p.labels.push_back(it == labelIndex.end() ? -1 : it->second);
+            }
+        }
+        return p;
+    }
+
+private:
+    const std::vector<FeatureClip>& m_clips;
+    int m_window;
+    std::vector<int> m_usable;
+    std::vector<double> m_cumulative;
+    std::map<const ClipEntry*, std::vector<int>> m_takes;
+};
+
+torch::Tensor oneHot(const std::vector<int>& labels, int count)
+{
+    if (count == 0)
+        return {};
+    torch::Tensor t = torch::zeros({std::int64_t(labels.size()), count}, torch::kFloat32);
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        t[std::int64_t(i)][labels[i]] = 1.0f;
+    return t;
+}
+
+std::string formatLosses(const StylizerLosses& l)
+{
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "loss %.4f  rec z %.4f m %.4f  cyc z %.4f m %.4f  kl %.4f  hsa %.4f", l.total,
+                  l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle);
+    return buf;
+}
+
+void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
+                    const std::vector<std::pair<std::string, torch::Tensor>>& src)
+{
+    torch::NoGradGuard guard;
+    for (std::size_t i = 0; i < dst.size(); ++i)
+        dst[i].second.copy_(src[i].second);
+}
+
+} // namespace
+
+Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const StylizerTrainOptions& o, const LogFn& log)
+{
+    try {
+        at::set_num_threads(std::max(1, o.threads));
+        if (o.out.empty())
+            return makeError(Error::Kind::Usage, "no output model path");
+        if (o.batch < 2 || o.batch % 2 != 0)
+            return makeError(Error::Kind::Usage, "the stylizer's batch must be even (items are swapped in pairs)");
+        if (o.window < 16 || o.window % 8 != 0)
+            return makeError(Error::Kind::Usage, "the stylizer's window must be a multiple of 8, at least 16");
+
+        Result<ModelFile> aeFile = loadModelFile(o.autoencoder);
+        if (!aeFile)
+            return aeFile.error();
+        Result<std::unique_ptr<Networks>> aeNets = readNetworks(*aeFile);
+        if (!aeNets)
+            return aeNets.error();
+        Networks& ae = **aeNets;
+        if (ae.kind == NetKind::Gmr)
+            return makeError(Error::Kind::Usage, "the stylizer needs an autoencoder, this is a regressor", o.autoencoder);
+        ae.train(false);
+        for (auto& p : ae.parameters())
+            p.set_requires_grad(false);
+        Normalisation norm;
+        norm.mean.assign(ae.mean.data_ptr<float>(), ae.mean.data_ptr<float>() + kFeatureDim);
+        norm.std.assign(ae.std.data_ptr<float>(), ae.std.data_ptr<float>() + kFeatureDim);
+
+        std::vector<std::string> labels;
+        std::map<std::string, int> labelIndex;
+        if (o.supervised) {
+            labels = data.styleLabels;
+            if (labels.size() < 2)
+                return makeError(Error::Kind::Usage, "supervised training needs clips of at least two style labels");
+            for (std::size_t i = 0; i < labels.size(); ++i)
+                labelIndex[labels[i]] = int(i);
+            for (const FeatureClip& f : data.train)
+                if (!labelIndex.count(f.entry->style))
+                    return makeError(Error::Kind::Usage, f.entry->name + " has no style label: supervised training "
+                                                                         "needs one on every clip (or use --unsupervised)");
+        }
+        const StylizerLossWeights w = o.weights ? *o.weights : o.supervised ? supervisedWeights() : unsupervisedWeights();
+        StylizerSizes sizes = o.sizes;
+        sizes.latent = ae.sizes.latent;
+
+        torch::manual_seed(o.seed);
+        std::mt19937_64 rng(o.seed);
+        StylizerNets n(sizes, labels);
+        std::vector<torch::Tensor> params;
+        for (auto& p : n.namedParameters())
+            params.push_back(p.second);
+        torch::optim::Adam opt(params, torch::optim::AdamOptions(o.learningRate));
+
+        const std::filesystem::path lastPath = o.out.string() + ".last.msm";
+        const std::filesystem::path optPath = o.out.string() + ".opt.pt";
+        StylizerTrainReport report;
+        report.parameters = n.parameterCount();
+        report.bestValLoss = std::numeric_limits<double>::infinity();
+        double previousSeconds = 0;
+        int step = 0;
+        if (o.resume) {
+            Result<ModelFile> last = loadModelFile(lastPath);
+            if (!last)
+                return last.error();
+            Result<std::unique_ptr<StylizerNets>> restored = readStylizer(*last);
+            if (!restored)
+                return restored.error();
+            if ((*restored)->supervised() != n.supervised() || (*restored)->parameterCount() != n.parameterCount())
+                return makeError(Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)",
+                                 lastPath);
+            copyParameters(n.namedParameters(), (*restored)->namedParameters());
+            torch::load(opt, optPath.string());
+            step = last->getInt("train.steps");
+            report.bestStep = last->getInt("train.best_step");
+            report.bestValLoss = last->getDouble("train.best_val", report.bestValLoss);
+            previousSeconds = last->getDouble("train.seconds_total");
+            std::istringstream rs(last->get("train.rng"));
+            rs >> rng;
+            torch::manual_seed(o.seed + std::uint64_t(step));
+            log("resumed from " + lastPath.string() + " at step " + std::to_string(step));
+        }
+
+        const std::vector<NormClip> trainClips = normalise(data.train, norm);
+        const std::vector<NormClip> valClips = normalise(data.val, norm);
+        const Sampler sampler(data.train, o.window);
+        if (sampler.empty())
+            return makeError(Error::Kind::Usage, "no training clip has " + std::to_string(o.window) + " feature rows");
+        if (sampler.takes() < 2)
+            return makeError(Error::Kind::Usage, "the stylizer needs at least two different training clips");
+
+        // Validation: a fixed set of batches drawn once with its own seed, scored with the style means.
+        std::vector<BatchPlan> valPlans;
+        const Sampler valSampler(data.val, o.window);
+        if (!valSampler.empty() && valSampler.takes() >= 2) {
+            std::mt19937_64 valRng(o.seed ^ 0x5eedULL);
+            const std::size_t windows = std::max<std::size_t>(valSampler.usable(), std::size_t(o.batch));
+            for (std::size_t done = 0; done < windows; done += std::size_t(o.batch))
+                valPlans.push_back(valSampler.plan(o.batch, valRng, labelIndex));
+        }
+        log(std::string("training stylizer (") + (o.supervised ? "supervised, " + std::to_string(labels.size()) +
+                                                                     " styles" : "unsupervised") +
+            "): " + std::to_string(report.parameters) + " parameters, " + std::to_string(sampler.usable()) +
+            " training clips of " + std::to_string(o.window) + "+ rows (mirrors included), " +
+            std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch " +
+            std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads " +
+            std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32") + "; weights rec " +
+            std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc " +
+            std::to_string(w.cycle) + " kl " + std::to_string(w.prior));
+
+        auto batchOf = [&](const std::vector<NormClip>& clips, const BatchPlan& p) {
+            return std::make_tuple(makeBatch(clips, p.first, o.window), makeBatch(clips, p.second, o.window),
+                                   oneHot(p.labels, int(labels.size())));
+        };
+        auto validate = [&]() -> StylizerLosses {
+            StylizerLosses sum;
+            if (valPlans.empty()) {
+                sum.total = std::numeric_limits<double>::quiet_NaN();
+                return sum;
+            }
+            torch::NoGradGuard guard;
+            n.train(false);
+            for (const BatchPlan& p : valPlans) {
+                auto [m1, m2, l] = batchOf(valClips, p);
+                accumulate(sum, values(stylizerLoss(n, ae, m1, m2, l, w, false, false)), 1.0 / double(valPlans.size()));
+            }
+            n.train(true);
+            return sum;
+        };
+
+        const std::string aeFingerprint = weightsFingerprint(ae);
+        auto record = [&](ModelFile& f, int atStep, double seconds) {
+            f.skeleton = aeFile->skeleton;
+            f.contentLabels = data.contentLabels;
+            writeStylizer(n, f, o.storeHalf);
+            std::string sources;
+            for (std::size_t i = 0; i < data.sources.size(); ++i)
+                sources += (i ? "|" : "") + data.sources[i];
+            f.header["stylizer.ae_fingerprint"] = aeFingerprint;
+            f.header["stylizer.ae_file"] = o.autoencoder.filename().string();
+            f.header["train.sources"] = sources;
+            f.header["train.split_file"] = std::filesystem::path(data.splitFile).filename().string();
+            f.header["train.split_rule"] = "fnv1a64(stem) % 100: 0-79 train, 80-89 val, 90-99 test";
+            f.header["train.clips_train"] = std::to_string(data.train.size());
+            f.header["train.clips_val"] = std::to_string(data.val.size());
+            f.header["train.windows"] = std::to_string(o.window);
+            f.header["train.batch"] = std::to_string(o.batch);
+            f.header["train.lr"] = std::to_string(o.learningRate);
+            f.header["train.seed"] = std::to_string(o.seed);
+            f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
+            f.header["train.threads"] = std::to_string(at::get_num_threads());
+            f.header["train.steps"] = std::to_string(atStep);
+            f.header["train.best_step"] = std::to_string(report.bestStep);
+            f.header["train.best_val"] = std::to_string(report.bestValLoss);
+            f.header["train.seconds_total"] = std::to_string(seconds);
+            f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) +
+                                       " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior);
+        };
+
+        const auto start = std::chrono::steady_clock::now();
+        auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+        auto checkpoint = [&](int atStep) -> Status {
+            ModelFile last;
+            record(last, atStep, previousSeconds + elapsed());
+            std::ostringstream rs;
+            rs << rng;
+            last.header["train.rng"] = rs.str();
+            if (Status st = saveModelFile(last, lastPath); !st)
+                return st;
+            torch::save(opt, optPath.string());
+            return Ok{};
+        };
+
+        n.train(true);
+        auto lastLog = start;
+        int lastLogStep = step;
+        StylizerLosses interval;
+        int intervalCount = 0;
+        bool firstInterval = true;
+        while (step < o.steps) {
+            if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
+                log("stopping at step " + std::to_string(step) + " (" +
+                    (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+                break;
+            }
+            const BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
+            auto [m1, m2, l] = batchOf(trainClips, plan);
+            const LossTensors loss = stylizerLoss(n, ae, m1, m2, l, w, true, o.bf16);
+            opt.zero_grad();
+            loss.total.backward();
+            torch::nn::utils::clip_grad_norm_(n.content->parameters(), o.gradClip);
+            torch::nn::utils::clip_grad_norm_(n.style->parameters(), o.gradClip);
+            torch::nn::utils::clip_grad_norm_(n.generator->parameters(), o.gradClip);
+            opt.step();
+            ++step;
+            const StylizerLosses v = values(loss);
+            if (!std::isfinite(v.total))
+                return makeError(Error::Kind::Model, "the training loss became " + std::to_string(v.total) +
+                                                         " at step " + std::to_string(step));
+            accumulate(interval, v, 1.0);
+            ++intervalCount;
+
+            if (step % o.logEvery == 0 || step == o.steps) {
+                StylizerLosses mean;
+                accumulate(mean, interval, 1.0 / intervalCount);
+                if (firstInterval)
+                    report.first = mean;
+                firstInterval = false;
+                report.last = mean;
+                const auto now = std::chrono::steady_clock::now();
+                const double dt = std::chrono::duration<double>(now - lastLog).count();
+                const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
+                char buf[128];
+                std::snprintf(buf, sizeof buf, "  %.2f steps/s  elapsed %s  ETA %s", rate,
+                              formatDuration(previousSeconds + elapsed()).c_str(),
+                              formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                log("step " + std::to_string(step) + "/" + std::to_string(o.steps) + "  " + formatLosses(mean) + buf);
+                lastLog = now;
+                lastLogStep = step;
+                interval = {};
+                intervalCount = 0;
+            }
+            if ((step % o.validateEvery == 0 || step == o.steps) && !valPlans.empty()) {
+                const StylizerLosses val = validate();
+                std::string line = "validation at step " + std::to_string(step) + ": " + formatLosses(val);
+                if (std::isfinite(val.total) && val.total < report.bestValLoss) {
+                    report.bestValLoss = val.total;
+                    report.bestStep = step;
+                    ModelFile best;
+                    record(best, step, previousSeconds + elapsed());
+                    if (Status st = saveModelFile(best, o.out); !st)
+                        return st.error();
+                    line += " (best, saved " + o.out.string() + ")";
+                } else {
+                    line += " (best " + std::to_string(report.bestValLoss) + " at step " +
+                            std::to_string(report.bestStep) + ")";
+                }
+                log(line);
+            }
+            if (step % o.validateEvery == 0)
+                if (Status st = checkpoint(step); !st)
+                    return st.error();
+        }
+        if (Status st = checkpoint(step); !st)
+            return st.error();
+        if (report.bestStep == 0) { // no validation data: the last weights are the result
+            ModelFile best;
+            record(best, step, previousSeconds + elapsed());
+            if (Status st = saveModelFile(best, o.out); !st)
+                return st.error();
+        }
+        report.steps = step;
+        report.seconds = elapsed();
+        report.totalSeconds = previousSeconds + report.seconds;
+        return report;
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("stylizer training failed: ") + e.what());
+    }
+}
+
+} // namespace ms::model
