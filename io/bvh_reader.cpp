@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <unordered_set>
 
 namespace ms::io {
 
@@ -39,7 +40,7 @@ std::string describe(std::string_view token)
         return "end of file";
     std::string shown(token.substr(0, 24));
     for (char& c : shown)
-        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) == 127)
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127) // no raw bytes in messages
             c = '?';
     return "'" + shown + (token.size() > 24 ? "...'" : "'");
 }
@@ -169,6 +170,7 @@ private:
     const std::filesystem::path& m_name;
     const BvhReadOptions& m_options;
     Skeleton m_skeleton;
+    std::unordered_set<std::string_view> m_names; // joint names read so far (views into the text)
     std::vector<std::string> m_warnings;
 };
 
@@ -204,7 +206,7 @@ std::optional<Error> Parser::parseChannels(Joint& joint)
         const auto channel = channelFromName(name);
         if (!channel)
             return expected("a channel name (Xposition ... Zrotation)");
-        if (seen[int(*channel)] && isPosition(*channel))
+        if (seen[int(*channel)])
             return makeError(Error::Kind::Parse, "channel " + std::string(name) + " listed twice on joint '" + joint.name + "'",
                              m_name, cline, ccol);
         seen[int(*channel)] = true;
@@ -241,7 +243,8 @@ std::optional<Error> Parser::parseJoint(int parent, bool endSite, int depth)
         return expected("'{'");
 
     const int index = m_skeleton.size();
-    if (!endSite && m_skeleton.find(joint.name) >= 0)
+    // One hash lookup per joint (a scan of the joints read so far made wide skeletons quadratic).
+    if (!endSite && !m_names.insert(name).second)
         m_warnings.push_back("joint name '" + joint.name + "' is used twice; channels are bound by position");
     m_skeleton.joints.push_back(joint);
 
@@ -321,9 +324,23 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     skipSpace();
     double frameTime = 0;
     std::optional<Error> error;
+    const int timeLine = m_line, timeCol = column();
+    const std::string_view timeToken = peekToken();
     if (!number(frameTime, error, "a frame time in seconds"))
         return error;
-    if (frameTime <= 0) {
+    if (frameTime < 0)
+        return makeError(Error::Kind::Parse, "Frame Time must be positive, found " + std::string(timeToken), m_name,
+            timeLine, timeCol);
+    // Nothing records motion at under one frame per second; such a value is milliseconds written as
+    // seconds (8.3333 for 120 fps) or garbage, and resampling it would build hundreds of frames for
+    // every frame in the file.
+    if (frameTime > kMaxFrameTime)
+        return makeError(Error::Kind::Parse,
+            "Frame Time " + std::string(timeToken)
+                + " s is longer than 1 s (under 1 fps); BVH frame times are in seconds, e.g. "
+                + "0.0083333 for 120 fps",
+            m_name, timeLine, timeCol);
+    if (frameTime == 0) {
         m_warnings.push_back("Frame Time is " + std::to_string(frameTime) + "; assumed " +
                              std::to_string(1.0 / m_options.fallbackFrameTime) + " fps");
         frameTime = m_options.fallbackFrameTime;
@@ -337,7 +354,7 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     // Every frame costs a transform per joint (end sites included) whatever the file holds, so the
     // product is capped before anything is allocated from it.
     // A skeleton without channels has no data lines, so nothing in the file backs its frame count.
-    constexpr std::int64_t kMaxTransforms = 10'000'000; // e.g. 100k frames (14 min at 120 fps) x 100 joints
+    constexpr std::int64_t kMaxTransforms = kMaxClipTransforms;
     constexpr std::int64_t kMaxEmptyFrames = 100'000;
     const std::int64_t joints = std::max(1, m_skeleton.size());
     if (declared > kMaxTransforms / joints || (channels == 0 && declared > kMaxEmptyFrames))
@@ -404,8 +421,33 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     return std::nullopt;
 }
 
+// What the bytes are when they are not BVH text, for the first error message; empty when they may be.
+std::string_view notText(std::string_view text)
+{
+    const std::string_view head = text.substr(0, 512);
+    if (head.substr(0, 2) == "\xFF\xFE" || head.substr(0, 2) == "\xFE\xFF"
+        || (head.size() >= 4 && ((head[0] == 0) != (head[1] == 0)) && ((head[2] == 0) != (head[3] == 0))))
+        return "UTF-16 text (save as UTF-8)";
+    if (head.substr(0, 18) == "Kaydara FBX Binary" || head.substr(0, 5) == "; FBX"
+        || head.find("FBXHeaderExtension") != std::string_view::npos)
+        return "an FBX file, not BVH (name it .fbx)";
+    for (const char c : head) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u == 0 || (u < 32 && !isSpace(c)) || u == 127)
+            return "binary data";
+    }
+    return {};
+}
+
 Result<Clip> Parser::run()
 {
+    if (!equalsIgnoreCase(peekToken(), "HIERARCHY")) {
+        const std::string_view what = notText(std::string_view(m_p, std::size_t(m_end - m_p)));
+        if (!what.empty())
+            return errorHere(std::string(what.substr(0, 3) == "an " ? "expected 'HIERARCHY': this looks like "
+                                                                    : "expected 'HIERARCHY', found ")
+                + std::string(what));
+    }
     if (!takeKeyword("HIERARCHY"))
         return expected("'HIERARCHY'");
     if (!equalsIgnoreCase(peekToken(), "ROOT"))

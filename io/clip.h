@@ -49,6 +49,15 @@ struct Skeleton {
     std::string validate() const;
 };
 
+// The most local transforms (frames x joints, end sites included) one clip may hold: 10 million, e.g.
+// 100,000 frames (14 min at 120 fps) of 100 joints, 560 MB of transforms. Every reader and every
+// operation that builds a clip (resampling included) refuses to go past it.
+inline constexpr std::int64_t kMaxClipTransforms = 10'000'000;
+
+// The longest frame time a clip may have: under one frame per second nothing is motion capture, and a
+// longer value is usually milliseconds written as seconds.
+inline constexpr double kMaxFrameTime = 1.0;
+
 // Frames x channels, row-major so that one frame is contiguous as in the file.
 using ChannelMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

@@ -1,6 +1,7 @@
 // bench_bvh: BVH reading throughput, measured side by side in one process, single thread.
 //
 //   bench_bvh [--repeat N] [--json] [--limit K] [--only LIST] [DIR|FILE ...]
+//   bench_bvh --wide N
 //
 // Reads every .bvh under the given folders (recursively; default MS_BENCH_DEFAULT_DATA, the
 // Bandai-Namco dataset-2) and times, in the same run:
@@ -14,6 +15,10 @@
 // the repeats in wall-clock seconds and MB/s, the same by this thread's CPU time (on a shared VM the
 // wall clock also counts time the core spent on other processes), failures (with the first error),
 // and ours/Assimp ratios. The wall-clock figures are the headline ones.
+//
+// --wide N instead times parseBvh on generated skeletons of N, 2N and 4N joints side by side under one
+// root (one frame): a reader linear in the joint count takes twice as long for twice the joints, a
+// quadratic one four times (the duplicate-name check once scanned every earlier joint).
 //
 // --limit K takes only the first K files (sorted by path); --only takes a comma list of the method
 // names above (for profiling one of them, e.g. under callgrind). Exit status: 0, 2 when our reader
@@ -124,11 +129,47 @@ double tokenLoop(std::string_view text, std::size_t& numbers)
     return sum;
 }
 
+// A hierarchy of `joints` joints under one root, with one frame of values.
+std::string wideSkeleton(int joints)
+{
+    std::string text = "HIERARCHY\nROOT Root\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+    for (int i = 0; i < joints; ++i)
+        text += "JOINT joint_" + std::to_string(i) + "\n{\nOFFSET 1 2 3\nCHANNELS 1 Xrotation\n}\n";
+    text += "}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0";
+    for (int i = 0; i < joints; ++i)
+        text += " 5";
+    text += "\n";
+    return text;
+}
+
+int runWide(int n)
+{
+    double previous = 0;
+    for (int joints : { n, 2 * n, 4 * n }) {
+        const std::string text = wideSkeleton(joints);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto clip = ms::io::parseBvh(text, "wide.bvh");
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!clip) {
+            std::cerr << "bench_bvh: " << ms::toDisplayString(clip.error()) << "\n";
+            return 2;
+        }
+        std::printf("  %7d joints  %8.2f MB  %9.4f s", joints, double(text.size()) / 1e6, s);
+        if (previous > 0)
+            std::printf("  x%.2f for twice the joints", s / previous);
+        std::printf("\n");
+        previous = s;
+    }
+    return 0;
+}
+
 void usage()
 {
-    std::cerr << "usage: bench_bvh [--repeat N] [--json] [--limit K] [--only ours_file,ours_memory,assimp,ceiling,read_bytes]"
-                 " [DIR|FILE ...]\n"
-                 "default DIR: " MS_BENCH_DEFAULT_DATA "\n";
+    std::cerr
+        << "usage: bench_bvh [--repeat N] [--json] [--limit K] [--only ours_file,ours_memory,assimp,ceiling,read_bytes]"
+           " [DIR|FILE ...]\n"
+           "       bench_bvh --wide N\n"
+           "default DIR: " MS_BENCH_DEFAULT_DATA "\n";
 }
 
 } // namespace
@@ -150,6 +191,13 @@ int main(int argc, char** argv)
             limit = std::atol(argv[++i]);
         } else if (a == "--only" && i + 1 < argc) {
             only = argv[++i];
+        } else if (a == "--wide" && i + 1 < argc) {
+            const int n = std::atoi(argv[++i]);
+            if (n < 1) {
+                std::cerr << "bench_bvh: --wide needs a joint count >= 1\n";
+                return 64;
+            }
+            return runWide(n);
         } else if (a == "-h" || a == "--help") {
             usage();
             return 0;

@@ -108,6 +108,7 @@ private slots:
     void unaffectedByACommaDecimalLocale();
     void readsCmuClip();
     void readsBoxingClip();
+    void wideSkeletonAndDuplicateNames();
 };
 
 void TestBvhReader::rejectsMalformed_data()
@@ -174,6 +175,29 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addRow("frame count overflow") << withLine(17, "Frames: 999999999999999999999")
                                           << "expected a frame count, found '999999999999999999999'" << 17;
     QTest::addRow("absurd nesting") << deepHierarchy(2000) << "hierarchy nested deeper than 256 joints" << 0;
+    // Frame times: a negative one is refused, and one over a second (under 1 fps) is refused too: it is
+    // milliseconds written as seconds (8.3333 for 120 fps), or a value no capture device writes, and
+    // resampling it to a usual rate would make hundreds of frames per source frame.
+    QTest::addRow("negative frame time") << withLine(18, "Frame Time: -0.0333333")
+                                         << "Frame Time must be positive, found -0.0333333" << 18;
+    QTest::addRow("frame time in milliseconds")
+        << withLine(18, "Frame Time: 8.3333") << "Frame Time 8.3333 s is longer than 1 s" << 18;
+    QTest::addRow("frame time 1000") << withLine(18, "Frame Time: 1000") << "Frame Time 1000 s is longer than 1 s"
+                                     << 18;
+    QTest::addRow("frame time 1e300") << withLine(18, "Frame Time: 1e300") << "is longer than 1 s" << 18;
+    // Every channel at most once per joint: a repeated rotation axis is as wrong as a repeated position.
+    QTest::addRow("repeated rotation channel") << withLine(9, "\t\tCHANNELS 3 Xrotation Xrotation Yrotation")
+                                               << "channel Xrotation listed twice on joint 'Spine'" << 9;
+    QTest::addRow("repeated rotation, not adjacent")
+        << withLine(9, "\t\tCHANNELS 3 Zrotation Xrotation Zrotation") << "channel Zrotation listed twice" << 9;
+    // What is not BVH text is named, and its bytes are not echoed.
+    QTest::addRow("UTF-16 LE") << QByteArray("\xff\xfeH\0I\0E\0R\0", 10) << "UTF-16 text (save as UTF-8)" << 1;
+    QTest::addRow("UTF-16 BE") << QByteArray("\xfe\xff\0H\0I\0E\0R", 10) << "UTF-16 text (save as UTF-8)" << 1;
+    QTest::addRow("binary FBX") << QByteArray("Kaydara FBX Binary  \0\x1a\0\xe8\x1c\0\0", 27)
+                                << "looks like an FBX file, not BVH" << 1;
+    QTest::addRow("ASCII FBX") << QByteArray("; FBX 7.4.0 project file\nFBXHeaderExtension:  {\n")
+                               << "looks like an FBX file, not BVH" << 1;
+    QTest::addRow("binary data") << QByteArray("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16) << "found binary data" << 1;
 }
 
 void TestBvhReader::rejectsMalformed()
@@ -186,6 +210,8 @@ void TestBvhReader::rejectsMalformed()
     const QString shown = QString::fromStdString(ms::toDisplayString(clip.error()));
     QVERIFY2(shown.contains(messagePart), qPrintable("message was: " + shown));
     QVERIFY2(shown.startsWith("broken.bvh:"), qPrintable(shown));
+    for (const char c : clip.error().message) // nothing but printable ASCII from the file is echoed
+        QVERIFY2(static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127, qPrintable(shown));
     QVERIFY(clip.error().column >= 1);
     if (line > 0)
         QCOMPARE(clip.error().line, line);
@@ -453,6 +479,34 @@ void TestBvhReader::readsBoxingClip()
     QCOMPARE(ms::test::name(clip->skeleton.rotationOrder(1).value()), ms::test::name(RotationOrder::Zxy));
     QCOMPARE(ms::test::name(guessUnit(standingHeight(*clip))), ms::test::name(LengthUnit::Centimetre));
     QCOMPARE(clip->warnings.size(), std::size_t(1));
+}
+
+void TestBvhReader::wideSkeletonAndDuplicateNames()
+{
+    // 100,000 joints side by side under one root (an 8 MB hierarchy), two of them sharing a name: the
+    // reader must keep them all, in order, and warn about the shared name once. (Its cost per joint is
+    // measured by bench_bvh --wide; a lookup per joint over all earlier ones made this take 18 s.)
+    const int n = 100000;
+    QByteArray text = "HIERARCHY\nROOT Root\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+    for (int i = 0; i < n; ++i) {
+        const QByteArray name = i == n - 1 ? QByteArray("joint_17") : "joint_" + QByteArray::number(i);
+        text += "JOINT " + name + "\n{\nOFFSET " + QByteArray::number(i) + " 1 0\nCHANNELS 1 Xrotation\n}\n";
+    }
+    text += "}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0";
+    for (int i = 0; i < n; ++i)
+        text += " " + QByteArray::number(i % 90);
+    text += "\n";
+    const Clip clip = parseOrFail(text);
+    QCOMPARE(clip.skeleton.size(), n + 1);
+    QCOMPARE(clip.skeleton.channelCount(), n + 3);
+    QCOMPARE(clip.skeleton.joints[n].name, std::string("joint_17"));
+    QCOMPARE(clip.skeleton.joints[n].parent, 0);
+    QCOMPARE(clip.skeleton.joints[n].offset.x(), double(n - 1));
+    QCOMPARE(clip.skeleton.find("joint_17"), 18); // the first of the two
+    QCOMPARE(clip.warnings.size(), std::size_t(1));
+    QCOMPARE(QString::fromStdString(clip.warnings[0]),
+        QString("joint name 'joint_17' is used twice; channels are bound by position"));
+    QVERIFY(ms::test::rotationDistance(clip.rotation(0, n), axisRotation(Axis::X, degToRad((n - 1) % 90))) < 1e-12);
 }
 
 QTEST_APPLESS_MAIN(TestBvhReader)
