@@ -11,15 +11,16 @@
 namespace ms::cli {
 
 namespace {
-constexpr const char* kHelp =
-    "usage: motionstyle convert IN OUT [--fps N] [--mirror]\n"
-    "\n"
-    "Reads IN (BVH, FBX, glTF, Collada) and writes OUT; the format follows OUT's extension:\n"
-    ".bvh (exact: an unedited BVH is written back channel for channel), .gltf/.glb (exact timing),\n"
-    ".fbx (ASCII FBX through Assimp).\n"
-    "\n"
-    "  --fps N    resample to N frames per second (slerp) over the same duration\n"
-    "  --mirror   swap left and right (joints paired by name: Left/Right, _L/_R, ...)\n";
+constexpr const char* kHelp
+    = "usage: motionstyle convert IN OUT [--fps N] [--mirror]\n"
+      "\n"
+      "Reads IN (BVH, FBX, glTF, Collada) and writes OUT; the format follows OUT's extension:\n"
+      ".bvh (exact: an unedited BVH is written back channel for channel), .gltf/.glb (exact timing),\n"
+      ".fbx (ASCII FBX through Assimp).\n"
+      "\n"
+      "  --fps N    resample to N frames per second (slerp) over the same duration; refused when the\n"
+      "             result would have more than 10 million joint transforms (frames x joints)\n"
+      "  --mirror   swap left and right (joints paired by name: Left/Right, _L/_R, ...)\n";
 } // namespace
 
 int runConvert(const std::vector<std::string>& argv)
@@ -33,6 +34,8 @@ int runConvert(const std::vector<std::string>& argv)
         return fail(args.error() + " (see 'motionstyle convert --help')", kUsage);
     if (args.positionals().size() != 2)
         return fail("convert takes IN and OUT (see 'motionstyle convert --help')", kUsage);
+    if (args.values("--fps").size() > 1)
+        return fail("--fps is given twice (see 'motionstyle convert --help')", kUsage);
     double fps = 0;
     if (args.has("--fps") && !parsePositive(args.value("--fps"), fps))
         return fail("--fps needs a positive number, got '" + args.value("--fps") + "'", kUsage);
@@ -46,8 +49,12 @@ int runConvert(const std::vector<std::string>& argv)
     io::Clip clip = std::move(*loaded);
     for (const std::string& warning : clip.warnings)
         std::fprintf(stderr, "motionstyle: warning: %s: %s\n", in.c_str(), warning.c_str());
-    if (fps > 0)
-        clip = io::resample(clip, fps);
+    if (fps > 0) {
+        Result<io::Clip> resampled = io::resampleWithinLimits(clip, fps);
+        if (!resampled)
+            return fail(toDisplayString(resampled.error()));
+        clip = std::move(*resampled);
+    }
     if (args.has("--mirror"))
         clip = io::mirror(clip);
     if (const Status written = io::writeClip(clip, out); !written)

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 namespace ms::io {
 
@@ -34,6 +35,34 @@ GlobalPose forwardKinematics(const Clip& clip, int frame)
     return pose;
 }
 
+double resampledFrameCount(const Clip& clip, double fps)
+{
+    if (clip.frameCount == 0)
+        return 0;
+    // Frames that fit in the duration (2752 frames at 120 fps -> 688 at 30), with a tolerance of 5% of a
+    // new frame: a Frame Time written to 6 or 7 digits (0.0333333) makes 273 frames at 30 fps come out
+    // 543.9995 frames of 60 fps long instead of 544, and the last source frame must not be lost for that.
+    // A last frame up to 5% of a frame past the end holds the last source frame.
+    return std::floor(clip.duration() * fps + 0.05) + 1;
+}
+
+Result<Clip> resampleWithinLimits(const Clip& clip, double fps)
+{
+    if (!(fps > 0) || !std::isfinite(fps))
+        return makeError(
+            Error::Kind::Usage, "the frame rate to resample to must be positive, got " + std::to_string(fps));
+    const double frames = resampledFrameCount(clip, fps);
+    const double transforms = frames * std::max(1, clip.skeleton.size());
+    if (!std::isfinite(transforms) || transforms > double(kMaxClipTransforms)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+            "resampling to %.6g fps makes %.4g frames x %d joints, more than a clip may hold (%lld)", fps, frames,
+            clip.skeleton.size(), static_cast<long long>(kMaxClipTransforms));
+        return makeError(Error::Kind::Unsupported, buf, clip.sourcePath);
+    }
+    return resample(clip, fps);
+}
+
 Clip resample(const Clip& clip, double fps)
 {
     Clip out;
@@ -46,8 +75,7 @@ Clip resample(const Clip& clip, double fps)
         out.resetTransforms(0);
         return out;
     }
-    // Frames that fit in the duration, with a small tolerance so 2752 frames at 120 fps -> 688 at 30.
-    const int frames = int(std::floor(clip.duration() * fps + 1e-6)) + 1;
+    const int frames = int(resampledFrameCount(clip, fps));
     out.resetTransforms(frames);
     const int J = clip.skeleton.size();
     for (int f = 0; f < frames; ++f) {

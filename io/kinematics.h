@@ -2,6 +2,7 @@
 // Operations on whole clips: forward kinematics, resampling, mirroring, height and unit guesses.
 
 #include "io/clip.h"
+#include "io/error.h"
 
 #include <string>
 #include <vector>
@@ -19,8 +20,18 @@ void forwardKinematics(const Clip& clip, int frame, GlobalPose& out);
 GlobalPose forwardKinematics(const Clip& clip, int frame);
 
 // The clip resampled to `fps` frames per second over the same duration: slerp for rotations, lerp
-// for translations. Clears sourceChannels. fps must be > 0.
+// for translations. Clears sourceChannels. fps must be > 0 and the result within kMaxClipTransforms
+// (resampleWithinLimits checks both). The last frame is kept when the duration is a whole number of
+// new frames up to 5% of a frame, which a rounded Frame Time (0.0333333) needs.
 Clip resample(const Clip& clip, double fps);
+
+// How many frames resample(clip, fps) makes, as a double (it may be far beyond int), without
+// allocating anything.
+double resampledFrameCount(const Clip& clip, double fps);
+
+// resample() when fps is positive and finite and the result has at most kMaxClipTransforms local
+// transforms; otherwise an Error saying how many frames that would be.
+Result<Clip> resampleWithinLimits(const Clip& clip, double fps);
 
 // Left/right partner of each joint by name (Left/Right, L/R, _l/_r, .L/.R ...); itself when none.
 std::vector<int> mirrorPairs(const Skeleton& skeleton);

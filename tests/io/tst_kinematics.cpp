@@ -61,6 +61,8 @@ private slots:
     void positionChannelsReplaceOffsets();
     void resampleKeepsDurationAndKeys();
     void resampleInterpolates();
+    void resampleKeepsTheLastFrameOfARoundedFrameTime();
+    void resampleRefusesClipsOverTheSizeCap();
     void mirrorPairsByName_data();
     void mirrorPairsByName();
     void mirrorReflectsWorldPositions();
@@ -134,6 +136,47 @@ void TestKinematics::resampleInterpolates()
     QCOMPARE(fine.frameCount, 3);
     QVERIFY(ms::test::near(fine.translation(1, 0), 0.5 * (clip.translation(0, 0) + clip.translation(1, 0)), 1e-12));
     QVERIFY(ms::test::rotationDistance(fine.rotation(1, 0), axisRotation(Axis::Y, 0.025)) < 1e-12);
+}
+
+void TestKinematics::resampleKeepsTheLastFrameOfARoundedFrameTime()
+{
+    // A 30 fps BVH writes "Frame Time: 0.0333333": 273 frames span 272 frames of 1/30 s = 9.0667 s,
+    // which at 60 fps is 544 steps, so 545 frames, the last one on the last source frame. The rounded
+    // frame time makes 9.0666576 s = 543.9995 steps, which must not lose the last frame.
+    Clip clip = makeBiped(273);
+    clip.frameTime = 0.0333333;
+    const Clip at60 = resample(clip, 60);
+    QCOMPARE(at60.frameCount, 545);
+    QVERIFY(ms::test::near(at60.translation(544, 0), clip.translation(272, 0), 1e-9));
+    QVERIFY(ms::test::rotationDistance(at60.rotation(544, 5), clip.rotation(272, 5)) < 1e-9);
+    // Going down: 273 frames at 30 fps to 10 fps is 90.67 steps, so 91 frames (no frame past the end).
+    QCOMPARE(resample(clip, 10).frameCount, 91);
+}
+
+void TestKinematics::resampleRefusesClipsOverTheSizeCap()
+{
+    // The cap is on frames x joints (end sites included), the same one the readers apply.
+    const Clip clip = makeBiped(121); // 4 s, 7 joints
+    const auto ok = resampleWithinLimits(clip, 120);
+    QVERIFY(ok.ok());
+    QCOMPARE(ok->frameCount, 481);
+    QVERIFY(resampledFrameCount(clip, 1e9) > 3.9e9);
+    for (double fps : { 1e9, 1e300, 1e6 }) {
+        const auto big = resampleWithinLimits(clip, fps);
+        QVERIFY2(!big.ok(), qPrintable(QString::number(fps)));
+        const QString message = QString::fromStdString(big.error().message);
+        QVERIFY2(message.contains("more than a clip may hold"), qPrintable(message));
+    }
+    // Just under and just over the cap: 4 s x fps + 1 frames x 7 joints against kMaxClipTransforms.
+    const double limitFps = (double(kMaxClipTransforms) / 7 - 1) / 4;
+    QVERIFY(resampleWithinLimits(clip, std::floor(limitFps) - 1).ok());
+    QVERIFY(!resampleWithinLimits(clip, std::ceil(limitFps) + 1).ok());
+    // A frame time of 1000 s (a clip no reader accepts, but one a program can build) at 30 fps.
+    Clip slow = makeBiped(3);
+    slow.frameTime = 1e300;
+    QVERIFY(!resampleWithinLimits(slow, 30).ok());
+    QVERIFY(!resampleWithinLimits(clip, 0).ok());
+    QVERIFY(!resampleWithinLimits(clip, -30).ok());
 }
 
 void TestKinematics::mirrorPairsByName_data()
