@@ -28,6 +28,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <optional>
@@ -125,6 +126,15 @@ template <class Key> void sortByTime(std::vector<Key>& keys)
         std::stable_sort(keys.begin(), keys.end(), earlier);
 }
 
+// Whether the key times as stored never go back (checked before sorting).
+template <class AiKey> bool timesIncrease(const AiKey* keys, unsigned count)
+{
+    for (unsigned i = 1; keys && i < count; ++i)
+        if (keys[i].mTime < keys[i - 1].mTime)
+            return false;
+    return true;
+}
+
 std::vector<VecKey> readVecKeys(const aiVectorKey* keys, unsigned count, int& dropped)
 {
     std::vector<VecKey> out;
@@ -144,7 +154,7 @@ std::vector<VecKey> readVecKeys(const aiVectorKey* keys, unsigned count, int& dr
     return out;
 }
 
-std::vector<QuatKey> readQuatKeys(const aiQuatKey* keys, unsigned count, int& dropped)
+std::vector<QuatKey> readQuatKeys(const aiQuatKey* keys, unsigned count, int& dropped, int& zero)
 {
     std::vector<QuatKey> out;
     if (!keys)
@@ -154,8 +164,12 @@ std::vector<QuatKey> readQuatKeys(const aiQuatKey* keys, unsigned count, int& dr
         const aiQuatKey& k = keys[i];
         Eigen::Quaterniond q = quatFromWxyz(k.mValue.w, k.mValue.x, k.mValue.y, k.mValue.z);
         const double n = q.norm();
-        if (!std::isfinite(k.mTime) || !std::isfinite(n) || n < 1e-12) {
+        if (!std::isfinite(k.mTime) || !std::isfinite(n)) {
             ++dropped;
+            continue;
+        }
+        if (n < 1e-12) { // (0, 0, 0, 0) is no rotation at all
+            ++zero;
             continue;
         }
         q.coeffs() /= n;
@@ -373,6 +387,23 @@ std::string formatNameFor(const std::filesystem::path& file)
     return ext.empty() ? "Assimp" : "Assimp (" + ext.substr(1) + ")";
 }
 
+// The frame rate an ASE file declares ("*SCENE_FRAMESPEED 30" in its first lines); 0 when absent.
+double aseFrameSpeed(const std::filesystem::path& file)
+{
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f)
+        return 0;
+    char head[4096];
+    const std::size_t n = std::fread(head, 1, sizeof head - 1, f);
+    std::fclose(f);
+    head[n] = '\0';
+    const char* at = std::strstr(head, "*SCENE_FRAMESPEED");
+    if (!at)
+        return 0;
+    const double fps = std::strtod(at + std::strlen("*SCENE_FRAMESPEED"), nullptr);
+    return std::isfinite(fps) && fps > 0 && fps <= 1000 ? fps : 0;
+}
+
 std::string numberText(double v)
 {
     char buf[32];
@@ -391,23 +422,30 @@ std::optional<double> inferFrameRate(std::vector<double> times)
             distinct.push_back(t);
     if (distinct.size() < 2)
         return std::nullopt;
-    double dt = distinct.back() - distinct.front();
+    // Float times carry an absolute error (3.8e-6 s at 37 s), so the step from one pair of neighbours is
+    // off by up to 1e-3 of itself, and extrapolated over thousands of frames that misses the grid. The
+    // step is refined instead as the keys are walked in order: each key's frame index follows from the
+    // step so far (it is at most a few frames past the previous key), and the step is then re-measured
+    // over the whole distance to it, whose error shrinks as the distance grows.
+    double step = distinct.back() - distinct.front();
     for (std::size_t i = 1; i < distinct.size(); ++i)
-        dt = std::min(dt, distinct[i] - distinct[i - 1]);
-    const double span = distinct.back() - distinct.front();
-    const double steps = std::round(span / dt);
-    if (!(steps >= 1) || steps > 1e7)
-        return std::nullopt;
-    const double step = span / steps;
-    for (double t : distinct) {
-        const double k = (t - distinct.front()) / step;
-        if (std::abs(k - std::round(k)) > 0.05)
+        step = std::min(step, distinct[i] - distinct[i - 1]);
+    const double t0 = distinct.front();
+    double steps = 0;
+    for (std::size_t i = 1; i < distinct.size(); ++i) {
+        const double k = (distinct[i] - t0) / step;
+        const double whole = std::round(k);
+        if (!(whole >= 1) || whole > 1e7 || std::abs(k - whole) > 0.05)
             return std::nullopt;
+        step = (distinct[i] - t0) / whole;
+        steps = whole;
     }
+    const double span = distinct.back() - t0;
     const double fps = steps / span;
-    // A whole rate (24, 30 ...) when it gives the same frame count: float times make 24 come out 23.99999.
+    // A whole rate (24, 30 ...) when it puts the last key within 1% of a frame of where it is: float times
+    // make 24 come out 23.99999, and 120 over 37 s 120.000004.
     const double whole = std::round(fps);
-    if (whole > 0 && std::abs(span * whole - steps) < 1e-4)
+    if (whole > 0 && std::abs(span * whole - steps) < 0.01)
         return whole;
     return fps;
 }
@@ -445,24 +483,34 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     // Tracks, first channel per node name (Assimp binds one channel per node).
     std::vector<Track> tracks;
     std::unordered_map<std::string, int> trackByName;
-    int droppedKeys = 0;
+    int droppedKeys = 0, zeroQuaternions = 0;
     for (unsigned c = 0; c < anim.mNumChannels && anim.mChannels; ++c) {
         const aiNodeAnim* ch = anim.mChannels[c];
         if (!ch)
             continue;
         Track t;
         t.name = std::string(ch->mNodeName.C_Str(), ch->mNodeName.length);
+        // glTF requires strictly increasing times per sampler: keys that go back are a broken file, not
+        // something to sort quietly. (FBX keys are merged from several curves by Assimp and are sorted.)
+        if (formatName == "glTF"
+            && !(timesIncrease(ch->mPositionKeys, ch->mNumPositionKeys)
+                && timesIncrease(ch->mRotationKeys, ch->mNumRotationKeys)
+                && timesIncrease(ch->mScalingKeys, ch->mNumScalingKeys)))
+            return makeError(Error::Kind::Parse,
+                "the key times of node '" + t.name + "' do not increase (glTF requires increasing times)", file);
         if (!trackByName.emplace(t.name, int(tracks.size())).second) {
             warnings.push_back("a second channel for node '" + t.name + "' was ignored");
             continue;
         }
         t.positions = readVecKeys(ch->mPositionKeys, ch->mNumPositionKeys, droppedKeys);
-        t.rotations = readQuatKeys(ch->mRotationKeys, ch->mNumRotationKeys, droppedKeys);
+        t.rotations = readQuatKeys(ch->mRotationKeys, ch->mNumRotationKeys, droppedKeys, zeroQuaternions);
         t.scalings = readVecKeys(ch->mScalingKeys, ch->mNumScalingKeys, droppedKeys);
         tracks.push_back(std::move(t));
     }
     if (droppedKeys > 0)
         warnings.push_back(std::to_string(droppedKeys) + " keys with non-finite values were dropped");
+    if (zeroQuaternions > 0)
+        warnings.push_back(std::to_string(zeroQuaternions) + " rotation keys with a zero quaternion were dropped");
 
     SceneTree tree = buildTree(scene.mRootNode);
     std::vector<LogicalNode>& nodes = tree.nodes;
@@ -605,9 +653,24 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     const double start = anyKey ? first : 0.0;
     const double duration = anim.mDuration > 0 && std::isfinite(anim.mDuration) ? anim.mDuration : 0.0;
     const double end = std::max(anyKey ? last : 0.0, duration);
+    // A tick rate above 1000 per second is a clock, not a frame rate: ASE and X files count 3ds Max ticks,
+    // 4,800 a second, and sampling each tick made a 45 s clip 216,801 frames. Their frames are found
+    // from the key grid like glTF's (the caller passes an ASE file's declared rate in options.fps).
+    const bool ticksAreAClock = !timeInMilliseconds && tps > 1000;
+    if (ticksAreAClock && options.fps <= 0)
+        for (const Track& t : tracks) {
+            if (!t.used)
+                continue;
+            for (const VecKey& k : t.positions)
+                keySeconds.push_back(k.time / tps);
+            for (const QuatKey& k : t.rotations)
+                keySeconds.push_back(k.time / tps);
+            for (const VecKey& k : t.scalings)
+                keySeconds.push_back(k.time / tps);
+        }
     double fps = options.fps;
     if (fps <= 0) {
-        if (timeInMilliseconds) {
+        if (timeInMilliseconds || ticksAreAClock) {
             if (const auto inferred = inferFrameRate(std::move(keySeconds))) {
                 fps = *inferred;
             } else {
@@ -623,7 +686,8 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     // tolerance wider than 1e-6; a last frame at most 1e-3 frames past the end just holds the last key.
     const double epsilon = 1e-3;
     const double frameSpan = (end - start) / tps * fps;
-    if (!std::isfinite(frameSpan) || frameSpan < 0 || (frameSpan + 1.0) * double(J) > 2e7)
+    if (!std::isfinite(frameSpan) || frameSpan < 0
+        || (frameSpan + 1.0) * double(std::max(J, 1)) > double(kMaxClipTransforms))
         return makeError(Error::Kind::Unsupported,
             "animation is too long to sample (" + numberText(frameSpan + 1) + " frames at " + numberText(fps) + " fps, "
                 + std::to_string(J) + " joints)",
@@ -752,6 +816,17 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
         std::fclose(f);
     else
         return makeError(Error::Kind::Io, std::string("cannot open: ") + std::strerror(errno), file);
+    // Assimp holds the whole file and builds its scene beside it, several times the file's size; a
+    // file over the cap is refused before it is read.
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (!ec && size > kMaxAssimpFileBytes)
+        return makeError(Error::Kind::Unsupported,
+            "is " + std::to_string(size >> 20) + " MiB, larger than the " + std::to_string(kMaxAssimpFileBytes >> 20)
+                + " MiB this program hands to Assimp",
+            file);
+    AssimpImportOptions effective = options;
+    if (effective.fps <= 0 && lowerExtension(file) == ".ase")
+        effective.fps = aseFrameSpeed(file);
 
     // One importer per call: a reused importer fails on every BVH file after the first (pitfall 24).
     Assimp::Importer importer;
@@ -772,7 +847,7 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
             why = "unknown error";
         return makeError(Error::Kind::Parse, "Assimp cannot read it: " + why, file);
     }
-    return detail::clipFromScene(*scene, options, file, formatNameFor(file));
+    return detail::clipFromScene(*scene, effective, file, formatNameFor(file));
 }
 
 } // namespace ms::io

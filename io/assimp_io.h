@@ -5,6 +5,7 @@
 #include "io/clip.h"
 #include "io/error.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -16,6 +17,10 @@ struct AssimpImportOptions {
     double fps = 0.0;
     int animationIndex = 0; // which aiAnimation to take
 };
+
+// The largest file importWithAssimp hands to Assimp (1 GiB): Assimp reads it whole and builds its
+// scene beside it. The clip made from it is capped at kMaxClipTransforms like every clip.
+inline constexpr std::uintmax_t kMaxAssimpFileBytes = std::uintmax_t(1) << 30;
 
 // Imports the skeleton (the animated nodes and their ancestors, with Assimp's FBX pivot helper
 // nodes collapsed into their joint) and samples its animation on a fixed frame grid. A file with no

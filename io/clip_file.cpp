@@ -33,10 +33,32 @@ std::string_view toString(ClipFormat format)
     return "other";
 }
 
+std::vector<std::string> readableExtensions()
+{
+    return { ".bvh", ".fbx", ".gltf", ".glb", ".dae", ".x", ".ase", ".smd", ".md5mesh" };
+}
+
 Result<Clip> readClip(const std::filesystem::path& file)
 {
+    if (file.empty())
+        return makeError(Error::Kind::Usage, "the file name is empty");
     if (formatFromPath(file) == ClipFormat::Bvh)
         return readBvh(file);
+    // Only formats that can hold a skeleton and its animation go to Assimp: its readers of mesh-only
+    // formats trust counts in the file (OFF: 309 bytes asked for 15.9 GB), and nothing they read could
+    // become a clip anyway.
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::vector<std::string> readable = readableExtensions();
+    if (std::find(readable.begin(), readable.end(), ext) == readable.end()) {
+        std::string list;
+        for (const std::string& e : readable)
+            list += (list.empty() ? "" : ", ") + e;
+        return makeError(Error::Kind::Unsupported,
+            (ext.empty() ? std::string("a file without an extension") : "'" + ext + "' files")
+                + " cannot hold skeletal animation; motion is read from " + list,
+            file);
+    }
     return importWithAssimp(file);
 }
 

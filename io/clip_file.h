@@ -16,8 +16,12 @@ enum class ClipFormat { Bvh, Fbx, Gltf, Glb, Collada, Other };
 ClipFormat formatFromPath(const std::filesystem::path& file);
 std::string_view toString(ClipFormat format);
 
-// Reads BVH with our reader and everything else through Assimp.
+// Reads BVH with our reader, and the other formats of readableExtensions() through Assimp (with the
+// limits of importWithAssimp). Any other extension is refused without being opened.
 Result<Clip> readClip(const std::filesystem::path& file);
+
+// The extensions readClip accepts (lower case): .bvh, then those handed to Assimp.
+std::vector<std::string> readableExtensions();
 
 // Writes BVH with our writer, glTF/GLB/FBX through Assimp's exporters. Other formats are refused
 // with a message listing the ones that carry skeletal animation.

@@ -344,6 +344,12 @@ private slots:
     void exportRoundTrip_data();
     void exportRoundTrip();
     void exportWritesNoTemporaryFiles();
+    void longGltfKeepsItsFrameGrid_data();
+    void longGltfKeepsItsFrameGrid();
+    void aseIsSampledAtItsFrameRate();
+    void zeroQuaternionIsNamedAsSuch();
+    void gltfKeyTimesMustIncrease();
+    void importRefusesFilesOverTheSizeCap();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -762,6 +768,114 @@ void TestAssimp::exportWritesNoTemporaryFiles()
     std::string head(5, '\0');
     fbx.read(head.data(), 5);
     QCOMPARE(head, std::string("; FBX"));
+}
+
+void TestAssimp::longGltfKeepsItsFrameGrid_data()
+{
+    QTest::addColumn<int>("frames");
+    QTest::addColumn<double>("fps");
+    // glTF stores key times as 32-bit floats: at 37 s one float step is 3.8e-6 s, so frame spacings
+    // differ by that much, and the frame grid must be found through it. 4,511 at 120 fps is CMU 01_03,
+    // 3,070 at 100 the Boxing clip; short clips worked before, long ones came back at 30 fps.
+    QTest::newRow("300 at 30") << 300 << 30.0;
+    QTest::newRow("2500 at 120") << 2500 << 120.0;
+    QTest::newRow("3070 at 100") << 3070 << 100.0;
+    QTest::newRow("4511 at 120") << 4511 << 120.0;
+    QTest::newRow("20000 at 60") << 20000 << 60.0;
+}
+
+void TestAssimp::longGltfKeepsItsFrameGrid()
+{
+    QFETCH(int, frames);
+    QFETCH(double, fps);
+    Clip clip;
+    Joint root;
+    root.name = "Root";
+    root.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+        Channel::Xrotation, Channel::Yrotation };
+    clip.skeleton.joints.push_back(root);
+    Joint child;
+    child.name = "Child";
+    child.parent = 0;
+    child.offset = { 0, 10, 0 };
+    child.channels = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+    clip.skeleton.joints.push_back(child);
+    clip.frameTime = 1.0 / fps;
+    clip.resetTransforms(frames);
+    for (int f = 0; f < frames; ++f) {
+        clip.translation(f, 0) = { std::sin(0.01 * f), 90, 0.1 * f };
+        clip.rotation(f, 0) = axisRotation(Axis::Y, 0.3 * std::sin(0.02 * f));
+        clip.rotation(f, 1) = axisRotation(Axis::X, 0.5 * std::sin(0.05 * f));
+    }
+    const auto file = ms::test::outputDir("assimp") / ("long_" + std::to_string(frames) + ".glb");
+    QVERIFY(exportWithAssimp(clip, file, "glb2"));
+    const Clip back = importOrFail(file);
+    QCOMPARE(back.frameCount, frames);
+    QCOMPARE(back.fps(), fps);
+    for (const std::string& w : back.warnings)
+        QVERIFY2(!contains(w, "frame grid"), w.c_str());
+    GlobalPose a, b;
+    forwardKinematics(clip, frames - 1, a);
+    forwardKinematics(back, frames - 1, b);
+    QVERIFY(ms::test::near(a.positions[1], b.positions[1], 1e-3));
+}
+
+void TestAssimp::aseIsSampledAtItsFrameRate()
+{
+    // The file says *SCENE_FRAMESPEED 30 and *SCENE_TICKSPERFRAME 160, and its keys run every 800 ticks
+    // from 0 to 216,800 (grep the *CONTROL_*_SAMPLE lines): that is frames 0..1355 at 30 fps, 1,356
+    // frames, not 216,801 (one per tick of Assimp's 4,800 a second).
+    const Clip clip = importOrFail(sample("ASE/MotionCaptureROM.ase"));
+    QCOMPARE(clip.fps(), 30.0);
+    QCOMPARE(clip.frameCount, 1356);
+}
+
+void TestAssimp::zeroQuaternionIsNamedAsSuch()
+{
+    auto scene = std::make_unique<aiScene>();
+    scene->mRootNode = makeNode("RootNode", aiMatrix4x4(), { makeNode("A", trs({ 1, 0, 0 })) });
+    addAnimation(*scene, 1000, 1000,
+        { makeChannel("A", {},
+            { aiQuatKey(0, aiQuaternion()), aiQuatKey(500, aiQuaternion(0, 0, 0, 0)),
+                aiQuatKey(1000, axisAngle(0, 1, 0, 90)) }) });
+    const auto clip = detail::clipFromScene(*scene, {}, "zero.gltf", "glTF");
+    QVERIFY2(clip, clip ? "" : display(clip.error()).c_str());
+    std::string all;
+    for (const std::string& w : clip->warnings)
+        all += w + "\n";
+    QVERIFY2(contains(all, "1 rotation keys with a zero quaternion were dropped"), all.c_str());
+    QVERIFY2(!contains(all, "non-finite"), all.c_str());
+}
+
+void TestAssimp::gltfKeyTimesMustIncrease()
+{
+    // glTF requires strictly increasing key times; a file whose times go back is refused, naming the node.
+    auto scene = std::make_unique<aiScene>();
+    scene->mRootNode = makeNode("RootNode", aiMatrix4x4(), { makeNode("A", trs({ 1, 0, 0 })) });
+    addAnimation(*scene, 1000, 1000,
+        { makeChannel("A", {},
+            { aiQuatKey(0, aiQuaternion()), aiQuatKey(1000, axisAngle(0, 1, 0, 90)),
+                aiQuatKey(500, axisAngle(0, 1, 0, 45)) }) });
+    const auto clip = detail::clipFromScene(*scene, {}, "backwards.gltf", "glTF");
+    QVERIFY(!clip);
+    QVERIFY2(contains(clip.error().message, "key times of node 'A' do not increase"), display(clip.error()).c_str());
+    // The same keys from FBX (whose reader merges curves) are sorted, as before.
+    QVERIFY(detail::clipFromScene(*scene, {}, "backwards.fbx", "FBX"));
+}
+
+void TestAssimp::importRefusesFilesOverTheSizeCap()
+{
+    // A sparse file of 1 GiB + 1 byte: refused from its size, before Assimp reads a byte of it.
+    const auto file = ms::test::outputDir("assimp") / "huge.fbx";
+    {
+        std::ofstream out(file, std::ios::binary);
+        out.seekp(std::streamoff(kMaxAssimpFileBytes));
+        out.put('\n');
+    }
+    const auto clip = importWithAssimp(file);
+    std::filesystem::remove(file);
+    QVERIFY(!clip);
+    QVERIFY2(contains(clip.error().message, "larger than the 1024 MiB"), display(clip.error()).c_str());
 }
 
 QTEST_APPLESS_MAIN(TestAssimp)
