@@ -6,7 +6,9 @@
 #include "io/clip_file.h"
 #include "io/kinematics.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <string>
 
@@ -30,6 +32,14 @@ std::string rotationLabel(const io::Joint& joint)
         if (!io::isPosition(c))
             label += "XYZ"[int(io::axisOf(c))];
     return label.empty() ? "none" : label;
+}
+
+// The output is the result: a pipeline must learn when it was not written (a full disk, a closed pipe).
+int finishOutput()
+{
+    if (std::fflush(stdout) != 0 || std::ferror(stdout))
+        return fail(std::string("cannot write the output: ") + std::strerror(errno));
+    return kOk;
 }
 
 } // namespace
@@ -107,7 +117,7 @@ int runInfo(const std::vector<std::string>& argv)
         w.endArray();
         w.endObject();
         std::printf("%s\n", w.str().c_str());
-        return kOk;
+        return finishOutput();
     }
 
     std::printf("file:       %s\n", path.c_str());
@@ -139,7 +149,7 @@ int runInfo(const std::vector<std::string>& argv)
     std::printf("\n");
     for (const std::string& warning : clip.warnings)
         std::printf("warning:    %s\n", warning.c_str());
-    return kOk;
+    return finishOutput();
 }
 
 } // namespace ms::cli

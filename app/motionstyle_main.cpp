@@ -53,6 +53,10 @@ Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std
     };
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
+        if (a == "-h" && contains(switches, "--help")) { // the short form every command takes
+            m_flags.emplace_back("--help", "");
+            continue;
+        }
         if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
             std::string name = a, inlineValue;
             bool hasInline = false;
@@ -133,6 +137,12 @@ int main(int argc, char** argv)
         return kUsage;
     }
     const std::string name = argv[1];
+    if (name == "help" && argc > 2) { // "help info" is "info --help"
+        for (const Command& c : kCommands)
+            if (argv[2] == std::string(c.name))
+                return c.run({ "--help" });
+        return fail("unknown command '" + std::string(argv[2]) + "' (see 'motionstyle --help')", kUsage);
+    }
     if (name == "--help" || name == "-h" || name == "help") {
         printUsage(stdout);
         return kOk;

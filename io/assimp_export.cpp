@@ -300,7 +300,7 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
         const Status fixed = fixFbxTiming(staged, clip.fps(), clip.frameCount);
         if (!fixed) {
             removeAll(staging);
-            return makeError(Error::Kind::Io, "cannot write: " + fixed.error().message, file);
+            return fixed.error(); // already "cannot write: <why>"
         }
     }
 

@@ -36,10 +36,25 @@ Result<std::string> readFileBytes(const std::filesystem::path& file)
     return bytes;
 }
 
+std::filesystem::path writeTarget(const std::filesystem::path& file)
+{
+    // Symbolic links are followed (a link in a pipeline's output folder names where the data goes), so the
+    // rename replaces the file the chain ends at; a loop or a link without a target stops the walk.
+    std::filesystem::path p = file;
+    std::error_code ec;
+    for (int hops = 0; hops < 40 && std::filesystem::is_symlink(std::filesystem::symlink_status(p, ec)); ++hops) {
+        const std::filesystem::path next = std::filesystem::read_symlink(p, ec);
+        if (ec)
+            break;
+        p = next.is_absolute() ? next : p.parent_path() / next;
+    }
+    return p;
+}
+
 std::filesystem::path temporarySibling(const std::filesystem::path& file)
 {
     static thread_local std::mt19937 rng{std::random_device{}()};
-    std::filesystem::path tmp = file;
+    std::filesystem::path tmp = writeTarget(file); // same folder, so the same file system as the target
     tmp += ".tmp" + std::to_string(rng() % 1000000);
     return tmp;
 }
@@ -47,7 +62,13 @@ std::filesystem::path temporarySibling(const std::filesystem::path& file)
 Status replaceFile(const std::filesystem::path& temporary, const std::filesystem::path& file)
 {
     std::error_code ec;
-    std::filesystem::rename(temporary, file, ec);
+    const std::filesystem::path target = writeTarget(file);
+    // The new file keeps the mode of the one it replaces (a 0640 file stays 0640).
+    const std::filesystem::file_status old = std::filesystem::status(target, ec);
+    if (!ec && std::filesystem::is_regular_file(old))
+        std::filesystem::permissions(temporary, old.permissions() & std::filesystem::perms::mask, ec);
+    ec.clear();
+    std::filesystem::rename(temporary, target, ec);
     if (ec) {
         std::filesystem::remove(temporary, ec);
         return makeError(Error::Kind::Io, "cannot write: " + ec.message(), file);
@@ -61,12 +82,14 @@ Status writeFileAtomically(const std::filesystem::path& file, std::string_view b
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f)
         return makeError(Error::Kind::Io, std::string("cannot write: ") + std::strerror(errno), file);
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0;
+    const int writeErrno = errno;
     const bool closed = std::fclose(f) == 0;
     if (!ok || !closed) {
+        const std::string why = std::strerror(ok ? errno : writeErrno);
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        return makeError(Error::Kind::Io, "cannot write (disk full?)", file);
+        return makeError(Error::Kind::Io, "cannot write: " + why, file);
     }
     return replaceFile(tmp, file);
 }

@@ -13,13 +13,18 @@ namespace ms::io {
 Result<std::string> readFileBytes(const std::filesystem::path& file);
 
 // Writes bytes to `file` through a temporary sibling renamed into place, so that a failed write
-// never leaves half a file behind or destroys the previous one.
+// never leaves half a file behind or destroys the previous one. A symbolic link is written through
+// (the file it points to is replaced, the link stays), and a replaced file keeps its mode.
 Status writeFileAtomically(const std::filesystem::path& file, std::string_view bytes);
 
 // "~/.../name.tmp1234" beside `file`, for writers that must let a library write the file itself.
 std::filesystem::path temporarySibling(const std::filesystem::path& file);
 
-// Renames a finished temporary file onto `file`; removes the temporary on failure.
+// The file a write to `file` replaces: `file` itself, or where its chain of symbolic links ends.
+std::filesystem::path writeTarget(const std::filesystem::path& file);
+
+// Renames a finished temporary file onto writeTarget(file), with the mode of the file it replaces;
+// removes the temporary on failure.
 Status replaceFile(const std::filesystem::path& temporary, const std::filesystem::path& file);
 
 } // namespace ms::io

@@ -7,6 +7,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QStringDecoder>
 #include <QTest>
 
 #include <filesystem>
@@ -68,6 +69,14 @@ private slots:
     void convertRoundTripIsExact();
     void convertResamplesAndMirrors();
     void convertRefusesUnknownFormats();
+    void convertRefusesResamplingPastTheClipCap();
+    void repeatedOptionIsRefused();
+    void shortHelpAndHelpCommand();
+    void emptyFileNameIsNamed();
+    void failedOutputWriteIsAnError();
+    void jsonIsValidUtf8ForWindows1252Names();
+    void formatsWithoutSkeletalAnimationAreRefused();
+    void convertWritesThroughSymlinksAndKeepsTheMode();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
 };
@@ -184,6 +193,145 @@ void TestCli::convertRefusesUnknownFormats()
     const Run r = motionstyle({"convert", model("BVH/01_01.bvh"), output("x.obj")});
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("use .bvh, .gltf, .glb or .fbx"));
+}
+
+void TestCli::convertRefusesResamplingPastTheClipCap()
+{
+    // 01_01.bvh: 2,752 frames at 120 fps = 22.925 s, 38 joints with end sites. At 100,000 fps that is
+    // 2,292,501 frames x 38 = 87 million transforms, and at 1e9 fps 23 billion frames: both are over
+    // the 10 million a clip may hold, and both must end in one clear line, not an abort.
+    for (const char* fps : { "100000", "1e9", "1e300" }) {
+        const QString out = output("too_many_frames.bvh");
+        QFile::remove(out);
+        const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out, "--fps", fps });
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.startsWith("motionstyle: error: "), r.err.constData());
+        QVERIFY2(r.err.contains("more than a clip may hold"), r.err.constData());
+        QCOMPARE(r.err.count('\n'), 1);
+        QVERIFY(!QFile::exists(out));
+    }
+    // A Frame Time in milliseconds is refused when read, so it never reaches the resampler.
+    const QString ms = output("milliseconds.bvh");
+    QFile f(ms);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n\tEnd Site\n\t{\n"
+            "\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: 8.3333\n1 2 3\n4 5 6\n");
+    f.close();
+    const Run r = motionstyle({ "convert", ms, output("milliseconds_30.bvh"), "--fps", "30" });
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("milliseconds.bvh:13:13: Frame Time 8.3333 s is longer than 1 s"), r.err.constData());
+}
+
+void TestCli::repeatedOptionIsRefused()
+{
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), output("twice.bvh"), "--fps", "30", "--fps", "60" });
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--fps is given twice"), r.err.constData());
+    const Run json = motionstyle({ "info", model("BVH/01_01.bvh"), "--json", "--json" });
+    QCOMPARE(json.exitCode, 0); // a repeated switch means the same thing
+}
+
+void TestCli::shortHelpAndHelpCommand()
+{
+    for (const char* command : { "info", "convert" }) {
+        const Run r = motionstyle({ command, "-h" });
+        QVERIFY2(r.exitCode == 0, r.err.constData());
+        QVERIFY(r.out.startsWith("usage: motionstyle " + QByteArray(command)));
+        const Run help = motionstyle({ "help", command });
+        QVERIFY2(help.exitCode == 0, help.err.constData());
+        QCOMPARE(help.out, r.out);
+    }
+    const Run unknown = motionstyle({ "help", "frobnicate" });
+    QCOMPARE(unknown.exitCode, 2);
+    QVERIFY(unknown.err.contains("unknown command 'frobnicate'"));
+}
+
+void TestCli::emptyFileNameIsNamed()
+{
+    const Run r = motionstyle({ "info", "" });
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("the file name is empty"), r.err.constData());
+}
+
+void TestCli::failedOutputWriteIsAnError()
+{
+    QProcess p;
+    p.setStandardOutputFile("/dev/full");
+    p.start(MS_CLI, { "info", model("BVH/01_01.bvh") });
+    QVERIFY(p.waitForFinished(120000));
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), 1);
+    QVERIFY2(p.readAllStandardError().contains("cannot write the output"), "no message");
+}
+
+void TestCli::jsonIsValidUtf8ForWindows1252Names()
+{
+    // A name saved by a Windows-1252 editor: E4 is a-umlaut, 96 an en dash there; as UTF-8 they are
+    // invalid. The JSON must still be UTF-8, with those two characters as Windows-1252 means them.
+    const QString file = output("cp1252.bvh");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("HIERARCHY\nROOT H\xe4\x96"
+            "fte\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+            "\tEnd Site\n\t{\n\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n");
+    f.close();
+    const Run r = motionstyle({ "info", file, "--json" });
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    auto decoder = QStringDecoder(QStringDecoder::Utf8);
+    const QString decoded = decoder(r.out);
+    QVERIFY2(!decoder.hasError(), r.out.constData());
+    QJsonParseError error;
+    const QJsonDocument doc = QJsonDocument::fromJson(r.out, &error);
+    QVERIFY2(doc.isObject(), qPrintable(error.errorString()));
+    QCOMPARE(doc.object()["jointNames"].toArray().first().toString(), QString::fromUtf8("H\u00e4\u2013fte"));
+}
+
+void TestCli::formatsWithoutSkeletalAnimationAreRefused()
+{
+    // OutOfMemory.off is 309 bytes whose header promises billions of vertices: Assimp's OFF reader
+    // allocated 15.9 GB on it. OFF (like STL, PLY, OBJ) cannot hold a skeleton, so it is refused by
+    // its extension before Assimp sees it; the message lists what is read.
+    const Run off = motionstyle({ "info", model("invalid/OutOfMemory.off") });
+    QCOMPARE(off.exitCode, 1);
+    QVERIFY2(off.err.contains("OutOfMemory.off: '.off' files cannot hold skeletal animation"), off.err.constData());
+    QVERIFY2(off.err.contains(".bvh, .fbx, .gltf, .glb, .dae"), off.err.constData());
+    const Run obj = motionstyle({ "convert", model("OBJ/box.obj"), output("box.bvh") });
+    QCOMPARE(obj.exitCode, 1);
+    QVERIFY2(obj.err.contains("'.obj' files cannot hold skeletal animation"), obj.err.constData());
+}
+
+void TestCli::convertWritesThroughSymlinksAndKeepsTheMode()
+{
+    namespace fs = std::filesystem;
+    const fs::path dir = ms::test::outputDir("cli") / "links";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path target = dir / "target.bvh", link = dir / "link.bvh";
+    {
+        QFile f(QString::fromStdString(target.string()));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("old");
+    }
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+    fs::create_symlink("target.bvh", link);
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(link.string()) });
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY(fs::is_symlink(link)); // still a link
+    const auto written = ms::io::readBvh(target); // the link's target holds the converted clip
+    QVERIFY(written.ok());
+    QCOMPARE(written->frameCount, 2752);
+    QCOMPARE(int(fs::status(target).permissions() & fs::perms::all), 0640);
+    QCOMPARE(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2L); // no temporary left
+    // The same for a plain file with a mode of its own.
+    const fs::path plain = dir / "plain.bvh";
+    {
+        QFile f(QString::fromStdString(plain.string()));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("old");
+    }
+    fs::permissions(plain, fs::perms::owner_read | fs::perms::owner_write);
+    QCOMPARE(motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(plain.string()) }).exitCode, 0);
+    QCOMPARE(int(fs::status(plain).permissions() & fs::perms::all), 0600);
 }
 
 void TestCli::bandaiClipInfo()
