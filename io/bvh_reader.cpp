@@ -362,8 +362,9 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                          "frame count " + std::to_string(declared) + " x " + std::to_string(joints) +
                              " joints is larger than this reader accepts",
                          m_name, framesLine, framesCol);
-    std::vector<double> values;
-    values.reserve(std::min<std::size_t>(std::size_t(declared), plausible) * std::size_t(channels));
+    // Values go straight into the clip's channel matrix, sized from the declared count (as far as the
+    // bytes can back it): one allocation and no copy.
+    ChannelMatrix values(Eigen::Index(std::min<std::size_t>(std::size_t(declared), plausible)), channels);
 
     std::int64_t frames = 0;
     if (channels == 0) {
@@ -376,6 +377,13 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
             if (m_p >= m_end)
                 break;
             const int rowLine = m_line;
+            if (Eigen::Index(frames) == values.rows()) { // more frames than Frames: said
+                if (frames >= kMaxTransforms / joints)
+                    return errorHere("the file has more than " + std::to_string(frames) + " frames x "
+                        + std::to_string(joints) + " joints, more than this reader accepts");
+                values.conservativeResize(std::max<Eigen::Index>(16, 2 * values.rows()), channels);
+            }
+            double* row = values.row(Eigen::Index(frames)).data();
             for (int c = 0; c < channels; ++c) {
                 skipBlanks();
                 if (m_p >= m_end || isNewline(*m_p))
@@ -388,7 +396,7 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                     m_p = ptr;
                 else if (!number(v, error, "a channel value"))
                     return error;
-                values.push_back(v);
+                row[c] = v;
             }
             skipBlanks();
             if (m_p < m_end && !isNewline(*m_p))
@@ -412,11 +420,19 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
         m_warnings.push_back("the file has no frames (skeleton only)");
 
     clip.skeleton = std::move(m_skeleton);
-    clip.resetTransforms(int(frames));
     if (channels > 0) {
-        clip.sourceChannels = Eigen::Map<const ChannelMatrix>(values.data(), Eigen::Index(frames), channels);
+        if (values.rows() != Eigen::Index(frames))
+            values.conservativeResize(Eigen::Index(frames), channels);
+        clip.sourceChannels = std::move(values);
+        // applyChannelRow writes every joint's transform (end sites too), so the transforms are not
+        // initialised first.
+        clip.frameCount = int(frames);
+        clip.translations.resize(std::size_t(frames) * std::size_t(clip.skeleton.size()));
+        clip.rotations.resize(clip.translations.size());
         for (int f = 0; f < clip.frameCount; ++f)
             applyChannelRow(clip, f, clip.sourceChannels.row(f).data());
+    } else {
+        clip.resetTransforms(int(frames));
     }
     return std::nullopt;
 }
@@ -481,10 +497,17 @@ Result<Clip> parseBvh(std::string_view text, const std::filesystem::path& source
 
 Result<Clip> readBvh(const std::filesystem::path& file, const BvhReadOptions& options)
 {
-    auto bytes = readFileBytes(file);
-    if (!bytes)
-        return bytes.error();
-    return parseBvh(*bytes, file, options);
+    // The bytes go into a buffer this thread keeps from one file to the next. A new buffer per file was
+    // handed fresh pages by the allocator every time (the parse's own allocations between its malloc and
+    // free make glibc trim the heap), and faulting in a page per 4 KB of text cost 0.5 s over 1,935
+    // Bandai-Namco files: more than reading them (0.08 s). A buffer over 64 MB is not kept.
+    thread_local std::string buffer;
+    constexpr std::size_t kKeptCapacity = std::size_t(64) << 20;
+    const Status read = readFileInto(file, buffer);
+    Result<Clip> clip = read ? parseBvh(buffer, file, options) : Result<Clip>(read.error());
+    if (buffer.capacity() > kKeptCapacity)
+        std::string().swap(buffer);
+    return clip;
 }
 
 } // namespace ms::io

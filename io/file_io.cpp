@@ -9,14 +9,22 @@ namespace ms::io {
 
 Result<std::string> readFileBytes(const std::filesystem::path& file)
 {
+    std::string bytes;
+    if (Status read = readFileInto(file, bytes); !read)
+        return read.error();
+    return bytes;
+}
+
+Status readFileInto(const std::filesystem::path& file, std::string& bytes)
+{
+    bytes.clear(); // keeps the capacity
     std::error_code ec;
     if (std::filesystem::is_directory(file, ec))
         return makeError(Error::Kind::Io, "is a folder, not a file", file);
     std::FILE* f = std::fopen(file.c_str(), "rb");
     if (!f)
         return makeError(Error::Kind::Io, std::string("cannot open: ") + std::strerror(errno), file);
-    // One allocation of the file's size and one read: the reader's throughput depends on it.
-    std::string bytes;
+    // One allocation of the file's size (none when `bytes` already has room) and one read.
     if (std::fseek(f, 0, SEEK_END) == 0) {
         const long size = std::ftell(f);
         if (size > 0)
@@ -33,7 +41,7 @@ Result<std::string> readFileBytes(const std::filesystem::path& file)
     std::fclose(f);
     if (failed)
         return makeError(Error::Kind::Io, "read error", file);
-    return bytes;
+    return Ok {};
 }
 
 std::filesystem::path writeTarget(const std::filesystem::path& file)

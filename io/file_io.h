@@ -12,6 +12,10 @@ namespace ms::io {
 // Reads a whole file into memory; the Error says why it could not (missing, a folder, unreadable).
 Result<std::string> readFileBytes(const std::filesystem::path& file);
 
+// The same into `bytes`, reusing its capacity: a caller reading many files through one buffer
+// touches no fresh memory per file.
+Status readFileInto(const std::filesystem::path& file, std::string& bytes);
+
 // Writes bytes to `file` through a temporary sibling renamed into place, so that a failed write
 // never leaves half a file behind or destroys the previous one. A symbolic link is written through
 // (the file it points to is replaced, the link stays), and a replaced file keeps its mode.

@@ -8,6 +8,7 @@
 #include <QTest>
 
 #include <clocale>
+#include <fstream>
 #include <locale>
 #include <sstream>
 
@@ -109,6 +110,7 @@ private slots:
     void readsCmuClip();
     void readsBoxingClip();
     void wideSkeletonAndDuplicateNames();
+    void readingFilesInTurnMatchesParsingTheirBytes();
 };
 
 void TestBvhReader::rejectsMalformed_data()
@@ -507,6 +509,36 @@ void TestBvhReader::wideSkeletonAndDuplicateNames()
     QCOMPARE(QString::fromStdString(clip.warnings[0]),
         QString("joint name 'joint_17' is used twice; channels are bound by position"));
     QVERIFY(ms::test::rotationDistance(clip.rotation(0, n), axisRotation(Axis::X, degToRad((n - 1) % 90))) < 1e-12);
+}
+
+void TestBvhReader::readingFilesInTurnMatchesParsingTheirBytes()
+{
+    // readBvh reuses one buffer per thread from file to file: a long file, then a short one, then a
+    // missing one, then the long one again must each read as their own bytes parse.
+    const auto dir = ms::test::outputDir("bvh_reader");
+    const auto small = dir / "small.bvh";
+    {
+        std::ofstream out(small, std::ios::binary);
+        const QByteArray text = base();
+        out.write(text.constData(), text.size());
+    }
+    const auto large = ms::test::assimpModels() / "BVH/01_01.bvh";
+    for (const auto& file : { large, small, dir / "missing.bvh", large, small }) {
+        const auto fromFile = readBvh(file);
+        std::ifstream in(file, std::ios::binary);
+        if (!in) {
+            QVERIFY(!fromFile.ok());
+            QVERIFY(QString::fromStdString(ms::toDisplayString(fromFile.error())).contains("missing.bvh"));
+            continue;
+        }
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const auto fromBytes = parseBvh(bytes, file);
+        QVERIFY(fromFile.ok() && fromBytes.ok());
+        QCOMPARE(fromFile->frameCount, fromBytes->frameCount);
+        QCOMPARE(fromFile->skeleton.size(), fromBytes->skeleton.size());
+        QVERIFY(fromFile->sourceChannels == fromBytes->sourceChannels);
+        QCOMPARE(fromFile->warnings, fromBytes->warnings);
+    }
 }
 
 QTEST_APPLESS_MAIN(TestBvhReader)
