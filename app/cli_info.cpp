@@ -16,13 +16,14 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle info CLIP [--json]\n"
-    "\n"
-    "Describes a motion clip (BVH, FBX, glTF, Collada): format, joints and their names, roots,\n"
-    "channel orders, frame count, fps, duration, standing height and the guessed length unit.\n"
-    "\n"
-    "  --json   print one JSON object instead of text\n";
+constexpr const char* kHelp
+    = "usage: motionstyle info CLIP [--json]\n"
+      "\n"
+      "Describes a motion clip (BVH, FBX, glTF, Collada): format, joints and their names, roots,\n"
+      "channel orders, frame count, fps, duration, height and the guessed length unit. The height is\n"
+      "the skeleton's (leg plus spine-to-head length), the same for every clip of one rig.\n"
+      "\n"
+      "  --json   print one JSON object instead of text\n";
 
 // "ZXY" for a joint with three rotation channels, the raw channel letters otherwise ("Z", "XZX").
 std::string rotationLabel(const io::Joint& joint)
@@ -63,7 +64,11 @@ int runInfo(const std::vector<std::string>& argv)
     const io::Clip& clip = *loaded;
     const io::Skeleton& sk = clip.skeleton;
 
-    const double height = io::standingHeight(clip);
+    // Height from the skeleton (constant across its clips); from the motion only for a rig without a
+    // recognisable pair of legs.
+    const double skeletal = io::skeletonHeight(sk);
+    const bool fromSkeleton = skeletal > 0;
+    const double height = fromSkeleton ? skeletal : io::standingHeight(clip);
     const io::LengthUnit unit = io::guessUnit(height);
     std::vector<std::string> names, roots;
     std::map<std::string, int> orders, layouts; // rotation order / channel count -> joints
@@ -109,6 +114,7 @@ int runInfo(const std::vector<std::string>& argv)
         w.key("frameTime").value(clip.frameTime);
         w.key("duration").value(clip.duration());
         w.key("standingHeight").value(height);
+        w.key("heightFrom").value(fromSkeleton ? "skeleton" : "motion");
         w.key("unit").value(io::toString(unit));
         w.key("standingHeightMetres").value(unit == io::LengthUnit::Unknown ? -1.0 : height * io::metresPerUnit(unit));
         w.key("warnings").beginArray();

@@ -254,6 +254,59 @@ double standingHeight(const Clip& clip)
     return tallest;
 }
 
+double skeletonHeight(const Skeleton& sk)
+{
+    const int n = sk.size();
+    if (n == 0)
+        return 0.0;
+    std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j)
+        if (sk.joints[j].parent >= 0)
+            children[std::size_t(sk.joints[j].parent)].push_back(j);
+    // Longest chain of offsets from j (its own offset included) down to a leaf; children come after
+    // their parents, so one backward pass fills it.
+    std::vector<double> below(static_cast<std::size_t>(n), 0.0);
+    for (int j = n - 1; j >= 0; --j) {
+        double longest = 0.0;
+        for (int c : children[std::size_t(j)])
+            longest = std::max(longest, below[std::size_t(c)]);
+        below[std::size_t(j)] = sk.joints[j].offset.norm() + longest;
+    }
+    const std::vector<int> partner = mirrorPairs(sk);
+    const auto pairedAmong = [&](int c, const std::vector<int>& siblings) {
+        const int p = partner[std::size_t(c)];
+        return p != c && std::find(siblings.begin(), siblings.end(), p) != siblings.end();
+    };
+    const std::vector<int> roots = sk.roots();
+    if (roots.empty())
+        return 0.0;
+    int branch = roots.front();
+    while (children[std::size_t(branch)].size() == 1)
+        branch = children[std::size_t(branch)].front();
+    const std::vector<int>& kids = children[std::size_t(branch)];
+    double leg = 0.0;
+    int spine = -1;
+    for (int c : kids) {
+        if (pairedAmong(c, kids))
+            leg = std::max(leg, below[std::size_t(c)]);
+        else if (spine < 0 || below[std::size_t(c)] > below[std::size_t(spine)])
+            spine = c;
+    }
+    if (leg <= 0.0)
+        return 0.0;
+    double up = 0.0;
+    for (int j = spine; j >= 0;) {
+        up += sk.joints[j].offset.norm();
+        const std::vector<int>& next = children[std::size_t(j)];
+        int follow = -1;
+        for (int c : next)
+            if (!pairedAmong(c, next) && (follow < 0 || below[std::size_t(c)] > below[std::size_t(follow)]))
+                follow = c;
+        j = follow;
+    }
+    return leg + up;
+}
+
 LengthUnit guessUnit(double h)
 {
     if (h >= 1.2 && h <= 2.2)

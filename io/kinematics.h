@@ -49,8 +49,17 @@ enum class LengthUnit { Metre, Centimetre, Inch, CmuUnit, Unknown };
 std::string_view toString(LengthUnit unit);
 double metresPerUnit(LengthUnit unit); // 1 for Unknown
 
-// Standing height: the largest per-frame max y - min y over all joints (Y up), file units.
+// Standing height: the largest per-frame max y - min y over all joints (Y up), file units. It
+// depends on the motion (a crouching clip reads shorter); skeletonHeight() does not.
 double standingHeight(const Clip& clip);
+
+// The height of the skeleton itself, file units: leg length plus spine-to-head length, from the rest
+// offsets alone, so every clip of one skeleton gets the same figure. At the first joint with several
+// children (the hips), the legs are the children that pair up by name (Left/Right, L/R ...; see
+// mirrorPairs) and the leg length is the longest chain of offsets below one of them; the spine is the
+// child without a partner, followed down through unpaired children (past the paired shoulders) to
+// its end. 0 when the skeleton has no such pair of legs.
+double skeletonHeight(const Skeleton& skeleton);
 
 // Unit from the standing height of a human: 1.2-2.2 m, 120-220 cm, 47-87 in, 20-40 CMU units.
 LengthUnit guessUnit(double standingHeight);

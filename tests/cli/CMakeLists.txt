@@ -4,6 +4,6 @@ target_compile_definitions(tst_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
 add_dependencies(tst_cli motionstyle)
 if(MS_HAVE_SHARED_DATA)
   # The same suite's Bandai-Namco cases, which read ../shared/data.
-  add_test(NAME tst_cli_data COMMAND tst_cli bandaiClipInfo bandaiConvertRoundTrip)
+  add_test(NAME tst_cli_data COMMAND tst_cli bandaiClipInfo bandaiConvertRoundTrip bandaiHeightIsTheSkeletons)
   set_tests_properties(tst_cli_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1")
 endif()

@@ -67,6 +67,7 @@ private slots:
     void mirrorPairsByName();
     void mirrorReflectsWorldPositions();
     void mirrorTwiceIsIdentity();
+    void skeletonHeightIgnoresTheMotion();
     void unitGuess_data();
     void unitGuess();
 };
@@ -232,6 +233,25 @@ void TestKinematics::mirrorTwiceIsIdentity()
             QVERIFY(ms::test::near(back.translation(f, j), clip.translation(f, j), 1e-12));
             QVERIFY(ms::test::rotationDistance(back.rotation(f, j), clip.rotation(f, j)) < 1e-12);
         }
+}
+
+void TestKinematics::skeletonHeightIgnoresTheMotion()
+{
+    // makeBiped: legs LeftUpLeg (10) -> LeftLeg (45) and RightUpLeg (10) -> RightLeg (45) -> end (40),
+    // so the longest leg is 95; the spine is Spine (10). Height 105, whatever the clip does.
+    Clip standing = makeBiped(30);
+    QCOMPARE(skeletonHeight(standing.skeleton), 105.0);
+    Clip crouching = makeBiped(30);
+    for (int f = 0; f < crouching.frameCount; ++f) {
+        crouching.rotation(f, 3) = axisRotation(Axis::X, 1.4); // knees bent far
+        crouching.rotation(f, 5) = axisRotation(Axis::X, 1.4);
+    }
+    QVERIFY(standingHeight(crouching) < standingHeight(standing) - 10); // the motion-based figure moves
+    QCOMPARE(skeletonHeight(crouching.skeleton), 105.0);
+    // A chain without a pair of legs has no skeleton height.
+    Clip chain;
+    chain.skeleton.joints = { makeJoint("a", -1, { 0, 0, 0 }), makeJoint("b", 0, { 0, 10, 0 }) };
+    QCOMPARE(skeletonHeight(chain.skeleton), 0.0);
 }
 
 void TestKinematics::unitGuess_data()
