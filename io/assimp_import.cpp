@@ -32,11 +32,26 @@
 #include <cstring>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
+
+// Debian builds Assimp with its internal assertions on, and the library's handler for a failed one
+// calls abort(): a damaged binary FBX (five bytes changed in huesitos.fbx, found by fuzz_assimp;
+// tst_cli assimpAssertionIsAnErrorNotAnAbort) ended `motionstyle info` with SIGABRT in FBXConverter.cpp. The library
+// calls this exported function through the dynamic linker, so the executable's definition here takes the library's
+// place: it throws instead, BaseImporter::ReadFile catches the exception, and the file is reported as one Assimp cannot
+// read.
+namespace Assimp {
+void aiAssertViolation(const char* failedExpression, const char* file, int line)
+{
+    throw std::runtime_error(
+        std::string("internal check failed (") + failedExpression + " at " + file + ":" + std::to_string(line) + ")");
+}
+} // namespace Assimp
 
 namespace ms::io {
 
@@ -450,9 +465,36 @@ std::optional<double> inferFrameRate(std::vector<double> times)
     return fps;
 }
 
+// No synthetic BVH skeleton mesh (pitfall 20); pivot helpers kept so nodes and channels agree (C4);
+// bones without weights kept so that skinned rigs keep their static bones.
+void configureImporter(Assimp::Importer& importer)
+{
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
+}
+
 } // namespace
 
 namespace detail {
+
+Result<Clip> importFromMemory(std::string_view bytes, const std::string& extension, const AssimpImportOptions& options)
+{
+    const std::filesystem::path name = "memory." + extension;
+    if (bytes.size() > kMaxAssimpFileBytes)
+        return makeError(Error::Kind::Unsupported, "larger than the limit for Assimp", name);
+    Assimp::Importer importer;
+    configureImporter(importer);
+    const aiScene* scene = nullptr;
+    try {
+        scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, extension.c_str());
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Parse, std::string("Assimp failed on it: ") + e.what(), name);
+    }
+    if (!scene)
+        return makeError(Error::Kind::Parse, std::string("Assimp cannot read it: ") + importer.GetErrorString(), name);
+    return clipFromScene(*scene, options, name, formatNameFor(name));
+}
 
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
     const std::string& formatName)
@@ -830,11 +872,7 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
 
     // One importer per call: a reused importer fails on every BVH file after the first (pitfall 24).
     Assimp::Importer importer;
-    // No synthetic BVH skeleton mesh (pitfall 20); pivot helpers kept so nodes and channels agree (C4);
-    // bones without weights kept so that skinned rigs keep their static bones.
-    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
-    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
-    importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
+    configureImporter(importer);
     const aiScene* scene = nullptr;
     try {
         scene = importer.ReadFile(file.string(), 0); // no post-processing: only nodes and keys are used

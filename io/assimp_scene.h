@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 struct aiScene;
 
@@ -20,5 +21,10 @@ inline constexpr const char* kFbxHelperTag = "_$AssimpFbx$_";
 // frame rate. `file` only appears in messages and Clip::sourcePath.
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
     const std::string& formatName);
+
+// The import of importWithAssimp from bytes in memory (for the fuzzer): `extension` ("fbx", "gltf",
+// "glb", ...) picks Assimp's reader. A .gltf that names external buffers cannot find them here.
+Result<Clip> importFromMemory(
+    std::string_view bytes, const std::string& extension, const AssimpImportOptions& options = {});
 
 } // namespace ms::io::detail

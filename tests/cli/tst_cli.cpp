@@ -12,6 +12,9 @@
 
 #include <filesystem>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 namespace {
 
 struct Run {
@@ -77,8 +80,11 @@ private slots:
     void jsonIsValidUtf8ForWindows1252Names();
     void formatsWithoutSkeletalAnimationAreRefused();
     void convertWritesThroughSymlinksAndKeepsTheMode();
+    void failedFileWriteSaysWhy();
+    void assimpAssertionIsAnErrorNotAnAbort();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
+    void bandaiHeightIsTheSkeletons();
 };
 
 void TestCli::badUsage_data()
@@ -334,6 +340,55 @@ void TestCli::convertWritesThroughSymlinksAndKeepsTheMode()
     QCOMPARE(int(fs::status(plain).permissions() & fs::perms::all), 0600);
 }
 
+void TestCli::failedFileWriteSaysWhy()
+{
+    // A file-size limit of 64 KB in the child stands in for a full disk: the 2 MB BVH cannot be
+    // written, and the one line says why (errno's words, once), and nothing is left behind.
+    const QString out = output("too_large.bvh");
+    QFile::remove(out);
+    QProcess p;
+    p.setChildProcessModifier([] {
+        ::signal(SIGXFSZ, SIG_IGN); // a write past the limit then fails with EFBIG
+        rlimit limit { 64 * 1024, 64 * 1024 };
+        ::setrlimit(RLIMIT_FSIZE, &limit);
+    });
+    p.start(MS_CLI, { "convert", model("BVH/01_01.bvh"), out });
+    QVERIFY(p.waitForFinished(120000));
+    const QByteArray err = p.readAllStandardError();
+    QCOMPARE(p.exitCode(), 1);
+    QVERIFY2(err.contains("too_large.bvh: cannot write: File too large"), err.constData());
+    QVERIFY2(!err.contains("cannot write: cannot write"), err.constData());
+    QCOMPARE(err.count('\n'), 1);
+    QVERIFY(!QFile::exists(out));
+    const QDir dir(QString::fromStdString(ms::test::outputDir("cli").string()));
+    QVERIFY(dir.entryList({ "too_large.bvh*" }, QDir::Files).isEmpty()); // no temporary either
+}
+
+void TestCli::assimpAssertionIsAnErrorNotAnAbort()
+{
+    // huesitos.fbx with five bytes changed (found by fuzz_assimp): Assimp's FBX converter fails its
+    // internal check "out_idx != nullptr", and Debian's Assimp aborts the process on a failed check.
+    // The command must say the file cannot be read, with exit status 1.
+    QFile in(model("FBX/huesitos.fbx"));
+    QVERIFY(in.open(QIODevice::ReadOnly));
+    QByteArray bytes = in.readAll();
+    const std::pair<int, unsigned char> patch[]
+        = { { 40045, 239 }, { 45749, 1 }, { 45752, 0 }, { 47453, 161 }, { 51795, 88 } };
+    for (const auto& [offset, value] : patch) {
+        QVERIFY(offset < bytes.size());
+        bytes[offset] = char(value);
+    }
+    const QString damaged = output("damaged_huesitos.fbx");
+    QFile out(damaged);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(bytes);
+    out.close();
+    const Run r = motionstyle({ "info", damaged });
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("damaged_huesitos.fbx: Assimp cannot read it"), r.err.constData());
+    QVERIFY2(r.err.contains("out_idx != nullptr"), r.err.constData());
+}
+
 void TestCli::bandaiClipInfo()
 {
     if (!qEnvironmentVariableIsSet("MS_DATA_TESTS"))
@@ -359,6 +414,27 @@ void TestCli::bandaiConvertRoundTrip()
     const auto a = ms::io::readBvh(clip), b = ms::io::readBvh(back.toStdString());
     QVERIFY(a.ok() && b.ok());
     QVERIFY((a->sourceChannels - b->sourceChannels).cwiseAbs().maxCoeff() <= 1e-4);
+}
+
+void TestCli::bandaiHeightIsTheSkeletons()
+{
+    if (!qEnvironmentVariableIsSet("MS_DATA_TESTS"))
+        QSKIP("reads ../shared/data: run as the 'data' test tst_cli_data");
+    // Every dataset-2 clip has the same 22-joint skeleton with the same offsets, so the first and the
+    // last clip (by name: different contents and styles) must report the same height; the motion-based
+    // figure read 1.25 to 1.60 m across them.
+    const auto dir = ms::test::sharedData() / "bandai-namco/dataset-2/data";
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (e.path().extension() == ".bvh")
+            files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    QVERIFY(files.size() >= 2);
+    const QJsonObject a = infoJson(QString::fromStdString(files.front().string()));
+    const QJsonObject b = infoJson(QString::fromStdString(files.back().string()));
+    QCOMPARE(a["heightFrom"].toString(), QString("skeleton"));
+    QCOMPARE(a["standingHeight"].toDouble(), b["standingHeight"].toDouble());
+    QCOMPARE(a["unit"].toString(), QString("cm"));
 }
 
 QTEST_GUILESS_MAIN(TestCli)
