@@ -801,6 +801,19 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
         }
     }
 
+    // Keys are finite (readVecKeys drops the others), but products of huge scales and offsets can still
+    // overflow (found by fuzz_assimp): such a clip is refused rather than passed on with inf in it.
+    for (const Joint& joint : clip.skeleton.joints)
+        if (!joint.offset.allFinite())
+            return makeError(Error::Kind::Parse,
+                "the rest pose of '" + joint.name + "' overflows (scale or translation too large)", file);
+    for (std::size_t i = 0; i < clip.translations.size(); ++i)
+        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite())
+            return makeError(Error::Kind::Parse,
+                "the animation of '" + clip.skeleton.joints[i % std::size_t(J)].name
+                    + "' overflows (scale or translation too large)",
+                file);
+
     std::vector<char> hasChildren(J, 0);
     for (const Joint& joint : clip.skeleton.joints)
         if (joint.parent >= 0)

@@ -350,6 +350,7 @@ private slots:
     void zeroQuaternionIsNamedAsSuch();
     void gltfKeyTimesMustIncrease();
     void importRefusesFilesOverTheSizeCap();
+    void overflowingTransformsAreRefused();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -876,6 +877,35 @@ void TestAssimp::importRefusesFilesOverTheSizeCap()
     std::filesystem::remove(file);
     QVERIFY(!clip);
     QVERIFY2(contains(clip.error().message, "larger than the 1024 MiB"), display(clip.error()).c_str());
+}
+
+void TestAssimp::overflowingTransformsAreRefused()
+{
+    // huesitos.fbx with 20 bytes changed (found by fuzz_assimp): every key is finite, but the sampled
+    // transforms overflowed to inf. The import must refuse it, not hand on a clip with inf in it.
+    std::ifstream in(sample("FBX/huesitos.fbx"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::pair<std::size_t, unsigned char> patch[] = { { 5620, 66 }, { 21406, 57 }, { 27568, 49 }, { 27706, 93 },
+        { 35755, 81 }, { 35757, 55 }, { 35758, 192 }, { 35759, 25 }, { 35760, 112 }, { 35761, 76 }, { 40045, 239 },
+        { 40431, 153 }, { 40432, 190 }, { 47453, 161 }, { 65179, 108 }, { 65180, 97 }, { 65181, 121 }, { 65182, 117 },
+        { 65183, 86 }, { 65184, 101 } };
+    for (const auto& [offset, value] : patch) {
+        QVERIFY(offset < bytes.size());
+        bytes[offset] = char(value);
+    }
+    const auto file = ms::test::outputDir("assimp") / "overflowing_huesitos.fbx";
+    {
+        std::ofstream out(file, std::ios::binary);
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+    }
+    const auto clip = importWithAssimp(file);
+    if (clip) { // whatever Assimp makes of it, nothing non-finite may come out
+        for (std::size_t i = 0; i < clip->translations.size(); ++i)
+            QVERIFY(clip->translations[i].allFinite() && clip->rotations[i].coeffs().allFinite());
+        QFAIL("expected the overflow to be refused");
+    }
+    QVERIFY2(
+        contains(clip.error().message, "overflows (scale or translation too large)"), display(clip.error()).c_str());
 }
 
 QTEST_APPLESS_MAIN(TestAssimp)
