@@ -26,6 +26,10 @@ Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std
     };
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
+        if (a == "-h" && contains(switches, "--help")) { // the short form every command takes
+            m_flags.emplace_back("--help", "");
+            continue;
+        }
         if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
             std::string name = a, inlineValue;
             bool hasInline = false;

@@ -64,7 +64,14 @@ int main(int argc, char** argv)
         printUsage(stderr);
         return kUsage;
     }
-    const std::string name = argv[1];
+    std::string name = argv[1];
+    std::vector<char*> helpArgv; // "help info" is "info --help"
+    if (name == "help" && argc > 2) {
+        name = argv[2];
+        helpArgv = {argv[0], argv[2], const_cast<char*>("--help"), nullptr};
+        argv = helpArgv.data();
+        argc = 3;
+    }
     if (name == "--help" || name == "-h" || name == "help") {
         printUsage(stdout);
         return kOk;

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 namespace ms::io {
 
@@ -34,6 +35,34 @@ GlobalPose forwardKinematics(const Clip& clip, int frame)
     return pose;
 }
 
+double resampledFrameCount(const Clip& clip, double fps)
+{
+    if (clip.frameCount == 0)
+        return 0;
+    // Frames that fit in the duration (2752 frames at 120 fps -> 688 at 30), with a tolerance of 5% of a
+    // new frame: a Frame Time written to 6 or 7 digits (0.0333333) makes 273 frames at 30 fps come out
+    // 543.9995 frames of 60 fps long instead of 544, and the last source frame must not be lost for that.
+    // A last frame up to 5% of a frame past the end holds the last source frame.
+    return std::floor(clip.duration() * fps + 0.05) + 1;
+}
+
+Result<Clip> resampleWithinLimits(const Clip& clip, double fps)
+{
+    if (!(fps > 0) || !std::isfinite(fps))
+        return makeError(
+            Error::Kind::Usage, "the frame rate to resample to must be positive, got " + std::to_string(fps));
+    const double frames = resampledFrameCount(clip, fps);
+    const double transforms = frames * std::max(1, clip.skeleton.size());
+    if (!std::isfinite(transforms) || transforms > double(kMaxClipTransforms)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+            "resampling to %.6g fps makes %.4g frames x %d joints, more than a clip may hold (%lld)", fps, frames,
+            clip.skeleton.size(), static_cast<long long>(kMaxClipTransforms));
+        return makeError(Error::Kind::Unsupported, buf, clip.sourcePath);
+    }
+    return resample(clip, fps);
+}
+
 Clip resample(const Clip& clip, double fps)
 {
     Clip out;
@@ -46,8 +75,7 @@ Clip resample(const Clip& clip, double fps)
         out.resetTransforms(0);
         return out;
     }
-    // Frames that fit in the duration, with a small tolerance so 2752 frames at 120 fps -> 688 at 30.
-    const int frames = int(std::floor(clip.duration() * fps + 1e-6)) + 1;
+    const int frames = int(resampledFrameCount(clip, fps));
     out.resetTransforms(frames);
     const int J = clip.skeleton.size();
     for (int f = 0; f < frames; ++f) {
@@ -224,6 +252,59 @@ double standingHeight(const Clip& clip)
             tallest = std::max(tallest, hi - lo);
     }
     return tallest;
+}
+
+double skeletonHeight(const Skeleton& sk)
+{
+    const int n = sk.size();
+    if (n == 0)
+        return 0.0;
+    std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j)
+        if (sk.joints[j].parent >= 0)
+            children[std::size_t(sk.joints[j].parent)].push_back(j);
+    // Longest chain of offsets from j (its own offset included) down to a leaf; children come after
+    // their parents, so one backward pass fills it.
+    std::vector<double> below(static_cast<std::size_t>(n), 0.0);
+    for (int j = n - 1; j >= 0; --j) {
+        double longest = 0.0;
+        for (int c : children[std::size_t(j)])
+            longest = std::max(longest, below[std::size_t(c)]);
+        below[std::size_t(j)] = sk.joints[j].offset.norm() + longest;
+    }
+    const std::vector<int> partner = mirrorPairs(sk);
+    const auto pairedAmong = [&](int c, const std::vector<int>& siblings) {
+        const int p = partner[std::size_t(c)];
+        return p != c && std::find(siblings.begin(), siblings.end(), p) != siblings.end();
+    };
+    const std::vector<int> roots = sk.roots();
+    if (roots.empty())
+        return 0.0;
+    int branch = roots.front();
+    while (children[std::size_t(branch)].size() == 1)
+        branch = children[std::size_t(branch)].front();
+    const std::vector<int>& kids = children[std::size_t(branch)];
+    double leg = 0.0;
+    int spine = -1;
+    for (int c : kids) {
+        if (pairedAmong(c, kids))
+            leg = std::max(leg, below[std::size_t(c)]);
+        else if (spine < 0 || below[std::size_t(c)] > below[std::size_t(spine)])
+            spine = c;
+    }
+    if (leg <= 0.0)
+        return 0.0;
+    double up = 0.0;
+    for (int j = spine; j >= 0;) {
+        up += sk.joints[j].offset.norm();
+        const std::vector<int>& next = children[std::size_t(j)];
+        int follow = -1;
+        for (int c : next)
+            if (!pairedAmong(c, next) && (follow < 0 || below[std::size_t(c)] > below[std::size_t(follow)]))
+                follow = c;
+        j = follow;
+    }
+    return leg + up;
 }
 
 LengthUnit guessUnit(double h)
