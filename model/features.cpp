@@ -109,7 +109,10 @@ Result<JointTrack> modelJointTrack(const io::Clip& clip)
     const io::Clip* src = &clip;
     io::Clip resampled;
     if (std::abs(clip.fps() - kModelFps) > 1e-3) {
-        resampled = io::resample(clip, kModelFps);
+        Result<io::Clip> r = io::resampleWithinLimits(clip, kModelFps); // a 1 fps clip grows 30x
+        if (!r)
+            return r.error();
+        resampled = std::move(*r);
         src = &resampled;
     }
     std::array<int, kJoints> idx{};
