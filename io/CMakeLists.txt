@@ -4,6 +4,8 @@ add_library(ms_io STATIC
   rotation.cpp
   clip.cpp
   kinematics.cpp
+  body_side.cpp
+  foot_contact.cpp
   file_io.cpp
   bvh_reader.cpp
   bvh_writer.cpp

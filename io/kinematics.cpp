@@ -1,5 +1,7 @@
 #include "io/kinematics.h"
 
+#include "io/body_side.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cctype>
@@ -63,50 +65,13 @@ Clip resample(const Clip& clip, double fps)
     return out;
 }
 
-namespace {
-// The name with its side marker swapped, or empty when it has none. Works on the original spelling
-// so that the partner is found by exact name.
-std::string swapSide(const std::string& name)
-{
-    struct Pattern { std::string_view a, b; };
-    // Whole words first, then single-letter markers at the start or end, with a separator.
-    static const Pattern words[] = {{"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
-    for (const auto& [a, b] : words) {
-        if (auto pos = name.find(a); pos != std::string::npos)
-            return name.substr(0, pos) + std::string(b) + name.substr(pos + a.size());
-        if (auto pos = name.find(b); pos != std::string::npos)
-            return name.substr(0, pos) + std::string(a) + name.substr(pos + b.size());
-    }
-    // A lone L/R between separators ("Bip01 L Thigh", "Shoulder_L", "thigh.L"), or a leading L/R
-    // before a capital ("LHipJoint").
-    static const std::string_view seps = "_.: -";
-    auto isSep = [](char c) { return seps.find(c) != std::string_view::npos; };
-    const std::size_t n = name.size();
-    for (std::size_t i = 0; i < n && n >= 2; ++i) {
-        const char c = name[i];
-        const char swapped = c == 'L' ? 'R' : c == 'R' ? 'L' : c == 'l' ? 'r' : c == 'r' ? 'l' : 0;
-        if (!swapped)
-            continue;
-        const bool startsWord = i == 0 || isSep(name[i - 1]);
-        const bool endsWord = i + 1 == n || isSep(name[i + 1]) ||
-                              (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
-        if (startsWord && endsWord) {
-            std::string out = name;
-            out[i] = swapped;
-            return out;
-        }
-    }
-    return {};
-}
-} // namespace
-
 std::vector<int> mirrorPairs(const Skeleton& skeleton)
 {
     std::vector<int> pairs(skeleton.joints.size());
     for (int j = 0; j < skeleton.size(); ++j) {
         pairs[j] = j;
         const Joint& joint = skeleton.joints[j];
-        std::string partner = swapSide(joint.name);
+        std::string partner = swapSideName(joint.name);
         if (joint.isEndSite && partner.empty() && joint.parent >= 0) {
             // Unnamed end sites pair through their parents.
             const int parentPartner = pairs[joint.parent];

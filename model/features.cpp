@@ -228,9 +228,8 @@ Result<PoseFeatures> computeFeatures(const JointTrack& input, const ModelSkeleto
         }
         for (int k = 0; k < 4; ++k) {
             const int j = ModelSkeleton::kFeet[std::size_t(k)];
-            const double speed2 = (P[at(t + 1, j)] - P[at(t, j)]).squaredNorm();
-            const double hmax = (k % 2 == 0) ? thresholds.ankleHeight : thresholds.toeHeight;
-            row[L::contacts + k] = (speed2 < thresholds.speedSquared && P[at(t, j)].y() < hmax) ? 1.0f : 0.0f;
+            const io::FootJoint kind = (k % 2 == 0) ? io::FootJoint::Ankle : io::FootJoint::Toe;
+            row[L::contacts + k] = io::footInContact(P[at(t, j)], P[at(t + 1, j)], kind, thresholds) ? 1.0f : 0.0f;
         }
     }
     return out;

@@ -15,6 +15,7 @@
 
 #include "io/clip.h"
 #include "io/error.h"
+#include "io/foot_contact.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -47,12 +48,9 @@ struct FeatureLayout {
 // The seven normalisation groups of section 1.6, as [start, end).
 std::vector<std::array<int, 2>> featureGroups();
 
-// Thresholds for centimetres: the official values scaled by s = 5.47 cm per CMU unit (section 8.4).
-struct ContactThresholds {
-    double speedSquared = 1.50; // cm^2 per frame^2 (0.05 * s^2): |dp| < 1.22 cm/frame
-    double ankleHeight = 16.4;  // cm (3.0 * s)
-    double toeHeight = 10.9;    // cm (2.0 * s)
-};
+// Foot contacts use the shared rule (io/foot_contact.h): 16.4 cm ankle, 10.9 cm toe, 1.50 cm^2 per
+// frame^2 at 30 fps (the official values scaled by s = 5.47 cm per CMU unit, section 8.4).
+using ContactThresholds = io::FootContactRule;
 
 struct ModelSkeleton {
     std::array<std::string, kJoints> names;   // joint names in the source rig

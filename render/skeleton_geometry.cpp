@@ -1,5 +1,7 @@
 #include "render/skeleton_geometry.h"
 
+#include "io/body_side.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,6 +11,9 @@ namespace ms::render {
 
 namespace {
 
+using io::NameSide;
+using io::sideOfName;
+
 // Joint spheres are a little thicker than the bones so that joints read as joints.
 constexpr double kJointScale = 1.06;
 // Radius of the sphere drawn for a head joint without a drawn bone above it (metres).
@@ -17,34 +22,6 @@ constexpr double kHeadRadius = 0.085;
 constexpr double kFloorTolerance = 0.10;
 // Forward kinematics over at most this many frames when analysing a clip.
 constexpr int kMaxAnalysedFrames = 1200;
-
-enum class Side { None, Left, Right };
-
-// Side from the naming schemes of reference-field.md C5 (Left..., L..., ..._L, ....l).
-Side sideOf(const std::string& name)
-{
-    std::string low(name);
-    std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (low.find("left") != std::string::npos)
-        return Side::Left;
-    if (low.find("right") != std::string::npos)
-        return Side::Right;
-    const std::string_view seps = "_.: -";
-    const std::size_t n = name.size();
-    if (n >= 2 && seps.find(name[n - 2]) != std::string_view::npos) {
-        if (low[n - 1] == 'l')
-            return Side::Left;
-        if (low[n - 1] == 'r')
-            return Side::Right;
-    }
-    if (n >= 2 && (seps.find(name[1]) != std::string_view::npos || std::isupper(static_cast<unsigned char>(name[1])))) {
-        if (name[0] == 'L')
-            return Side::Left;
-        if (name[0] == 'R')
-            return Side::Right;
-    }
-    return Side::None;
-}
 
 } // namespace
 
@@ -108,10 +85,10 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
     // Sides for tinting: a joint without a side marker (an end site, a finger) takes its parent's.
     std::vector<BodySide> side(std::size_t(J), BodySide::Centre);
     for (int j = 0; j < J; ++j) {
-        const Side named = sideOf(sk.joints[std::size_t(j)].name);
+        const NameSide named = sideOfName(sk.joints[std::size_t(j)].name);
         const int p = sk.joints[std::size_t(j)].parent;
-        side[std::size_t(j)] = named == Side::Left    ? BodySide::Left
-                               : named == Side::Right ? BodySide::Right
+        side[std::size_t(j)] = named == NameSide::Left    ? BodySide::Left
+                               : named == NameSide::Right ? BodySide::Right
                                : p >= 0               ? side[std::size_t(p)]
                                                       : BodySide::Centre;
     }
@@ -170,9 +147,9 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
     const std::vector<int> pairs = io::mirrorPairs(sk);
     for (int j = 0; j < J; ++j) {
         const int k = pairs[std::size_t(j)];
-        if (k > j && sideOf(sk.joints[std::size_t(j)].name) != sideOf(sk.joints[std::size_t(k)].name)) {
-            const bool jLeft = sideOf(sk.joints[std::size_t(j)].name) == Side::Left ||
-                               sideOf(sk.joints[std::size_t(k)].name) == Side::Right;
+        const NameSide sj = sideOfName(sk.joints[std::size_t(j)].name), sk2 = sideOfName(sk.joints[std::size_t(k)].name);
+        if (k > j && sj != sk2) {
+            const bool jLeft = sj == NameSide::Left || sk2 == NameSide::Right;
             m_sidePairs.emplace_back(jLeft ? j : k, jLeft ? k : j);
         }
     }
