@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled because VTK's FindMPI chain needs the C component (reference-engineering.md pitfall 2).
+# C is enabled because VTK's FindMPI chain needs the C component.
 project(motionstyle VERSION 0.1.0 LANGUAGES C CXX)
 
 option(MS_BUILD_STUDIO "Build the Qt 6 + VTK studio (motionstyle-studio)" ON)
@@ -28,12 +28,13 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(assimp 5.2 REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Widgets OpenGL OpenGLWidgets Test)
 qt_standard_project_setup()
 
 if(MS_BUILD_STUDIO)
-  find_package(MPI REQUIRED COMPONENTS C)   # before VTK (pitfall 2)
-  # Only VTK's non-Qt modules: Debian builds VTK's Qt support against Qt 5 (pitfall 1).
+  find_package(MPI REQUIRED COMPONENTS C)   # before VTK, whose config looks for MPI's C part
+  # Only VTK's non-Qt modules: Debian builds VTK's Qt support against Qt 5, which cannot share a
+  # process with Qt 6.
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonColor CommonDataModel CommonExecutionModel CommonTransforms
     FiltersCore FiltersSources FiltersGeneral

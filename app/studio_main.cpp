@@ -4,7 +4,8 @@
 
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "widgets/clip_loader.h"
+#include "widgets/document/clip_loader.h"
+#include "widgets/document/document.h"
 #include "widgets/main_window.h"
 
 #include <QApplication>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,25 +23,26 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
-    "\n"
-    "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio.\n"
-    "\n"
-    "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
-    "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
-    "                        highest-rate clip, other clips show their frame nearest that time)\n"
-    "  --grid N              N viewports (1 to 9); clips go to viewports 1, 2, ... in order\n"
-    "  --size WxH            screenshot size in pixels (default 1280x720)\n"
-    "  -h, --help            show this help\n"
-    "\n"
-    "Needs an X display; without one, run under xvfb-run -a -s \"-screen 0 1920x1080x24\".\n";
+constexpr const char* kUsage
+    = "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
+      "\n"
+      "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio.\n"
+      "\n"
+      "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
+      "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
+      "                        highest-rate clip, other clips show their frame nearest that time)\n"
+      "  --grid N              N viewports (1 to 9); clips go to viewports 1, 2, ... in order. Wins\n"
+      "                        over the grid saved by the last session\n"
+      "  --size WxH            screenshot size in pixels (default 1280x720)\n"
+      "  -h, --help            show this help\n"
+      "\n"
+      "Needs an X display; without one, run under xvfb-run -a -s \"-screen 0 1920x1080x24\".\n";
 
 struct Options {
     std::vector<std::string> clips;
     std::string screenshot;
     int frame = 0;
-    int grid = 1;
+    int grid = 0; // 0: not given
     int width = 1280;
     int height = 720;
     bool help = false;
@@ -101,9 +104,9 @@ bool parseOptions(int argc, char** argv, Options& o)
                 return false;
             const std::string s = v;
             const std::size_t x = s.find_first_of("xX");
-            if (x == std::string::npos || !parseInt(s.substr(0, x).c_str(), o.width) ||
-                !parseInt(s.substr(x + 1).c_str(), o.height) || o.width < 16 || o.height < 16 || o.width > 8192 ||
-                o.height > 8192) {
+            if (x == std::string::npos || !parseInt(s.substr(0, x).c_str(), o.width)
+                || !parseInt(s.substr(x + 1).c_str(), o.height) || o.width < 16 || o.height < 16 || o.width > 8192
+                || o.height > 8192) {
                 fail("--size expects WxH between 16x16 and 8192x8192, got '" + s + "'");
                 return false;
             }
@@ -117,36 +120,75 @@ bool parseOptions(int argc, char** argv, Options& o)
     return true;
 }
 
-// Qt warns when run as root without XDG_RUNTIME_DIR; give it a private directory instead.
-void ensureRuntimeDir()
+// Qt warns when run as root without XDG_RUNTIME_DIR; give it a private directory for this run,
+// removed again when the process ends normally.
+class RuntimeDir
 {
-    if (std::getenv("XDG_RUNTIME_DIR"))
-        return;
-    char dir[] = "/tmp/motionstyle-runtime-XXXXXX";
-    if (mkdtemp(dir)) // created with mode 0700
-        setenv("XDG_RUNTIME_DIR", dir, 1);
-}
+public:
+    RuntimeDir()
+    {
+        if (std::getenv("XDG_RUNTIME_DIR"))
+            return;
+        char dir[] = "/tmp/motionstyle-runtime-XXXXXX";
+        if (mkdtemp(dir)) { // created with mode 0700
+            m_dir = dir;
+            setenv("XDG_RUNTIME_DIR", dir, 1);
+        }
+    }
+    ~RuntimeDir()
+    {
+        std::error_code ignored;
+        if (!m_dir.empty())
+            std::filesystem::remove_all(m_dir, ignored);
+    }
+    RuntimeDir(const RuntimeDir&) = delete;
+    RuntimeDir& operator=(const RuntimeDir&) = delete;
 
+private:
+    std::string m_dir;
+};
+
+// Renders what the studio's viewports show, through the same document rules (one clock, each clip
+// at its own frame), with the frame stamp and the axis and scale markers.
 int takeScreenshot(const Options& o)
 {
+    const int grid = o.grid > 0 ? o.grid : 1;
+    ms::document::Document doc;
+    doc.options().setGridSize(grid);
+    for (std::size_t i = 0; i < o.clips.size(); ++i) {
+        auto clip = ms::document::loadClip(QString::fromLocal8Bit(o.clips[i].c_str()));
+        if (!clip) {
+            fail(ms::document::printable(ms::toDisplayString(clip.error())).toStdString());
+            return 1;
+        }
+        doc.library().show(doc.library().add(std::move(clip).value()), int(i) % grid);
+    }
+    ms::document::Clock& clock = doc.clock();
+    if (!o.clips.empty() && o.frame >= clock.frameCount())
+        std::fprintf(stderr, "motionstyle-studio: warning: frame %d is past the end (%d frames); showing the last\n",
+            o.frame, clock.frameCount());
+    clock.seekFrame(o.frame);
+
     ms::render::SceneView view;
     view.setAttribute(Qt::WA_DontShowOnScreen);
     const qreal dpr = view.devicePixelRatioF();
     view.resize(qRound(o.width / dpr), qRound(o.height / dpr));
-    view.setGridSize(o.grid);
+    view.setGridSize(grid);
     view.setActiveCellFrameVisible(false);
-    for (std::size_t i = 0; i < o.clips.size(); ++i) {
-        auto clip = ms::widgets::loadClipFile(QString::fromLocal8Bit(o.clips[i].c_str()));
-        if (!clip) {
-            fail(ms::toDisplayString(clip.error()));
-            return 1;
+    std::vector<int> frames;
+    for (int cell = 0; cell < grid; ++cell) {
+        for (int row : doc.library().rowsIn(cell)) {
+            const ms::document::LibraryClip& c = doc.library().at(row);
+            view.addClipToCell(cell, c.geometry, c.analysis, ms::render::clipColour(c.colourIndex));
+            frames.push_back(doc.clipFrame(row));
         }
-        view.addClipToCell(int(i) % o.grid, *clip, ms::render::clipColour(int(i)));
     }
-    if (!o.clips.empty() && o.frame >= view.frameCount())
-        std::fprintf(stderr, "motionstyle-studio: warning: frame %d is past the end (%d frames); showing the last\n",
-                     o.frame, view.frameCount());
-    view.setFrame(o.frame);
+    view.setClipFrames(frames);
+    if (!o.clips.empty())
+        view.setStamp(QStringLiteral("frame %1 / %2   %3 s")
+                          .arg(clock.frame())
+                          .arg(clock.frameCount() - 1)
+                          .arg(clock.time(), 0, 'f', 3));
     view.frameAll();
     QImage image = view.renderImage();
     if (image.isNull()) {
@@ -175,15 +217,16 @@ int main(int argc, char** argv)
         std::fputs(kUsage, stdout);
         return 0;
     }
-    // Without X, Qt's xcb plugin and VTK both abort; say why instead (reference-engineering.md 2e).
+    // Without X, Qt's xcb plugin and VTK both abort; say why instead.
     const char* display = std::getenv("DISPLAY");
     if (!display || !*display) {
         fail("no X display (DISPLAY is not set); run under xvfb-run -a -s \"-screen 0 1920x1080x24\"");
         return 1;
     }
-    ensureRuntimeDir();
+    const RuntimeDir runtimeDir;
 
-    // Before QApplication: every GL context, Qt's and VTK's, must share this format (pitfall 6).
+    // Before QApplication: every GL context, Qt's and VTK's, must share this format (a context of
+    // another format cannot share VTK's buffers and renders black).
     QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("MotionStyle"));
@@ -194,15 +237,14 @@ int main(int argc, char** argv)
         return takeScreenshot(options);
 
     ms::widgets::MainWindow window;
-    QStringList clips;
+    ms::widgets::MainWindow::StartOptions start;
     for (const std::string& c : options.clips)
-        clips << QString::fromLocal8Bit(c.c_str());
-    if (options.grid > 1)
-        window.setGridSize(options.grid);
-    const int loaded = window.openFiles(clips, /*distribute=*/options.grid > 1);
-    if (loaded < clips.size())
-        fail(window.lastError().isEmpty() ? std::string("a clip failed to load") : window.lastError().toStdString());
-    window.setFrame(options.frame);
+        start.clips << QString::fromLocal8Bit(c.c_str());
+    start.grid = options.grid;
+    start.frame = options.frame;
+    QObject::connect(window.findChild<ms::document::ClipLoader*>(), &ms::document::ClipLoader::failed,
+        [](const QString&, const QString& message) { fail(message.toStdString()); });
+    window.start(start);
     window.show();
     return app.exec();
 }

@@ -11,12 +11,12 @@ SideMarker findSideMarker(const std::string& name)
         std::string_view left, right;
     };
     // Whole words first (each spelling in turn, left before right).
-    static const Pattern words[] = {{"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
+    static const Pattern words[] = { { "Left", "Right" }, { "left", "right" }, { "LEFT", "RIGHT" } };
     for (const auto& [left, right] : words) {
         if (auto pos = name.find(left); pos != std::string::npos)
-            return {NameSide::Left, pos, left.size()};
+            return { NameSide::Left, pos, left.size() };
         if (auto pos = name.find(right); pos != std::string::npos)
-            return {NameSide::Right, pos, right.size()};
+            return { NameSide::Right, pos, right.size() };
     }
     // Then a lone letter between separators, or a leading L/R before a capital.
     static const std::string_view seps = "_.: -";
@@ -24,15 +24,16 @@ SideMarker findSideMarker(const std::string& name)
     const std::size_t n = name.size();
     for (std::size_t i = 0; i < n && n >= 2; ++i) {
         const char c = name[i];
-        const NameSide side = (c == 'L' || c == 'l') ? NameSide::Left : (c == 'R' || c == 'r') ? NameSide::Right
-                                                                                               : NameSide::None;
+        const NameSide side = (c == 'L' || c == 'l') ? NameSide::Left
+            : (c == 'R' || c == 'r')                 ? NameSide::Right
+                                                     : NameSide::None;
         if (side == NameSide::None)
             continue;
         const bool startsWord = i == 0 || isSep(name[i - 1]);
-        const bool endsWord = i + 1 == n || isSep(name[i + 1]) ||
-                              (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
+        const bool endsWord = i + 1 == n || isSep(name[i + 1])
+            || (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
         if (startsWord && endsWord)
-            return {side, i, 1};
+            return { side, i, 1 };
     }
     return {};
 }
@@ -48,8 +49,8 @@ std::string swapSideName(const std::string& name)
         const char c = marker[0];
         partner = std::string(1, c == 'L' ? 'R' : c == 'R' ? 'L' : c == 'l' ? 'r' : 'l');
     } else {
-        static const std::string_view spellings[][2] = {
-            {"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
+        static const std::string_view spellings[][2]
+            = { { "Left", "Right" }, { "left", "right" }, { "LEFT", "RIGHT" } };
         for (const auto& s : spellings) {
             if (marker == s[0])
                 partner = std::string(s[1]);

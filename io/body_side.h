@@ -24,7 +24,10 @@ struct SideMarker {
 SideMarker findSideMarker(const std::string& name);
 
 // The side a name marks (None without a marker).
-inline NameSide sideOfName(const std::string& name) { return findSideMarker(name).side; }
+inline NameSide sideOfName(const std::string& name)
+{
+    return findSideMarker(name).side;
+}
 
 // The name with its side marker swapped ("LeftArm" -> "RightArm"), or empty when it has none.
 std::string swapSideName(const std::string& name);

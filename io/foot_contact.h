@@ -24,8 +24,8 @@ enum class FootJoint { Ankle, Toe };
 
 struct FootContactRule {
     double speedSquared = 1.50; // cm^2 per (1/30 s)^2
-    double ankleHeight = 16.4;  // cm above the floor
-    double toeHeight = 10.9;    // cm above the floor
+    double ankleHeight = 16.4; // cm above the floor
+    double toeHeight = 10.9; // cm above the floor
 };
 
 // The frame rate the speed threshold is stated at.
@@ -33,8 +33,8 @@ inline constexpr double kFootContactFps = 30.0;
 
 // The rule at one frame, in its own units: positions in cm with the floor at y = 0, `next` one
 // 1/30 s frame later.
-inline bool footInContact(const Eigen::Vector3d& here, const Eigen::Vector3d& next, FootJoint joint,
-                          const FootContactRule& rule = {})
+inline bool footInContact(
+    const Eigen::Vector3d& here, const Eigen::Vector3d& next, FootJoint joint, const FootContactRule& rule = {})
 {
     const double maxHeight = joint == FootJoint::Ankle ? rule.ankleHeight : rule.toeHeight;
     return (next - here).squaredNorm() < rule.speedSquared && here.y() < maxHeight;
@@ -49,7 +49,7 @@ struct FootTrack {
 };
 
 struct FootContacts {
-    std::vector<FootTrack> feet;   // ankles (foot, ankle) and toes of both sides, by name
+    std::vector<FootTrack> feet; // ankles (foot, ankle) and toes of both sides, by name
     std::vector<bool> left, right; // per frame: any joint of that side in contact
 };
 

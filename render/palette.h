@@ -7,7 +7,5 @@ namespace ms::render {
 
 // Orange, teal, pink, lime, violet, maroon, then repeating with a lighter tint.
 QColor clipColour(int index);
-// Neutral grey reserved for the input (content) clip.
-QColor contentClipColour();
 
 } // namespace ms::render

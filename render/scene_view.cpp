@@ -1,5 +1,6 @@
 #include "render/scene_view.h"
 
+#include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/vtk/scene.h"
 #include "render/vtk/vtkMsOutputWindow.h"
@@ -17,6 +18,7 @@
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLState.h>
@@ -30,22 +32,15 @@ namespace ms::render {
 
 namespace {
 
-// Columns x rows for 1..9 cells.
-QSize shapeFor(int cells)
-{
-    static constexpr int kCols[10] = {1, 1, 2, 3, 2, 3, 3, 3, 3, 3};
-    const int cols = kCols[std::clamp(cells, 1, 9)];
-    return QSize(cols, (cells + cols - 1) / cols);
-}
-
-constexpr int kCellGap = 2;                        // pixels between cells
-constexpr double kGapColour[3] = {0.30, 0.31, 0.33};
-constexpr double kActiveColour[3] = {0.20, 0.52, 0.95};
+constexpr double kGapColour[3] = { 0.30, 0.31, 0.33 };
+constexpr double kActiveColour[3] = { 0.20, 0.52, 0.95 };
 
 } // namespace
 
 struct SceneView::Impl {
-    explicit Impl(SceneView* view) : q(view) {}
+    explicit Impl(SceneView* view)
+        : q(view)
+    { }
 
     void onVtkEvent(vtkObject*, unsigned long event, void* data);
     double cellAspect(int cell) const
@@ -67,23 +62,16 @@ struct SceneView::Impl {
         cameraAuto = true;
     }
     // Cell rectangle in widget (logical) pixels, top-left origin.
-    QRect cellRect(int cell) const
-    {
-        const QSize shape = shapeFor(int(cells.size()));
-        const int w = q->width(), h = q->height();
-        const int col = cell % shape.width(), row = cell / shape.width();
-        const int x0 = col * w / shape.width(), x1 = (col + 1) * w / shape.width();
-        const int y0 = row * h / shape.height(), y1 = (row + 1) * h / shape.height();
-        const int g = cells.size() > 1 ? kCellGap / 2 : 0;
-        return QRect(QPoint(x0 + (col > 0 ? g : 0), y0 + (row > 0 ? g : 0)),
-                     QPoint(x1 - 1 - (col + 1 < shape.width() ? g : 0), y1 - 1 - (row + 1 < shape.height() ? g : 0)));
-    }
-    // Clip names in each cell's top-left corner, in the clips' colours (QPainter on the widget's FBO).
+    QRect cellRect(int cell) const { return render::cellRect(q->size(), int(cells.size()), cell); }
+    // Per cell: clip names with each clip's own frame in the top-left corner, in the clips' colours;
+    // an axis and scale marker in the bottom-left corner; the stamp in the view's bottom-right corner
+    // (QPainter on the widget's FBO).
     void paintLabels()
     {
         if (!showLabels)
             return;
         QPainter p(q);
+        p.setRenderHint(QPainter::Antialiasing);
         p.setRenderHint(QPainter::TextAntialiasing);
         QFont font = q->font();
         font.setBold(true);
@@ -93,14 +81,71 @@ struct SceneView::Impl {
             const QRect r = cellRect(c);
             const Scene& s = *cells[std::size_t(c)];
             for (int i = 0; i < s.clipCount(); ++i) {
-                const std::filesystem::path& src = s.clip(i).geometry().clip().sourcePath;
+                const io::Clip& clip = s.clip(i).geometry().clip();
+                const std::filesystem::path& src = clip.sourcePath;
                 const QString name = src.empty() ? QStringLiteral("clip %1").arg(i + 1)
                                                  : QString::fromStdString(src.filename().string());
+                const QString text = QStringLiteral("%1   %2 / %3 @ %4 fps")
+                                         .arg(name)
+                                         .arg(s.clip(i).frame())
+                                         .arg(clip.frameCount - 1)
+                                         .arg(clip.fps(), 0, 'g', 4);
                 p.setPen(s.clip(i).colour().darker(130));
                 p.drawText(QRect(r.left() + 8, r.top() + 6 + i * line, r.width() - 16, line),
-                           Qt::AlignLeft | Qt::AlignVCenter, name);
+                    Qt::AlignLeft | Qt::AlignVCenter, text);
             }
+            paintAxes(p, c);
         }
+        if (!stamp.isEmpty()) {
+            p.setPen(QColor(40, 40, 45));
+            const QRect all = q->rect().adjusted(8, 4, -10, -6);
+            p.drawText(all, Qt::AlignRight | Qt::AlignBottom, stamp);
+        }
+    }
+    // World axes as the cell's camera sees them (X red, Y green, Z blue) and a floor-scale bar sized
+    // for the distance of the camera's focal point, labelled in metres.
+    void paintAxes(QPainter& p, int c)
+    {
+        const QRect r = cellRect(c);
+        if (r.width() < 120 || r.height() < 90)
+            return;
+        vtkCamera* camera = cells[std::size_t(c)]->renderer()->GetActiveCamera();
+        vtkMatrix4x4* view = camera->GetViewTransformMatrix();
+        const QPointF origin(r.left() + 34, r.bottom() - 34);
+        constexpr double kAxisLength = 22.0;
+        const QColor colours[3] = { QColor(210, 50, 50), QColor(40, 160, 60), QColor(50, 90, 220) };
+        const char* names[3] = { "X", "Y", "Z" };
+        QFont small = q->font();
+        small.setPointSizeF(small.pointSizeF() * 0.85);
+        p.setFont(small);
+        for (int a = 0; a < 3; ++a) {
+            // The view matrix's rotation maps world axis a to its column a.
+            const double x = view->GetElement(0, a), y = view->GetElement(1, a);
+            const QPointF tip = origin + QPointF(x, -y) * kAxisLength;
+            p.setPen(QPen(colours[a], 2));
+            p.drawLine(origin, tip);
+            p.drawText(QRectF(tip + QPointF(x, -y) * 7 - QPointF(6, 7), QSizeF(12, 14)), Qt::AlignCenter,
+                QString::fromLatin1(names[a]));
+        }
+        // Pixels per metre at the focal distance, and the nicest bar between 30 and 160 pixels.
+        const double distance = camera->GetDistance();
+        const double pxPerMetre
+            = r.height() / (2.0 * distance * std::tan(0.5 * camera->GetViewAngle() * io::kPi / 180.0));
+        double metres = 1.0;
+        for (double m : { 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0 }) {
+            metres = m;
+            if (m * pxPerMetre >= 30)
+                break;
+        }
+        const double px = std::min(160.0, metres * pxPerMetre);
+        const QPointF a(r.left() + 70, r.bottom() - 16), b = a + QPointF(px, 0);
+        p.setPen(QPen(QColor(50, 50, 55), 2));
+        p.drawLine(a, b);
+        p.drawLine(a + QPointF(0, -4), a + QPointF(0, 4));
+        p.drawLine(b + QPointF(0, -4), b + QPointF(0, 4));
+        p.drawText(QRectF(a.x(), a.y() - 20, std::max(px, 60.0), 16), Qt::AlignLeft | Qt::AlignBottom,
+            QStringLiteral("%1 m").arg(metres, 0, 'g', 3));
+        p.setFont(q->font());
     }
     // VTK viewports (normalised, bottom-left origin) from the cell rectangles.
     void layoutCells()
@@ -108,8 +153,8 @@ struct SceneView::Impl {
         const double w = std::max(1, q->width()), h = std::max(1, q->height());
         for (int i = 0; i < int(cells.size()); ++i) {
             const QRect r = cellRect(i);
-            cells[std::size_t(i)]->renderer()->SetViewport(r.left() / w, 1.0 - (r.bottom() + 1) / h,
-                                                           (r.right() + 1) / w, 1.0 - r.top() / h);
+            cells[std::size_t(i)]->renderer()->SetViewport(
+                r.left() / w, 1.0 - (r.bottom() + 1) / h, (r.right() + 1) / w, 1.0 - r.top() / h);
         }
     }
     // The gaps between cells and a frame around the active cell, drawn into Qt's framebuffer after
@@ -121,26 +166,15 @@ struct SceneView::Impl {
         const qreal dpr = q->devicePixelRatioF();
         auto fill = [&](const QRect& logical, const double rgb[3]) {
             const QRect r(QPoint(qRound(logical.left() * dpr), qRound(logical.top() * dpr)),
-                          QPoint(qRound((logical.right() + 1) * dpr) - 1, qRound((logical.bottom() + 1) * dpr) - 1));
+                QPoint(qRound((logical.right() + 1) * dpr) - 1, qRound((logical.bottom() + 1) * dpr) - 1));
             f->glScissor(r.left(), dh - 1 - r.bottom(), r.width(), r.height());
             f->glClearColor(float(rgb[0]), float(rgb[1]), float(rgb[2]), 1.0f);
             f->glClear(GL_COLOR_BUFFER_BIT);
         };
         (void)dw;
         f->glEnable(GL_SCISSOR_TEST);
-        const QSize shape = shapeFor(int(cells.size()));
-        const int w = q->width(), h = q->height();
-        for (int c = 1; c < shape.width(); ++c) {
-            const int x = c * w / shape.width();
-            fill(QRect(x - kCellGap / 2, 0, kCellGap, h), kGapColour);
-        }
-        for (int r = 1; r < shape.height(); ++r) {
-            const int y = r * h / shape.height();
-            fill(QRect(0, y - kCellGap / 2, w, kCellGap), kGapColour);
-        }
-        // Unused cells of the last row stay empty (gap colour).
-        for (int i = int(cells.size()); i < shape.width() * shape.height(); ++i)
-            fill(cellRect(i), kGapColour);
+        for (const QRect& gap : gapRects(q->size(), int(cells.size())))
+            fill(gap, kGapColour);
         if (!showActiveFrame)
             return f->glDisable(GL_SCISSOR_TEST);
         const QRect a = cellRect(active);
@@ -158,7 +192,6 @@ struct SceneView::Impl {
         s.setInPlace(inPlace);
         s.setTrajectoryVisible(showTrajectory);
         s.setContactsVisible(showContacts);
-        s.setTime(time);
         s.renderer()->SetUseFXAA(fxaa && !playing);
         if (linked && cells.size() > 1)
             s.renderer()->SetActiveCamera(cells.front()->renderer()->GetActiveCamera());
@@ -169,14 +202,14 @@ struct SceneView::Impl {
     std::pair<int, int> locate(int index) const
     {
         if (index < 0)
-            return {-1, -1};
+            return { -1, -1 };
         for (int c = 0; c < int(cells.size()); ++c) {
             const int n = cells[std::size_t(c)]->clipCount();
             if (index < n)
-                return {c, index};
+                return { c, index };
             index -= n;
         }
-        return {-1, -1};
+        return { -1, -1 };
     }
     int globalIndex(int cell, int local) const
     {
@@ -185,33 +218,22 @@ struct SceneView::Impl {
             base += cells[std::size_t(c)]->clipCount();
         return base + local;
     }
-    double frameTime() const
-    {
-        double ft = 0.0;
-        for (auto& c : cells) {
-            const double f = c->minFrameTime();
-            if (f > 0 && (ft == 0.0 || f < ft))
-                ft = f;
-        }
-        return ft > 0 ? ft : 1.0 / 30.0;
-    }
     // VTK renders at this fraction of the widget's pixels (the blit scales it up): 1, or
     // kPlaybackScale while playing (Blender's resolution divider during playback, for llvmpipe).
     double renderScale() const { return playing && playbackScale < 1.0 ? playbackScale : 1.0; }
-    int frameOf(double t) const { return int(std::floor(t / frameTime() + 0.5)); }
     // Forwards a mouse event to the interactor in device pixels with Y flipped (VTK's origin is bottom-left).
     void setEventPosition(const QPointF& pos, Qt::KeyboardModifiers mods, bool doubleClick = false)
     {
         const QPointF p = pos * (q->devicePixelRatioF() * renderScale());
         interactor->SetEventInformationFlipY(qRound(p.x()), qRound(p.y()), (mods & Qt::ControlModifier) ? 1 : 0,
-                                             (mods & Qt::ShiftModifier) ? 1 : 0, 0, doubleClick ? 1 : 0);
+            (mods & Qt::ShiftModifier) ? 1 : 0, 0, doubleClick ? 1 : 0);
     }
 
     SceneView* q;
     std::vector<std::unique_ptr<Scene>> cells;
     vtkSmartPointer<vtkGenericOpenGLRenderWindow> window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
-    vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor =
-        vtkSmartPointer<vtkGenericRenderWindowInteractor>::New();
+    vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor
+        = vtkSmartPointer<vtkGenericRenderWindowInteractor>::New();
     QMetaObject::Connection contextConnection;
     bool inPaint = false;
     bool cameraAuto = true; // the camera was placed by frameAll() and not moved by the user since
@@ -226,8 +248,7 @@ struct SceneView::Impl {
     double playbackScale = 1.0;
     bool showLabels = true;
     bool showActiveFrame = true;
-    double time = 0.0;
-    int lastFrame = 0;
+    QString stamp;
     // The VTK button a Qt press was mapped to (so its release matches).
     unsigned long pressedVtkButton = 0;
 };
@@ -237,7 +258,7 @@ void SceneView::Impl::onVtkEvent(vtkObject*, unsigned long event, void* data)
     switch (event) {
     case vtkCommand::WindowMakeCurrentEvent:
         // Only when needed: re-binding Qt's FBO on each of VTK's MakeCurrent calls breaks VTK's own
-        // framebuffers (reference-engineering.md pitfall 4).
+        // framebuffers (their bindings would point at Qt's FBO mid-render).
         if (QOpenGLContext::currentContext() != q->context()) {
             q->makeCurrent();
             window->GetState()->ResetFramebufferBindings();
@@ -253,12 +274,13 @@ void SceneView::Impl::onVtkEvent(vtkObject*, unsigned long event, void* data)
     case vtkCommand::RenderEvent:
         q->update(); // the interactor wants a frame
         break;
-    default:
-        break;
+    default: break;
     }
 }
 
-SceneView::SceneView(QWidget* parent) : QOpenGLWidget(parent), m_impl(std::make_unique<Impl>(this))
+SceneView::SceneView(QWidget* parent)
+    : QOpenGLWidget(parent)
+    , m_impl(std::make_unique<Impl>(this))
 {
     vtkMsOutputWindow::Install();
     setFormat(surfaceFormat());
@@ -268,10 +290,10 @@ SceneView::SceneView(QWidget* parent) : QOpenGLWidget(parent), m_impl(std::make_
     vtkGenericOpenGLRenderWindow* w = m_impl->window;
     m_impl->addCell();
     w->SetReadyForRendering(false); // no GL context until initializeGL
-    w->SetFrameBlitModeToNoBlit();  // paintGL blits into Qt's FBO itself
-    w->SetMultiSamples(0);          // MSAA costs ~3x on llvmpipe; FXAA smooths instead
-    for (unsigned long ev : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent,
-                             vtkCommand::WindowFrameEvent})
+    w->SetFrameBlitModeToNoBlit(); // paintGL blits into Qt's FBO itself
+    w->SetMultiSamples(0); // MSAA costs ~3x on llvmpipe; FXAA smooths instead
+    for (unsigned long ev :
+        { vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent, vtkCommand::WindowFrameEvent })
         w->AddObserver(ev, m_impl.get(), &Impl::onVtkEvent);
 
     vtkGenericRenderWindowInteractor* i = m_impl->interactor;
@@ -287,7 +309,8 @@ SceneView::SceneView(QWidget* parent) : QOpenGLWidget(parent), m_impl(std::make_
 
 SceneView::~SceneView()
 {
-    // Disconnect first: ~QOpenGLWidget destroys the context after this destructor (pitfall 17).
+    // Disconnect first: ~QOpenGLWidget destroys the context after this destructor, and the
+    // aboutToBeDestroyed handler would then run on a half-destroyed view.
     QObject::disconnect(m_impl->contextConnection);
     if (context()) {
         makeCurrent();
@@ -315,8 +338,7 @@ QSurfaceFormat SceneView::surfaceFormat()
 void SceneView::setGridSize(int cells)
 {
     cells = std::clamp(cells, 1, kMaxCells);
-    const int before = gridSize();
-    if (cells == before)
+    if (cells == gridSize())
         return;
     if (context())
         makeCurrent(); // renderers going away release GL resources
@@ -330,28 +352,24 @@ void SceneView::setGridSize(int cells)
     if (m_impl->active >= cells)
         setActiveCell(cells - 1);
     m_impl->layoutCells();
-    // New cells start with the framing their aspect needs; existing ones keep a user's camera.
-    if (m_impl->cameraAuto)
-        m_impl->frameAll();
-    else
-        for (int i = before; i < cells; ++i)
-            m_impl->cells[std::size_t(i)]->frameAll(m_impl->cellAspect(i));
+    // Every cell's aspect changed: frame them all again.
+    m_impl->frameAll();
     update();
-    emit gridSizeChanged(cells);
-    if (cells < before)
-        emit clipsChanged();
 }
 
-int SceneView::gridSize() const { return int(m_impl->cells.size()); }
+int SceneView::gridSize() const
+{
+    return int(m_impl->cells.size());
+}
 
-QSize SceneView::gridShape() const { return shapeFor(gridSize()); }
+QSize SceneView::gridShape() const
+{
+    return render::gridShape(gridSize());
+}
 
 int SceneView::cellAt(const QPoint& pos) const
 {
-    for (int i = 0; i < gridSize(); ++i)
-        if (m_impl->cellRect(i).contains(pos))
-            return i;
-    return -1;
+    return render::cellAt(size(), gridSize(), pos);
 }
 
 QRect SceneView::cellRect(int cell) const
@@ -372,14 +390,20 @@ void SceneView::setActiveCell(int cell)
     emit activeCellChanged(cell);
 }
 
-int SceneView::activeCell() const { return m_impl->active; }
+int SceneView::activeCell() const
+{
+    return m_impl->active;
+}
 
 int SceneView::cellClipCount(int cell) const
 {
     return cell >= 0 && cell < gridSize() ? m_impl->cells[std::size_t(cell)]->clipCount() : 0;
 }
 
-int SceneView::clipCell(int index) const { return m_impl->locate(index).first; }
+int SceneView::clipCell(int index) const
+{
+    return m_impl->locate(index).first;
+}
 
 void SceneView::setLinkedCameras(bool linked)
 {
@@ -404,20 +428,18 @@ void SceneView::setLinkedCameras(bool linked)
     update();
 }
 
-bool SceneView::linkedCameras() const { return m_impl->linked; }
-
-int SceneView::addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour)
+bool SceneView::linkedCameras() const
 {
-    return addClipToCell(m_impl->active, std::move(clip), colour);
+    return m_impl->linked;
 }
 
-int SceneView::addClipToCell(int cell, std::shared_ptr<const io::Clip> clip, const QColor& colour)
+int SceneView::addClipToCell(int cell, std::shared_ptr<const SkeletonGeometry> geometry,
+    std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour)
 {
     cell = std::clamp(cell, 0, gridSize() - 1);
     Scene& scene = *m_impl->cells[std::size_t(cell)];
     const bool first = scene.clipCount() == 0;
-    const int local = scene.addClip(std::move(clip), colour);
-    scene.setTime(m_impl->time);
+    const int local = scene.addClip(std::move(geometry), std::move(analysis), colour);
     if (first) {
         if (m_impl->linked) {
             if (m_impl->cameraAuto)
@@ -427,27 +449,7 @@ int SceneView::addClipToCell(int cell, std::shared_ptr<const io::Clip> clip, con
         }
     }
     update();
-    emit clipsChanged();
     return m_impl->globalIndex(cell, local);
-}
-
-int SceneView::addClip(const io::Clip& clip, const QColor& colour)
-{
-    return addClip(std::make_shared<const io::Clip>(clip), colour);
-}
-
-void SceneView::setClips(const std::vector<std::shared_ptr<const io::Clip>>& clips)
-{
-    for (auto& c : m_impl->cells)
-        c->clearClips();
-    Scene& scene = *m_impl->cells[std::size_t(m_impl->active)];
-    for (std::size_t i = 0; i < clips.size(); ++i)
-        scene.addClip(clips[i], clipColour(int(i)));
-    scene.setTime(m_impl->time);
-    if (m_impl->cameraAuto)
-        m_impl->frameAll();
-    update();
-    emit clipsChanged();
 }
 
 void SceneView::removeClip(int index)
@@ -457,7 +459,6 @@ void SceneView::removeClip(int index)
         return;
     m_impl->cells[std::size_t(cell)]->removeClip(local);
     update();
-    emit clipsChanged();
 }
 
 void SceneView::clearClips()
@@ -465,7 +466,6 @@ void SceneView::clearClips()
     for (auto& c : m_impl->cells)
         c->clearClips();
     update();
-    emit clipsChanged();
 }
 
 int SceneView::clipCount() const
@@ -476,48 +476,16 @@ int SceneView::clipCount() const
     return n;
 }
 
-DisplayScale SceneView::clipScale(int index) const
+const io::Clip* SceneView::clip(int index) const
 {
     const auto [cell, local] = m_impl->locate(index);
-    if (cell < 0)
-        return {};
-    return m_impl->cells[std::size_t(cell)]->clip(local).geometry().scale();
+    return cell < 0 ? nullptr : &m_impl->cells[std::size_t(cell)]->clip(local).geometry().clip();
 }
 
-void SceneView::setClipColour(int index, const QColor& colour)
+const ClipAnalysis* SceneView::clipAnalysis(int index) const
 {
     const auto [cell, local] = m_impl->locate(index);
-    if (cell < 0)
-        return;
-    m_impl->cells[std::size_t(cell)]->clip(local).setColour(colour);
-    update();
-}
-
-void SceneView::setClipVisible(int index, bool visible)
-{
-    const auto [cell, local] = m_impl->locate(index);
-    if (cell < 0)
-        return;
-    m_impl->cells[std::size_t(cell)]->clip(local).setVisible(visible);
-    update();
-}
-
-const io::Clip& SceneView::clip(int index) const
-{
-    const auto [cell, local] = m_impl->locate(index);
-    return m_impl->cells[std::size_t(std::max(cell, 0))]->clip(local).geometry().clip();
-}
-
-const ClipAnalysis& SceneView::clipAnalysis(int index) const
-{
-    const auto [cell, local] = m_impl->locate(index);
-    return m_impl->cells[std::size_t(std::max(cell, 0))]->clip(local).analysis();
-}
-
-QColor SceneView::clipColourAt(int index) const
-{
-    const auto [cell, local] = m_impl->locate(index);
-    return cell < 0 ? QColor() : m_impl->cells[std::size_t(cell)]->clip(local).colour();
+    return cell < 0 ? nullptr : &m_impl->cells[std::size_t(cell)]->clip(local).analysis();
 }
 
 int SceneView::clipFrame(int index) const
@@ -526,44 +494,60 @@ int SceneView::clipFrame(int index) const
     return cell < 0 ? -1 : m_impl->cells[std::size_t(cell)]->clip(local).frame();
 }
 
-void SceneView::setTime(double seconds)
+void SceneView::setClipFrames(const std::vector<int>& frames)
 {
-    seconds = std::max(0.0, seconds);
-    if (seconds == m_impl->time)
-        return;
-    m_impl->time = seconds;
-    for (auto& c : m_impl->cells)
-        c->setTime(seconds);
-    update();
-    emit timeChanged(seconds);
-    const int f = m_impl->frameOf(seconds);
-    if (f != m_impl->lastFrame) {
-        m_impl->lastFrame = f;
-        emit frameChanged(f);
+    std::size_t g = 0;
+    for (auto& c : m_impl->cells) {
+        for (int i = 0; i < c->clipCount() && g < frames.size(); ++i, ++g)
+            c->setClipFrame(i, frames[g]);
+        c->framesChanged();
     }
+    update();
 }
 
-double SceneView::time() const { return m_impl->time; }
-
-double SceneView::duration() const
+void SceneView::setStamp(const QString& text)
 {
-    double d = 0.0;
-    for (auto& c : m_impl->cells)
-        d = std::max(d, c->duration());
-    return d;
+    if (text == m_impl->stamp)
+        return;
+    m_impl->stamp = text;
+    update();
 }
 
-double SceneView::frameTime() const { return m_impl->frameTime(); }
-
-void SceneView::setFrame(int frame) { setTime(std::max(0, frame) * frameTime()); }
-
-int SceneView::frame() const { return m_impl->frameOf(m_impl->time); }
-
-int SceneView::frameCount() const
+QString SceneView::stamp() const
 {
-    if (clipCount() == 0)
-        return 0;
-    return int(std::floor(duration() / frameTime() + 0.5)) + 1;
+    return m_impl->stamp;
+}
+
+QRectF SceneView::clipScreenRect(int index) const
+{
+    const auto [cell, local] = m_impl->locate(index);
+    if (cell < 0)
+        return {};
+    const SkeletonActor& actor = m_impl->cells[std::size_t(cell)]->clip(local);
+    vtkCamera* camera = m_impl->cells[std::size_t(cell)]->renderer()->GetActiveCamera();
+    vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(m_impl->cellAspect(cell), -1, 1);
+    const QRect r = m_impl->cellRect(cell);
+    double left = INFINITY, right = -INFINITY, top = INFINITY, bottom = -INFINITY;
+    const std::vector<Eigen::Vector3d>& positions = actor.jointPositions();
+    for (int j : actor.geometry().drawnJoints()) {
+        if (std::size_t(j) >= positions.size())
+            continue;
+        const Eigen::Vector3d& p = positions[std::size_t(j)];
+        const double in[4] = { p.x(), p.y(), p.z(), 1.0 };
+        double out[4];
+        m->MultiplyPoint(in, out);
+        if (out[3] <= 0)
+            return QRectF(QPointF(-1e6, -1e6), QPointF(1e6, 1e6)); // behind the camera: not in view
+        const double x = r.left() + 0.5 * (out[0] / out[3] + 1.0) * r.width();
+        const double y = r.top() + 0.5 * (1.0 - out[1] / out[3]) * r.height();
+        left = std::min(left, x);
+        right = std::max(right, x);
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+    }
+    if (!(left <= right))
+        return {};
+    return QRectF(QPointF(left, top), QPointF(right, bottom));
 }
 
 void SceneView::setInPlace(bool on)
@@ -574,7 +558,10 @@ void SceneView::setInPlace(bool on)
     update();
 }
 
-bool SceneView::inPlace() const { return m_impl->inPlace; }
+bool SceneView::inPlace() const
+{
+    return m_impl->inPlace;
+}
 
 void SceneView::setFollowRoot(bool on)
 {
@@ -584,7 +571,10 @@ void SceneView::setFollowRoot(bool on)
     update();
 }
 
-bool SceneView::followRoot() const { return m_impl->follow; }
+bool SceneView::followRoot() const
+{
+    return m_impl->follow;
+}
 
 void SceneView::setTrajectoryVisible(bool on)
 {
@@ -655,11 +645,21 @@ void SceneView::setPlaying(bool playing)
     update(); // paintGL resizes VTK's window to the new render scale
 }
 
-void SceneView::setPlaybackResolution(double scale) { m_impl->playbackScale = std::clamp(scale, 0.25, 1.0); update(); }
+void SceneView::setPlaybackResolution(double scale)
+{
+    m_impl->playbackScale = std::clamp(scale, 0.25, 1.0);
+    update();
+}
 
-double SceneView::playbackResolution() const { return m_impl->playbackScale; }
+double SceneView::playbackResolution() const
+{
+    return m_impl->playbackScale;
+}
 
-bool SceneView::isPlaying() const { return m_impl->playing; }
+bool SceneView::isPlaying() const
+{
+    return m_impl->playing;
+}
 
 void SceneView::initializeGL()
 {
@@ -696,8 +696,8 @@ void SceneView::paintGL()
     {
         const double scale = devicePixelRatioF() * m_impl->renderScale();
         const int* size = w->GetSize();
-        if (size[0] != std::max(1, int(std::lround(width() * scale))) ||
-            size[1] != std::max(1, int(std::lround(height() * scale))))
+        if (size[0] != std::max(1, int(std::lround(width() * scale)))
+            || size[1] != std::max(1, int(std::lround(height() * scale))))
             resizeGL(width(), height());
     }
     m_impl->inPaint = true;
@@ -741,8 +741,7 @@ unsigned long vtkPressFor(Qt::MouseButton button, Qt::KeyboardModifiers mods)
         return ctrl ? vtkCommand::RightButtonPressEvent : vtkCommand::LeftButtonPressEvent;
     case Qt::RightButton: // VTK and Maya (Alt+right): zoom
         return vtkCommand::RightButtonPressEvent;
-    default:
-        return 0;
+    default: return 0;
     }
 }
 
@@ -811,8 +810,8 @@ void SceneView::wheelEvent(QWheelEvent* event)
     if (cell >= 0)
         setActiveCell(cell);
     m_impl->setEventPosition(event->position(), Qt::NoModifier);
-    m_impl->interactor->InvokeEvent(dy > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent,
-                                    event);
+    m_impl->interactor->InvokeEvent(
+        dy > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent, event);
     event->accept();
 }
 

@@ -1,8 +1,9 @@
 #pragma once
-// The 3D viewport: a QOpenGLWidget that hosts VTK's render window (reference-engineering.md 2d) and
-// shows clips as skeletons on a floor. It holds a grid of 1 to 9 cells (one vtkRenderer each, all in
-// the one render window: a single GL context and one blit per frame), each with its own clips, all
-// driven by one clock in seconds. No VTK in this header; widgets/ uses only this API.
+// The 3D viewport: a QOpenGLWidget that hosts VTK's render window and shows clips as skeletons on a
+// floor. It holds a grid of 1 to 9 cells (one vtkRenderer each, all in the one render window: a single
+// GL context and one blit per frame), each with its own clips. It renders and moves cameras; which
+// clips are shown where, and which frame each shows, are the document's (widgets/document), so this
+// view is told, never asked. No VTK in this header; widgets/ uses only this API.
 //
 // Clip indices are global: the clips of cell 0 first, then those of cell 1, and so on.
 // Camera bindings: Blender (middle = orbit, Shift+middle = pan, Ctrl+middle or wheel = zoom), Maya
@@ -15,9 +16,10 @@
 
 #include <QColor>
 #include <QImage>
-#include <QRect>
-#include <QSize>
 #include <QOpenGLWidget>
+#include <QRect>
+#include <QRectF>
+#include <QSize>
 #include <QVector3D>
 
 #include <memory>
@@ -38,16 +40,15 @@ public:
     static QSurfaceFormat surfaceFormat();
 
     static constexpr int kMaxCells = 9;
-    // 1..9 cells laid out 1x1, 2x1, 3x1, 2x2, 3x2, 3x2, 3x3, 3x3, 3x3. Shrinking drops the clips of the
-    // cells that go away.
+    // 1..9 cells laid out by gridShape() (render/grid_layout.h). The clips of cells that go away are
+    // removed from the view (the document keeps them); every camera is framed again.
     void setGridSize(int cells);
     int gridSize() const;
-    // Columns and rows of the current layout.
     QSize gridShape() const;
     // The cell under a point in widget coordinates (-1 outside every cell), and a cell's rectangle.
     int cellAt(const QPoint& pos) const;
     QRect cellRect(int cell) const;
-    // The cell that addClip() fills and that was last clicked.
+    // The cell that was last clicked (the main window's "active viewport").
     void setActiveCell(int cell);
     int activeCell() const;
     int cellClipCount(int cell) const;
@@ -57,40 +58,23 @@ public:
     void setLinkedCameras(bool linked);
     bool linkedCameras() const;
 
-    // Adds a clip drawn in `colour` to the active cell and returns its global index. The clip is
-    // shared, not copied, and must not change while shown. The first clip added to an empty cell
-    // frames that cell's camera.
-    int addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour);
-    int addClipToCell(int cell, std::shared_ptr<const io::Clip> clip, const QColor& colour);
-    int addClip(const io::Clip& clip, const QColor& colour); // copies the clip
-    // Replaces all clips; colours come from clipColour(index).
-    void setClips(const std::vector<std::shared_ptr<const io::Clip>>& clips);
+    // Shows a loaded clip (its geometry and analysis come from the loader) in `cell`, drawn in
+    // `colour`; returns its global index. The first clip of an empty cell frames that cell's camera.
+    int addClipToCell(int cell, std::shared_ptr<const SkeletonGeometry> geometry,
+        std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour);
     void removeClip(int index);
     void clearClips();
     int clipCount() const;
-    // Unit guess, scale to metres and floor offset of a clip (see SkeletonGeometry).
-    DisplayScale clipScale(int index) const;
-    void setClipColour(int index, const QColor& colour);
-    void setClipVisible(int index, bool visible);
+    // The clip and analysis at a global index; null when out of range.
+    const io::Clip* clip(int index) const;
+    const ClipAnalysis* clipAnalysis(int index) const;
 
-    const io::Clip& clip(int index) const;
-    const ClipAnalysis& clipAnalysis(int index) const;
-    QColor clipColourAt(int index) const;
-    // The frame of its own that a clip shows now (-1 if out of range).
-    int clipFrame(int index) const;
-
-    // The clock. setTime(): every clip shows its frame nearest to `seconds` by its own frame time.
-    // Cheap: moves existing glyphs.
-    void setTime(double seconds);
-    double time() const;
-    // Longest clip in seconds; the timeline's frame time (the smallest among the clips, 1/30 s without).
-    double duration() const;
-    double frameTime() const;
-    // Timeline frames: setFrame(n) == setTime(n * frameTime()).
-    void setFrame(int frame);
-    int frame() const;
-    // Timeline frames of the longest clip (0 without clips).
-    int frameCount() const;
+    // The frame each clip shows, by global index (the document's clock decides them).
+    void setClipFrames(const std::vector<int>& frames);
+    int clipFrame(int index) const; // -1 if out of range
+    // Text stamped in the bottom-right corner (the timeline's frame and time), also in screenshots.
+    void setStamp(const QString& text);
+    QString stamp() const;
 
     // In place: root XZ translation and yaw removed. Trajectory on the floor; foot-contact discs.
     void setInPlace(bool on);
@@ -100,23 +84,25 @@ public:
     void setTrajectoryVisible(bool on);
     void setContactsVisible(bool on);
 
-    // Points each camera at its cell's clips as they are at the current frame (also on F and Home);
-    // linked cameras frame every clip of every cell.
+    // Points each camera at its cell's clips over their whole motion (at the current frame when in
+    // place or following); linked cameras frame every clip of every cell. Also on F and Home.
     void frameAll();
     QVector3D cameraPosition() const;
     QVector3D cameraFocalPoint() const;
+    // Where clip `index`'s drawn joints are on screen now, in widget coordinates (empty if out of range).
+    QRectF clipScreenRect(int index) const;
 
     // Renders the scene now and returns it in device pixels, opaque RGB32. Works on a widget that
     // was never shown (needs an X display, like every GL call here).
     QImage renderImage();
 
-    // Clip names in the corner of each cell (on by default) and the frame around the active cell of a
-    // grid (on by default; screenshots turn it off).
+    // Clip names (with each clip's own frame) in the corner of each cell, an axis and scale marker
+    // (on by default), and the frame around the active cell of a grid (on; screenshots turn it off).
     void setLabelsVisible(bool on);
     void setActiveCellFrameVisible(bool on);
 
     // While playing, FXAA is skipped (a third of a 3x3 grid's frame time on llvmpipe) and comes back
-    // on the paused frame. The timeline calls this.
+    // on the paused frame.
     void setPlaying(bool playing);
     bool isPlaying() const;
     // Fraction of the pixels VTK renders while playing (0.25 to 1, default 1 = full resolution); the
@@ -128,12 +114,7 @@ public:
     void setAntiAliasing(bool on);
 
 signals:
-    void frameChanged(int frame);
-    void timeChanged(double seconds);
     void activeCellChanged(int cell);
-    void gridSizeChanged(int cells);
-    // Clips were added or removed (duration and frame time may have changed).
-    void clipsChanged();
 
 protected:
     void initializeGL() override;

@@ -25,7 +25,8 @@ constexpr int kMaxAnalysedFrames = 1200;
 
 } // namespace
 
-SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_clip(std::move(clip))
+SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip)
+    : m_clip(std::move(clip))
 {
     const io::Clip& c = *m_clip;
     const io::Skeleton& sk = c.skeleton;
@@ -69,8 +70,8 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
     // A joint whose local transform never changes, and one whose translation moves (a free "second root").
     auto isStatic = [&](int j) {
         for (int f = 1; f < c.frameCount; ++f) {
-            if ((c.translation(f, j) - c.translation(0, j)).norm() * s > 1e-5 ||
-                c.rotation(f, j).angularDistance(c.rotation(0, j)) > 1e-5)
+            if ((c.translation(f, j) - c.translation(0, j)).norm() * s > 1e-5
+                || c.rotation(f, j).angularDistance(c.rotation(0, j)) > 1e-5)
                 return false;
         }
         return true;
@@ -87,10 +88,10 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
     for (int j = 0; j < J; ++j) {
         const NameSide named = sideOfName(sk.joints[std::size_t(j)].name);
         const int p = sk.joints[std::size_t(j)].parent;
-        side[std::size_t(j)] = named == NameSide::Left    ? BodySide::Left
-                               : named == NameSide::Right ? BodySide::Right
-                               : p >= 0               ? side[std::size_t(p)]
-                                                      : BodySide::Centre;
+        side[std::size_t(j)] = named == NameSide::Left ? BodySide::Left
+            : named == NameSide::Right                 ? BodySide::Right
+            : p >= 0                                   ? side[std::size_t(p)]
+                                                       : BodySide::Centre;
     }
 
     // Joints joined by zero-length links always coincide (CMU's Hips, LHipJoint, RHipJoint, LowerBack):
@@ -110,8 +111,8 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
         const double restLength = (pose.positions[std::size_t(j)] - pose.positions[std::size_t(p)]).norm() * s;
         if (maxLength[std::size_t(j)] < 1e-3)
             continue; // zero-length link (CMU's LHipJoint, LowerBack, thumbs ...)
-        const bool referenceLink = sk.joints[std::size_t(p)].parent < 0 && childCount[std::size_t(p)] == 1 &&
-                                   childCount[std::size_t(j)] > 0 && (isStatic(p) || hasMovingTranslation(j));
+        const bool referenceLink = sk.joints[std::size_t(p)].parent < 0 && childCount[std::size_t(p)] == 1
+            && childCount[std::size_t(j)] > 0 && (isStatic(p) || hasMovingTranslation(j));
         if (referenceLink) {
             m_centreJoint = j; // the hips below a reference root
             continue;
@@ -119,7 +120,7 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
         if (restLength > 1.5 * m_scale.standingHeight && m_scale.standingHeight > 0)
             continue; // nothing in a human is longer than the human
         const double radius = std::min(kMaxBoneRadius, 0.5 * std::max(restLength, maxLength[std::size_t(j)]));
-        m_bones.push_back({p, j, radius, side[std::size_t(j)]});
+        m_bones.push_back({ p, j, radius, side[std::size_t(j)] });
         double& childRadius = jointRadius[std::size_t(rep[std::size_t(j)])];
         double& parentRadius = jointRadius[std::size_t(rep[std::size_t(p)])];
         childRadius = std::max(childRadius, radius);
@@ -147,7 +148,8 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip) : m_cli
     const std::vector<int> pairs = io::mirrorPairs(sk);
     for (int j = 0; j < J; ++j) {
         const int k = pairs[std::size_t(j)];
-        const NameSide sj = sideOfName(sk.joints[std::size_t(j)].name), sk2 = sideOfName(sk.joints[std::size_t(k)].name);
+        const NameSide sj = sideOfName(sk.joints[std::size_t(j)].name),
+                       sk2 = sideOfName(sk.joints[std::size_t(k)].name);
         if (k > j && sj != sk2) {
             const bool jLeft = sj == NameSide::Left || sk2 == NameSide::Right;
             m_sidePairs.emplace_back(jLeft ? j : k, jLeft ? k : j);

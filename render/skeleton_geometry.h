@@ -20,9 +20,9 @@ inline constexpr double kNormalisedHeight = 1.75;
 // How a clip is placed in the scene.
 struct DisplayScale {
     io::LengthUnit unit = io::LengthUnit::Unknown; // guessed from the frame-0 standing height
-    double metresPerUnit = 1.0;                    // includes the normalisation to 1.75 m for Unknown
-    double floorOffset = 0.0;                      // metres added to y (only for clips far off the floor)
-    double standingHeight = 0.0;                   // frame 0, metres
+    double metresPerUnit = 1.0; // includes the normalisation to 1.75 m for Unknown
+    double floorOffset = 0.0; // metres added to y (only for clips far off the floor)
+    double standingHeight = 0.0; // frame 0, metres
 };
 
 // Which side of the body a joint or bone belongs to, from its name (or its parent's).
@@ -36,13 +36,13 @@ struct Bone {
     BodySide side = BodySide::Centre;
 };
 
-class SkeletonGeometry {
+class SkeletonGeometry
+{
 public:
     // Analyses the clip once: unit guess, floor offset, the links worth drawing. `clip` must not be null.
     explicit SkeletonGeometry(std::shared_ptr<const io::Clip> clip);
 
     const io::Clip& clip() const { return *m_clip; }
-    const std::shared_ptr<const io::Clip>& clipPtr() const { return m_clip; }
     const DisplayScale& scale() const { return m_scale; }
     int frameCount() const { return m_clip->frameCount; }
 

@@ -18,7 +18,7 @@ function(ms_add_qtest)
   if(NOT "gui" IN_LIST T_LABELS)
     list(APPEND env QT_QPA_PLATFORM=offscreen)
   elseif(MS_SANITIZER)
-    list(APPEND env ASAN_OPTIONS=detect_leaks=0)  # Mesa and libdbus leak under Xvfb (pitfall 21)
+    list(APPEND env ASAN_OPTIONS=detect_leaks=0)  # Mesa and libdbus leak under Xvfb, outside our code
   endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}" TIMEOUT 600)
 endfunction()
@@ -61,3 +61,8 @@ ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp
 
 # --- model ----------------------------------------------------------------------------------------
 add_subdirectory(model)
+
+# --- studio document (Qt Core only, no display) -------------------------------------------------------
+if(MS_BUILD_STUDIO)
+  ms_add_qtest(NAME tst_document SOURCES document/tst_document.cpp LIBS ms_document LABELS unit)
+endif()

@@ -1,10 +1,12 @@
-# ms_widgets: the main window and its panels. Qt Widgets only: no VTK header is included here; the
-# viewport comes from ms_render's SceneView.
+# ms_document (document/): the studio's state and rules, Qt Core only.
+add_subdirectory(document)
+
+# ms_widgets: the main window and its panels, views of the document. Qt Widgets only: no VTK header
+# is included here; the viewport comes from ms_render's SceneView.
 add_library(ms_widgets STATIC
-  clip_loader.cpp
   main_window.cpp
   timeline.cpp
   message_bar.cpp
 )
 target_include_directories(ms_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ms_widgets PUBLIC ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)
+target_link_libraries(ms_widgets PUBLIC ms_document ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)

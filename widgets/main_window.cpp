@@ -1,10 +1,8 @@
 #include "widgets/main_window.h"
 
-#include "io/kinematics.h"
-#include "render/motion_analysis.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "widgets/clip_loader.h"
+#include "widgets/document/clip_loader.h"
 #include "widgets/message_bar.h"
 #include "widgets/timeline.h"
 
@@ -12,56 +10,31 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QIdentityProxyModel>
 #include <QKeyEvent>
 #include <QKeySequence>
 #include <QLabel>
-#include <QListWidget>
+#include <QListView>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QMimeData>
 #include <QPixmap>
+#include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QUrl>
 #include <QVBoxLayout>
 
 namespace ms::widgets {
-
-// The clip library: each loaded file once; rows drag onto viewports (as the row number, plus the
-// file's URL for other applications).
-class ClipLibrary : public QListWidget
-{
-public:
-    explicit ClipLibrary(QWidget* parent) : QListWidget(parent)
-    {
-        setDragEnabled(true);
-        setDragDropMode(QAbstractItemView::DragOnly);
-        setDefaultDropAction(Qt::CopyAction); // a drop shows the clip; the library keeps it
-        setSelectionMode(QAbstractItemView::SingleSelection);
-    }
-    std::vector<QString> paths; // per row
-
-protected:
-    Qt::DropActions supportedDropActions() const override { return Qt::CopyAction; }
-    QStringList mimeTypes() const override { return {QString::fromLatin1(MainWindow::kClipMimeType), QStringLiteral("text/uri-list")}; }
-    QMimeData* mimeData(const QList<QListWidgetItem*>& items) const override
-    {
-        if (items.isEmpty())
-            return nullptr;
-        auto* mime = new QMimeData;
-        const int r = row(items.front());
-        mime->setData(QString::fromLatin1(MainWindow::kClipMimeType), QByteArray::number(r));
-        if (r >= 0 && std::size_t(r) < paths.size())
-            mime->setUrls({QUrl::fromLocalFile(QFileInfo(paths[std::size_t(r)]).absoluteFilePath())});
-        return mime;
-    }
-};
 
 namespace {
 
@@ -70,38 +43,42 @@ const QString kLastDirKey = QStringLiteral("lastOpenDir");
 const QString kGeometryKey = QStringLiteral("window/geometry");
 const QString kStateKey = QStringLiteral("window/state");
 const QString kGridKey = QStringLiteral("view/grid");
-const QString kLinkKey = QStringLiteral("view/linkCameras");
-const QString kFollowKey = QStringLiteral("view/followRoot");
-const QString kInPlaceKey = QStringLiteral("view/inPlace");
 const QString kTrajectoryKey = QStringLiteral("view/trajectory");
 const QString kContactsKey = QStringLiteral("view/contacts");
 const QString kLoopKey = QStringLiteral("playback/loop");
-const QString kSpeedKey = QStringLiteral("playback/speed");
 const QString kFastKey = QStringLiteral("playback/halfResolution");
 
-QString unitName(const render::DisplayScale& scale)
-{
-    if (scale.unit == io::LengthUnit::Unknown)
-        return MainWindow::tr("unknown unit (shown %1 m tall)").arg(scale.standingHeight, 0, 'f', 2);
-    return QString::fromUtf8(io::toString(scale.unit).data(), int(io::toString(scale.unit).size()));
-}
+// Files at least this big show a busy bar while they load.
+constexpr qint64 kBigFile = 4 << 20;
 
-QIcon swatch(const QColor& colour)
-{
-    QPixmap pixmap(14, 14);
-    pixmap.fill(colour);
-    return QIcon(pixmap);
-}
+const char* const kPropertyNames[]
+    = { "Name", "Format", "Joints", "Frames", "Frame rate", "Duration", "Unit", "Viewports", "Path" };
 
-const char* const kPropertyNames[] = {"Name", "Format", "Joints", "Frames", "Frame rate", "Duration", "Unit", "Viewports", "Path"};
+// The library's rows with the clip's colour as an icon (the model itself is Qt Core only).
+class LibraryIcons : public QIdentityProxyModel
+{
+public:
+    using QIdentityProxyModel::QIdentityProxyModel;
+    QVariant data(const QModelIndex& index, int role) const override
+    {
+        if (role != Qt::DecorationRole)
+            return QIdentityProxyModel::data(index, role);
+        QPixmap pixmap(14, 14);
+        pixmap.fill(render::clipColour(index.data(document::ClipLibrary::ColourIndexRole).toInt()));
+        return QIcon(pixmap);
+    }
+};
 
 } // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent)
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent)
+    , m_viewRows(document::ClipLibrary::kMaxCells)
 {
     setWindowTitle(tr("MotionStyle Studio"));
     setAcceptDrops(true);
     resize(1280, 800);
+    m_loader = new document::ClipLoader(this);
 
     // Centre: message bar, viewports, timeline.
     auto* centre = new QWidget(this);
@@ -113,221 +90,439 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent)
     m_view->setObjectName(QStringLiteral("sceneView"));
     m_view->setAcceptDrops(true);
     m_view->installEventFilter(this);
-    m_timeline = new Timeline(centre);
+    m_timeline = new Timeline(m_doc, centre);
     layout->addWidget(m_messageBar);
     layout->addWidget(m_view, 1);
     layout->addWidget(m_timeline);
     setCentralWidget(centre);
 
-    connect(m_timeline, &Timeline::timeChanged, m_view, &render::SceneView::setTime);
-    connect(m_timeline, &Timeline::playingChanged, m_view, &render::SceneView::setPlaying);
-    connect(m_timeline, &Timeline::inPlaceToggled, m_view, &render::SceneView::setInPlace);
-    connect(m_timeline, &Timeline::followRootToggled, m_view, &render::SceneView::setFollowRoot);
-    connect(m_timeline, &Timeline::linkedCamerasToggled, m_view, &render::SceneView::setLinkedCameras);
-    connect(m_timeline, &Timeline::gridSizeChanged, this, &MainWindow::setGridSize);
-    connect(m_view, &render::SceneView::clipsChanged, this, &MainWindow::onClipsChanged);
-    connect(m_view, &render::SceneView::activeCellChanged, this, &MainWindow::onActiveCellChanged);
-    connect(m_view, &render::SceneView::gridSizeChanged, this, [this](int n) {
-        m_timeline->setGridSize(n);
-        for (std::size_t i = 0; i < m_gridActions.size(); ++i)
-            m_gridActions[i]->setChecked(int(i) + 1 == n);
-        onActiveCellChanged(m_view->activeCell());
-    });
-
     // Clip library.
     auto* dock = new QDockWidget(tr("Clip Library"), this);
     dock->setObjectName(QStringLiteral("clipDock"));
-    m_clipList = new ClipLibrary(dock);
+    m_clipList = new QListView(dock);
     m_clipList->setObjectName(QStringLiteral("clipList"));
-    m_clipList->setToolTip(tr("Drag a clip onto a viewport to show it there"));
+    m_clipList->setToolTip(tr("Drag a clip onto a viewport to show it there; Delete removes it"));
+    auto* icons = new LibraryIcons(this);
+    icons->setSourceModel(&m_doc.library());
+    m_clipList->setModel(icons);
+    m_clipList->setDragEnabled(true);
+    m_clipList->setDragDropMode(QAbstractItemView::DragOnly);
+    m_clipList->setDefaultDropAction(Qt::CopyAction); // a drop shows the clip; the library keeps it
+    m_clipList->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_clipList->installEventFilter(this);
     dock->setWidget(m_clipList);
     addDockWidget(Qt::LeftDockWidgetArea, dock);
-    connect(m_clipList, &QListWidget::currentRowChanged, this, &MainWindow::onLibrarySelectionChanged);
-    connect(m_clipList, &QListWidget::itemDoubleClicked, this,
-            [this](QListWidgetItem* item) { showClipInCell(m_clipList->row(item), m_view->activeCell()); });
+    connect(m_clipList->selectionModel(), &QItemSelectionModel::currentRowChanged, this, &MainWindow::showProperties);
+    connect(m_clipList, &QListView::doubleClicked, this,
+        [this](const QModelIndex& i) { showClipInCell(i.row(), m_view->activeCell()); });
 
     // Clip properties.
     auto* propertiesDock = new QDockWidget(tr("Clip Properties"), this);
     propertiesDock->setObjectName(QStringLiteral("propertiesDock"));
-    m_properties = new QWidget(propertiesDock);
-    m_properties->setObjectName(QStringLiteral("clipProperties"));
-    auto* form = new QFormLayout(m_properties);
+    auto* properties = new QWidget(propertiesDock);
+    properties->setObjectName(QStringLiteral("clipProperties"));
+    auto* form = new QFormLayout(properties);
     for (const char* name : kPropertyNames) {
-        auto* value = new QLabel(QStringLiteral("-"), m_properties);
-        value->setObjectName(QStringLiteral("property_") + QString::fromLatin1(name).toLower().replace(QLatin1Char(' '), QLatin1Char('_')));
+        auto* value = new QLabel(QStringLiteral("-"), properties);
+        value->setObjectName(QStringLiteral("property_")
+            + QString::fromLatin1(name).toLower().replace(QLatin1Char(' '), QLatin1Char('_')));
         value->setTextInteractionFlags(Qt::TextSelectableByMouse);
         value->setWordWrap(true);
         form->addRow(tr(name) + QLatin1Char(':'), value);
         m_propertyValues.push_back(value);
     }
-    propertiesDock->setWidget(m_properties);
+    propertiesDock->setWidget(properties);
     addDockWidget(Qt::LeftDockWidgetArea, propertiesDock);
-    resizeDocks({dock, propertiesDock}, {220, 220}, Qt::Horizontal);
+    resizeDocks({ dock, propertiesDock }, { 220, 220 }, Qt::Horizontal);
 
-    // Menus.
+    buildMenus(dock, propertiesDock);
+
+    m_cellLabel = new QLabel(this);
+    m_progress = new QProgressBar(this);
+    m_progress->setObjectName(QStringLiteral("loadProgress"));
+    m_progress->setRange(0, 0); // busy: the readers report no progress of their own
+    m_progress->setMaximumWidth(160);
+    m_progress->hide();
+    statusBar()->addPermanentWidget(m_progress);
+    statusBar()->addPermanentWidget(m_cellLabel);
+    statusBar()->showMessage(tr("Open or drop a BVH, FBX or glTF clip."));
+
+    // Document -> views.
+    connect(&m_doc.library(), &document::ClipLibrary::cellsChanged, this, &MainWindow::syncView);
+    connect(&m_doc.library(), &document::ClipLibrary::dataChanged, this, &MainWindow::showProperties);
+    connect(&m_doc.clock(), &document::Clock::timeChanged, this, &MainWindow::showFrames);
+    connect(&m_doc.clock(), &document::Clock::loopChanged, this, &MainWindow::showFrames);
+    connect(&m_doc.clock(), &document::Clock::rangeChanged, this, &MainWindow::showFrames);
+    connect(&m_doc.clock(), &document::Clock::playingChanged, m_view, &render::SceneView::setPlaying);
+    connect(&m_doc.options(), &document::ViewOptions::changed, this, &MainWindow::applyOptions);
+    connect(m_view, &render::SceneView::activeCellChanged, this, &MainWindow::showActiveCell);
+    // Loading.
+    connect(m_loader, &document::ClipLoader::started, this, [this](const QString& path, qint64 bytes) {
+        if (bytes < kBigFile)
+            return;
+        m_progress->show();
+        statusBar()->showMessage(tr("Loading %1 (%2 MB)...").arg(QFileInfo(path).fileName()).arg(bytes >> 20));
+    });
+    connect(m_loader, &document::ClipLoader::loaded, this, &MainWindow::onLoaded);
+    connect(m_loader, &document::ClipLoader::failed, this,
+        [this](const QString& path, const QString& message, int, int batch) { onLoadFailed(path, message, batch); });
+    connect(m_loader, &document::ClipLoader::idle, m_progress, &QWidget::hide);
+
+    restoreSettings();
+    applyOptions();
+    showFrames();
+    showActiveCell();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
+{
+    document::Clock& clock = m_doc.clock();
+    document::ViewOptions& options = m_doc.options();
+    auto addToggle = [&](QMenu* menu, const QString& text, const char* name, auto slot) {
+        QAction* a = menu->addAction(text);
+        a->setObjectName(QString::fromLatin1(name));
+        a->setCheckable(true);
+        connect(a, &QAction::toggled, this, slot);
+        return a;
+    };
+
     QMenu* file = menuBar()->addMenu(tr("&File"));
     QAction* open = file->addAction(tr("&Open..."), this, &MainWindow::onOpenTriggered);
     open->setShortcut(QKeySequence::Open);
     m_recentMenu = file->addMenu(tr("Open &Recent"));
-    file->addAction(tr("&Clear Viewport"), this, [this] {
-        const int cell = m_view->activeCell();
-        for (int i = m_view->clipCount() - 1; i >= 0; --i)
-            if (m_view->clipCell(i) == cell)
-                m_view->removeClip(i);
+    file->addAction(tr("&Clear Viewport"), this, [this] { m_doc.library().clearCell(m_view->activeCell()); });
+    QAction* remove = file->addAction(tr("&Remove Clip from Library"), this, [this] {
+        const QModelIndex i = m_clipList->currentIndex();
+        if (i.isValid())
+            removeClip(i.row());
     });
+    remove->setObjectName(QStringLiteral("removeClipAction"));
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    QAction* frameAll = view->addAction(tr("&Frame All"), m_view, &render::SceneView::frameAll);
-    frameAll->setShortcuts({QKeySequence(Qt::Key_F), QKeySequence(Qt::Key_Home)});
+    QAction* frameAll = view->addAction(tr("&Frame All\tF"), m_view, &render::SceneView::frameAll);
+    frameAll->setShortcuts({ QKeySequence(Qt::Key_F), QKeySequence(Qt::Key_Home) });
     QMenu* grid = view->addMenu(tr("&Grid"));
     auto* gridGroup = new QActionGroup(this);
-    for (int n = 1; n <= render::SceneView::kMaxCells; ++n) {
+    for (int n = 1; n <= document::ViewOptions::kMaxCells; ++n) {
         QAction* a = grid->addAction(tr("%1 viewport(s)").arg(n), this, [this, n] { setGridSize(n); });
         a->setCheckable(true);
-        a->setChecked(n == 1);
         a->setShortcut(QKeySequence(Qt::CTRL | Qt::Key(Qt::Key_0 + n)));
         gridGroup->addAction(a);
         m_gridActions.push_back(a);
     }
-    auto addToggle = [&](QMenu* menu, const QString& text, bool on, auto slot) {
-        QAction* a = menu->addAction(text);
-        a->setCheckable(true);
-        a->setChecked(on);
-        connect(a, &QAction::toggled, this, slot);
-        return a;
-    };
-    QAction* link = addToggle(view, tr("&Link Cameras"), false, [this](bool on) { m_timeline->setLinkedCameras(on); });
-    QAction* follow = addToggle(view, tr("F&ollow Root"), false, [this](bool on) { m_timeline->setFollowRoot(on); });
-    QAction* inPlace = addToggle(view, tr("&In Place"), false, [this](bool on) { m_timeline->setInPlace(on); });
-    connect(m_timeline, &Timeline::linkedCamerasToggled, link, &QAction::setChecked);
-    connect(m_timeline, &Timeline::followRootToggled, follow, &QAction::setChecked);
-    connect(m_timeline, &Timeline::inPlaceToggled, inPlace, &QAction::setChecked);
-    QAction* trajectory = addToggle(view, tr("Root &Trajectory"), true, [this](bool on) { m_view->setTrajectoryVisible(on); });
-    trajectory->setObjectName(QStringLiteral("trajectoryAction"));
-    QAction* contacts = addToggle(view, tr("Foot &Contacts"), true, [this](bool on) { m_view->setContactsVisible(on); });
-    contacts->setObjectName(QStringLiteral("contactsAction"));
+    m_linkAction
+        = addToggle(view, tr("&Link Cameras"), "linkAction", [&options](bool on) { options.setLinkedCameras(on); });
+    m_followAction
+        = addToggle(view, tr("F&ollow Root"), "followAction", [&options](bool on) { options.setFollowRoot(on); });
+    m_inPlaceAction
+        = addToggle(view, tr("&In Place"), "inPlaceAction", [&options](bool on) { options.setInPlace(on); });
+    m_trajectoryAction = addToggle(
+        view, tr("Root &Trajectory"), "trajectoryAction", [&options](bool on) { options.setTrajectoryVisible(on); });
+    m_contactsAction = addToggle(
+        view, tr("Foot &Contacts"), "contactsAction", [&options](bool on) { options.setContactsVisible(on); });
     view->addSeparator();
-    view->addAction(dock->toggleViewAction());
-    view->addAction(propertiesDock->toggleViewAction());
+    view->addAction(library->toggleViewAction());
+    view->addAction(properties->toggleViewAction());
 
-    // Playback: the keys themselves are handled in keyPressEvent (they must work from any viewport).
+    // Playback. Space is a window shortcut, so it works whichever widget has the focus (the library
+    // too); the arrows stay with widgets that use them (the library's rows) and reach the timeline
+    // through keyPressEvent otherwise.
     QMenu* playback = menuBar()->addMenu(tr("&Playback"));
-    playback->addAction(tr("Play / Pause\tSpace"), m_timeline, &Timeline::togglePlay);
-    playback->addAction(tr("Next Frame\tRight"), m_timeline, [this] { m_timeline->step(1); });
-    playback->addAction(tr("Previous Frame\tLeft"), m_timeline, [this] { m_timeline->step(-1); });
-    playback->addAction(tr("10 Frames Forward\tUp"), m_timeline, [this] { m_timeline->step(10); });
-    playback->addAction(tr("10 Frames Back\tDown"), m_timeline, [this] { m_timeline->step(-10); });
-    playback->addAction(tr("First Frame"), m_timeline, [this] { m_timeline->seek(0.0); });
-    QAction* loop = addToggle(playback, tr("&Loop"), true, [this](bool on) { m_timeline->setLoop(on); });
-    connect(m_timeline, &Timeline::loopToggled, loop, &QAction::setChecked);
-    QAction* fast = addToggle(playback, tr("&Half Resolution While Playing"), true,
-                              [this](bool on) { m_view->setPlaybackResolution(on ? 0.5 : 1.0); });
-    fast->setObjectName(QStringLiteral("fastPlaybackAction"));
-    fast->setToolTip(tr("Render a quarter of the pixels during playback (the paused frame is full resolution)"));
-    m_view->setPlaybackResolution(0.5);
+    QAction* play = playback->addAction(tr("Play / Pause"), &clock, &document::Clock::togglePlay);
+    play->setObjectName(QStringLiteral("playAction"));
+    play->setShortcut(QKeySequence(Qt::Key_Space));
+    play->setShortcutContext(Qt::WindowShortcut);
+    playback->addAction(tr("Next Frame\tRight"), &clock, [&clock] { clock.step(1); });
+    playback->addAction(tr("Previous Frame\tLeft"), &clock, [&clock] { clock.step(-1); });
+    playback->addAction(tr("10 Frames Forward\tUp"), &clock, [&clock] { clock.step(10); });
+    playback->addAction(tr("10 Frames Back\tDown"), &clock, [&clock] { clock.step(-10); });
+    playback->addAction(tr("First Frame"), &clock, [&clock] { clock.seek(0.0); });
+    playback->addAction(tr("Last Frame\tEnd"), &clock, [&clock] { clock.seek(clock.duration()); });
+    m_loopAction = addToggle(playback, tr("&Loop"), "loopAction", [&clock](bool on) { clock.setLoop(on); });
+    m_halfResAction = addToggle(playback, tr("&Half Resolution While Playing"), "fastPlaybackAction",
+        [&options](bool on) { options.setHalfResolutionWhilePlaying(on); });
+    m_halfResAction->setToolTip(
+        tr("Render a quarter of the pixels during playback (the paused frame is full resolution)"));
     QMenu* speed = playback->addMenu(tr("&Speed"));
-    for (double s : {0.25, 0.5, 1.0, 2.0, 4.0})
-        speed->addAction(QStringLiteral("%1x").arg(s), m_timeline, [this, s] { m_timeline->setSpeed(s); });
-    rebuildRecentMenu();
+    speed->setObjectName(QStringLiteral("speedMenu"));
+    auto* speedGroup = new QActionGroup(this);
+    for (double s : document::Clock::kSpeeds) {
+        QAction* a = speed->addAction(QStringLiteral("%1x").arg(s), &clock, [&clock, s] { clock.setSpeed(s); });
+        a->setCheckable(true);
+        a->setData(s);
+        speedGroup->addAction(a);
+        m_speedActions.push_back(a);
+    }
+    auto showSpeed = [this](double s) {
+        for (QAction* a : m_speedActions)
+            a->setChecked(a->data().toDouble() == s);
+    };
+    connect(&clock, &document::Clock::speedChanged, this, showSpeed);
+    connect(&clock, &document::Clock::loopChanged, m_loopAction, &QAction::setChecked);
+    showSpeed(clock.speed());
+    m_loopAction->setChecked(clock.loop());
 
-    m_cellLabel = new QLabel(this);
-    statusBar()->addPermanentWidget(m_cellLabel);
-    statusBar()->showMessage(tr("Open or drop a BVH, FBX or glTF clip."));
-    restoreSettings();
-    onActiveCellChanged(m_view->activeCell());
-    onClipsChanged();
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, &MainWindow::showShortcuts);
+    keys->setObjectName(QStringLiteral("shortcutsAction"));
+    keys->setShortcut(QKeySequence(Qt::Key_F1));
+    rebuildRecentMenu();
 }
 
-MainWindow::~MainWindow() = default;
-
-bool MainWindow::openFile(const QString& path, int cell)
+void MainWindow::showShortcuts()
 {
-    const QString name = QFileInfo(path).fileName();
-    Result<std::shared_ptr<const io::Clip>> loaded = loadClipFile(path);
-    if (!loaded) {
-        m_lastError = QString::fromStdString(toDisplayString(loaded.error()));
-        const QString text = tr("Could not open %1: %2").arg(name, m_lastError);
-        statusBar()->showMessage(text);
-        m_messageBar->showMessage(text, MessageBar::Kind::Error);
-        emit loadFailed(text);
-        return false;
-    }
+    auto* dialog = new QDialog(this);
+    dialog->setObjectName(QStringLiteral("shortcutsDialog"));
+    dialog->setWindowTitle(tr("Keyboard Shortcuts"));
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    auto* layout = new QVBoxLayout(dialog);
+    auto* text = new QLabel(dialog);
+    text->setTextFormat(Qt::RichText);
+    const std::pair<const char*, const char*> rows[] = {
+        { "Space", "play / pause" },
+        { "Left / Right", "one frame back / forward" },
+        { "Down / Up", "ten frames back / forward" },
+        { "End", "last frame" },
+        { "F, Home", "frame all" },
+        { "Ctrl+1 ... Ctrl+9", "1 to 9 viewports" },
+        { "Delete (library)", "remove the clip from the library" },
+        { "Ctrl+O", "open clips" },
+        { "Middle drag / Alt+left drag / left drag", "orbit" },
+        { "Shift+middle / Alt+middle / Shift+left drag", "pan" },
+        { "Wheel / Ctrl+middle / Alt+right / right drag", "zoom" },
+        { "F1", "this list" },
+    };
+    QString html = QStringLiteral("<table cellspacing=4>");
+    for (const auto& [key, what] : rows)
+        html += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td></tr>").arg(tr(key), tr(what));
+    text->setText(html + QStringLiteral("</table>"));
+    layout->addWidget(text);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+    layout->addWidget(buttons);
+    dialog->open();
+}
+
+void MainWindow::start(const StartOptions& options)
+{
+    if (options.grid > 0)
+        setGridSize(options.grid);
+    openFiles(options.clips, /*distribute=*/m_doc.options().gridSize() > 1);
+    if (options.frame > 0 && !options.clips.isEmpty())
+        connect(
+            m_loader, &document::ClipLoader::idle, this,
+            [this, frame = options.frame] { m_doc.clock().seekFrame(frame); }, Qt::SingleShotConnection);
+}
+
+void MainWindow::openFiles(const QStringList& paths, bool distribute, int cell)
+{
+    const int batch = m_nextBatch++;
+    for (int i = 0; i < paths.size(); ++i)
+        m_loader->load(paths[i], distribute ? i % m_doc.options().gridSize() : cell, batch);
+}
+
+int MainWindow::pendingLoads() const
+{
+    return m_loader->pending();
+}
+
+void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch)
+{
     m_lastError.clear();
-    const int row = int(m_clips.size());
-    const QColor colour = render::clipColour(row);
-    m_clips.push_back({path, *loaded, colour, {}});
+    const int row = m_doc.library().add(clip);
     if (cell < 0)
         cell = m_view->activeCell();
-    const int index = m_view->addClipToCell(cell, *loaded, colour);
-    m_clips.back().unitName = unitName(m_view->clipScale(index));
-
-    const QString summary = clipSummary(**loaded, m_clips.back().unitName);
-    auto* item = new QListWidgetItem(swatch(colour), name, m_clipList);
-    m_clipList->paths.push_back(path);
-    item->setToolTip(QStringLiteral("%1\n%2").arg(QFileInfo(path).absoluteFilePath(), summary));
-    for (const std::string& w : (*loaded)->warnings)
-        item->setToolTip(item->toolTip() + QStringLiteral("\n") + tr("warning: %1").arg(QString::fromStdString(w)));
-    m_clipList->setCurrentRow(row);
-    statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)").arg(name).arg(cell + 1).arg(summary));
-    if (m_messageBar->kind() == MessageBar::Kind::Error)
-        m_messageBar->hide(); // the newest action succeeded
-
-    addRecentFile(path);
-    emit clipLoaded(path);
-    return true;
+    m_doc.library().show(row, cell);
+    m_clipList->setCurrentIndex(m_clipList->model()->index(row, 0));
+    const QString name = QFileInfo(clip.path).fileName();
+    statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)")
+                                 .arg(name)
+                                 .arg(cell + 1)
+                                 .arg(document::clipSummary(*clip.clip, clip.unitName)));
+    // A success after the batch that failed: the newest action worked, the banner goes. Within the
+    // failing batch it stays.
+    if (m_messageBar->isVisible() && m_messageBar->kind() == MessageBar::Kind::Error && m_errorBatch != batch)
+        m_messageBar->hide();
+    if (m_messageBar->isVisible() && m_errorBatch == batch)
+        statusBar()->showMessage(m_messageBar->text());
+    addRecentFile(clip.path);
 }
 
-int MainWindow::openFiles(const QStringList& paths, bool distribute, int cell)
+void MainWindow::onLoadFailed(const QString& path, const QString& message, int batch)
 {
-    int loaded = 0;
-    QString firstError;
-    for (int i = 0; i < paths.size(); ++i) {
-        const int target = distribute ? i % m_view->gridSize() : cell;
-        if (openFile(paths[i], target))
-            ++loaded;
-        else if (firstError.isEmpty())
-            firstError = m_messageBar->text();
+    m_lastError = message;
+    const QString text = tr("Could not open %1: %2").arg(QFileInfo(path).fileName(), message);
+    statusBar()->showMessage(text);
+    if (m_errorBatch != batch || !m_messageBar->isVisible()) {
+        m_errorBatch = batch;
+        m_messageBar->showMessage(text, MessageBar::Kind::Error);
     }
-    // Keep a failure visible even when later files of the same batch loaded.
-    if (!firstError.isEmpty()) {
-        m_messageBar->showMessage(firstError, MessageBar::Kind::Error);
-        statusBar()->showMessage(firstError);
-    }
-    return loaded;
 }
 
 bool MainWindow::showClipInCell(int row, int cell)
 {
-    if (row < 0 || std::size_t(row) >= m_clips.size())
+    if (row < 0 || row >= m_doc.library().count())
         return false;
-    const LoadedClip& c = m_clips[std::size_t(row)];
-    m_view->addClipToCell(cell, c.clip, c.colour);
-    statusBar()->showMessage(tr("Showing %1 in viewport %2").arg(QFileInfo(c.path).fileName()).arg(cell + 1));
+    cell = std::clamp(cell, 0, m_doc.options().gridSize() - 1);
+    m_doc.library().show(row, cell);
+    statusBar()->showMessage(
+        tr("Showing %1 in viewport %2").arg(QFileInfo(m_doc.library().at(row).path).fileName()).arg(cell + 1));
     return true;
 }
 
-QStringList MainWindow::clipPaths() const
+bool MainWindow::removeClip(int row)
 {
-    QStringList out;
-    for (const LoadedClip& c : m_clips)
-        out << c.path;
-    return out;
+    if (row < 0 || row >= m_doc.library().count())
+        return false;
+    const QString name = QFileInfo(m_doc.library().at(row).path).fileName();
+    const std::vector<int> cells = m_doc.library().cellsOf(row);
+    if (!cells.empty()) {
+        QMessageBox box(QMessageBox::Question, tr("Remove Clip"),
+            tr("%1 is shown in %n viewport(s). Remove it from the library and the viewports?", nullptr,
+                int(cells.size()))
+                .arg(name),
+            QMessageBox::Yes | QMessageBox::Cancel, this);
+        box.setObjectName(QStringLiteral("removeClipQuestion"));
+        box.setDefaultButton(QMessageBox::Cancel);
+        if (box.exec() != QMessageBox::Yes)
+            return false;
+    }
+    m_doc.library().remove(row);
+    statusBar()->showMessage(tr("Removed %1 from the library").arg(name));
+    return true;
 }
 
-void MainWindow::setFrame(int frame) { m_timeline->seekFrame(frame); }
-
-int MainWindow::frame() const { return m_view->frame(); }
-
-void MainWindow::setGridSize(int cells)
+QStringList MainWindow::recentFiles() const
 {
-    m_view->setGridSize(cells);
-    m_timeline->setGridSize(m_view->gridSize());
+    return QSettings().value(kRecentFilesKey).toStringList();
 }
 
-QStringList MainWindow::recentFiles() const { return QSettings().value(kRecentFilesKey).toStringList(); }
+void MainWindow::syncView()
+{
+    const int grid = m_doc.options().gridSize();
+    if (m_view->gridSize() != grid) {
+        m_view->setGridSize(grid); // drops the view's clips of cells that go
+        for (int c = grid; c < int(m_viewRows.size()); ++c)
+            m_viewRows[std::size_t(c)].clear();
+    }
+    // Cell by cell: where the view shows other rows than the document, show the document's.
+    int base = 0;
+    for (int c = 0; c < grid; ++c) {
+        const std::vector<int>& want = m_doc.library().rowsIn(c);
+        std::vector<int>& have = m_viewRows[std::size_t(c)];
+        // Rows renumber when one is removed: compare the clips too.
+        bool same = want == have;
+        for (std::size_t i = 0; same && i < want.size(); ++i)
+            same = m_view->clip(base + int(i)) == m_doc.library().at(want[i]).clip.get();
+        if (!same) {
+            for (int i = int(have.size()) - 1; i >= 0; --i)
+                m_view->removeClip(base + i);
+            for (int row : want) {
+                const document::LibraryClip& clip = m_doc.library().at(row);
+                m_view->addClipToCell(c, clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
+            }
+            have = want;
+        }
+        base += int(have.size());
+    }
+    m_viewOrder = m_doc.visibleRows();
+
+    std::vector<ContactRow> rows;
+    for (int row : m_viewOrder) {
+        const document::LibraryClip& clip = m_doc.library().at(row);
+        rows.push_back({ render::clipColour(clip.colourIndex), clip.clip->frameTime, clip.analysis->leftContact(),
+            clip.analysis->rightContact() });
+    }
+    m_timeline->setContacts(std::move(rows));
+    showFrames();
+    showProperties();
+    showActiveCell();
+}
+
+void MainWindow::showFrames()
+{
+    std::vector<int> frames;
+    frames.reserve(m_viewOrder.size());
+    for (int row : m_viewOrder)
+        frames.push_back(m_doc.clipFrame(row));
+    m_view->setClipFrames(frames);
+    const document::Clock& clock = m_doc.clock();
+    m_view->setStamp(clock.duration() > 0
+            ? tr("frame %1 / %2   %3 s").arg(clock.frame()).arg(clock.frameCount() - 1).arg(clock.time(), 0, 'f', 3)
+            : QString());
+}
+
+void MainWindow::applyOptions()
+{
+    const document::ViewOptions& o = m_doc.options();
+    if (m_view->gridSize() != o.gridSize()) {
+        const int hidden = m_doc.hiddenShowings();
+        syncView();
+        if (hidden > 0)
+            statusBar()->showMessage(tr(
+                "%n clip(s) in viewports beyond the grid are kept; grow the grid to see them again", nullptr, hidden));
+    }
+    if (m_view->linkedCameras() != o.linkedCameras())
+        m_view->setLinkedCameras(o.linkedCameras());
+    if (m_view->followRoot() != o.followRoot())
+        m_view->setFollowRoot(o.followRoot());
+    if (m_view->inPlace() != o.inPlace())
+        m_view->setInPlace(o.inPlace());
+    m_view->setTrajectoryVisible(o.trajectoryVisible());
+    m_view->setContactsVisible(o.contactsVisible());
+    m_view->setPlaybackResolution(o.halfResolutionWhilePlaying() ? 0.5 : 1.0);
+    const QSignalBlocker b1(m_linkAction), b2(m_followAction), b3(m_inPlaceAction), b4(m_trajectoryAction),
+        b5(m_contactsAction), b6(m_halfResAction);
+    m_linkAction->setChecked(o.linkedCameras());
+    m_followAction->setChecked(o.followRoot());
+    m_inPlaceAction->setChecked(o.inPlace());
+    m_trajectoryAction->setChecked(o.trajectoryVisible());
+    m_contactsAction->setChecked(o.contactsVisible());
+    m_halfResAction->setChecked(o.halfResolutionWhilePlaying());
+    for (std::size_t i = 0; i < m_gridActions.size(); ++i)
+        m_gridActions[i]->setChecked(int(i) + 1 == o.gridSize());
+    showActiveCell();
+}
+
+void MainWindow::showProperties()
+{
+    const int row = m_clipList->currentIndex().row();
+    if (row < 0 || row >= m_doc.library().count()) {
+        for (QLabel* l : m_propertyValues)
+            l->setText(QStringLiteral("-"));
+        return;
+    }
+    const document::LibraryClip& c = m_doc.library().at(row);
+    const io::Clip& clip = *c.clip;
+    QStringList cells;
+    for (int cell : m_doc.library().cellsOf(row))
+        cells << (cell < m_doc.options().gridSize() ? QString::number(cell + 1) : tr("%1 (hidden)").arg(cell + 1));
+    const QString values[] = {
+        QFileInfo(c.path).fileName(),
+        clip.sourceFormat.empty() ? QFileInfo(c.path).suffix().toUpper() : QString::fromStdString(clip.sourceFormat),
+        QString::number(clip.skeleton.jointCountWithoutEndSites()),
+        QString::number(clip.frameCount),
+        tr("%1 fps").arg(clip.fps(), 0, 'g', 5),
+        tr("%1 s").arg(clip.duration(), 0, 'f', 3),
+        c.unitName,
+        cells.isEmpty() ? tr("none") : cells.join(QStringLiteral(", ")),
+        QFileInfo(c.path).absoluteFilePath(),
+    };
+    for (std::size_t i = 0; i < m_propertyValues.size(); ++i)
+        m_propertyValues[i]->setText(values[i]);
+}
+
+void MainWindow::showActiveCell()
+{
+    const int cell = m_view->activeCell();
+    m_cellLabel->setText(
+        tr("Viewport %1 of %2 (%3 clips)").arg(cell + 1).arg(m_view->gridSize()).arg(m_view->cellClipCount(cell)));
+}
 
 bool MainWindow::acceptsDrop(const QMimeData* mime) const
 {
@@ -377,6 +572,14 @@ void MainWindow::dropEvent(QDropEvent* event)
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* event)
 {
+    if (watched == m_clipList && event->type() == QEvent::KeyPress) {
+        auto* e = static_cast<QKeyEvent*>(event);
+        if (e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) {
+            if (m_clipList->currentIndex().isValid())
+                removeClip(m_clipList->currentIndex().row());
+            return true;
+        }
+    }
     if (watched == m_view) {
         switch (event->type()) {
         case QEvent::DragEnter:
@@ -404,8 +607,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event)
             dropOnCell(e->mimeData(), m_view->cellAt(e->position().toPoint()));
             return true;
         }
-        default:
-            break;
+        default: break;
         }
     }
     return QMainWindow::eventFilter(watched, event);
@@ -429,63 +631,13 @@ void MainWindow::closeEvent(QCloseEvent* event)
 void MainWindow::onOpenTriggered()
 {
     QSettings settings;
-    const QStringList files = QFileDialog::getOpenFileNames(
-        this, tr("Open Clips"), settings.value(kLastDirKey).toString(),
-        tr("Motion clips (*.bvh *.fbx *.gltf *.glb *.dae);;BVH (*.bvh);;All files (*)"));
+    const QStringList files
+        = QFileDialog::getOpenFileNames(this, tr("Open Clips"), settings.value(kLastDirKey).toString(),
+            tr("Motion clips (*.bvh *.fbx *.gltf *.glb *.dae);;BVH (*.bvh);;All files (*)"));
     if (files.isEmpty())
         return;
     settings.setValue(kLastDirKey, QFileInfo(files.front()).absolutePath());
     openFiles(files);
-}
-
-void MainWindow::onClipsChanged()
-{
-    m_timeline->setRange(m_view->duration(), m_view->frameTime());
-    std::vector<ContactRow> rows;
-    for (int i = 0; i < m_view->clipCount(); ++i) {
-        const render::ClipAnalysis& a = m_view->clipAnalysis(i);
-        rows.push_back({m_view->clipColourAt(i), m_view->clip(i).frameTime, a.leftContact, a.rightContact});
-    }
-    m_timeline->setContacts(std::move(rows));
-    onLibrarySelectionChanged();
-    onActiveCellChanged(m_view->activeCell());
-}
-
-void MainWindow::onLibrarySelectionChanged()
-{
-    const int row = m_clipList->currentRow();
-    if (row < 0 || std::size_t(row) >= m_clips.size()) {
-        for (QLabel* l : m_propertyValues)
-            l->setText(QStringLiteral("-"));
-        return;
-    }
-    const LoadedClip& c = m_clips[std::size_t(row)];
-    const io::Clip& clip = *c.clip;
-    QStringList cells;
-    for (int i = 0; i < m_view->clipCount(); ++i)
-        if (&m_view->clip(i) == &clip)
-            cells << QString::number(m_view->clipCell(i) + 1);
-    const QString values[] = {
-        QFileInfo(c.path).fileName(),
-        QString::fromStdString(clip.sourceFormat.empty() ? QFileInfo(c.path).suffix().toUpper().toStdString() : clip.sourceFormat),
-        QString::number(clip.skeleton.jointCountWithoutEndSites()),
-        QString::number(clip.frameCount),
-        tr("%1 fps").arg(clip.fps(), 0, 'g', 5),
-        tr("%1 s").arg(clip.duration(), 0, 'f', 3),
-        c.unitName,
-        cells.isEmpty() ? tr("none") : cells.join(QStringLiteral(", ")),
-        QFileInfo(c.path).absoluteFilePath(),
-    };
-    for (std::size_t i = 0; i < m_propertyValues.size(); ++i)
-        m_propertyValues[i]->setText(values[i]);
-}
-
-void MainWindow::onActiveCellChanged(int cell)
-{
-    m_cellLabel->setText(tr("Viewport %1 of %2 (%3 clips)")
-                             .arg(cell + 1)
-                             .arg(m_view->gridSize())
-                             .arg(m_view->cellClipCount(cell)));
 }
 
 void MainWindow::addRecentFile(const QString& path)
@@ -522,6 +674,9 @@ void MainWindow::rebuildRecentMenu()
     m_recentMenu->setEnabled(!files.isEmpty());
 }
 
+// Kept between runs: the window, the grid, the overlays, looping and the render option. Speed,
+// Follow root, Link cameras and In place start fresh each run (they changed what a new session
+// showed without saying so); the command line overrides what is restored.
 void MainWindow::restoreSettings()
 {
     QSettings s;
@@ -529,37 +684,25 @@ void MainWindow::restoreSettings()
         restoreGeometry(s.value(kGeometryKey).toByteArray());
     if (s.contains(kStateKey))
         restoreState(s.value(kStateKey).toByteArray());
-    setGridSize(s.value(kGridKey, 1).toInt());
-    m_timeline->setLinkedCameras(s.value(kLinkKey, false).toBool());
-    m_timeline->setFollowRoot(s.value(kFollowKey, false).toBool());
-    m_timeline->setInPlace(s.value(kInPlaceKey, false).toBool());
-    m_timeline->setLoop(s.value(kLoopKey, true).toBool());
-    m_timeline->setSpeed(s.value(kSpeedKey, 1.0).toDouble());
-    if (auto* a = findChild<QAction*>(QStringLiteral("trajectoryAction")))
-        a->setChecked(s.value(kTrajectoryKey, true).toBool());
-    if (auto* a = findChild<QAction*>(QStringLiteral("contactsAction")))
-        a->setChecked(s.value(kContactsKey, true).toBool());
-    if (auto* a = findChild<QAction*>(QStringLiteral("fastPlaybackAction")))
-        a->setChecked(s.value(kFastKey, true).toBool());
+    document::ViewOptions& o = m_doc.options();
+    o.setGridSize(s.value(kGridKey, 1).toInt());
+    o.setTrajectoryVisible(s.value(kTrajectoryKey, true).toBool());
+    o.setContactsVisible(s.value(kContactsKey, true).toBool());
+    o.setHalfResolutionWhilePlaying(s.value(kFastKey, false).toBool());
+    m_doc.clock().setLoop(s.value(kLoopKey, true).toBool());
 }
 
 void MainWindow::saveSettings() const
 {
     QSettings s;
+    const document::ViewOptions& o = m_doc.options();
     s.setValue(kGeometryKey, saveGeometry());
     s.setValue(kStateKey, saveState());
-    s.setValue(kGridKey, m_view->gridSize());
-    s.setValue(kLinkKey, m_timeline->linkedCameras());
-    s.setValue(kFollowKey, m_timeline->followRoot());
-    s.setValue(kInPlaceKey, m_timeline->inPlace());
-    s.setValue(kLoopKey, m_timeline->loop());
-    s.setValue(kSpeedKey, m_timeline->speed());
-    if (auto* a = findChild<QAction*>(QStringLiteral("trajectoryAction")))
-        s.setValue(kTrajectoryKey, a->isChecked());
-    if (auto* a = findChild<QAction*>(QStringLiteral("contactsAction")))
-        s.setValue(kContactsKey, a->isChecked());
-    if (auto* a = findChild<QAction*>(QStringLiteral("fastPlaybackAction")))
-        s.setValue(kFastKey, a->isChecked());
+    s.setValue(kGridKey, o.gridSize());
+    s.setValue(kTrajectoryKey, o.trajectoryVisible());
+    s.setValue(kContactsKey, o.contactsVisible());
+    s.setValue(kFastKey, o.halfResolutionWhilePlaying());
+    s.setValue(kLoopKey, m_doc.clock().loop());
 }
 
 QStringList MainWindow::localFiles(const QMimeData* mime)

@@ -1,31 +1,36 @@
 #pragma once
-// The studio's main window: a grid of 1 to 9 viewports (one SceneView) over a timeline, a clip
-// library dock (drag a clip onto a viewport) and a clip properties dock, menus with recent files,
-// settings kept between runs (QSettings), drag and drop of clip files from a file manager, errors in
-// a non-modal bar and the status bar.
+// The studio's main window, a view of the document (widgets/document): a grid of 1 to 9 viewports
+// (one SceneView) over a timeline, a clip library dock (drag a clip onto a viewport) and a clip
+// properties dock, menus with recent files, settings kept between runs (QSettings), drag and drop of
+// clip files from a file manager, errors in a non-modal bar and the status bar. Files load off the
+// GUI thread, with a busy bar for big ones.
 
-#include "io/clip.h"
+#include "widgets/document/document.h"
 
-#include <QColor>
 #include <QMainWindow>
 #include <QStringList>
 
-#include <memory>
+#include <map>
 #include <vector>
 
 class QAction;
 class QLabel;
-class QListWidget;
+class QListView;
 class QMenu;
 class QMimeData;
+class QProgressBar;
 
 namespace ms::render {
 class SceneView;
 }
 
+namespace ms::document {
+class ClipLoader;
+struct LibraryClip;
+} // namespace ms::document
+
 namespace ms::widgets {
 
-class ClipLibrary;
 class MessageBar;
 class Timeline;
 
@@ -34,40 +39,47 @@ class MainWindow : public QMainWindow
     Q_OBJECT
 
 public:
-    // MIME type of a clip dragged from the library: the library row as text.
-    static constexpr const char* kClipMimeType = "application/x-motionstyle-clip";
+    static constexpr const char* kClipMimeType = document::ClipLibrary::kMimeType;
+
+    // What the command line asks for at start-up; it wins over what the last session saved.
+    struct StartOptions {
+        QStringList clips;
+        int grid = 0; // viewports; 0: as saved
+        int frame = 0; // timeline frame once the clips are in
+    };
 
     explicit MainWindow(QWidget* parent = nullptr);
     ~MainWindow() override;
 
-    // Loads one clip into the library and shows it in viewport `cell` (-1: the active one). On failure
-    // the reader's message (file:line:col: ...) goes to the status bar and the message bar, and
-    // everything already open stays.
-    bool openFile(const QString& path, int cell = -1);
-    // Opens each file in turn; returns how many loaded. `distribute`: the n-th file goes to viewport
-    // n (mod the grid size) instead of the active one.
-    int openFiles(const QStringList& paths, bool distribute = false, int cell = -1);
-    // Shows library clip `row` in viewport `cell` too (what dragging it from the library does).
-    bool showClipInCell(int row, int cell);
+    // Applies the command line: the grid first, then the clips (spread over the viewports when there
+    // are several), then the frame once they are loaded.
+    void start(const StartOptions& options);
 
+    document::Document& document() { return m_doc; }
     render::SceneView* sceneView() const { return m_view; }
     Timeline* timeline() const { return m_timeline; }
-    // Clips in the library (each loaded file once).
-    int clipCount() const { return int(m_clips.size()); }
-    QStringList clipPaths() const;
+
+    // Queues files for loading (off the GUI thread, in order); each loaded clip joins the library and
+    // is shown in viewport `cell` (-1: the active one), or, with `distribute`, the n-th file in
+    // viewport n (mod the grid size). On failure the reader's message (file:line:col: ...) goes to
+    // the status bar and the message bar, and everything already open stays.
+    void openFiles(const QStringList& paths, bool distribute = false, int cell = -1);
+    void openFile(const QString& path, int cell = -1) { openFiles({ path }, false, cell); }
+    // Files queued or being read.
+    int pendingLoads() const;
+    // Shows library clip `row` in viewport `cell` too (what dragging it from the library does).
+    bool showClipInCell(int row, int cell);
+    // Removes library row `row`, asking first when a viewport shows it.
+    bool removeClip(int row);
+
+    int clipCount() const { return m_doc.library().count(); }
     // The last load error as shown to the user; empty after a successful load.
     QString lastError() const { return m_lastError; }
 
-    void setFrame(int frame);
-    int frame() const;
-    void setGridSize(int cells);
+    void setGridSize(int cells) { m_doc.options().setGridSize(cells); }
 
     static constexpr int kMaxRecentFiles = 10;
     QStringList recentFiles() const;
-
-signals:
-    void clipLoaded(const QString& path);
-    void loadFailed(const QString& message);
 
 protected:
     void dragEnterEvent(QDragEnterEvent* event) override;
@@ -78,10 +90,17 @@ protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
+    void buildMenus(QDockWidget* library, QDockWidget* properties);
+    void onLoaded(const document::LibraryClip& clip, int cell, int batch);
+    void onLoadFailed(const QString& path, const QString& message, int batch);
     void onOpenTriggered();
-    void onClipsChanged();
-    void onLibrarySelectionChanged();
-    void onActiveCellChanged(int cell);
+    // Document -> view.
+    void syncView();
+    void showFrames();
+    void applyOptions();
+    void showProperties();
+    void showActiveCell();
+    void showShortcuts();
     void addRecentFile(const QString& path);
     void rebuildRecentMenu();
     void restoreSettings();
@@ -91,23 +110,31 @@ private:
     void dropOnCell(const QMimeData* mime, int cell);
     static QStringList localFiles(const QMimeData* mime);
 
-    struct LoadedClip {
-        QString path;
-        std::shared_ptr<const io::Clip> clip;
-        QColor colour;
-        QString unitName;
-    };
-
+    document::Document m_doc;
+    document::ClipLoader* m_loader = nullptr;
     render::SceneView* m_view = nullptr;
     Timeline* m_timeline = nullptr;
     MessageBar* m_messageBar = nullptr;
-    ClipLibrary* m_clipList = nullptr;
-    QWidget* m_properties = nullptr;
+    QListView* m_clipList = nullptr;
     std::vector<QLabel*> m_propertyValues;
     QLabel* m_cellLabel = nullptr;
+    QProgressBar* m_progress = nullptr;
     QMenu* m_recentMenu = nullptr;
     std::vector<QAction*> m_gridActions;
-    std::vector<LoadedClip> m_clips;
+    std::vector<QAction*> m_speedActions;
+    QAction* m_linkAction = nullptr;
+    QAction* m_followAction = nullptr;
+    QAction* m_inPlaceAction = nullptr;
+    QAction* m_trajectoryAction = nullptr;
+    QAction* m_contactsAction = nullptr;
+    QAction* m_halfResAction = nullptr;
+    QAction* m_loopAction = nullptr;
+    // Library rows shown in each viewport of the view, and the same flattened in the view's order.
+    std::vector<std::vector<int>> m_viewRows;
+    std::vector<int> m_viewOrder;
+    int m_nextBatch = 0;
+    std::map<int, QString> m_batchError; // first error of each batch still loading or shown
+    int m_errorBatch = -1; // batch whose error the message bar shows
     QString m_lastError;
 };
 

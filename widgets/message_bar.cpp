@@ -7,7 +7,8 @@
 
 namespace ms::widgets {
 
-MessageBar::MessageBar(QWidget* parent) : QFrame(parent)
+MessageBar::MessageBar(QWidget* parent)
+    : QFrame(parent)
 {
     setObjectName(QStringLiteral("messageBar"));
     setFrameShape(QFrame::StyledPanel);
@@ -34,11 +35,14 @@ void MessageBar::showMessage(const QString& text, Kind kind)
     m_kind = kind;
     m_label->setText(text);
     setStyleSheet(kind == Kind::Error
-                      ? QStringLiteral("QFrame#messageBar { background: #fbe3e4; border: 1px solid #e0a0a4; }")
-                      : QStringLiteral("QFrame#messageBar { background: #e3eefb; border: 1px solid #a0bce0; }"));
+            ? QStringLiteral("QFrame#messageBar { background: #fbe3e4; border: 1px solid #e0a0a4; }")
+            : QStringLiteral("QFrame#messageBar { background: #e3eefb; border: 1px solid #a0bce0; }"));
     show();
 }
 
-QString MessageBar::text() const { return m_label->text(); }
+QString MessageBar::text() const
+{
+    return m_label->text();
+}
 
 } // namespace ms::widgets

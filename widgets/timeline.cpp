@@ -1,5 +1,7 @@
 #include "widgets/timeline.h"
 
+#include "widgets/document/document.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -19,7 +21,6 @@ namespace ms::widgets {
 
 namespace {
 
-constexpr double kSpeeds[] = { 0.25, 0.5, 1.0, 2.0, 4.0 };
 constexpr int kTrackMargin = 10; // pixels left and right of the track
 constexpr int kRulerHeight = 18; // tick labels
 constexpr int kRowHeight = 7; // one clip's contact row (left half, right half)
@@ -145,10 +146,13 @@ void Scrubber::mouseMoveEvent(QMouseEvent* event)
 
 // --- Timeline ------------------------------------------------------------------------------------
 
-Timeline::Timeline(QWidget* parent)
+Timeline::Timeline(document::Document& document, QWidget* parent)
     : QWidget(parent)
+    , m_doc(document)
 {
     setObjectName(QStringLiteral("timeline"));
+    document::Clock& clock = m_doc.clock();
+    document::ViewOptions& options = m_doc.options();
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(6, 2, 6, 4);
     outer->setSpacing(2);
@@ -170,20 +174,25 @@ Timeline::Timeline(QWidget* parent)
     m_loop = new QToolButton(this);
     m_loop->setObjectName(QStringLiteral("loopButton"));
     m_loop->setText(tr("Loop"));
+    m_loop->setToolTip(tr("Loop: each clip starts again at its own end"));
     m_loop->setCheckable(true);
-    m_loop->setChecked(true);
     noFocus(m_loop);
     m_speedBox = new QComboBox(this);
     m_speedBox->setObjectName(QStringLiteral("speedBox"));
-    for (double s : kSpeeds)
+    for (double s : document::Clock::kSpeeds)
         m_speedBox->addItem(QStringLiteral("%1x").arg(s), s);
-    m_speedBox->setCurrentIndex(2);
     m_speedBox->setToolTip(tr("Playback speed"));
     noFocus(m_speedBox);
+    auto* frameLabel = new QLabel(tr("Frame"), this);
+    m_frame = new QSpinBox(this);
+    m_frame->setObjectName(QStringLiteral("frameBox"));
+    m_frame->setToolTip(tr("Timeline frame: type one and press Enter"));
+    m_frame->setKeyboardTracking(false);
+    m_frame->setFocusPolicy(Qt::ClickFocus);
+    frameLabel->setBuddy(m_frame);
     m_label = new QLabel(this);
     m_label->setObjectName(QStringLiteral("frameLabel"));
-    m_label->setMinimumWidth(
-        fontMetrics().horizontalAdvance(QStringLiteral("Frame 00000 / 00000   0000.000 s / 0000.000 s")));
+    m_label->setMinimumWidth(fontMetrics().horizontalAdvance(QStringLiteral("/ 00000   0000.000 s / 0000.000 s")));
     m_inPlace = new QCheckBox(tr("In place"), this);
     m_inPlace->setObjectName(QStringLiteral("inPlaceBox"));
     m_inPlace->setToolTip(tr("Remove the root's translation on the floor and its yaw"));
@@ -197,7 +206,7 @@ Timeline::Timeline(QWidget* parent)
     auto* gridLabel = new QLabel(tr("Grid"), this);
     m_grid = new QSpinBox(this);
     m_grid->setObjectName(QStringLiteral("gridBox"));
-    m_grid->setRange(1, 9);
+    m_grid->setRange(1, document::ViewOptions::kMaxCells);
     m_grid->setToolTip(tr("Number of viewports (1 to 9)"));
     noFocus(m_grid);
     gridLabel->setBuddy(m_grid);
@@ -205,6 +214,8 @@ Timeline::Timeline(QWidget* parent)
     row->addWidget(m_play);
     row->addWidget(m_loop);
     row->addWidget(m_speedBox);
+    row->addWidget(frameLabel);
+    row->addWidget(m_frame);
     row->addWidget(m_label);
     row->addStretch(1);
     row->addWidget(m_inPlace);
@@ -213,170 +224,76 @@ Timeline::Timeline(QWidget* parent)
     row->addWidget(gridLabel);
     row->addWidget(m_grid);
 
-    m_timer.setTimerType(Qt::PreciseTimer);
-    m_timer.setInterval(15);
-    connect(&m_timer, &QTimer::timeout, this, &Timeline::tick);
-    connect(m_play, &QToolButton::clicked, this, &Timeline::togglePlay);
-    connect(m_loop, &QToolButton::toggled, this, &Timeline::loopToggled);
-    connect(m_speedBox, &QComboBox::currentIndexChanged, this, [this](int i) {
-        m_speed = m_speedBox->itemData(i).toDouble();
-        emit speedChanged(m_speed);
-    });
-    connect(m_inPlace, &QCheckBox::toggled, this, &Timeline::inPlaceToggled);
-    connect(m_follow, &QCheckBox::toggled, this, &Timeline::followRootToggled);
-    connect(m_link, &QCheckBox::toggled, this, &Timeline::linkedCamerasToggled);
-    connect(m_grid, &QSpinBox::valueChanged, this, &Timeline::gridSizeChanged);
-    connect(m_scrubber, &Scrubber::seekRequested, this, &Timeline::seek);
+    // Widgets -> document.
+    connect(m_play, &QToolButton::clicked, &clock, &document::Clock::togglePlay);
+    connect(m_loop, &QToolButton::toggled, &clock, &document::Clock::setLoop);
+    connect(m_speedBox, &QComboBox::activated, this,
+        [this](int i) { m_doc.clock().setSpeed(m_speedBox->itemData(i).toDouble()); });
+    connect(m_frame, &QSpinBox::valueChanged, &clock, &document::Clock::seekFrame);
+    connect(m_inPlace, &QCheckBox::toggled, &options, &document::ViewOptions::setInPlace);
+    connect(m_follow, &QCheckBox::toggled, &options, &document::ViewOptions::setFollowRoot);
+    connect(m_link, &QCheckBox::toggled, &options, &document::ViewOptions::setLinkedCameras);
+    connect(m_grid, &QSpinBox::valueChanged, &options, &document::ViewOptions::setGridSize);
+    connect(m_scrubber, &Scrubber::seekRequested, &clock, &document::Clock::seek);
+    // Document -> widgets.
+    connect(&clock, &document::Clock::rangeChanged, this, &Timeline::showClock);
+    connect(&clock, &document::Clock::loopChanged, this, &Timeline::showClock);
+    connect(&clock, &document::Clock::timeChanged, this, &Timeline::showClock);
+    connect(&clock, &document::Clock::playingChanged, this, &Timeline::showClock);
+    connect(&clock, &document::Clock::speedChanged, this, &Timeline::showClock);
+    connect(&options, &document::ViewOptions::changed, this, &Timeline::showOptions);
     setFocusPolicy(Qt::ClickFocus);
-    pause();
-    updateLabel();
+    showClock();
+    showOptions();
 }
 
 Timeline::~Timeline() = default;
-
-void Timeline::setRange(double duration, double frameTime)
-{
-    m_duration = std::max(0.0, duration);
-    m_frameTime = frameTime > 0 ? frameTime : 1.0 / 30.0;
-    m_scrubber->setRange(m_duration);
-    if (m_time > m_duration)
-        seek(m_duration);
-    updateLabel();
-}
 
 void Timeline::setContacts(std::vector<ContactRow> rows)
 {
     m_scrubber->setContacts(std::move(rows));
 }
 
-int Timeline::frame() const
+void Timeline::showClock()
 {
-    return int(std::floor(m_time / m_frameTime + 0.5));
+    const document::Clock& clock = m_doc.clock();
+    m_scrubber->setRange(clock.duration());
+    m_scrubber->setTime(clock.time());
+    m_play->setText(clock.isPlaying() ? tr("Pause") : tr("Play"));
+    const QSignalBlocker b1(m_loop), b2(m_speedBox), b3(m_frame);
+    m_loop->setChecked(clock.loop());
+    m_speedBox->setCurrentIndex(m_speedBox->findData(clock.speed()));
+    m_frame->setRange(0, clock.frameCount() - 1);
+    m_frame->setValue(clock.frame());
+    m_frame->setEnabled(clock.duration() > 0);
+    m_label->setText(clock.duration() <= 0 ? tr("No clip")
+                                           : tr("/ %1   %2 s / %3 s")
+                                                 .arg(clock.frameCount() - 1)
+                                                 .arg(clock.time(), 0, 'f', 3)
+                                                 .arg(clock.duration(), 0, 'f', 3));
 }
 
-int Timeline::frameCount() const
+void Timeline::showOptions()
 {
-    return int(std::floor(m_duration / m_frameTime + 0.5)) + 1;
-}
-
-void Timeline::seek(double seconds)
-{
-    seconds = std::clamp(seconds, 0.0, m_duration);
-    if (seconds == m_time)
-        return;
-    m_time = seconds;
-    m_scrubber->setTime(m_time);
-    updateLabel();
-    emit timeChanged(m_time);
-}
-
-void Timeline::seekFrame(int frame)
-{
-    seek(std::max(0, frame) * m_frameTime);
-}
-
-void Timeline::step(int frames)
-{
-    const int n = frameCount();
-    int f = frame() + frames;
-    if (loop() && n > 1)
-        f = ((f % n) + n) % n;
-    seekFrame(std::clamp(f, 0, std::max(0, n - 1)));
-}
-
-void Timeline::play()
-{
-    if (m_duration <= 0)
-        return;
-    if (!loop() && m_time >= m_duration)
-        seek(0.0); // play again from the start
-    m_clock.start();
-    m_timer.start();
-    m_play->setText(tr("Pause"));
-    emit playingChanged(true);
-}
-
-void Timeline::pause()
-{
-    const bool was = m_timer.isActive();
-    m_timer.stop();
-    m_play->setText(tr("Play"));
-    if (was)
-        emit playingChanged(false);
-}
-
-void Timeline::togglePlay()
-{
-    if (isPlaying())
-        pause();
-    else
-        play();
-}
-
-void Timeline::setLoop(bool loop)
-{
-    m_loop->setChecked(loop);
-}
-
-bool Timeline::loop() const
-{
-    return m_loop->isChecked();
-}
-
-void Timeline::setSpeed(double speed)
-{
-    int best = 0;
-    for (int i = 0; i < int(std::size(kSpeeds)); ++i)
-        if (std::abs(std::log2(kSpeeds[i] / std::max(speed, 1e-3)))
-            < std::abs(std::log2(kSpeeds[best] / std::max(speed, 1e-3))))
-            best = i;
-    m_speedBox->setCurrentIndex(best);
-}
-
-void Timeline::setInPlace(bool on)
-{
-    m_inPlace->setChecked(on);
-}
-bool Timeline::inPlace() const
-{
-    return m_inPlace->isChecked();
-}
-void Timeline::setFollowRoot(bool on)
-{
-    m_follow->setChecked(on);
-}
-bool Timeline::followRoot() const
-{
-    return m_follow->isChecked();
-}
-void Timeline::setLinkedCameras(bool on)
-{
-    m_link->setChecked(on);
-}
-bool Timeline::linkedCameras() const
-{
-    return m_link->isChecked();
-}
-void Timeline::setGridSize(int cells)
-{
-    m_grid->setValue(cells);
-}
-int Timeline::gridSize() const
-{
-    return m_grid->value();
+    const document::ViewOptions& o = m_doc.options();
+    const QSignalBlocker b1(m_inPlace), b2(m_follow), b3(m_link), b4(m_grid);
+    m_inPlace->setChecked(o.inPlace());
+    m_follow->setChecked(o.followRoot());
+    m_link->setChecked(o.linkedCameras());
+    m_grid->setValue(o.gridSize());
 }
 
 bool Timeline::handleKey(QKeyEvent* event)
 {
     if (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))
         return false;
+    document::Clock& clock = m_doc.clock();
     switch (event->key()) {
-    case Qt::Key_Space: togglePlay(); return true;
-    case Qt::Key_Right: step(1); return true;
-    case Qt::Key_Left: step(-1); return true;
-    case Qt::Key_Up: step(10); return true;
-    case Qt::Key_Down: step(-10); return true;
-    case Qt::Key_End: seek(m_duration); return true;
+    case Qt::Key_Right: clock.step(1); return true;
+    case Qt::Key_Left: clock.step(-1); return true;
+    case Qt::Key_Up: clock.step(10); return true;
+    case Qt::Key_Down: clock.step(-10); return true;
+    case Qt::Key_End: clock.seek(clock.duration()); return true;
     default: return false;
     }
 }
@@ -387,32 +304,6 @@ void Timeline::keyPressEvent(QKeyEvent* event)
         event->accept();
     else
         QWidget::keyPressEvent(event);
-}
-
-void Timeline::tick()
-{
-    const double dt = double(m_clock.nsecsElapsed()) * 1e-9;
-    m_clock.start();
-    double t = m_time + dt * m_speed;
-    if (t > m_duration) {
-        if (loop() && m_duration > 0) {
-            t = std::fmod(t, m_duration);
-        } else {
-            t = m_duration;
-            pause();
-        }
-    }
-    seek(t);
-}
-
-void Timeline::updateLabel()
-{
-    m_label->setText(m_duration <= 0 && frameCount() <= 1 ? tr("No clip")
-                                                          : tr("Frame %1 / %2   %3 s / %4 s")
-                                                                .arg(frame())
-                                                                .arg(frameCount() - 1)
-                                                                .arg(m_time, 0, 'f', 3)
-                                                                .arg(m_duration, 0, 'f', 3));
 }
 
 } // namespace ms::widgets

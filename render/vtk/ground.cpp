@@ -19,9 +19,9 @@ namespace {
 // One texture tile covers 2 x 2 cells of 1 m.
 constexpr int kCellPixels = 64;
 constexpr int kTilePixels = 2 * kCellPixels;
-constexpr unsigned char kLight[3] = {226, 228, 231};
-constexpr unsigned char kDark[3] = {216, 219, 223};
-constexpr unsigned char kLine[3] = {196, 200, 206};
+constexpr unsigned char kLight[3] = { 226, 228, 231 };
+constexpr unsigned char kDark[3] = { 216, 219, 223 };
+constexpr unsigned char kLine[3] = { 196, 200, 206 };
 
 vtkSmartPointer<vtkTexture> makeCheckerTexture()
 {
@@ -60,7 +60,7 @@ vtkSmartPointer<vtkActor> makeGroundActor(double halfExtent)
     vtkNew<vtkFloatArray> normals;
     normals->SetNumberOfComponents(3);
     normals->SetName("normals");
-    const double corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    const double corners[4][2] = { { -1, -1 }, { 1, -1 }, { 1, 1 }, { -1, 1 } };
     for (const auto& c : corners) {
         const double x = c[0] * halfExtent, z = c[1] * halfExtent;
         points->InsertNextPoint(x, 0.0, z);
@@ -69,7 +69,7 @@ vtkSmartPointer<vtkActor> makeGroundActor(double halfExtent)
         normals->InsertNextTuple3(0.0, 1.0, 0.0);
     }
     vtkNew<vtkCellArray> polys;
-    const vtkIdType quad[4] = {0, 3, 2, 1}; // counter-clockwise seen from above
+    const vtkIdType quad[4] = { 0, 3, 2, 1 }; // counter-clockwise seen from above
     polys->InsertNextCell(4, quad);
     vtkNew<vtkPolyData> plane;
     plane->SetPoints(points);

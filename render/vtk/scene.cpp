@@ -7,19 +7,18 @@
 #include <vtkLightKit.h>
 #include <vtkRenderer.h>
 
-
 #include <cmath>
 
 namespace ms::render {
 
 namespace {
 
-constexpr double kViewAngle = 45.0;                // degrees, vertical
-constexpr double kDefaultDistance = 3.6;           // metres for one character (C6: about 4)
-constexpr double kElevation = 0.33;                // radians above the horizontal
-constexpr double kAzimuthFromSide = 0.5;           // radians from the side toward the front (a 3/4 view)
-constexpr double kGroundHalfExtent = 40.0;         // metres
-constexpr double kBackgroundTop[3] = {0.96, 0.97, 0.985};
+constexpr double kViewAngle = 45.0; // degrees, vertical
+constexpr double kDefaultDistance = 3.6; // metres for one character (C6: about 4)
+constexpr double kElevation = 0.33; // radians above the horizontal
+constexpr double kAzimuthFromSide = 0.5; // radians from the side toward the front (a 3/4 view)
+constexpr double kGroundHalfExtent = 40.0; // metres
+constexpr double kBackgroundTop[3] = { 0.96, 0.97, 0.985 };
 
 } // namespace
 
@@ -52,17 +51,15 @@ Scene::Scene()
 
 Scene::~Scene() = default;
 
-int Scene::addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour)
+int Scene::addClip(std::shared_ptr<const SkeletonGeometry> geometry, std::shared_ptr<const ClipAnalysis> analysis,
+    const QColor& colour)
 {
-    auto geometry = std::make_shared<const SkeletonGeometry>(std::move(clip));
-    m_clips.push_back(std::make_unique<SkeletonActor>(std::move(geometry), colour));
+    m_clips.push_back(std::make_unique<SkeletonActor>(std::move(geometry), std::move(analysis), colour));
     SkeletonActor& actor = *m_clips.back();
     actor.setInPlace(m_inPlace);
     actor.setTrajectoryVisible(m_showTrajectory);
     actor.setContactsVisible(m_showContacts);
     actor.addTo(m_renderer);
-    const double ft = actor.geometry().clip().frameTime;
-    actor.setFrame(ft > 0 ? int(std::floor(m_time / ft + 0.5)) : m_frame);
     m_haveFollowAnchor = false;
     return int(m_clips.size()) - 1;
 }
@@ -84,45 +81,10 @@ void Scene::clearClips()
     m_haveFollowAnchor = false;
 }
 
-void Scene::setFrame(int frame)
+void Scene::setClipFrame(int index, int frame)
 {
-    m_frame = std::max(0, frame);
-    const double ft = minFrameTime();
-    m_time = ft > 0 ? m_frame * ft : 0.0;
-    for (auto& c : m_clips)
-        c->setFrame(m_frame);
-    applyFollow();
-}
-
-void Scene::setTime(double seconds)
-{
-    m_time = std::max(0.0, seconds);
-    const double ft = minFrameTime();
-    m_frame = ft > 0 ? int(std::floor(m_time / ft + 0.5)) : 0;
-    for (auto& c : m_clips) {
-        const double cft = c->geometry().clip().frameTime;
-        c->setFrame(cft > 0 ? int(std::floor(m_time / cft + 0.5)) : 0);
-    }
-    applyFollow();
-}
-
-double Scene::duration() const
-{
-    double d = 0.0;
-    for (const auto& c : m_clips)
-        d = std::max(d, c->geometry().clip().duration());
-    return d;
-}
-
-double Scene::minFrameTime() const
-{
-    double ft = 0.0;
-    for (const auto& c : m_clips) {
-        const double f = c->geometry().clip().frameTime;
-        if (f > 0 && (ft == 0.0 || f < ft))
-            ft = f;
-    }
-    return ft;
+    if (index >= 0 && index < clipCount())
+        m_clips[std::size_t(index)]->setFrame(frame);
 }
 
 void Scene::setInPlace(bool inPlace)
@@ -183,6 +145,10 @@ Eigen::AlignedBox3d Scene::bounds() const
 {
     Eigen::AlignedBox3d box;
     for (const auto& c : m_clips) {
+        if (!m_inPlace && !m_follow) {
+            box.extend(c->analysis().motionBounds);
+            continue;
+        }
         const std::vector<Eigen::Vector3d>& p = c->jointPositions();
         for (int j : c->geometry().drawnJoints())
             if (std::size_t(j) < p.size())
@@ -198,7 +164,10 @@ Eigen::Vector3d Scene::leftAxis() const
     return m_clips.front()->geometry().leftAxis(m_clips.front()->jointPositions());
 }
 
-void Scene::frameAll(double aspect) { frameBox(aspect, bounds(), leftAxis()); }
+void Scene::frameAll(double aspect)
+{
+    frameBox(aspect, bounds(), leftAxis());
+}
 
 void Scene::frameBox(double aspect, const Eigen::AlignedBox3d& box, const Eigen::Vector3d& left)
 {

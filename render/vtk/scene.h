@@ -1,6 +1,6 @@
 #pragma once
 // The VTK scene behind a SceneView: renderer, lights, floor, one SkeletonActor per clip, and the
-// camera rules of reference-field.md C6. Knows nothing about Qt's GL plumbing, so a later grid view
+// camera rules an animator expects (a 3/4 view from the character's left, about 4 m away). Knows nothing about Qt's GL plumbing, so a later grid view
 // can put several Scenes into one render window. Internal to render/.
 
 #include "render/vtk/skeleton_actor.h"
@@ -19,7 +19,8 @@ class vtkRenderer;
 
 namespace ms::render {
 
-class Scene {
+class Scene
+{
 public:
     Scene();
     ~Scene();
@@ -28,23 +29,18 @@ public:
 
     vtkRenderer* renderer() const { return m_renderer; }
 
-    int addClip(std::shared_ptr<const io::Clip> clip, const QColor& colour);
+    int addClip(std::shared_ptr<const SkeletonGeometry> geometry, std::shared_ptr<const ClipAnalysis> analysis,
+        const QColor& colour);
     void removeClip(int index);
     void clearClips();
     int clipCount() const { return int(m_clips.size()); }
     SkeletonActor& clip(int index) { return *m_clips[std::size_t(index)]; }
     const SkeletonActor& clip(int index) const { return *m_clips[std::size_t(index)]; }
 
-    // Every clip shows this frame index (clamped to its own length).
-    void setFrame(int frame);
-    int frame() const { return m_frame; }
-    // The global clock (reference-field.md C6): each clip shows its frame nearest to `seconds`, by its
-    // own frame time, so clips of different rates play together.
-    void setTime(double seconds);
-    double time() const { return m_time; }
-    // Longest clip duration in seconds, and the smallest frame time among the clips (0 without clips).
-    double duration() const;
-    double minFrameTime() const;
+    // Clip `index` shows `frame` (clamped to its length); call framesChanged() after a batch of these.
+    void setClipFrame(int index, int frame);
+    // Moves a following camera along with the first clip.
+    void framesChanged() { applyFollow(); }
 
     void setInPlace(bool inPlace);
     void setTrajectoryVisible(bool visible);
@@ -53,7 +49,8 @@ public:
     // the floor plane only). `drivesCamera` false when another Scene shares and moves this camera.
     void setFollowRoot(bool follow, bool drivesCamera = true);
 
-    // Box around every drawn joint at the current frame; empty when there are no clips.
+    // Box around every drawn joint of the whole motion of every clip; at the current frame only when
+    // in place or following the root (the camera then stays with the figures). Empty without clips.
     Eigen::AlignedBox3d bounds() const;
 
     // C6 camera: perspective 45 deg, looking at the first clip's left side from slightly in front and
@@ -70,8 +67,6 @@ private:
     vtkNew<vtkLightKit> m_lights;
     vtkSmartPointer<vtkActor> m_ground;
     std::vector<std::unique_ptr<SkeletonActor>> m_clips;
-    int m_frame = 0;
-    double m_time = 0.0;
     bool m_inPlace = false;
     bool m_showTrajectory = true;
     bool m_showContacts = true;

@@ -6,6 +6,7 @@
 #include <vtkActor.h>
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
+#include <vtkCellArray.h>
 #include <vtkCylinderSource.h>
 #include <vtkDoubleArray.h>
 #include <vtkGlyph3DMapper.h>
@@ -15,9 +16,8 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyLine.h>
-#include <vtkCellArray.h>
-#include <vtkRegularPolygonSource.h>
 #include <vtkProperty.h>
+#include <vtkRegularPolygonSource.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
@@ -30,7 +30,7 @@ namespace ms::render {
 namespace {
 
 // Shadow colour: a darker floor tone, drawn unlit (opaque, so overlapping glyphs stay even).
-constexpr double kShadowGrey[3] = {0.58, 0.59, 0.61};
+constexpr double kShadowGrey[3] = { 0.58, 0.59, 0.61 };
 // Shadows sit this far above the floor (metres) to stay clear of depth fighting.
 constexpr double kShadowLift = 0.003;
 // The trajectory and the contact discs sit a little higher still.
@@ -39,7 +39,7 @@ constexpr double kMarkerLift = 0.009;
 constexpr double kMarkerRadius = 0.075; // metres
 
 // The right side a shade darker than the clip colour (left and centre keep it), so crossing limbs
-// separate and mirrored mappings show (reference-field.md C6).
+// separate and mirrored mappings show.
 QColor tint(const QColor& colour, BodySide side)
 {
     return side == BodySide::Right ? colour.darker(135) : colour;
@@ -50,7 +50,7 @@ void fillColours(vtkUnsignedCharArray* out, const QColor& colour, const std::vec
     out->SetNumberOfTuples(vtkIdType(sides.size()));
     for (std::size_t i = 0; i < sides.size(); ++i) {
         const QColor c = tint(colour, sides[i]);
-        const std::array<unsigned char, 3> rgb{uchar(c.red()), uchar(c.green()), uchar(c.blue())};
+        const std::array<unsigned char, 3> rgb { uchar(c.red()), uchar(c.green()), uchar(c.blue()) };
         out->SetTypedTuple(vtkIdType(i), rgb.data());
     }
     out->Modified();
@@ -77,8 +77,11 @@ void setShadowMaterial(vtkActor* actor)
 
 } // namespace
 
-SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, const QColor& colour)
-    : m_geometry(std::move(geometry)), m_colour(colour)
+SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry,
+    std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour)
+    : m_geometry(std::move(geometry))
+    , m_analysis(std::move(analysis))
+    , m_colour(colour)
 {
     // Unit cylinder along +X (the glyph mapper's direction axis), centred, radius 1; the joint spheres
     // cap it. Triangle count is the main per-clip cost on llvmpipe, so the shadows get coarser copies.
@@ -164,7 +167,7 @@ SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, c
     setUpJoints(m_jointMapper, joint);
     setUpJoints(m_jointShadowMapper, jointShadow);
     // Colours per instance (tinted per side); the shadows keep their actor's flat colour.
-    for (vtkGlyph3DMapper* m : {m_boneMapper.Get(), m_jointMapper.Get()}) {
+    for (vtkGlyph3DMapper* m : { m_boneMapper.Get(), m_jointMapper.Get() }) {
         m->ScalarVisibilityOn();
         m->SetScalarModeToUsePointFieldData();
         m->SelectColorArray("colour");
@@ -191,9 +194,8 @@ SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, c
     m_jointShadow->PickableOff();
 
     // Root trajectory: the centre joint's path projected onto the floor, at most ~2000 points.
-    m_analysis = analyseClip(*m_geometry);
     {
-        const std::vector<Eigen::Vector3d>& path = m_analysis.rootPath;
+        const std::vector<Eigen::Vector3d>& path = m_analysis->rootPath;
         const std::size_t step = std::max<std::size_t>(1, path.size() / 2000);
         vtkNew<vtkPoints> points;
         for (std::size_t i = 0; i < path.size(); i += step)
@@ -215,10 +217,10 @@ SkeletonActor::SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, c
         m_trajectory->PickableOff();
     }
     // Contact discs, one per foot joint, flat on the floor.
-    for (std::size_t k = 0; k < m_analysis.feet.size(); ++k) {
+    for (std::size_t k = 0; k < m_analysis->contacts.feet.size(); ++k) {
         vtkNew<vtkRegularPolygonSource> disc;
         disc->SetNumberOfSides(20);
-        disc->SetRadius(m_analysis.feet[k].toe ? 0.8 * kMarkerRadius : kMarkerRadius);
+        disc->SetRadius(m_analysis->contacts.feet[k].kind == io::FootJoint::Toe ? 0.8 * kMarkerRadius : kMarkerRadius);
         disc->SetNormal(0.0, 1.0, 0.0);
         disc->SetCenter(0.0, 0.0, 0.0);
         vtkNew<vtkPolyDataMapper> mapper;
@@ -271,9 +273,8 @@ void SkeletonActor::setFrame(int frame)
         return;
     if (m_inPlace) {
         const int centre = m_geometry->centreJoint();
-        const double yaw = std::size_t(centre) < m_scratch.rotations.size()
-                               ? yawOf(m_scratch.rotations[std::size_t(centre)])
-                               : 0.0;
+        const double yaw
+            = std::size_t(centre) < m_scratch.rotations.size() ? yawOf(m_scratch.rotations[std::size_t(centre)]) : 0.0;
         makeInPlace(m_positions, centre, yaw);
     }
     updateContactMarkers();
@@ -290,7 +291,7 @@ void SkeletonActor::setFrame(int frame)
         m_bonePoints->SetPoint(vtkIdType(i), mid.data());
         m_boneDirections->SetTuple(vtkIdType(i), dir.data());
         const double r = bones[i].radius;
-        const double scale[3] = {std::max(length, 1e-6), r, r};
+        const double scale[3] = { std::max(length, 1e-6), r, r };
         m_boneScales->SetTuple(vtkIdType(i), scale);
     }
     const std::vector<int>& joints = m_geometry->drawnJoints();
@@ -319,7 +320,8 @@ void SkeletonActor::setColour(const QColor& colour)
     m_trajectory->GetProperty()->SetColor(path.redF(), path.greenF(), path.blueF());
     for (std::size_t k = 0; k < m_contactMarkers.size(); ++k) {
         // Left discs in the clip colour, right ones darker (as the bones): which foot is planted shows.
-        const QColor c = m_analysis.feet[k].side == BodySide::Right ? colour.darker(160) : colour.darker(120);
+        const QColor c
+            = m_analysis->contacts.feet[k].side == io::NameSide::Right ? colour.darker(160) : colour.darker(120);
         m_contactMarkers[k]->GetProperty()->SetColor(c.redF(), c.greenF(), c.blueF());
     }
 }
@@ -327,7 +329,7 @@ void SkeletonActor::setColour(const QColor& colour)
 void SkeletonActor::setVisible(bool visible)
 {
     m_visible = visible;
-    for (vtkActor* a : {m_bones.Get(), m_joints.Get(), m_boneShadow.Get(), m_jointShadow.Get()})
+    for (vtkActor* a : { m_bones.Get(), m_joints.Get(), m_boneShadow.Get(), m_jointShadow.Get() })
         a->SetVisibility(visible);
     updateOverlayVisibility();
 }
@@ -364,9 +366,9 @@ void SkeletonActor::updateOverlayVisibility()
 void SkeletonActor::updateContactMarkers()
 {
     for (std::size_t k = 0; k < m_contactMarkers.size(); ++k) {
-        const FootTrack& t = m_analysis.feet[k];
-        const bool on = m_visible && m_showContacts && m_frame >= 0 && std::size_t(m_frame) < t.contact.size() &&
-                        t.contact[std::size_t(m_frame)] && std::size_t(t.joint) < m_positions.size();
+        const io::FootTrack& t = m_analysis->contacts.feet[k];
+        const bool on = m_visible && m_showContacts && m_frame >= 0 && std::size_t(m_frame) < t.contact.size()
+            && t.contact[std::size_t(m_frame)] && std::size_t(t.joint) < m_positions.size();
         m_contactMarkers[k]->SetVisibility(on);
         if (on) {
             const Eigen::Vector3d& p = m_positions[std::size_t(t.joint)];

@@ -24,9 +24,12 @@ class vtkRenderer;
 
 namespace ms::render {
 
-class SkeletonActor {
+class SkeletonActor
+{
 public:
-    SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, const QColor& colour);
+    // `analysis` is the clip's, computed once when it was loaded (analyseClip()).
+    SkeletonActor(std::shared_ptr<const SkeletonGeometry> geometry, std::shared_ptr<const ClipAnalysis> analysis,
+        const QColor& colour);
     ~SkeletonActor();
     SkeletonActor(const SkeletonActor&) = delete;
     SkeletonActor& operator=(const SkeletonActor&) = delete;
@@ -50,7 +53,7 @@ public:
     // The root's path on the floor (hidden in place) and discs under feet in contact.
     void setTrajectoryVisible(bool visible);
     void setContactsVisible(bool visible);
-    const ClipAnalysis& analysis() const { return m_analysis; }
+    const ClipAnalysis& analysis() const { return *m_analysis; }
 
     const SkeletonGeometry& geometry() const { return *m_geometry; }
     // Joint positions (metres) of the current frame.
@@ -61,7 +64,7 @@ private:
     void updateOverlayVisibility();
 
     std::shared_ptr<const SkeletonGeometry> m_geometry;
-    ClipAnalysis m_analysis;
+    std::shared_ptr<const ClipAnalysis> m_analysis;
     QColor m_colour;
     int m_frame = -1;
     bool m_visible = true;

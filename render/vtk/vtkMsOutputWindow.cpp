@@ -12,26 +12,19 @@ vtkStandardNewMacro(vtkMsOutputWindow);
 
 void vtkMsOutputWindow::DisplayText(const char* text)
 {
-  const QString message = QString::fromUtf8(text ? text : "").trimmed();
-  switch (this->GetCurrentMessageType())
-  {
-    case MESSAGE_TYPE_ERROR:
-      qCCritical(lcVtk).noquote() << message;
-      break;
+    const QString message = QString::fromUtf8(text ? text : "").trimmed();
+    switch (this->GetCurrentMessageType()) {
+    case MESSAGE_TYPE_ERROR: qCCritical(lcVtk).noquote() << message; break;
     case MESSAGE_TYPE_WARNING:
-    case MESSAGE_TYPE_GENERIC_WARNING:
-      qCWarning(lcVtk).noquote() << message;
-      break;
-    default:
-      qCDebug(lcVtk).noquote() << message;
-      break;
-  }
+    case MESSAGE_TYPE_GENERIC_WARNING: qCWarning(lcVtk).noquote() << message; break;
+    default: qCDebug(lcVtk).noquote() << message; break;
+    }
 }
 
 void vtkMsOutputWindow::Install()
 {
-  if (vtkMsOutputWindow::SafeDownCast(vtkOutputWindow::GetInstance()))
-    return;
-  vtkNew<vtkMsOutputWindow> window;
-  vtkOutputWindow::SetInstance(window);
+    if (vtkMsOutputWindow::SafeDownCast(vtkOutputWindow::GetInstance()))
+        return;
+    vtkNew<vtkMsOutputWindow> window;
+    vtkOutputWindow::SetInstance(window);
 }

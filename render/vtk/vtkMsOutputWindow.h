@@ -7,19 +7,19 @@
 class vtkMsOutputWindow : public vtkOutputWindow
 {
 public:
-  static vtkMsOutputWindow* New();
-  vtkTypeMacro(vtkMsOutputWindow, vtkOutputWindow);
+    static vtkMsOutputWindow* New();
+    vtkTypeMacro(vtkMsOutputWindow, vtkOutputWindow);
 
-  void DisplayText(const char* text) override;
+    void DisplayText(const char* text) override;
 
-  /** Makes this the process-wide VTK output window (idempotent). */
-  static void Install();
+    /** Makes this the process-wide VTK output window (idempotent). */
+    static void Install();
 
 protected:
-  vtkMsOutputWindow() = default;
-  ~vtkMsOutputWindow() override = default;
+    vtkMsOutputWindow() = default;
+    ~vtkMsOutputWindow() override = default;
 
 private:
-  vtkMsOutputWindow(const vtkMsOutputWindow&) = delete;
-  void operator=(const vtkMsOutputWindow&) = delete;
+    vtkMsOutputWindow(const vtkMsOutputWindow&) = delete;
+    void operator=(const vtkMsOutputWindow&) = delete;
 };

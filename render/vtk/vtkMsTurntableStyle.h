@@ -8,26 +8,26 @@
 class vtkMsTurntableStyle : public vtkInteractorStyleTrackballCamera
 {
 public:
-  static vtkMsTurntableStyle* New();
-  vtkTypeMacro(vtkMsTurntableStyle, vtkInteractorStyleTrackballCamera);
+    static vtkMsTurntableStyle* New();
+    vtkTypeMacro(vtkMsTurntableStyle, vtkInteractorStyleTrackballCamera);
 
-  void Rotate() override;
-  // Keys are handled by the Qt widget; VTK's defaults ('e' exits, 'w' wireframe ...) stay off.
-  void OnChar() override {}
-  void OnKeyPress() override {}
+    void Rotate() override;
+    // Keys are handled by the Qt widget; VTK's defaults ('e' exits, 'w' wireframe ...) stay off.
+    void OnChar() override { }
+    void OnKeyPress() override { }
 
-  /** Elevation limits in degrees (default 1 to 85: above the floor, never straight down). */
-  vtkSetMacro(MinimumElevation, double);
-  vtkSetMacro(MaximumElevation, double);
+    /** Elevation limits in degrees (default 1 to 85: above the floor, never straight down). */
+    vtkSetMacro(MinimumElevation, double);
+    vtkSetMacro(MaximumElevation, double);
 
 protected:
-  vtkMsTurntableStyle() = default;
-  ~vtkMsTurntableStyle() override = default;
+    vtkMsTurntableStyle() = default;
+    ~vtkMsTurntableStyle() override = default;
 
 private:
-  vtkMsTurntableStyle(const vtkMsTurntableStyle&) = delete;
-  void operator=(const vtkMsTurntableStyle&) = delete;
+    vtkMsTurntableStyle(const vtkMsTurntableStyle&) = delete;
+    void operator=(const vtkMsTurntableStyle&) = delete;
 
-  double MinimumElevation = 1.0;
-  double MaximumElevation = 85.0;
+    double MinimumElevation = 1.0;
+    double MaximumElevation = 85.0;
 };

@@ -4,15 +4,17 @@
 //                                                     [--offscreen]
 // Default: 8 skeletons playing in a 3x3 grid, 1280x720, shown on screen (Xvfb + Mesa llvmpipe), each
 // frame advances the clock by 1/60 s, moves every skeleton and repaints synchronously (VTK render,
-// blit, Qt composition and swap). The view is in its playing state, as the studio's timeline puts it
-// during playback: FXAA skipped and VTK at --scale (default 0.5, the studio's "Half Resolution While
-// Playing" default) of the pixels per axis; --scale 1 renders full resolution, --paused as a paused
-// view does (full resolution and FXAA). Prints fps, ms per frame (mean, median, p95) and the process
+// blit, Qt composition and swap). The view is in its playing state, as the studio's clock puts it
+// during playback: FXAA skipped and VTK at --scale (default 1, full resolution, the studio's default)
+// of the pixels per axis; --paused renders as a paused view does (FXAA on). Four runs: the empty grid
+// (the machine's drawing ceiling), the clips in the grid (quoted as a ratio to that ceiling), and the
+// same for one clip in one viewport. Prints fps, ms per frame (mean, median, p95) and the process
 // CPU time per frame (llvmpipe's threads included, less sensitive to other load). Not a ctest.
 
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "widgets/clip_loader.h"
+#include "widgets/document/clip_loader.h"
+#include "widgets/document/document.h"
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -34,7 +36,7 @@ int main(int argc, char** argv)
 {
     int frames = 300, width = 1280, height = 720, grid = 9, clipCount = 8;
     bool fxaa = true;
-    double scale = 0.5; // playback resolution (SceneView::setPlaybackResolution)
+    double scale = 1.0; // playback resolution (SceneView::setPlaybackResolution): the studio's default
     bool labels = true;
     bool paused = false; // render as a paused view does (FXAA on), for comparison
     bool offscreen = false; // renderImage() into an FBO, no window: the render cost without composition
@@ -89,36 +91,32 @@ int main(int argc, char** argv)
     QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
     QApplication app(argc, argv);
 
-    std::vector<std::shared_ptr<const ms::io::Clip>> clips;
+    ms::document::Document doc;
     std::vector<std::string> names;
     for (const auto& p : candidates) {
-        if (int(clips.size()) == clipCount)
+        if (doc.library().count() == clipCount)
             break;
-        auto clip = ms::widgets::loadClipFile(QString::fromStdString(p.string()));
+        auto clip = ms::document::loadClip(QString::fromStdString(p.string()));
         if (clip) {
-            clips.push_back(*clip);
+            doc.library().add(std::move(clip).value());
             names.push_back(p.filename().string());
         }
     }
-    if (clips.empty()) {
+    if (doc.library().count() == 0) {
         std::fprintf(stderr, "bench_studio_fps: no clip found (assimp-testmodels missing?)\n");
         return 1;
     }
-    for (std::size_t i = 0; int(clips.size()) < clipCount; ++i) {
-        clips.push_back(clips[i]);
-        names.push_back(names[i]);
-    }
+    const int distinct = doc.library().count();
+    for (int i = 0; int(names.size()) < clipCount; ++i)
+        names.push_back(names[std::size_t(i % distinct)]);
 
     ms::render::SceneView view;
     view.setWindowTitle(QStringLiteral("bench_studio_fps"));
     view.resize(width, height);
-    view.setGridSize(grid);
     view.setAntiAliasing(fxaa);
     view.setPlaybackResolution(scale);
     view.setLabelsVisible(labels);
     view.setPlaying(!paused); // as the timeline does while playing (FXAA waits for the paused frame)
-    for (std::size_t i = 0; i < clips.size(); ++i)
-        view.addClipToCell(int(i) % grid, clips[i], ms::render::clipColour(int(i)));
     if (!offscreen)
         view.show();
     QElapsedTimer wait;
@@ -126,53 +124,93 @@ int main(int argc, char** argv)
     while (!offscreen && (!view.windowHandle() || !view.windowHandle()->isExposed()) && wait.elapsed() < 5000)
         QCoreApplication::processEvents(QEventLoop::AllEvents, 50);
 
-    double t = 0.0;
-    auto frame = [&] {
-        t += 1.0 / 60.0;
-        if (t > view.duration())
-            t = 0.0;
-        view.setTime(t);
-        if (offscreen) {
-            (void)view.renderImage();
-        } else {
-            view.repaint();
-            QCoreApplication::processEvents();
-        }
-    };
-    for (int i = 0; i < 20; ++i) // warm up: shaders, buffers
-        frame();
-
-    std::vector<double> ms;
-    ms.reserve(std::size_t(frames));
     auto cpuNow = [] {
         timespec ts {};
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
         return double(ts.tv_sec) + double(ts.tv_nsec) / 1e9;
     };
-    const double cpu0 = cpuNow();
-    QElapsedTimer total;
-    total.start();
-    for (int i = 0; i < frames; ++i) {
-        QElapsedTimer one;
-        one.start();
-        frame();
-        ms.push_back(double(one.nsecsElapsed()) / 1e6);
-    }
-    const double seconds = double(total.nsecsElapsed()) / 1e9;
-    const double cpuSeconds = cpuNow() - cpu0;
-    std::sort(ms.begin(), ms.end());
-    const double fps = frames / seconds;
+    struct Figure {
+        double fps, meanMs, medianMs, p95Ms, cpuMs;
+    };
+    // Plays `shown` clips (library rows, repeated) in `cells` viewports for `frames` frames, the clock
+    // advancing 1/60 s a frame and every clip at its own frame by the document's rule.
+    auto measure = [&](int cells, int shown) {
+        view.clearClips();
+        view.setGridSize(cells);
+        for (int c = 0; c < ms::document::ClipLibrary::kMaxCells; ++c)
+            doc.library().clearCell(c);
+        doc.options().setGridSize(cells);
+        for (int i = 0; i < shown; ++i) {
+            const int row = i % distinct;
+            doc.library().show(row, i % cells);
+        }
+        std::vector<int> order;
+        for (int c = 0; c < cells; ++c)
+            for (int row : doc.library().rowsIn(c)) {
+                const ms::document::LibraryClip& lc = doc.library().at(row);
+                view.addClipToCell(c, lc.geometry, lc.analysis, ms::render::clipColour(int(order.size())));
+                order.push_back(row);
+            }
+        view.frameAll();
+        double t = 0.0;
+        std::vector<int> clipFrames(order.size());
+        auto frame = [&] {
+            t += 1.0 / 60.0;
+            doc.clock().seek(t > doc.clock().duration() ? (t = 0.0) : t);
+            for (std::size_t k = 0; k < order.size(); ++k)
+                clipFrames[k] = doc.clipFrame(order[k]);
+            view.setClipFrames(clipFrames);
+            if (offscreen) {
+                (void)view.renderImage();
+            } else {
+                view.repaint();
+                QCoreApplication::processEvents();
+            }
+        };
+        for (int i = 0; i < 20; ++i) // warm up: shaders, buffers
+            frame();
+        std::vector<double> ms;
+        ms.reserve(std::size_t(frames));
+        const double cpu0 = cpuNow();
+        QElapsedTimer total;
+        total.start();
+        for (int i = 0; i < frames; ++i) {
+            QElapsedTimer one;
+            one.start();
+            frame();
+            ms.push_back(double(one.nsecsElapsed()) / 1e6);
+        }
+        const double seconds = double(total.nsecsElapsed()) / 1e9;
+        const double cpuSeconds = cpuNow() - cpu0;
+        std::sort(ms.begin(), ms.end());
+        return Figure { frames / seconds, 1000.0 * seconds / frames, ms[ms.size() / 2],
+            ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], 1000.0 * cpuSeconds / frames };
+    };
+    auto print = [&](const char* what, const Figure& f, const Figure* ceiling) {
+        std::printf("%-34s %6.1f fps  ms/frame %6.2f mean %6.2f median %6.2f p95  cpu ms/frame %6.2f", what, f.fps,
+            f.meanMs, f.medianMs, f.p95Ms, f.cpuMs);
+        if (ceiling)
+            std::printf("  = %.2f of the empty grid", f.fps / ceiling->fps);
+        std::printf("\n");
+    };
+
+    // The empty grid is this machine's drawing ceiling (floor, sky, blit, composition, no figures):
+    // the studio's figures are quoted against it, measured in the same run.
+    const Figure emptyGrid = measure(grid, 0);
+    const Figure studio = measure(grid, clipCount);
+    const Figure emptyOne = measure(1, 0);
+    const Figure one = measure(1, 1);
     std::printf("playback resolution: %.2f of the pixels per axis\n", paused ? 1.0 : view.playbackResolution());
-    std::printf("bench_studio_fps: %d clips in %d viewports (%dx%d grid), %dx%d, FXAA %s, %s, %d frames\n",
-        int(clips.size()), grid, view.gridShape().width(), view.gridShape().height(), width, height,
+    std::printf("bench_studio_fps: %dx%d, FXAA %s, %s, %d frames each\n", width, height,
         fxaa && paused ? "on" : "off (playing)", offscreen ? "offscreen renderImage()" : "on screen, repaint()",
         frames);
-    for (std::size_t i = 0; i < names.size(); ++i)
-        std::printf("  viewport %d: %s\n", int(i) % grid + 1, names[i].c_str());
-    std::printf("fps: %.1f\nms/frame: %.2f mean, %.2f median, %.2f p95\n", fps, 1000.0 * seconds / frames,
-        ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 95 / 100)]);
-    // Process CPU time (llvmpipe's threads included): what a frame costs independent of other load.
-    std::printf("cpu ms/frame: %.2f (all threads)\n", 1000.0 * cpuSeconds / frames);
-    std::printf("target >= 60 fps: %s\n", fps >= 60.0 ? "met" : "NOT met");
+    for (int i = 0; i < clipCount; ++i)
+        std::printf("  viewport %d: %s\n", i % grid + 1, names[std::size_t(i)].c_str());
+    const std::string gridName = std::to_string(grid) + " viewports";
+    print(("empty grid, " + gridName).c_str(), emptyGrid, nullptr);
+    print((std::to_string(clipCount) + " clips, " + gridName).c_str(), studio, &emptyGrid);
+    print("empty grid, 1 viewport", emptyOne, nullptr);
+    print("1 clip, 1 viewport", one, &emptyOne);
+    std::printf("target >= 60 fps (%d clips): %s\n", clipCount, studio.fps >= 60.0 ? "met" : "NOT met");
     return 0;
 }

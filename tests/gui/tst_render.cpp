@@ -2,15 +2,18 @@
 // tolerance; a missing baseline writes the output and fails; a mismatch saves the output and a
 // difference image. Baselines live in tests/baselines/ (review a new one by eye before adding it).
 //
-// Tolerance: a pixel matches when every channel differs by at most kChannelTolerance; an image
-// matches when at least kMatchingShare of its pixels do. Every image must also not be blank (enough
-// pixels far from the background).
+// Tolerance: a pixel matches when every channel differs by at most kChannelTolerance. An image
+// matches when at least kMatchingShare of all its pixels do AND at least kFigureMatchingShare of the
+// figure's pixels do (saturated in the baseline or the output: skeletons, trajectories, markers),
+// because the figure covers only a few per cent of the image: a whole-image share alone would let a
+// missing limb pass. Every image must also not be blank (enough pixels far from the background).
 
+#include "gui/gui_test_main.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "gui/gui_test_main.h"
 #include "test_utils.h"
-#include "widgets/clip_loader.h"
+#include "widgets/document/clip_loader.h"
+#include "widgets/document/document.h"
 
 #include <QApplication>
 #include <QFile>
@@ -25,17 +28,40 @@
 namespace {
 
 constexpr int kChannelTolerance = 8;
-constexpr double kMatchingShare = 0.99;
+constexpr double kMatchingShare = 0.999;
+constexpr double kFigureMatchingShare = 0.99;
 
 std::filesystem::path baselineDir()
 {
     return MS_BASELINE_DIR;
 }
 
-std::shared_ptr<const ms::io::Clip> load(const std::filesystem::path& path)
+// Shows `files` in cells 0, 1, ... of `view` at timeline frame `frame`, by the document's rules.
+bool show(ms::render::SceneView& view, const std::vector<std::filesystem::path>& files, int frame)
 {
-    auto clip = ms::widgets::loadClipFile(QString::fromStdString(path.string()));
-    return clip ? *clip : nullptr;
+    ms::document::Document doc;
+    doc.options().setGridSize(view.gridSize());
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        auto clip = ms::document::loadClip(QString::fromStdString(files[i].string()));
+        if (!clip)
+            return false;
+        doc.library().show(doc.library().add(std::move(clip).value()), int(i) % view.gridSize());
+    }
+    doc.clock().seekFrame(frame);
+    std::vector<int> frames;
+    for (int row : doc.visibleRows()) {
+        const ms::document::LibraryClip& c = doc.library().at(row);
+        view.addClipToCell(
+            doc.library().cellsOf(row).front(), c.geometry, c.analysis, ms::render::clipColour(c.colourIndex));
+        frames.push_back(doc.clipFrame(row));
+    }
+    view.setClipFrames(frames);
+    return true;
+}
+
+bool isSaturated(QRgb c)
+{
+    return QColor::fromRgb(c).hsvSaturationF() > 0.35;
 }
 
 // Share of pixels clearly off the floor and sky (saturated: a skeleton, a trajectory, a marker).
@@ -44,7 +70,7 @@ double saturatedShare(const QImage& image)
     qint64 n = 0;
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x)
-            if (QColor::fromRgb(image.pixel(x, y)).hsvSaturationF() > 0.35)
+            if (isSaturated(image.pixel(x, y)))
                 ++n;
     return double(n) / (double(image.width()) * image.height());
 }
@@ -106,7 +132,7 @@ void TestRender::compare(ms::render::SceneView& view, const QString& name)
                              .arg(outPath)));
     }
     QImage diff(image.size(), QImage::Format_RGB32);
-    qint64 matching = 0;
+    qint64 matching = 0, figure = 0, figureMatching = 0;
     int worst = 0;
     for (int y = 0; y < image.height(); ++y) {
         const auto* a = reinterpret_cast<const QRgb*>(image.constScanLine(y));
@@ -119,22 +145,30 @@ void TestRender::compare(ms::render::SceneView& view, const QString& name)
             worst = std::max(worst, m);
             if (m <= kChannelTolerance)
                 ++matching;
+            if (isSaturated(a[x]) || isSaturated(b[x])) {
+                ++figure;
+                if (m <= kChannelTolerance)
+                    ++figureMatching;
+            }
             d[x] = qRgb(std::min(255, dr * 8), std::min(255, dg * 8), std::min(255, db * 8));
         }
     }
     const double share = double(matching) / (double(image.width()) * image.height());
-    if (share < kMatchingShare) {
+    const double figureShare = figure > 0 ? double(figureMatching) / double(figure) : 1.0;
+    if (share < kMatchingShare || figureShare < kFigureMatchingShare) {
         image.save(outPath);
         const QString diffPath = QString::fromStdString((outDir / (name.toStdString() + ".diff.png")).string());
         diff.save(diffPath);
-        QFAIL(
-            qPrintable(QStringLiteral("%1: %2 % of pixels within +-%3 (need %4 %), worst %5; output %6, difference %7")
-                           .arg(name)
-                           .arg(100 * share, 0, 'f', 2)
-                           .arg(kChannelTolerance)
-                           .arg(100 * kMatchingShare)
-                           .arg(worst)
-                           .arg(outPath, diffPath)));
+        QFAIL(qPrintable(QStringLiteral("%1: %2 % of pixels within +-%3 (need %4 %), %5 % of the figure's (need %6 "
+                                        "%), worst %7; output %8, difference %9")
+                             .arg(name)
+                             .arg(100 * share, 0, 'f', 2)
+                             .arg(kChannelTolerance)
+                             .arg(100 * kMatchingShare)
+                             .arg(100 * figureShare, 0, 'f', 2)
+                             .arg(100 * kFigureMatchingShare)
+                             .arg(worst)
+                             .arg(outPath, diffPath)));
     }
 }
 
@@ -143,8 +177,7 @@ void TestRender::singleClip()
     ms::render::SceneView view;
     view.resize(320, 240);
     view.setLabelsVisible(false); // fonts are not what these tests check
-    view.addClip(load(m_bvh / "01_01.bvh"), ms::render::clipColour(0));
-    view.setFrame(100);
+    QVERIFY(show(view, { m_bvh / "01_01.bvh" }, 100));
     view.frameAll();
     compare(view, QStringLiteral("single_01_01_f100"));
 }
@@ -155,8 +188,7 @@ void TestRender::inPlace()
     view.resize(320, 240);
     view.setLabelsVisible(false);
     view.setInPlace(true);
-    view.addClip(load(m_bvh / "01_01.bvh"), ms::render::clipColour(0));
-    view.setFrame(1200);
+    QVERIFY(show(view, { m_bvh / "01_01.bvh" }, 1200));
     view.frameAll();
     compare(view, QStringLiteral("inplace_01_01_f1200"));
 }
@@ -168,10 +200,8 @@ void TestRender::grid4()
     view.setLabelsVisible(false);
     view.setActiveCellFrameVisible(false);
     view.setGridSize(4);
-    const char* files[] = { "01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh", "01_01.bvh" };
-    for (int i = 0; i < 4; ++i)
-        view.addClipToCell(i, load(m_bvh / files[i]), ms::render::clipColour(i));
-    view.setFrame(100);
+    QVERIFY(
+        show(view, { m_bvh / "01_01.bvh", m_bvh / "01_03.bvh", m_bvh / "Boxing_Toes.bvh", m_bvh / "01_01.bvh" }, 100));
     view.frameAll();
     compare(view, QStringLiteral("grid4_f100"));
 }

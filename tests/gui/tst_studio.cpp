@@ -1,23 +1,24 @@
 // The studio under Xvfb: drag and drop loading, error reporting, and what the viewport renders.
 // Run with: xvfb-run -a -s "-screen 0 1920x1080x24" ctest -L gui
 
+#include "gui/gui_test_main.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "render/skeleton_geometry.h"
-#include "gui/gui_test_main.h"
 #include "test_utils.h"
-#include "widgets/clip_loader.h"
+#include "widgets/document/clip_loader.h"
 #include "widgets/main_window.h"
 #include "widgets/message_bar.h"
 
+#include <QAbstractItemView>
 #include <QApplication>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QElapsedTimer>
 #include <QFile>
-#include <QListWidget>
 #include <QMimeData>
 #include <QMouseEvent>
+#include <QSettings>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTest>
@@ -25,8 +26,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -36,7 +37,7 @@ namespace {
 bool dropFile(QWidget& target, const QString& file)
 {
     QMimeData mime;
-    mime.setUrls({QUrl::fromLocalFile(file)});
+    mime.setUrls({ QUrl::fromLocalFile(file) });
     QDragEnterEvent enter(QPoint(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(&target, &enter);
     if (!enter.isAccepted())
@@ -56,8 +57,8 @@ double differingFraction(const QImage& a, const QImage& b, int tolerance = 16)
         const auto* pa = reinterpret_cast<const QRgb*>(a.constScanLine(y));
         const auto* pb = reinterpret_cast<const QRgb*>(b.constScanLine(y));
         for (int x = 0; x < a.width(); ++x) {
-            const int d = std::max({std::abs(qRed(pa[x]) - qRed(pb[x])), std::abs(qGreen(pa[x]) - qGreen(pb[x])),
-                                    std::abs(qBlue(pa[x]) - qBlue(pb[x]))});
+            const int d = std::max({ std::abs(qRed(pa[x]) - qRed(pb[x])), std::abs(qGreen(pa[x]) - qGreen(pb[x])),
+                std::abs(qBlue(pa[x]) - qBlue(pb[x])) });
             if (d > tolerance)
                 ++differing;
         }
@@ -94,6 +95,8 @@ class TestStudio : public QObject
 
 private slots:
     void initTestCase();
+    void init();
+    void cleanup();
     void skeletonGeometrySkipsReferenceLinks();
     void bandaiReferenceRootIsNotDrawn();
     void dropLoadsClip();
@@ -101,10 +104,11 @@ private slots:
     void renderShowsSkeleton();
     void frameChangesImage();
     void dragOrbitsCamera();
-    void cleanupTestCase();
 
 private:
     ms::render::SceneView* view() const { return m_window->sceneView(); }
+    // Loads 01_01.bvh into the fresh window and waits for it.
+    bool loadClip();
     void saveOnFailure(const QImage& image, const char* name) const
     {
         image.save(QString::fromStdString((ms::test::outputDir("studio") / name).string()));
@@ -120,29 +124,46 @@ void TestStudio::initTestCase()
     m_bvh = QString::fromStdString((ms::test::assimpModels() / "BVH" / "01_01.bvh").string());
     if (!QFile::exists(m_bvh))
         QSKIP("assimp-testmodels is not installed (no 01_01.bvh)");
+}
 
+// Every case starts from a fresh, empty window and loads what it needs.
+void TestStudio::init()
+{
+    QSettings().clear();
     m_window = std::make_unique<ms::widgets::MainWindow>();
     m_window->resize(1000, 700);
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    if (m_empty.isNull()) {
+        m_empty = view()->renderImage();
+        QVERIFY(!m_empty.isNull());
+        QCOMPARE(m_empty.size(), view()->size() * view()->devicePixelRatioF());
+        // The empty scene (floor and sky) has no clip colour in it.
+        QCOMPARE(pixelsOfColour(m_empty, middleRegion(m_empty), ms::render::clipColour(0)), 0);
+    }
+}
 
-    m_empty = view()->renderImage();
-    QVERIFY(!m_empty.isNull());
-    QCOMPARE(m_empty.size(), view()->size() * view()->devicePixelRatioF());
-    // The empty scene (floor and sky) has no clip colour in it.
-    QCOMPARE(pixelsOfColour(m_empty, middleRegion(m_empty), ms::render::clipColour(0)), 0);
+void TestStudio::cleanup()
+{
+    m_window.reset();
+}
+
+bool TestStudio::loadClip()
+{
+    m_window->openFile(m_bvh);
+    return QTest::qWaitFor([&] { return m_window->pendingLoads() == 0; }, 30000) && m_window->clipCount() == 1;
 }
 
 // Which links are drawn, without GL: CMU's zero-length links and Bandai-Namco's static joint_Root link
 // (which would draw a stick from the origin to the hips) are left out; units are guessed.
 void TestStudio::skeletonGeometrySkipsReferenceLinks()
 {
-    auto cmu = ms::widgets::loadClipFile(m_bvh);
+    auto cmu = ms::document::loadClip(m_bvh);
     QVERIFY(cmu.ok());
-    const ms::render::SkeletonGeometry cmuGeometry(*cmu);
+    const ms::render::SkeletonGeometry& cmuGeometry = *cmu->geometry;
     QVERIFY(cmuGeometry.scale().unit == ms::io::LengthUnit::CmuUnit);
     QVERIFY(cmuGeometry.scale().standingHeight > 1.4 && cmuGeometry.scale().standingHeight < 1.9);
-    const ms::io::Skeleton& sk = (*cmu)->skeleton;
+    const ms::io::Skeleton& sk = cmu->clip->skeleton;
     for (const ms::render::Bone& b : cmuGeometry.bones()) {
         QVERIFY2(sk.joints[std::size_t(b.child)].name != "LHipJoint", "zero-length link drawn");
         QVERIFY(b.radius > 0.0 && b.radius <= ms::render::kMaxBoneRadius);
@@ -159,34 +180,36 @@ void TestStudio::bandaiReferenceRootIsNotDrawn()
     const std::filesystem::path bandaiDir = ms::test::sharedData() / "bandai-namco" / "dataset-2" / "data";
     const std::filesystem::path bandai = bandaiDir / "dataset-2_run_normal_002.bvh";
     QVERIFY2(std::filesystem::exists(bandai), bandai.c_str());
-    auto clip = ms::widgets::loadClipFile(QString::fromStdString(bandai.string()));
+    auto clip = ms::document::loadClip(QString::fromStdString(bandai.string()));
     QVERIFY2(clip.ok(), clip.ok() ? "" : ms::toDisplayString(clip.error()).c_str());
-    const ms::render::SkeletonGeometry geometry(*clip);
+    const ms::render::SkeletonGeometry& geometry = *clip->geometry;
     QVERIFY(geometry.scale().unit == ms::io::LengthUnit::Centimetre);
-    const int root = (*clip)->skeleton.find("joint_Root");
+    const int root = clip->clip->skeleton.find("joint_Root");
     QVERIFY(root >= 0);
     for (const ms::render::Bone& b : geometry.bones())
         QVERIFY2(b.parent != root, "the static reference root's link to the hips is drawn");
-    QCOMPARE(geometry.centreJoint(), (*clip)->skeleton.find("Hips"));
+    QCOMPARE(geometry.centreJoint(), clip->clip->skeleton.find("Hips"));
     QCOMPARE(int(geometry.bones().size()), 20);
 }
 
 void TestStudio::dropLoadsClip()
 {
     QVERIFY(dropFile(*m_window, m_bvh));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->pendingLoads() == 0; }, 30000));
     QCOMPARE(m_window->clipCount(), 1);
-    auto* list = m_window->findChild<QListWidget*>(QStringLiteral("clipList"));
+    auto* list = m_window->findChild<QAbstractItemView*>(QStringLiteral("clipList"));
     QVERIFY(list);
-    QCOMPARE(list->count(), 1);
-    QCOMPARE(list->item(0)->text(), QStringLiteral("01_01.bvh"));
+    QCOMPARE(list->model()->rowCount(), 1);
+    QCOMPARE(list->model()->index(0, 0).data().toString(), QStringLiteral("01_01.bvh"));
     QVERIFY2(m_window->statusBar()->currentMessage().contains(QStringLiteral("01_01.bvh")),
-             qPrintable(m_window->statusBar()->currentMessage()));
-    QVERIFY(view()->clipScale(0).unit == ms::io::LengthUnit::CmuUnit);
+        qPrintable(m_window->statusBar()->currentMessage()));
+    QCOMPARE(m_window->document().library().at(0).unitName, QStringLiteral("CMU units"));
     QVERIFY(m_window->recentFiles().contains(m_bvh));
 }
 
 void TestStudio::dropGarbageShowsErrorAndKeepsClip()
 {
+    QVERIFY(loadClip());
     const std::filesystem::path garbage = ms::test::outputDir("studio") / "garbage.bvh";
     {
         QFile f(QString::fromStdString(garbage.string()));
@@ -194,6 +217,7 @@ void TestStudio::dropGarbageShowsErrorAndKeepsClip()
         f.write("this is not a motion file\n\x01\x02\x03 MOTION?\n");
     }
     QVERIFY(dropFile(*m_window, QString::fromStdString(garbage.string())));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->pendingLoads() == 0; }, 30000));
 
     const QString status = m_window->statusBar()->currentMessage();
     QVERIFY2(status.contains(QStringLiteral("garbage.bvh")), qPrintable(status));
@@ -207,18 +231,16 @@ void TestStudio::dropGarbageShowsErrorAndKeepsClip()
 
     QCOMPARE(m_window->clipCount(), 1);
     QCOMPARE(view()->clipCount(), 1);
-    QCOMPARE(m_window->findChild<QListWidget*>(QStringLiteral("clipList"))->count(), 1);
+    QCOMPARE(m_window->findChild<QAbstractItemView*>(QStringLiteral("clipList"))->model()->rowCount(), 1);
 }
 
 void TestStudio::renderShowsSkeleton()
 {
-    // Close the error bar from the previous case (as the user would) so the view has its first size.
-    if (auto* bar = m_window->findChild<ms::widgets::MessageBar*>(QStringLiteral("messageBar")))
-        bar->hide();
+    QVERIFY(loadClip());
     QTRY_COMPARE(view()->size() * view()->devicePixelRatioF(), m_empty.size());
 
-    m_window->setFrame(100);
-    QCOMPARE(view()->frame(), 100);
+    m_window->document().clock().seekFrame(100);
+    QCOMPARE(view()->clipFrame(0), 100);
     const QImage image = view()->renderImage();
     QCOMPARE(image.size(), m_empty.size());
 
@@ -235,42 +257,42 @@ void TestStudio::renderShowsSkeleton()
     QVERIFY2(share > 0.005, qPrintable(QStringLiteral("clip colour covers %1 % of the middle").arg(100 * share)));
     // For a look at the whole window (not compared).
     m_window->grab().save(QString::fromStdString((ms::test::outputDir("studio") / "main_window.png").string()));
-
 }
 
 void TestStudio::frameChangesImage()
 {
-    m_window->setFrame(0);
+    QVERIFY(loadClip());
+    ms::document::Clock& clock = m_window->document().clock();
+    clock.seekFrame(0);
     const QImage first = view()->renderImage();
-    m_window->setFrame(400);
-    QCOMPARE(view()->frame(), 400);
+    clock.seekFrame(400);
+    QCOMPARE(view()->clipFrame(0), 400);
     const QImage later = view()->renderImage();
     const double changed = differingFraction(first, later);
     QVERIFY2(changed > 0.002, qPrintable(QStringLiteral("frame 0 vs 400: %1 % changed").arg(100 * changed)));
     // Same frame again renders the same image (deterministic llvmpipe).
-    m_window->setFrame(0);
+    clock.seekFrame(0);
     QVERIFY(differingFraction(first, view()->renderImage()) < 0.001);
 }
 
 void TestStudio::dragOrbitsCamera()
 {
+    QVERIFY(loadClip());
     const QVector3D before = view()->cameraPosition();
     const QPointF a(view()->width() / 2.0, view()->height() / 2.0), b = a + QPointF(120, 30);
-    QMouseEvent press(QEvent::MouseButtonPress, a, view()->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton,
-                      Qt::NoModifier);
+    QMouseEvent press(
+        QEvent::MouseButtonPress, a, view()->mapToGlobal(a), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(view(), &press);
     QMouseEvent move(QEvent::MouseMove, b, view()->mapToGlobal(b), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(view(), &move);
-    QMouseEvent release(QEvent::MouseButtonRelease, b, view()->mapToGlobal(b), Qt::LeftButton, Qt::NoButton,
-                        Qt::NoModifier);
+    QMouseEvent release(
+        QEvent::MouseButtonRelease, b, view()->mapToGlobal(b), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
     QCoreApplication::sendEvent(view(), &release);
     const QVector3D after = view()->cameraPosition();
     QVERIFY2((after - before).length() > 0.1, "a left drag should orbit the camera");
     // The orbit keeps the camera above the floor.
     QVERIFY(after.y() > 0.0f);
 }
-
-void TestStudio::cleanupTestCase() { m_window.reset(); }
 
 int main(int argc, char** argv)
 {

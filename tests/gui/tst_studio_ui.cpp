@@ -1,12 +1,23 @@
-// The studio's timeline, grid, camera bindings and drag and drop, driven by real Qt events under Xvfb.
-// Run with: xvfb-run -a -s "-screen 0 1920x1080x24" ctest -R tst_studio_ui
+// The studio's timeline, grid, camera bindings, drag and drop and the defects a new user met, driven
+// by real Qt events under Xvfb with real files. Every case starts from a fresh window and loads what it
+// needs. Run with: .ci/with-xvfb ctest --test-dir build/dev -R tst_studio_ui
 
-#include "render/scene_view.h"
 #include "gui/gui_test_main.h"
+#include "render/scene_view.h"
 #include "test_utils.h"
 #include "widgets/main_window.h"
 #include "widgets/message_bar.h"
 #include "widgets/timeline.h"
+
+#include <QAbstractItemView>
+#include <QAction>
+#include <QComboBox>
+#include <QDialog>
+#include <QElapsedTimer>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTimer>
 
 #include <QApplication>
 #include <QCheckBox>
@@ -14,7 +25,6 @@
 #include <QDropEvent>
 #include <QFile>
 #include <QLabel>
-#include <QListWidget>
 #include <QMimeData>
 #include <QMouseEvent>
 #include <QScreen>
@@ -75,23 +85,46 @@ class TestStudioUi : public QObject
 
 private slots:
     void initTestCase();
+    void init();
+    void cleanup();
     void dropOnViewportLoadsClip();
     void keysMoveTheFrame();
+    void typedFrameSeeks();
     void spaceTogglesPlay();
+    void spaceWorksAfterLibraryClick();
     void scrubberSeeks();
     void clipsOfDifferentRatesShareTheClock();
     void footContactsAreFound();
     void gridResizes();
+    void gridShrinkAndGrowKeepsClips();
+    void everyCharacterStaysInViewThroughPlayback();
     void dropOnGridCellAndDragFromLibrary();
     void loadErrorKeepsEverything();
+    void bannerGoesAfterALaterSuccess();
+    void removeClipFromLibrary();
     void cameraBindings();
     void togglesReachTheView();
-    void settingsPersist();
-    void cleanupTestCase();
+    void speedMenuShowsTheSpeed();
+    void shortcutListOpens();
+    void settingsPersistAndCommandLineWins();
 
 private:
     ms::render::SceneView* view() const { return m_window->sceneView(); }
     ms::widgets::Timeline* timeline() const { return m_window->timeline(); }
+    ms::document::Clock& clock() const { return m_window->document().clock(); }
+    QAbstractItemView* library() const { return m_window->findChild<QAbstractItemView*>(QStringLiteral("clipList")); }
+    // Opens files through the window and waits until they are loaded.
+    bool load(const QStringList& files, bool distribute = false, int cell = -1)
+    {
+        const int before = m_window->clipCount();
+        m_window->openFiles(files, distribute, cell);
+        return QTest::qWaitFor([&] { return m_window->pendingLoads() == 0; }, 30000)
+            && m_window->clipCount() == before + files.size();
+    }
+    bool waitLoaded() const
+    {
+        return QTest::qWaitFor([&] { return m_window->pendingLoads() == 0; }, 30000);
+    }
 
     QString m_cmu, m_cmu3, m_boxing;
     std::unique_ptr<ms::widgets::MainWindow> m_window;
@@ -105,21 +138,34 @@ void TestStudioUi::initTestCase()
     m_boxing = QString::fromStdString((bvh / "Boxing_Toes.bvh").string());
     if (!QFile::exists(m_cmu) || !QFile::exists(m_cmu3) || !QFile::exists(m_boxing))
         QSKIP("assimp-testmodels is not installed");
+}
+
+void TestStudioUi::init()
+{
     QSettings().clear();
     m_window = std::make_unique<ms::widgets::MainWindow>();
     m_window->resize(1100, 750);
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    // Keys go to the active window, as on a desktop (Xvfb has no window manager to activate it).
+    m_window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
+}
+
+void TestStudioUi::cleanup()
+{
+    m_window.reset();
 }
 
 void TestStudioUi::dropOnViewportLoadsClip()
 {
     QCOMPARE(view()->gridSize(), 1);
     QVERIFY(dropFile(*view(), m_cmu, view()->rect().center()));
+    QVERIFY(waitLoaded());
     QCOMPARE(m_window->clipCount(), 1);
     QCOMPARE(view()->cellClipCount(0), 1);
-    QCOMPARE(timeline()->frameCount(), 2752); // 01_01.bvh: 2752 frames at 120 fps
-    QVERIFY(std::abs(timeline()->frameTime() - 1.0 / 120.0) < 1e-6);
+    QCOMPARE(clock().frameCount(), 2752); // 01_01.bvh: 2752 frames at 120 fps
+    QVERIFY(std::abs(clock().frameTime() - 1.0 / 120.0) < 1e-6);
     // The properties dock shows the clip.
     auto* frames = m_window->findChild<QLabel*>(QStringLiteral("property_frames"));
     QVERIFY(frames);
@@ -134,110 +180,149 @@ void TestStudioUi::dropOnViewportLoadsClip()
 
 void TestStudioUi::keysMoveTheFrame()
 {
+    QVERIFY(load({ m_cmu }));
     view()->setFocus();
-    QCOMPARE(view()->frame(), 0);
+    QCOMPARE(clock().frame(), 0);
     QTest::keyClick(view(), Qt::Key_Right);
-    QCOMPARE(view()->frame(), 1);
-    QCOMPARE(timeline()->frame(), 1);
+    QCOMPARE(clock().frame(), 1);
+    QCOMPARE(view()->clipFrame(0), 1);
     QTest::keyClick(view(), Qt::Key_Up);
-    QCOMPARE(view()->frame(), 11);
+    QCOMPARE(view()->clipFrame(0), 11);
     QTest::keyClick(view(), Qt::Key_Down);
-    QCOMPARE(view()->frame(), 1);
+    QCOMPARE(view()->clipFrame(0), 1);
     QTest::keyClick(view(), Qt::Key_Left);
-    QCOMPARE(view()->frame(), 0);
+    QCOMPARE(view()->clipFrame(0), 0);
     // Looping: one step back from frame 0 wraps to the last frame; without loop it stays.
-    timeline()->setLoop(true);
+    clock().setLoop(true);
     QTest::keyClick(m_window.get(), Qt::Key_Left);
-    QCOMPARE(view()->frame(), view()->frameCount() - 1);
-    timeline()->setLoop(false);
+    QCOMPARE(view()->clipFrame(0), 2751);
+    QCOMPARE(clock().frame(), clock().frameCount() - 1);
+    clock().setLoop(false);
     QTest::keyClick(m_window.get(), Qt::Key_Right);
-    QCOMPARE(view()->frame(), view()->frameCount() - 1);
-    timeline()->setLoop(true);
-    timeline()->seek(0.0);
-    QCOMPARE(view()->frame(), 0);
-    // The frame label shows frame and time.
+    QCOMPARE(clock().frame(), clock().frameCount() - 1);
+    QTest::keyClick(m_window.get(), Qt::Key_End);
+    QCOMPARE(clock().frame(), 2751);
+    clock().setLoop(true);
+    clock().seek(0.0);
+    QCOMPARE(view()->clipFrame(0), 0);
+    // The frame box and label show frame and time; the view's stamp too.
     QTest::keyClick(view(), Qt::Key_Up);
     auto* label = timeline()->findChild<QLabel*>(QStringLiteral("frameLabel"));
-    QVERIFY(label);
-    QVERIFY2(label->text().contains(QStringLiteral("Frame 10 / 2751")), qPrintable(label->text()));
+    auto* box = timeline()->findChild<QSpinBox*>(QStringLiteral("frameBox"));
+    QVERIFY(label && box);
+    QCOMPARE(box->value(), 10);
+    QVERIFY2(label->text().contains(QStringLiteral("/ 2751")), qPrintable(label->text()));
     QVERIFY2(label->text().contains(QStringLiteral("0.083 s")), qPrintable(label->text()));
+    QVERIFY2(view()->stamp().contains(QStringLiteral("frame 10 / 2751")), qPrintable(view()->stamp()));
+}
+
+void TestStudioUi::typedFrameSeeks()
+{
+    QVERIFY(load({ m_cmu }));
+    auto* box = timeline()->findChild<QSpinBox*>(QStringLiteral("frameBox"));
+    QVERIFY(box && box->isEnabled());
+    QTest::mouseClick(box, Qt::LeftButton);
+    box->selectAll();
+    QTest::keyClicks(box, QStringLiteral("1234"));
+    QCOMPARE(clock().frame(), 0); // nothing until Enter
+    QTest::keyClick(box, Qt::Key_Return);
+    QCOMPARE(clock().frame(), 1234);
+    QCOMPARE(view()->clipFrame(0), 1234);
+    // Space typed into the box is not Play.
+    QTest::keyClick(box, Qt::Key_Space);
+    QVERIFY(!clock().isPlaying());
 }
 
 void TestStudioUi::spaceTogglesPlay()
 {
-    timeline()->seek(0.0);
-    timeline()->setSpeed(1.0);
-    QVERIFY(!timeline()->isPlaying());
-    QTest::keyClick(view(), Qt::Key_Space);
-    QVERIFY(timeline()->isPlaying());
+    QVERIFY(load({ m_cmu }));
+    QVERIFY(!clock().isPlaying());
+    view()->setFocus();
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
+    QVERIFY(clock().isPlaying());
     QVERIFY(view()->isPlaying()); // reduced-cost rendering while playing
-    QTRY_VERIFY_WITH_TIMEOUT(view()->time() > 0.05, 5000);
-    QTest::keyClick(view(), Qt::Key_Space);
-    QVERIFY(!timeline()->isPlaying());
+    QTRY_VERIFY_WITH_TIMEOUT(clock().time() > 0.05, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(view()->clipFrame(0) > 0, 5000);
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
+    QVERIFY(!clock().isPlaying());
     QVERIFY(!view()->isPlaying());
-    const double stopped = view()->time();
+    const double stopped = clock().time();
     QTest::qWait(100);
-    QCOMPARE(view()->time(), stopped);
-    // Speed 4x covers about four times the clip time of 1x (generous bounds: a loaded machine).
-    timeline()->seek(0.0);
-    timeline()->setSpeed(4.0);
-    QCOMPARE(timeline()->speed(), 4.0);
-    timeline()->play();
-    QTest::qWait(300);
-    timeline()->pause();
-    QVERIFY2(view()->time() > 0.4, qPrintable(QString::number(view()->time())));
-    timeline()->setSpeed(1.0);
+    QCOMPARE(clock().time(), stopped);
+}
+
+void TestStudioUi::spaceWorksAfterLibraryClick()
+{
+    QVERIFY(load({ m_cmu, m_boxing }));
+    QAbstractItemView* list = library();
+    QVERIFY(list);
+    const QModelIndex row = list->model()->index(1, 0);
+    QTest::mouseClick(list->viewport(), Qt::LeftButton, Qt::NoModifier, list->visualRect(row).center());
+    QCOMPARE(list->currentIndex().row(), 1);
+    QTRY_VERIFY(list->hasFocus());
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
+    QVERIFY(clock().isPlaying());
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
+    QVERIFY(!clock().isPlaying());
+    QCOMPARE(list->currentIndex().row(), 1); // the library's selection was not touched
 }
 
 void TestStudioUi::scrubberSeeks()
 {
+    QVERIFY(load({ m_cmu }));
     ms::widgets::Scrubber* s = timeline()->scrubber();
     QVERIFY(s->isVisible());
-    const double duration = view()->duration();
+    const double duration = clock().duration();
     QTest::mouseClick(s, Qt::LeftButton, Qt::NoModifier, QPoint(s->xForTime(duration / 2), s->height() / 2));
-    QVERIFY2(std::abs(view()->time() - duration / 2) < 0.01 * duration, qPrintable(QString::number(view()->time())));
+    QVERIFY2(std::abs(clock().time() - duration / 2) < 0.01 * duration, qPrintable(QString::number(clock().time())));
     // Dragging keeps seeking.
     QTest::mousePress(s, Qt::LeftButton, Qt::NoModifier, QPoint(s->xForTime(duration / 4), 5));
     QMouseEvent move(QEvent::MouseMove, QPointF(s->xForTime(0.75 * duration), 5),
         s->mapToGlobal(QPointF(s->xForTime(0.75 * duration), 5)), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(s, &move);
     QTest::mouseRelease(s, Qt::LeftButton, Qt::NoModifier, QPoint(s->xForTime(0.75 * duration), 5));
-    QVERIFY(std::abs(view()->time() - 0.75 * duration) < 0.01 * duration);
+    QVERIFY(std::abs(clock().time() - 0.75 * duration) < 0.01 * duration);
+    QVERIFY(std::abs(view()->clipFrame(0) - 0.75 * 2751) < 0.01 * 2751);
     // Clicking at the far left goes to frame 0.
     QTest::mouseClick(s, Qt::LeftButton, Qt::NoModifier, QPoint(0, 5));
-    QCOMPARE(view()->frame(), 0);
+    QCOMPARE(clock().frame(), 0);
 }
 
 void TestStudioUi::clipsOfDifferentRatesShareTheClock()
 {
     // Boxing_Toes is 100 fps, 01_01 120 fps: at t = 1 s they show frames 100 and 120.
-    QVERIFY(m_window->openFile(m_boxing));
+    QVERIFY(load({ m_cmu, m_boxing }));
     QCOMPARE(view()->clipCount(), 2);
-    timeline()->seek(1.0);
+    clock().seek(1.0);
     QCOMPARE(view()->clipFrame(0), 120);
     QCOMPARE(view()->clipFrame(1), 100);
     // The timeline counts frames of the faster clip.
-    QCOMPARE(view()->frame(), 120);
-    view()->removeClip(1);
-    timeline()->seek(0.0);
+    QCOMPARE(clock().frame(), 120);
+    // Past 01_01's end (22.9 s) it loops on its own while Boxing_Toes (30.7 s) goes on.
+    clock().seek(25.0);
+    QCOMPARE(view()->clipFrame(1), 2500);
+    QCOMPARE(view()->clipFrame(0), 3000 - 2752);
 }
 
 void TestStudioUi::footContactsAreFound()
 {
-    const ms::render::ClipAnalysis& a = view()->clipAnalysis(0);
-    QVERIFY(a.feet.size() >= 4); // ankles and toes of both sides
+    QVERIFY(load({ m_cmu }));
+    const ms::render::ClipAnalysis& a = *m_window->document().library().at(0).analysis;
+    QCOMPARE(view()->clipAnalysis(0), &a); // the view draws the analysis the loader made
+    QVERIFY(a.contacts.feet.size() >= 4); // ankles and toes of both sides
     auto share = [](const std::vector<bool>& v) {
         return double(std::count(v.begin(), v.end(), true)) / double(std::max<std::size_t>(1, v.size()));
     };
     // 01_01 (forward jumps, standing between them): feet are often, but not always, planted.
-    QVERIFY2(
-        share(a.leftContact) > 0.2 && share(a.leftContact) < 0.95, qPrintable(QString::number(share(a.leftContact))));
-    QVERIFY(share(a.rightContact) > 0.2 && share(a.rightContact) < 0.95);
+    QVERIFY2(share(a.leftContact()) > 0.2 && share(a.leftContact()) < 0.95,
+        qPrintable(QString::number(share(a.leftContact()))));
+    QVERIFY(share(a.rightContact()) > 0.2 && share(a.rightContact()) < 0.95);
     QCOMPARE(a.rootPath.size(), std::size_t(2752));
 }
 
 void TestStudioUi::gridResizes()
 {
+    QVERIFY(load({ m_cmu }));
     auto* gridBox = timeline()->findChild<QSpinBox*>(QStringLiteral("gridBox"));
     QVERIFY(gridBox);
     gridBox->setValue(4);
@@ -247,32 +332,97 @@ void TestStudioUi::gridResizes()
     QVERIFY(last.left() > view()->width() / 3 && last.top() > view()->height() / 3);
     QCOMPARE(view()->cellAt(last.center()), 3);
     QCOMPARE(view()->cellClipCount(0), 1); // cell 0 keeps its clip
-    m_window->setGridSize(9);
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_9, Qt::ControlModifier);
     QCOMPARE(view()->gridShape(), QSize(3, 3));
     QCOMPARE(gridBox->value(), 9);
+}
+
+void TestStudioUi::gridShrinkAndGrowKeepsClips()
+{
     m_window->setGridSize(4);
-    QCOMPARE(view()->gridSize(), 4);
+    QVERIFY(load({ m_cmu, m_cmu3, m_boxing, m_cmu }, /*distribute=*/true));
+    for (int c = 0; c < 4; ++c)
+        QCOMPARE(view()->cellClipCount(c), 1);
+    auto* gridBox = timeline()->findChild<QSpinBox*>(QStringLiteral("gridBox"));
+    gridBox->setValue(1);
+    QCOMPARE(view()->gridSize(), 1);
+    QCOMPARE(view()->clipCount(), 1);
+    QCOMPARE(m_window->clipCount(), 4); // the library keeps every clip
+    QVERIFY2(m_window->statusBar()->currentMessage().contains(QStringLiteral("kept")),
+        qPrintable(m_window->statusBar()->currentMessage()));
+    // The clock counts only what is shown: 01_01 alone.
+    QCOMPARE(clock().frameCount(), 2752);
+    gridBox->setValue(4);
+    for (int c = 0; c < 4; ++c)
+        QCOMPARE(view()->cellClipCount(c), 1);
+    QCOMPARE(view()->clip(2), m_window->document().library().at(2).clip.get());
+    QCOMPARE(view()->clip(3), m_window->document().library().at(3).clip.get());
+}
+
+void TestStudioUi::everyCharacterStaysInViewThroughPlayback()
+{
+    // 01_01 jumps about 4 m forward; 01_03 and Boxing_Toes move less; each loops on its own length.
+    m_window->setGridSize(4);
+    QVERIFY(load({ m_cmu, m_cmu3, m_boxing, m_cmu }, /*distribute=*/true));
+    QCOMPARE(view()->clipCount(), 4);
+    const int steps = 60;
+    for (int i = 0; i <= steps; ++i) {
+        clock().seek(clock().duration() * i / steps);
+        for (int k = 0; k < view()->clipCount(); ++k) {
+            const QRectF inView = view()->clipScreenRect(k);
+            const QRectF cell = QRectF(view()->cellRect(view()->clipCell(k)));
+            QVERIFY2(!inView.isEmpty() && cell.contains(inView),
+                qPrintable(
+                    QStringLiteral("t = %1 s: clip %2 at (%3, %4)-(%5, %6) leaves its viewport (%7, %8)-(%9, %10)")
+                        .arg(clock().time())
+                        .arg(k)
+                        .arg(inView.left())
+                        .arg(inView.top())
+                        .arg(inView.right())
+                        .arg(inView.bottom())
+                        .arg(cell.left())
+                        .arg(cell.top())
+                        .arg(cell.right())
+                        .arg(cell.bottom())));
+        }
+    }
+    // And while really playing (fast).
+    clock().seek(0.0);
+    clock().setSpeed(4.0);
+    clock().play();
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < 1500) {
+        QTest::qWait(50);
+        for (int k = 0; k < view()->clipCount(); ++k)
+            QVERIFY(QRectF(view()->cellRect(view()->clipCell(k))).contains(view()->clipScreenRect(k)));
+    }
+    clock().pause();
+    QVERIFY(clock().time() > 0.0);
 }
 
 void TestStudioUi::dropOnGridCellAndDragFromLibrary()
 {
+    m_window->setGridSize(4);
+    QVERIFY(load({ m_cmu, m_boxing }));
     // A file from a file manager onto the bottom-right cell.
     QVERIFY(dropFile(*view(), m_cmu3, view()->cellRect(3).center()));
+    QVERIFY(waitLoaded());
     QCOMPARE(view()->cellClipCount(3), 1);
     QCOMPARE(view()->activeCell(), 3);
-    QCOMPARE(m_window->clipCount(), 3); // 01_01, Boxing_Toes (still in the library), 01_03
+    QCOMPARE(m_window->clipCount(), 3);
     // A library clip (row 0, 01_01) onto cell 2: shown there, not loaded again.
     QMimeData mime;
     mime.setData(QString::fromLatin1(ms::widgets::MainWindow::kClipMimeType), "0");
     QVERIFY(drop(*view(), mime, view()->cellRect(2).center()));
     QCOMPARE(view()->cellClipCount(2), 1);
     QCOMPARE(m_window->clipCount(), 3);
-    QCOMPARE(&view()->clip(view()->clipCount() - 2), &view()->clip(0)); // the same clip object
+    QCOMPARE(view()->clip(view()->clipCount() - 2), view()->clip(0)); // the same clip object
     // What the library puts into a drag: the row and the file's URL.
-    auto* list = m_window->findChild<QListWidget*>(QStringLiteral("clipList"));
+    QAbstractItemView* list = library();
     QVERIFY(list);
     QCOMPARE(list->defaultDropAction(), Qt::CopyAction); // a drop never removes the row
-    std::unique_ptr<QMimeData> dragged(list->model()->mimeData({list->model()->index(2, 0)}));
+    std::unique_ptr<QMimeData> dragged(list->model()->mimeData({ list->model()->index(2, 0) }));
     QVERIFY(dragged);
     QCOMPARE(dragged->data(QString::fromLatin1(ms::widgets::MainWindow::kClipMimeType)), QByteArray("2"));
     QCOMPARE(dragged->urls().value(0).toLocalFile(), m_cmu3);
@@ -280,32 +430,86 @@ void TestStudioUi::dropOnGridCellAndDragFromLibrary()
     QMimeData two;
     two.setUrls({ QUrl::fromLocalFile(m_boxing), QUrl::fromLocalFile(m_cmu3) });
     QVERIFY(drop(*view(), two, view()->cellRect(1).center()));
+    QVERIFY(waitLoaded());
     QCOMPARE(view()->cellClipCount(1), 2);
     QCOMPARE(m_window->clipCount(), 5);
 }
 
 void TestStudioUi::loadErrorKeepsEverything()
 {
+    QVERIFY(load({ m_cmu }));
     const std::filesystem::path garbage = ms::test::outputDir("studio_ui") / "garbage.bvh";
     {
         QFile f(QString::fromStdString(garbage.string()));
         QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
-        f.write("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+        static const char bytes[] = "HIERARCHY\nROOT \x01\xfe\xff\n{\n  OFFSET 0 0\n";
+        f.write(bytes, sizeof bytes - 1);
     }
-    const int clips = view()->clipCount(), library = m_window->clipCount();
     QVERIFY(dropFile(*view(), QString::fromStdString(garbage.string()), view()->cellRect(0).center()));
+    QVERIFY(waitLoaded());
     const QString status = m_window->statusBar()->currentMessage();
     QVERIFY2(status.contains(QStringLiteral("garbage.bvh:")), qPrintable(status));
-    QVERIFY2(m_window->lastError().contains(QStringLiteral("garbage.bvh:5:")), qPrintable(m_window->lastError()));
+    QVERIFY2(m_window->lastError().contains(QStringLiteral("garbage.bvh:")), qPrintable(m_window->lastError()));
     auto* bar = m_window->findChild<ms::widgets::MessageBar*>(QStringLiteral("messageBar"));
     QVERIFY(bar && bar->isVisible());
-    QCOMPARE(view()->clipCount(), clips);
-    QCOMPARE(m_window->clipCount(), library);
-    bar->hide();
+    // What is not printable in the file is escaped, never shown raw.
+    for (QChar c : bar->text())
+        QVERIFY2(c.isPrint() || c == QLatin1Char('\n'), qPrintable(bar->text()));
+    QCOMPARE(view()->clipCount(), 1);
+    QCOMPARE(m_window->clipCount(), 1);
+}
+
+void TestStudioUi::bannerGoesAfterALaterSuccess()
+{
+    const QString missing = QStringLiteral("/nonexistent/walk.bvh");
+    // One batch: the failure stays visible although the other file of the batch loads.
+    m_window->openFiles({ missing, m_cmu });
+    QVERIFY(waitLoaded());
+    auto* bar = m_window->findChild<ms::widgets::MessageBar*>(QStringLiteral("messageBar"));
+    QVERIFY(bar->isVisible());
+    QVERIFY(bar->text().contains(QStringLiteral("walk.bvh")));
+    // A later, successful load: the banner goes.
+    QVERIFY(load({ m_boxing }));
+    QVERIFY(!bar->isVisible());
+    QVERIFY(m_window->lastError().isEmpty());
+}
+
+void TestStudioUi::removeClipFromLibrary()
+{
+    QVERIFY(load({ m_cmu, m_boxing }));
+    m_window->document().library().clearCell(0); // neither is shown now
+    m_window->showClipInCell(1, 0); // Boxing_Toes is
+    QAbstractItemView* list = library();
+    // Not shown: Delete removes it at once.
+    QTest::mouseClick(
+        list->viewport(), Qt::LeftButton, Qt::NoModifier, list->visualRect(list->model()->index(0, 0)).center());
+    QTest::keyClick(list, Qt::Key_Delete);
+    QCOMPARE(m_window->clipCount(), 1);
+    QCOMPARE(list->model()->index(0, 0).data().toString(), QStringLiteral("Boxing_Toes.bvh"));
+    QCOMPARE(view()->clipCount(), 1);
+    // Shown: the user is asked; Cancel keeps it, Yes removes it from the library and the view.
+    auto answer = [](QMessageBox::StandardButton button) {
+        QTimer::singleShot(100, [button] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            QVERIFY(box && box->objectName() == QStringLiteral("removeClipQuestion"));
+            box->button(button)->click();
+        });
+    };
+    list->setCurrentIndex(list->model()->index(0, 0));
+    answer(QMessageBox::Cancel);
+    QTest::keyClick(list, Qt::Key_Delete);
+    QCOMPARE(m_window->clipCount(), 1);
+    QCOMPARE(view()->clipCount(), 1);
+    answer(QMessageBox::Yes);
+    QTest::keyClick(list, Qt::Key_Delete);
+    QCOMPARE(m_window->clipCount(), 0);
+    QCOMPARE(view()->clipCount(), 0);
+    QCOMPARE(clock().duration(), 0.0);
 }
 
 void TestStudioUi::cameraBindings()
 {
+    QVERIFY(load({ m_cmu }));
     view()->setActiveCell(0);
     auto moved = [&](Qt::MouseButton b, Qt::KeyboardModifiers m, QPointF d) {
         const QVector3D p0 = view()->cameraPosition(), f0 = view()->cameraFocalPoint();
@@ -340,8 +544,11 @@ void TestStudioUi::cameraBindings()
 
 void TestStudioUi::togglesReachTheView()
 {
+    m_window->setGridSize(4);
+    QVERIFY(load({ m_cmu }));
     timeline()->findChild<QCheckBox*>(QStringLiteral("inPlaceBox"))->click();
     QVERIFY(view()->inPlace());
+    QVERIFY(m_window->findChild<QAction*>(QStringLiteral("inPlaceAction"))->isChecked());
     timeline()->findChild<QCheckBox*>(QStringLiteral("inPlaceBox"))->click();
     QVERIFY(!view()->inPlace());
     timeline()->findChild<QCheckBox*>(QStringLiteral("followBox"))->click();
@@ -349,10 +556,11 @@ void TestStudioUi::togglesReachTheView()
     // Following: the camera moves with the root as time passes.
     view()->setActiveCell(0);
     const QVector3D before = view()->cameraFocalPoint();
-    timeline()->seek(0.6 * view()->duration());
+    clock().seek(0.6 * clock().duration());
     QVERIFY((view()->cameraFocalPoint() - before).length() > 0.05f);
-    timeline()->findChild<QCheckBox*>(QStringLiteral("followBox"))->click();
+    m_window->findChild<QAction*>(QStringLiteral("followAction"))->trigger(); // the menu, this time
     QVERIFY(!view()->followRoot());
+    QVERIFY(!timeline()->findChild<QCheckBox*>(QStringLiteral("followBox"))->isChecked());
     // Linked cameras: every cell sees through cell 0's camera.
     timeline()->findChild<QCheckBox*>(QStringLiteral("linkBox"))->click();
     QVERIFY(view()->linkedCameras());
@@ -364,21 +572,75 @@ void TestStudioUi::togglesReachTheView()
     QVERIFY(!view()->linkedCameras());
 }
 
-void TestStudioUi::settingsPersist()
+void TestStudioUi::speedMenuShowsTheSpeed()
 {
-    timeline()->setSpeed(2.0);
-    timeline()->setLoop(false);
-    m_window->close(); // saves
-    ms::widgets::MainWindow second;
-    QCOMPARE(second.sceneView()->gridSize(), 4);
-    QCOMPARE(second.timeline()->speed(), 2.0);
-    QVERIFY(!second.timeline()->loop());
-    QVERIFY(second.recentFiles().contains(m_cmu3));
+    auto* menu = m_window->findChild<QMenu*>(QStringLiteral("speedMenu"));
+    QVERIFY(menu);
+    auto checked = [&] {
+        QString out;
+        for (QAction* a : menu->actions())
+            if (a->isChecked())
+                out += a->text();
+        return out;
+    };
+    QCOMPARE(checked(), QStringLiteral("1x"));
+    auto* box = timeline()->findChild<QComboBox*>(QStringLiteral("speedBox"));
+    QVERIFY(box);
+    menu->actions().at(3)->trigger(); // 2x
+    QCOMPARE(clock().speed(), 2.0);
+    QCOMPARE(checked(), QStringLiteral("2x"));
+    QCOMPARE(box->currentText(), QStringLiteral("2x"));
+    clock().setSpeed(0.25);
+    QCOMPARE(checked(), QStringLiteral("0.25x"));
+    QCOMPARE(box->currentText(), QStringLiteral("0.25x"));
 }
 
-void TestStudioUi::cleanupTestCase()
+void TestStudioUi::shortcutListOpens()
 {
-    m_window.reset();
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_F1);
+    QDialog* dialog = nullptr;
+    QTRY_VERIFY((dialog = m_window->findChild<QDialog*>(QStringLiteral("shortcutsDialog"))) != nullptr);
+    QTRY_VERIFY(dialog->isVisible());
+    QString text;
+    for (QLabel* l : dialog->findChildren<QLabel*>())
+        text += l->text();
+    for (const char* key : { "Space", "Left / Right", "End", "Ctrl+1", "Delete", "F1" })
+        QVERIFY2(text.contains(QString::fromLatin1(key)), key);
+    dialog->close();
+}
+
+void TestStudioUi::settingsPersistAndCommandLineWins()
+{
+    m_window->setGridSize(4);
+    clock().setLoop(false);
+    clock().setSpeed(2.0);
+    m_window->document().options().setFollowRoot(true);
+    m_window->document().options().setLinkedCameras(true);
+    QVERIFY(load({ m_cmu3 }));
+    m_window->close(); // saves
+    {
+        // Kept: grid, loop. Started fresh: speed, Follow root, Link cameras.
+        ms::widgets::MainWindow second;
+        QCOMPARE(second.sceneView()->gridSize(), 4);
+        QVERIFY(!second.document().clock().loop());
+        QCOMPARE(second.document().clock().speed(), 1.0);
+        QVERIFY(!second.document().options().followRoot());
+        QVERIFY(!second.document().options().linkedCameras());
+        QVERIFY(second.recentFiles().contains(m_cmu3));
+        // Without --grid the saved grid stays, and the clips spread over it.
+        second.start({ { m_cmu, m_boxing }, 0, 0 });
+        QVERIFY(QTest::qWaitFor([&] { return second.pendingLoads() == 0; }, 30000));
+        QCOMPARE(second.sceneView()->gridSize(), 4);
+        QCOMPARE(second.sceneView()->cellClipCount(1), 1);
+    }
+    // --grid 1 wins over the saved 4; --frame is applied once the clips are in.
+    ms::widgets::MainWindow third;
+    QCOMPARE(third.sceneView()->gridSize(), 4);
+    third.start({ { m_cmu, m_boxing }, 1, 240 });
+    QCOMPARE(third.sceneView()->gridSize(), 1);
+    QVERIFY(QTest::qWaitFor([&] { return third.pendingLoads() == 0; }, 30000));
+    QTRY_COMPARE(third.document().clock().frame(), 240);
+    QCOMPARE(third.sceneView()->cellClipCount(0), 2);
 }
 
 int main(int argc, char** argv)

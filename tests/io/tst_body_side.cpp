@@ -20,9 +20,11 @@ namespace {
 // so that the partner is found by exact name.
 std::string oldSwapSide(const std::string& name)
 {
-    struct Pattern { std::string_view a, b; };
+    struct Pattern {
+        std::string_view a, b;
+    };
     // Whole words first, then single-letter markers at the start or end, with a separator.
-    static const Pattern words[] = {{"Left", "Right"}, {"left", "right"}, {"LEFT", "RIGHT"}};
+    static const Pattern words[] = { { "Left", "Right" }, { "left", "right" }, { "LEFT", "RIGHT" } };
     for (const auto& [a, b] : words) {
         if (auto pos = name.find(a); pos != std::string::npos)
             return name.substr(0, pos) + std::string(b) + name.substr(pos + a.size());
@@ -40,8 +42,8 @@ std::string oldSwapSide(const std::string& name)
         if (!swapped)
             continue;
         const bool startsWord = i == 0 || isSep(name[i - 1]);
-        const bool endsWord = i + 1 == n || isSep(name[i + 1]) ||
-                              (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
+        const bool endsWord = i + 1 == n || isSep(name[i + 1])
+            || (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
         if (startsWord && endsWord) {
             std::string out = name;
             out[i] = swapped;
@@ -50,7 +52,6 @@ std::string oldSwapSide(const std::string& name)
     }
     return {};
 }
-
 
 } // namespace
 
@@ -96,7 +97,7 @@ void TestBodySide::namingSchemes()
 void TestBodySide::sameAsBeforeOnEveryFileAtHand()
 {
     std::vector<std::filesystem::path> files;
-    for (const auto& dir : {ms::test::assimpModels() / "BVH"}) {
+    for (const auto& dir : { ms::test::assimpModels() / "BVH" }) {
         if (!std::filesystem::exists(dir))
             continue;
         for (const auto& e : std::filesystem::recursive_directory_iterator(dir))

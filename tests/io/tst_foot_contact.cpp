@@ -14,9 +14,8 @@ using ms::io::FootJoint;
 
 // Hips standing still at 90 cm, a left ankle and a right toe whose positions (cm, floor at 0) come
 // from `left` and `right` at time t, sampled at `fps`, stored in file units of `cmPerUnit`.
-ms::io::Clip feetClip(double fps, double seconds, double cmPerUnit,
-                      const std::function<Eigen::Vector3d(double)>& left,
-                      const std::function<Eigen::Vector3d(double)>& right)
+ms::io::Clip feetClip(double fps, double seconds, double cmPerUnit, const std::function<Eigen::Vector3d(double)>& left,
+    const std::function<Eigen::Vector3d(double)>& right)
 {
     ms::io::Clip clip;
     ms::io::Joint hips;
@@ -100,12 +99,13 @@ void TestFootContact::sameAnswerInOtherUnitsAndRates()
     const auto m120 = ms::io::footContacts(feetClip(120, 3, 100.0, left, right), 100.0);
     QCOMPARE(int(cm30.left.size()), 91);
     QCOMPARE(int(m120.left.size()), 361);
-    auto at = [](const std::vector<bool>& v, double t, double fps) { return bool(v[std::size_t(std::lround(t * fps))]); };
-    for (double t : {0.1, 0.5, 0.9}) {
+    auto at
+        = [](const std::vector<bool>& v, double t, double fps) { return bool(v[std::size_t(std::lround(t * fps))]); };
+    for (double t : { 0.1, 0.5, 0.9 }) {
         QVERIFY(at(cm30.left, t, 30) && at(m120.left, t, 120));
         QVERIFY(at(cm30.right, t, 30) && at(m120.right, t, 120));
     }
-    for (double t : {1.2, 1.5, 1.9, 2.5}) {
+    for (double t : { 1.2, 1.5, 1.9, 2.5 }) {
         QVERIFY(!at(cm30.left, t, 30) && !at(m120.left, t, 120));
         QVERIFY(at(cm30.right, t, 30) && at(m120.right, t, 120));
     }
@@ -114,7 +114,7 @@ void TestFootContact::sameAnswerInOtherUnitsAndRates()
     // At 30 fps in cm, footContacts() is footInContact() on the raw positions, frame by frame.
     for (int f = 0; f + 1 < 91; ++f)
         QCOMPARE(bool(cm30.left[std::size_t(f)]),
-                 ms::io::footInContact(left(f / 30.0), left((f + 1) / 30.0), FootJoint::Ankle));
+            ms::io::footInContact(left(f / 30.0), left((f + 1) / 30.0), FootJoint::Ankle));
 }
 
 QTEST_APPLESS_MAIN(TestFootContact)

@@ -1,0 +1,11 @@
+# ms_document: the studio's document (clip library, clock, view options, clip loading). Qt Core only:
+# no QWidget, no VTK, so its tests need no display.
+add_library(ms_document STATIC
+  clip_library.cpp
+  clip_loader.cpp
+  clock.cpp
+  document.cpp
+  view_options.cpp
+)
+target_include_directories(ms_document PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ms_document PUBLIC ms_render_core ms_io Qt6::Core PRIVATE Qt6::Concurrent ms_warnings)
