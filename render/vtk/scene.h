@@ -1,7 +1,7 @@
 #pragma once
 // The VTK scene behind a SceneView: renderer, lights, floor, one SkeletonActor per clip, and the
-// camera rules an animator expects (a 3/4 view from the character's left, about 4 m away). Knows nothing about Qt's GL plumbing, so a later grid view
-// can put several Scenes into one render window. Internal to render/.
+// camera rules an animator expects (a 3/4 view from the character's left, about 4 m away). Knows
+// nothing about Qt's GL plumbing, so several Scenes share one render window. Internal to render/.
 
 #include "render/vtk/skeleton_actor.h"
 
