@@ -4,7 +4,9 @@ add_subdirectory(document)
 # ms_widgets: the main window and its panels, views of the document. Qt Widgets only: no VTK header
 # is included here; the viewport comes from ms_render's SceneView.
 add_library(ms_widgets STATIC
+  library_panel.cpp
   main_window.cpp
+  shortcuts_dialog.cpp
   timeline.cpp
   message_bar.cpp
 )

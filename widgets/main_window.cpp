@@ -3,31 +3,28 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
+#include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
+#include "widgets/shortcuts_dialog.h"
 #include "widgets/timeline.h"
 
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
-#include <QDialog>
-#include <QDialogButtonBox>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
-#include <QIdentityProxyModel>
 #include <QKeyEvent>
 #include <QKeySequence>
 #include <QLabel>
-#include <QListView>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QPixmap>
 #include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
@@ -53,21 +50,6 @@ constexpr qint64 kBigFile = 4 << 20;
 
 const char* const kPropertyNames[]
     = { "Name", "Format", "Joints", "Frames", "Frame rate", "Duration", "Unit", "Viewports", "Path" };
-
-// The library's rows with the clip's colour as an icon (the model itself is Qt Core only).
-class LibraryIcons : public QIdentityProxyModel
-{
-public:
-    using QIdentityProxyModel::QIdentityProxyModel;
-    QVariant data(const QModelIndex& index, int role) const override
-    {
-        if (role != Qt::DecorationRole)
-            return QIdentityProxyModel::data(index, role);
-        QPixmap pixmap(14, 14);
-        pixmap.fill(render::clipColour(index.data(document::ClipLibrary::ColourIndexRole).toInt()));
-        return QIcon(pixmap);
-    }
-};
 
 } // namespace
 
@@ -99,22 +81,13 @@ MainWindow::MainWindow(QWidget* parent)
     // Clip library.
     auto* dock = new QDockWidget(tr("Clip Library"), this);
     dock->setObjectName(QStringLiteral("clipDock"));
-    m_clipList = new QListView(dock);
-    m_clipList->setObjectName(QStringLiteral("clipList"));
-    m_clipList->setToolTip(tr("Drag a clip onto a viewport to show it there; Delete removes it"));
-    auto* icons = new LibraryIcons(this);
-    icons->setSourceModel(&m_doc.library());
-    m_clipList->setModel(icons);
-    m_clipList->setDragEnabled(true);
-    m_clipList->setDragDropMode(QAbstractItemView::DragOnly);
-    m_clipList->setDefaultDropAction(Qt::CopyAction); // a drop shows the clip; the library keeps it
-    m_clipList->setSelectionMode(QAbstractItemView::SingleSelection);
-    m_clipList->installEventFilter(this);
+    m_clipList = new LibraryPanel(m_doc.library(), dock);
     dock->setWidget(m_clipList);
     addDockWidget(Qt::LeftDockWidgetArea, dock);
     connect(m_clipList->selectionModel(), &QItemSelectionModel::currentRowChanged, this, &MainWindow::showProperties);
-    connect(m_clipList, &QListView::doubleClicked, this,
-        [this](const QModelIndex& i) { showClipInCell(i.row(), m_view->activeCell()); });
+    connect(
+        m_clipList, &LibraryPanel::showRequested, this, [this](int row) { showClipInCell(row, m_view->activeCell()); });
+    connect(m_clipList, &LibraryPanel::removeRequested, this, &MainWindow::removeClip);
 
     // Clip properties.
     auto* propertiesDock = new QDockWidget(tr("Clip Properties"), this);
@@ -194,9 +167,8 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     file->addAction(tr("&Clear Viewport"), this, [this] { m_doc.library().clearCell(m_view->activeCell()); });
     QAction* remove = file->addAction(tr("&Remove Clip from Library"), this, [this] {
-        const QModelIndex i = m_clipList->currentIndex();
-        if (i.isValid())
-            removeClip(i.row());
+        if (m_clipList->currentRow() >= 0)
+            removeClip(m_clipList->currentRow());
     });
     remove->setObjectName(QStringLiteral("removeClipAction"));
     file->addSeparator();
@@ -268,44 +240,10 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
     m_loopAction->setChecked(clock.loop());
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, &MainWindow::showShortcuts);
+    QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, [this] { showShortcutsDialog(this); });
     keys->setObjectName(QStringLiteral("shortcutsAction"));
     keys->setShortcut(QKeySequence(Qt::Key_F1));
     rebuildRecentMenu();
-}
-
-void MainWindow::showShortcuts()
-{
-    auto* dialog = new QDialog(this);
-    dialog->setObjectName(QStringLiteral("shortcutsDialog"));
-    dialog->setWindowTitle(tr("Keyboard Shortcuts"));
-    dialog->setAttribute(Qt::WA_DeleteOnClose);
-    auto* layout = new QVBoxLayout(dialog);
-    auto* text = new QLabel(dialog);
-    text->setTextFormat(Qt::RichText);
-    const std::pair<const char*, const char*> rows[] = {
-        { "Space", "play / pause" },
-        { "Left / Right", "one frame back / forward" },
-        { "Down / Up", "ten frames back / forward" },
-        { "End", "last frame" },
-        { "F, Home", "frame all" },
-        { "Ctrl+1 ... Ctrl+9", "1 to 9 viewports" },
-        { "Delete (library)", "remove the clip from the library" },
-        { "Ctrl+O", "open clips" },
-        { "Middle drag / Alt+left drag / left drag", "orbit" },
-        { "Shift+middle / Alt+middle / Shift+left drag", "pan" },
-        { "Wheel / Ctrl+middle / Alt+right / right drag", "zoom" },
-        { "F1", "this list" },
-    };
-    QString html = QStringLiteral("<table cellspacing=4>");
-    for (const auto& [key, what] : rows)
-        html += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td></tr>").arg(tr(key), tr(what));
-    text->setText(html + QStringLiteral("</table>"));
-    layout->addWidget(text);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
-    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
-    layout->addWidget(buttons);
-    dialog->open();
 }
 
 void MainWindow::start(const StartOptions& options)
@@ -338,7 +276,7 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
     if (cell < 0)
         cell = m_view->activeCell();
     m_doc.library().show(row, cell);
-    m_clipList->setCurrentIndex(m_clipList->model()->index(row, 0));
+    m_clipList->setCurrentRow(row);
     const QString name = QFileInfo(clip.path).fileName();
     statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)")
                                  .arg(name)
@@ -491,7 +429,7 @@ void MainWindow::applyOptions()
 
 void MainWindow::showProperties()
 {
-    const int row = m_clipList->currentIndex().row();
+    const int row = m_clipList->currentRow();
     if (row < 0 || row >= m_doc.library().count()) {
         for (QLabel* l : m_propertyValues)
             l->setText(QStringLiteral("-"));
@@ -572,14 +510,6 @@ void MainWindow::dropEvent(QDropEvent* event)
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* event)
 {
-    if (watched == m_clipList && event->type() == QEvent::KeyPress) {
-        auto* e = static_cast<QKeyEvent*>(event);
-        if (e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) {
-            if (m_clipList->currentIndex().isValid())
-                removeClip(m_clipList->currentIndex().row());
-            return true;
-        }
-    }
     if (watched == m_view) {
         switch (event->type()) {
         case QEvent::DragEnter:

@@ -15,7 +15,6 @@
 
 class QAction;
 class QLabel;
-class QListView;
 class QMenu;
 class QMimeData;
 class QProgressBar;
@@ -31,6 +30,7 @@ struct LibraryClip;
 
 namespace ms::widgets {
 
+class LibraryPanel;
 class MessageBar;
 class Timeline;
 
@@ -100,7 +100,6 @@ private:
     void applyOptions();
     void showProperties();
     void showActiveCell();
-    void showShortcuts();
     void addRecentFile(const QString& path);
     void rebuildRecentMenu();
     void restoreSettings();
@@ -115,7 +114,7 @@ private:
     render::SceneView* m_view = nullptr;
     Timeline* m_timeline = nullptr;
     MessageBar* m_messageBar = nullptr;
-    QListView* m_clipList = nullptr;
+    LibraryPanel* m_clipList = nullptr;
     std::vector<QLabel*> m_propertyValues;
     QLabel* m_cellLabel = nullptr;
     QProgressBar* m_progress = nullptr;
