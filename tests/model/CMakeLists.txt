@@ -1,5 +1,6 @@
 # ms_model suites. tst_features links no torch code paths beyond ms_model's static archive.
 ms_add_qtest(NAME tst_features SOURCES tst_features.cpp LIBS ms_model LABELS unit)
+target_compile_definitions(tst_features PRIVATE MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
 if(MS_HAVE_SHARED_DATA)
   # The same suite's Bandai-Namco case, which reads ../shared/data.
   add_test(NAME tst_features_data COMMAND tst_features recoversBandaiClips)

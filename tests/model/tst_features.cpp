@@ -9,6 +9,7 @@
 #include "../test_utils.h"
 #include "generated_clip.h"
 
+#include <QFile>
 #include <QTest>
 
 #include <cmath>
@@ -41,6 +42,7 @@ class TestFeatures : public QObject
 private slots:
     void rejectsTooShortAndForeignSkeletons();
     void layoutIs260();
+    void contactChannelsFollowTheSharedRule();
     void recoversGeneratedClip_data();
     void recoversGeneratedClip();
     void featuresClipFeaturesRoundTrip();
@@ -73,6 +75,32 @@ void TestFeatures::layoutIs260()
     for (const auto& g : featureGroups())
         covered += g[1] - g[0];
     QCOMPARE(covered, kFeatureDim);
+}
+
+// The four contact channels are the shared rule (io/foot_contact.h) applied to the model's feet, with
+// the floor at the lowest joint; the generated walk has frames of each kind.
+void TestFeatures::contactChannelsFollowTheSharedRule()
+{
+    const io::Clip clip = generatedClip(120, 0.01, false);
+    Result<PoseFeatures> f = computeFeatures(clip);
+    QVERIFY(f.ok());
+    Result<JointTrack> track = modelJointTrack(clip);
+    QVERIFY(track.ok());
+    double floor = INFINITY;
+    for (const Eigen::Vector3d& p : track->positions)
+        floor = std::min(floor, p.y());
+    const Eigen::Vector3d down(0, floor, 0);
+    int on = 0, off = 0;
+    for (int t = 0; t + 1 < track->frames; ++t) {
+        for (int k = 0; k < 4; ++k) {
+            const int j = ModelSkeleton::kFeet[std::size_t(k)];
+            const bool expected = io::footInContact(track->position(t, j) - down, track->position(t + 1, j) - down,
+                                                    k % 2 == 0 ? io::FootJoint::Ankle : io::FootJoint::Toe);
+            QCOMPARE(f->rows(t, FeatureLayout::contacts + k), expected ? 1.0f : 0.0f);
+            ++(expected ? on : off);
+        }
+    }
+    QVERIFY2(on > 0 && off > 0, qPrintable(QStringLiteral("%1 in contact, %2 not").arg(on).arg(off)));
 }
 
 void TestFeatures::recoversGeneratedClip_data()
@@ -194,7 +222,19 @@ void TestFeatures::splitIsStableByName()
     QVERIFY(counts[0] > 1500 && counts[0] < 1700);
     QVERIFY(counts[1] > 140 && counts[1] < 260);
     QVERIFY(counts[2] > 140 && counts[2] < 260);
-    QCOMPARE(int(splitOfName("dataset-2_walk_normal_001")), int(splitOfName("dataset-2_walk_normal_001")));
+    // Stable: every clip keeps the split the shipped models were trained with.
+    QFile file(QStringLiteral(MS_MODELS_DIR "/split-dataset-2.csv"));
+    QVERIFY(file.open(QIODevice::ReadOnly | QIODevice::Text));
+    const char* names[] = {"train", "val", "test"};
+    int checked = 0;
+    while (!file.atEnd()) {
+        const QList<QByteArray> cells = file.readLine().trimmed().split(',');
+        if (cells.size() < 2 || cells[0].startsWith('#') || cells[0] == "name")
+            continue;
+        QCOMPARE(QByteArray(names[int(splitOfName(cells[0].toStdString()))]), cells[1]);
+        ++checked;
+    }
+    QVERIFY(checked > 100);
 }
 
 void TestFeatures::recoversBandaiClips()

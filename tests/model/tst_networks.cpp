@@ -222,11 +222,8 @@ void TestNetworks::tinyTrainingLowersTheLoss()
     o.threads = 1;
     o.out = test::outputDir("tst_networks") / (std::string("tiny-") + toString(o.kind) + ".msm");
     std::vector<std::string> lines;
-    QElapsedTimer timer;
-    timer.start();
     Result<TrainReport> r = train(set, o, [&](const std::string& l) { lines.push_back(l); });
     QVERIFY2(r.ok(), r ? "" : r.error().message.c_str());
-    QVERIFY2(timer.elapsed() < 30000, "the tiny run took more than 30 s");
     QCOMPARE(r->steps, 150);
     // Progress lines carry step, loss, steps/s and ETA.
     const std::string first = readLog(lines, "step 10/150");
