@@ -258,12 +258,13 @@ void TestFeatures::recoversBandaiClips()
             Result<PoseFeatures> f = computeFeatures(*clip);
             QVERIFY2(f.ok(), f ? "" : f.error().message.c_str());
             const double err = recoveryError(*clip, *f);
-            QVERIFY2(err < 0.1, qPrintable(QString("%1: recovery error %2 cm").arg(QString::fromStdString(name)).arg(err)));
+            // The claim of the README and the model card: within 2e-5 cm (the worst clip is at 1.03e-5).
+            QVERIFY2(err < 2e-5, qPrintable(QString("%1: recovery error %2 cm").arg(QString::fromStdString(name)).arg(err)));
             worst = std::max(worst, err);
             ++clips;
         }
     }
-    qInfo("%d Bandai-Namco clips, worst recovered joint position error %.6f cm", clips, worst);
+    qInfo("%d Bandai-Namco clips, worst recovered joint position error %.3g cm", clips, worst);
     QVERIFY(clips > 1000);
 }
 
