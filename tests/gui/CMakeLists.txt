@@ -3,7 +3,8 @@
 
 # Benchmark, not a ctest: xvfb-run -a -s "-screen 0 1920x1080x24" build/bin/bench_studio_fps
 add_executable(bench_studio_fps bench_studio_fps.cpp)
-target_link_libraries(bench_studio_fps PRIVATE ms_widgets ms_render ms_io ms_warnings)
+target_link_libraries(bench_studio_fps PRIVATE ms_widgets ms_render ms_io ms_warnings ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS bench_studio_fps MODULES ${VTK_LIBRARIES})
 target_compile_definitions(bench_studio_fps PRIVATE
   MS_SHARED_DATA="${MS_SHARED_DATA}" MS_ASSIMP_MODELS="${MS_ASSIMP_MODELS}")
 

@@ -6,15 +6,25 @@
 // frame advances the clock by 1/60 s, moves every skeleton and repaints synchronously (VTK render,
 // blit, Qt composition and swap). The view is in its playing state, as the studio's clock puts it
 // during playback: FXAA skipped and VTK at --scale (default 1, full resolution, the studio's default)
-// of the pixels per axis; --paused renders as a paused view does (FXAA on). Four runs: the empty grid
-// (the machine's drawing ceiling), the clips in the grid (quoted as a ratio to that ceiling), and the
-// same for one clip in one viewport. Prints fps, ms per frame (mean, median, p95) and the process
-// CPU time per frame (llvmpipe's threads included, less sensitive to other load). Not a ctest.
+// of the pixels per axis; --paused renders as a paused view does (FXAA on). Runs, in one process: a
+// bare VTK render window with a ground plane per viewport (no Qt: the machine's drawing ceiling), the
+// studio's empty view, the studio with the clips, each for the grid and for one viewport; the studio's
+// figures are quoted as ratios to the ceiling and to its own empty view. Prints fps, ms per frame (mean, median, p95)
+// and the process CPU time per frame (llvmpipe's threads included, less sensitive to other load). Not a ctest.
 
+#include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkNew.h>
+#include <vtkPlaneSource.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -194,8 +204,57 @@ int main(int argc, char** argv)
         std::printf("\n");
     };
 
-    // The empty grid is this machine's drawing ceiling (floor, sky, blit, composition, no figures):
-    // the studio's figures are quoted against it, measured in the same run.
+    // The machine's drawing ceiling: a bare VTK render window (no Qt) with a ground plane in each of the
+    // grid's viewports, at the same size.
+    auto bareVtk = [&](int cells) {
+        vtkNew<vtkRenderWindow> window;
+        window->SetSize(width, height);
+        window->SetMultiSamples(0);
+        const QSize shape = ms::render::gridShape(cells);
+        std::vector<vtkSmartPointer<vtkRenderer>> renderers;
+        for (int c = 0; c < cells; ++c) {
+            auto r = vtkSmartPointer<vtkRenderer>::New();
+            const int col = c % shape.width(), row = c / shape.width();
+            r->SetViewport(double(col) / shape.width(), 1.0 - double(row + 1) / shape.height(),
+                double(col + 1) / shape.width(), 1.0 - double(row) / shape.height());
+            vtkNew<vtkPlaneSource> plane;
+            plane->SetOrigin(-40, 0, -40);
+            plane->SetPoint1(40, 0, -40);
+            plane->SetPoint2(-40, 0, 40);
+            vtkNew<vtkPolyDataMapper> mapper;
+            mapper->SetInputConnection(plane->GetOutputPort());
+            vtkNew<vtkActor> actor;
+            actor->SetMapper(mapper);
+            r->AddActor(actor);
+            r->GetActiveCamera()->SetPosition(3, 1.5, 3);
+            r->GetActiveCamera()->SetFocalPoint(0, 0.9, 0);
+            window->AddRenderer(r);
+            renderers.push_back(r);
+        }
+        for (int i = 0; i < 20; ++i)
+            window->Render();
+        const double cpu0 = cpuNow();
+        QElapsedTimer total;
+        total.start();
+        std::vector<double> ms;
+        for (int i = 0; i < frames; ++i) {
+            QElapsedTimer one;
+            one.start();
+            for (auto& r : renderers)
+                r->GetActiveCamera()->Azimuth(0.2);
+            window->Render();
+            ms.push_back(double(one.nsecsElapsed()) / 1e6);
+        }
+        const double seconds = double(total.nsecsElapsed()) / 1e9;
+        std::sort(ms.begin(), ms.end());
+        return Figure { frames / seconds, 1000.0 * seconds / frames, ms[ms.size() / 2],
+            ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], 1000.0 * (cpuNow() - cpu0) / frames };
+    };
+
+    // The studio's empty grid: floor, sky, blit and Qt's composition, no figures (floor, sky, blit, composition, no
+    // figures): the studio's figures are quoted against it, measured in the same run.
+    const Figure bareGrid = bareVtk(grid);
+    const Figure bareOne = bareVtk(1);
     const Figure emptyGrid = measure(grid, 0);
     const Figure studio = measure(grid, clipCount);
     const Figure emptyOne = measure(1, 0);
@@ -207,10 +266,20 @@ int main(int argc, char** argv)
     for (int i = 0; i < clipCount; ++i)
         std::printf("  viewport %d: %s\n", i % grid + 1, names[std::size_t(i)].c_str());
     const std::string gridName = std::to_string(grid) + " viewports";
-    print(("empty grid, " + gridName).c_str(), emptyGrid, nullptr);
-    print((std::to_string(clipCount) + " clips, " + gridName).c_str(), studio, &emptyGrid);
-    print("empty grid, 1 viewport", emptyOne, nullptr);
-    print("1 clip, 1 viewport", one, &emptyOne);
+    std::printf("ratios: to the bare VTK ground planes (the machine's ceiling), then to the studio's empty view\n");
+    auto print2 = [&](const std::string& what, const Figure& f, const Figure& bare, const Figure* empty) {
+        print(what.c_str(), f, nullptr);
+        std::printf("%34s %.2f of bare VTK", "", f.fps / bare.fps);
+        if (empty)
+            std::printf(", %.2f of the studio's empty view", f.fps / empty->fps);
+        std::printf("\n");
+    };
+    print(("bare VTK ground planes, " + gridName).c_str(), bareGrid, nullptr);
+    print2("studio, empty, " + gridName, emptyGrid, bareGrid, nullptr);
+    print2("studio, " + std::to_string(clipCount) + " clips, " + gridName, studio, bareGrid, &emptyGrid);
+    print("bare VTK ground plane, 1 viewport", bareOne, nullptr);
+    print2("studio, empty, 1 viewport", emptyOne, bareOne, nullptr);
+    print2("studio, 1 clip, 1 viewport", one, bareOne, &emptyOne);
     std::printf("target >= 60 fps (%d clips): %s\n", clipCount, studio.fps >= 60.0 ? "met" : "NOT met");
     return 0;
 }
