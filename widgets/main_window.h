@@ -10,7 +10,6 @@
 #include <QMainWindow>
 #include <QStringList>
 
-#include <map>
 #include <vector>
 
 class QAction;
@@ -132,7 +131,6 @@ private:
     std::vector<std::vector<int>> m_viewRows;
     std::vector<int> m_viewOrder;
     int m_nextBatch = 0;
-    std::map<int, QString> m_batchError; // first error of each batch still loading or shown
     int m_errorBatch = -1; // batch whose error the message bar shows
     QString m_lastError;
 };
