@@ -353,15 +353,17 @@ void MainWindow::syncView()
     for (int c = 0; c < grid; ++c) {
         const std::vector<int>& want = m_doc.library().rowsIn(c);
         std::vector<int>& have = m_viewRows[std::size_t(c)];
-        // Rows renumber when one is removed: compare the clips too.
-        bool same = want == have;
-        for (std::size_t i = 0; same && i < want.size(); ++i)
-            same = m_view->clip(base + int(i)) == m_doc.library().at(want[i]).clip.get();
-        if (!same) {
-            for (int i = int(have.size()) - 1; i >= 0; --i)
+        // How many of the view's clips already are the document's (rows renumber when one is
+        // removed: compare the clips); the rest is shown anew. Adding a clip keeps the others.
+        std::size_t kept = 0;
+        while (kept < have.size() && kept < want.size() && have[kept] == want[kept]
+            && m_view->clip(base + int(kept)) == m_doc.library().at(want[kept]).clip.get())
+            ++kept;
+        if (kept < have.size() || kept < want.size()) {
+            for (int i = int(have.size()) - 1; i >= int(kept); --i)
                 m_view->removeClip(base + i);
-            for (int row : want) {
-                const document::LibraryClip& clip = m_doc.library().at(row);
+            for (std::size_t i = kept; i < want.size(); ++i) {
+                const document::LibraryClip& clip = m_doc.library().at(want[i]);
                 m_view->addClipToCell(c, clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
             }
             have = want;
