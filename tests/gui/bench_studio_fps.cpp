@@ -15,6 +15,7 @@
 #include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
+#include "render/vtk/scene.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
 
@@ -251,10 +252,65 @@ int main(int argc, char** argv)
             ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], 1000.0 * (cpuNow() - cpu0) / frames };
     };
 
+    // The studio's own scenes (sky, floor, skeletons, trajectories) in a bare VTK render window: what
+    // the studio would draw without the QOpenGLWidget's framebuffer and Qt's composition.
+    auto scenesInVtk = [&](int cells, int shown) {
+        vtkNew<vtkRenderWindow> window;
+        window->SetSize(width, height);
+        window->SetMultiSamples(0);
+        const QSize shape = ms::render::gridShape(cells);
+        std::vector<std::unique_ptr<ms::render::Scene>> scenes;
+        for (int c = 0; c < cells; ++c) {
+            scenes.push_back(std::make_unique<ms::render::Scene>());
+            vtkRenderer* r = scenes.back()->renderer();
+            const int col = c % shape.width(), row = c / shape.width();
+            r->SetViewport(double(col) / shape.width(), 1.0 - double(row + 1) / shape.height(),
+                double(col + 1) / shape.width(), 1.0 - double(row) / shape.height());
+            window->AddRenderer(r);
+        }
+        std::vector<std::pair<int, int>> where; // (cell, row)
+        for (int i = 0; i < shown; ++i) {
+            const ms::document::LibraryClip& lc = doc.library().at(i % distinct);
+            scenes[std::size_t(i % cells)]->addClip(lc.geometry, lc.analysis, ms::render::clipColour(i));
+            where.emplace_back(i % cells, i % distinct);
+        }
+        for (int c = 0; c < cells; ++c)
+            scenes[std::size_t(c)]->frameAll(double(width) / shape.width() / (double(height) / shape.height()));
+        double t = 0.0;
+        auto frame = [&] {
+            t += 1.0 / 60.0;
+            doc.clock().seek(t > doc.clock().duration() ? (t = 0.0) : t);
+            std::vector<int> local(std::size_t(cells), 0);
+            for (const auto& [cell, row] : where)
+                scenes[std::size_t(cell)]->setClipFrame(local[std::size_t(cell)]++, doc.clipFrame(row));
+            for (auto& sc : scenes)
+                sc->framesChanged();
+            window->Render();
+        };
+        for (int i = 0; i < 20; ++i)
+            frame();
+        const double cpu0 = cpuNow();
+        QElapsedTimer total;
+        total.start();
+        std::vector<double> ms;
+        for (int i = 0; i < frames; ++i) {
+            QElapsedTimer one;
+            one.start();
+            frame();
+            ms.push_back(double(one.nsecsElapsed()) / 1e6);
+        }
+        const double seconds = double(total.nsecsElapsed()) / 1e9;
+        std::sort(ms.begin(), ms.end());
+        return Figure { frames / seconds, 1000.0 * seconds / frames, ms[ms.size() / 2],
+            ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], 1000.0 * (cpuNow() - cpu0) / frames };
+    };
+
     // The studio's empty grid: floor, sky, blit and Qt's composition, no figures (floor, sky, blit, composition, no
     // figures): the studio's figures are quoted against it, measured in the same run.
     const Figure bareGrid = bareVtk(grid);
     const Figure bareOne = bareVtk(1);
+    const Figure scenesGrid = scenesInVtk(grid, clipCount);
+    const Figure scenesOne = scenesInVtk(1, 1);
     const Figure emptyGrid = measure(grid, 0);
     const Figure studio = measure(grid, clipCount);
     const Figure emptyOne = measure(1, 0);
@@ -277,9 +333,11 @@ int main(int argc, char** argv)
     print(("bare VTK ground planes, " + gridName).c_str(), bareGrid, nullptr);
     print2("studio, empty, " + gridName, emptyGrid, bareGrid, nullptr);
     print2("studio, " + std::to_string(clipCount) + " clips, " + gridName, studio, bareGrid, &emptyGrid);
+    print2("its scenes in bare VTK, " + gridName, scenesGrid, bareGrid, nullptr);
     print("bare VTK ground plane, 1 viewport", bareOne, nullptr);
     print2("studio, empty, 1 viewport", emptyOne, bareOne, nullptr);
     print2("studio, 1 clip, 1 viewport", one, bareOne, &emptyOne);
+    print2("its scene in bare VTK, 1 viewport", scenesOne, bareOne, nullptr);
     std::printf("target >= 60 fps (%d clips): %s\n", clipCount, studio.fps >= 60.0 ? "met" : "NOT met");
     return 0;
 }
