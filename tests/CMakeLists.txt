@@ -18,7 +18,7 @@ function(ms_add_qtest)
   if(NOT "gui" IN_LIST T_LABELS)
     list(APPEND env QT_QPA_PLATFORM=offscreen)
   elseif(MS_SANITIZER)
-    list(APPEND env ASAN_OPTIONS=detect_leaks=0)  # Mesa and libdbus leak under Xvfb (pitfall 21)
+    list(APPEND env ASAN_OPTIONS=detect_leaks=0)  # Mesa and libdbus leak under Xvfb, outside our code
   endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}" TIMEOUT 600)
 endfunction()
@@ -34,6 +34,8 @@ ms_add_qtest(NAME tst_rotation SOURCES io/tst_rotation.cpp LIBS ms_io LABELS uni
 ms_add_qtest(NAME tst_kinematics SOURCES io/tst_kinematics.cpp LIBS ms_io LABELS unit)
 ms_add_qtest(NAME tst_bvh_reader SOURCES io/tst_bvh_reader.cpp LIBS ms_io LABELS unit)
 ms_add_qtest(NAME tst_bvh_round_trip SOURCES io/tst_bvh_round_trip.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_body_side SOURCES io/tst_body_side.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_foot_contact SOURCES io/tst_foot_contact.cpp LIBS ms_io LABELS unit)
 if(MS_HAVE_SHARED_DATA)
   ms_add_qtest(NAME tst_bandai_data SOURCES io/tst_bandai_data.cpp LIBS ms_io LABELS data)
 endif()
@@ -59,3 +61,8 @@ ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp
 
 # --- model ----------------------------------------------------------------------------------------
 add_subdirectory(model)
+
+# --- studio document (Qt Core only, no display) -------------------------------------------------------
+if(MS_BUILD_STUDIO)
+  ms_add_qtest(NAME tst_document SOURCES document/tst_document.cpp LIBS ms_document LABELS unit)
+endif()
