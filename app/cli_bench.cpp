@@ -3,8 +3,8 @@
 #include "cli.h"
 #include "json_writer.h"
 
-#include "model/synthetic_clip.h"
 #include "model/stylizer.h"
+#include "model/synthetic_clip.h"
 
 #include "io/clip_file.h"
 
@@ -18,19 +18,19 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle bench [--json] [--runs N] [--threads N] [--content CLIP] [--reference CLIP]\n"
-    "                         [--models DIR] [--bf16]\n"
-    "\n"
-    "Times the whole stylization pipeline with the shipped models: features, encoding of the content and\n"
-    "the reference, content and style codes, generation, decoding, global motion, foot clean-up and the\n"
-    "output clip. Reports medians over N runs (default 50) after 5 warm-up runs:\n"
-    "  batch1_ms             one 160-frame clip, one sample, motion-based (clean-up on; also off)\n"
-    "  samples8_ms_per_clip  eight samples of one 160-frame clip in one call, per sample\n"
-    "  long_clip_s           one 10-minute clip (18,000 frames), one sample\n"
-    "  peak_rss_mb           the process's peak resident memory\n"
-    "Without --content the clips are generated on the model's skeleton (timing depends on length only).\n"
-    "Targets: 8 ms at batch 1, 2.5 ms per clip for 8 samples, 2 s for the 10-minute clip.\n";
+constexpr const char* kHelp
+    = "usage: motionstyle bench [--json] [--runs N] [--threads N] [--content CLIP] [--reference CLIP]\n"
+      "                         [--models DIR] [--bf16]\n"
+      "\n"
+      "Times the whole stylization pipeline with the shipped models: features, encoding of the content and\n"
+      "the reference, content and style codes, generation, decoding, global motion, foot clean-up and the\n"
+      "output clip. Reports medians over N runs (default 50) after 5 warm-up runs:\n"
+      "  batch1_ms             one 160-frame clip, one sample, motion-based (clean-up on; also off)\n"
+      "  samples8_ms_per_clip  eight samples of one 160-frame clip in one call, per sample\n"
+      "  long_clip_s           one 10-minute clip (18,000 frames), one sample\n"
+      "  peak_rss_mb           the process's peak resident memory\n"
+      "Without --content the clips are generated on the model's skeleton (timing depends on length only).\n"
+      "Targets: 8 ms at batch 1, 2.5 ms per clip for 8 samples, 2 s for the 10-minute clip.\n";
 
 double median(std::vector<double> v)
 {
@@ -66,7 +66,8 @@ io::Clip firstFrames(const io::Clip& clip, int frames)
 
 int runBench(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--json", "--bf16"}, {"--runs", "--threads", "--content", "--reference", "--models"});
+    const Arguments args(
+        argv, { "--help", "--json", "--bf16" }, { "--runs", "--threads", "--content", "--reference", "--models" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -79,8 +80,8 @@ int runBench(const std::vector<std::string>& argv)
     if (args.has("--threads") && !parsePositive(args.value("--threads"), threadsD))
         return fail("--threads needs a positive integer", kUsage);
     const int runs = int(runsD), threads = int(threadsD);
-    const std::filesystem::path dir = args.has("--models") ? std::filesystem::path(args.value("--models"))
-                                                           : model::modelDirectory();
+    const std::filesystem::path dir
+        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
     Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, threads, dir);
     if (!stylizer)
         return fail(toDisplayString(stylizer.error()));
@@ -98,7 +99,7 @@ int runBench(const std::vector<std::string>& argv)
     if (!reference)
         return fail(toDisplayString(reference.error()));
     const io::Clip content160 = firstFrames(*content, 160), reference160 = firstFrames(*reference, 160);
-    const model::StyleSource style = model::StyleSource::fromReferences({reference160});
+    const model::StyleSource style = model::StyleSource::fromReferences({ reference160 });
 
     using Clock = std::chrono::steady_clock;
     auto timeCalls = [&](const io::Clip& c, const model::StylizeOptions& o, int n, int warm) -> Result<double> {
@@ -125,8 +126,14 @@ int runBench(const std::vector<std::string>& argv)
         return fail(toDisplayString(batch1.error()));
     Result<double> batch1Raw = timeCalls(content160, raw, runs, 5);
     Result<double> samples8 = timeCalls(content160, eight, std::max(10, runs / 2), 2);
-    Result<double> samples8Raw = timeCalls(content160, [&] { auto o = eight; o.cleanup = false; return o; }(),
-                                           std::max(10, runs / 2), 2);
+    Result<double> samples8Raw = timeCalls(
+        content160,
+        [&] {
+            auto o = eight;
+            o.cleanup = false;
+            return o;
+        }(),
+        std::max(10, runs / 2), 2);
     const io::Clip longClip = firstFrames(*content, 18000);
     Result<double> longMs = timeCalls(longClip, one, 3, 1);
     if (!batch1Raw || !samples8 || !samples8Raw || !longMs)
@@ -166,15 +173,16 @@ int runBench(const std::vector<std::string>& argv)
         std::printf("%s\n", w.str().c_str());
         return kOk;
     }
-    std::printf("stylizer pipeline, %d threads, %s, median of %d runs\n", threads, args.has("--bf16") ? "bf16" : "fp32",
-                runs);
-    std::printf("  160 frames, batch 1:        %8.2f ms (clean-up off: %.2f ms)   target <= 8 ms\n", *batch1, *batch1Raw);
+    std::printf(
+        "stylizer pipeline, %d threads, %s, median of %d runs\n", threads, args.has("--bf16") ? "bf16" : "fp32", runs);
+    std::printf(
+        "  160 frames, batch 1:        %8.2f ms (clean-up off: %.2f ms)   target <= 8 ms\n", *batch1, *batch1Raw);
     std::printf("  160 frames, 8 samples:      %8.2f ms per clip (clean-up off: %.2f)   target <= 2.5 ms\n",
-                *samples8 / 8.0, *samples8Raw / 8.0);
+        *samples8 / 8.0, *samples8Raw / 8.0);
     std::printf("  10-minute clip (%d frames): %8.2f s   target <= 2 s\n", longClip.frameCount, *longMs / 1000.0);
     std::printf("  parts at batch 1: features+encode %.2f, style %.2f, generate %.2f, decode %.2f, global %.2f, "
                 "clip+clean-up %.2f ms\n",
-                parts.encodeMs, parts.styleMs, parts.generateMs, parts.decodeMs, parts.globalMs, parts.cleanupMs);
+        parts.encodeMs, parts.styleMs, parts.generateMs, parts.decodeMs, parts.globalMs, parts.cleanupMs);
     std::printf("  peak memory (RSS): %.0f MB\n", rss);
     return kOk;
 }

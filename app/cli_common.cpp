@@ -16,7 +16,7 @@ int fail(const std::string& message, int code)
 }
 
 Arguments::Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
-                     const std::vector<std::string>& valued)
+    const std::vector<std::string>& valued)
 {
     auto contains = [](const std::vector<std::string>& list, const std::string& s) {
         for (const std::string& x : list)

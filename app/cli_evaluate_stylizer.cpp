@@ -21,18 +21,18 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle evaluate stylizer [--models DIR] --data DIR... [--clips LIST] [--split S]\n"
-    "                                     [--samples N] [--max-clips N] [--json]\n"
-    "\n"
-    "Measures the shipped stylizers on real clips (default: the test split):\n"
-    "  reconstruction  each clip restyled with itself as the reference (mean style, no clean-up):\n"
-    "                  MPJPE in mm of the hips-relative joint positions, supervised and unsupervised\n"
-    "  diversity       N samples (default 3) per clip, label-based (supervised; the labels in turn) and\n"
-    "                  prior-based (unsupervised): mean distance between samples, and from the content\n"
-    "                  (hips-relative joint positions, mm)\n"
-    "  foot skating    mean horizontal speed of a foot in contact (cm/s) of the content clips and of\n"
-    "                  the label-based samples with and without the clean-up\n";
+constexpr const char* kHelp
+    = "usage: motionstyle evaluate stylizer [--models DIR] --data DIR... [--clips LIST] [--split S]\n"
+      "                                     [--samples N] [--max-clips N] [--json]\n"
+      "\n"
+      "Measures the shipped stylizers on real clips (default: the test split):\n"
+      "  reconstruction  each clip restyled with itself as the reference (mean style, no clean-up):\n"
+      "                  MPJPE in mm of the hips-relative joint positions, supervised and unsupervised\n"
+      "  diversity       N samples (default 3) per clip, label-based (supervised; the labels in turn) and\n"
+      "                  prior-based (unsupervised): mean distance between samples, and from the content\n"
+      "                  (hips-relative joint positions, mm)\n"
+      "  foot skating    mean horizontal speed of a foot in contact (cm/s) of the content clips and of\n"
+      "                  the label-based samples with and without the clean-up\n";
 
 struct Mean {
     double sum = 0;
@@ -72,8 +72,8 @@ double distanceMm(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen
 
 int runEvaluateStylizer(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--json"},
-                         {"--models", "--data", "--clips", "--split", "--samples", "--max-clips", "--cache", "--threads"});
+    const Arguments args(argv, { "--help", "--json" },
+        { "--models", "--data", "--clips", "--split", "--samples", "--max-clips", "--cache", "--threads" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -93,8 +93,8 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
     if (args.has("--threads") && !parsePositive(args.value("--threads"), threadsD))
         return fail("--threads needs a positive integer", kUsage);
     const std::string split = args.value("--split", "test");
-    const std::filesystem::path dir = args.has("--models") ? std::filesystem::path(args.value("--models"))
-                                                           : model::modelDirectory();
+    const std::filesystem::path dir
+        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
     Result<model::Stylizer> sup = model::Stylizer::loadShipped(true, int(threadsD), dir);
     if (!sup)
         return fail(toDisplayString(sup.error()));
@@ -151,12 +151,12 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
         const bool knownLabel = std::find(sup->labels().begin(), sup->labels().end(), e.style) != sup->labels().end();
         if (knownLabel) {
             raw.contentLabel = e.style;
-            auto r = sup->stylize(*clip, model::StyleSource::fromReferences({*clip}, {e.style}), raw);
+            auto r = sup->stylize(*clip, model::StyleSource::fromReferences({ *clip }, { e.style }), raw);
             if (!r)
                 return fail(e.name + ": " + r.error().message);
             recSup.add(distanceMm(*content, *relativePositions((*r)[0].clip)));
         }
-        auto u = uns->stylize(*clip, model::StyleSource::fromReferences({*clip}), raw);
+        auto u = uns->stylize(*clip, model::StyleSource::fromReferences({ *clip }), raw);
         if (!u)
             return fail(e.name + ": " + u.error().message);
         recUns.add(distanceMm(*content, *relativePositions((*u)[0].clip)));
@@ -180,10 +180,10 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
             for (std::size_t i = 0; i < pos.size(); ++i)
                 for (std::size_t k = i + 1; k < pos.size(); ++k)
                     between.add(distanceMm(pos[i], pos[k]));
-            return Ok{};
+            return Ok {};
         };
-        const model::StyleSource label =
-            model::StyleSource::fromLabel(sup->labels()[std::size_t(labelTurn++) % sup->labels().size()]);
+        const model::StyleSource label
+            = model::StyleSource::fromLabel(sup->labels()[std::size_t(labelTurn++) % sup->labels().size()]);
         Mean unusedBetween, unusedFrom;
         if (Status st = diversity(*sup, label, false, divLabel, fromLabel, &skateRaw); !st)
             return fail(e.name + ": " + st.error().message);
@@ -229,11 +229,13 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
     }
     std::printf("%d clips (%s split), %d samples each\n", clips, split.c_str(), samples);
     std::printf("reconstruction (clip as its own reference), MPJPE: supervised %.1f mm, unsupervised %.1f mm\n",
-                recSup.value(), recUns.value());
-    std::printf("label-based: %.1f mm between samples, %.1f mm from the content\n", divLabel.value(), fromLabel.value());
-    std::printf("prior-based: %.1f mm between samples, %.1f mm from the content\n", divPrior.value(), fromPrior.value());
+        recSup.value(), recUns.value());
+    std::printf(
+        "label-based: %.1f mm between samples, %.1f mm from the content\n", divLabel.value(), fromLabel.value());
+    std::printf(
+        "prior-based: %.1f mm between samples, %.1f mm from the content\n", divPrior.value(), fromPrior.value());
     std::printf("foot skating: content %.2f cm/s, stylized %.2f cm/s raw, %.2f cm/s with clean-up\n",
-                skateContent.value(), skateRaw.value(), skateClean.value());
+        skateContent.value(), skateRaw.value(), skateClean.value());
     return kOk;
 }
 

@@ -16,43 +16,43 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle stylize CONTENT (--reference REF... | --label NAME | --prior) -o OUTDIR [options]\n"
-    "\n"
-    "Restyles the CONTENT clip and writes one BVH per sample to OUTDIR, named\n"
-    "CONTENT_STYLE_sSEED.bvh. The result keeps the content's length, timing, path and turns; its pose,\n"
-    "pace and character come from the style source:\n"
-    "\n"
-    "  --reference REF   the style of a clip; repeat it or name a folder for the mean style of several\n"
-    "                    clips (samples then spread as those clips differ). Sample 1 is the mean style\n"
-    "                    (deterministic), the others draw around it.\n"
-    "  --label NAME      a style label of the supervised model ('motionstyle styles' lists them); every\n"
-    "                    sample draws a new variation of that style\n"
-    "  --prior           a random style from the unsupervised model's prior\n"
-    "\n"
-    "  -o, --out DIR     output folder (created when missing)\n"
-    "  --samples N       how many results (default 1, at most 64)\n"
-    "  --seed S          random seed (default 1): sample i uses S + i, so results are reproducible\n"
-    "  --strength W      0 keeps the content's own style, 1 (default) applies the target fully\n"
-    "  --towards REF|label:NAME|prior   interpolate from the style source towards a second one ...\n"
-    "  --mix W           ... by W (0 to 1, default 0.5)\n"
-    "  --model M         supervised, unsupervised or a stylizer file (default: supervised for --label,\n"
-    "                    unsupervised otherwise; with the supervised model a reference needs its\n"
-    "                    Bandai-Namco style label beside it)\n"
-    "  --models DIR      the folder of ae.msm, gmr.msm and the stylizers (default: the shipped models)\n"
-    "  --no-cleanup      keep the raw output (no foot locking)\n"
-    "  --force           overwrite existing output files\n"
-    "  --threads N       LibTorch threads (default 2)\n"
-    "  --json            print one JSON object listing the files\n"
-    "\n"
-    "The content and references must use the Bandai-Namco skeleton (the model's); other skeletons are\n"
-    "refused until retargeting is supported. The bundled weights are for non-commercial use only\n"
-    "(CC BY-NC 4.0, from the Bandai-Namco Research Motion Datasets).\n";
+constexpr const char* kHelp
+    = "usage: motionstyle stylize CONTENT (--reference REF... | --label NAME | --prior) -o OUTDIR [options]\n"
+      "\n"
+      "Restyles the CONTENT clip and writes one BVH per sample to OUTDIR, named\n"
+      "CONTENT_STYLE_sSEED.bvh. The result keeps the content's length, timing, path and turns; its pose,\n"
+      "pace and character come from the style source:\n"
+      "\n"
+      "  --reference REF   the style of a clip; repeat it or name a folder for the mean style of several\n"
+      "                    clips (samples then spread as those clips differ). Sample 1 is the mean style\n"
+      "                    (deterministic), the others draw around it.\n"
+      "  --label NAME      a style label of the supervised model ('motionstyle styles' lists them); every\n"
+      "                    sample draws a new variation of that style\n"
+      "  --prior           a random style from the unsupervised model's prior\n"
+      "\n"
+      "  -o, --out DIR     output folder (created when missing)\n"
+      "  --samples N       how many results (default 1, at most 64)\n"
+      "  --seed S          random seed (default 1): sample i uses S + i, so results are reproducible\n"
+      "  --strength W      0 keeps the content's own style, 1 (default) applies the target fully\n"
+      "  --towards REF|label:NAME|prior   interpolate from the style source towards a second one ...\n"
+      "  --mix W           ... by W (0 to 1, default 0.5)\n"
+      "  --model M         supervised, unsupervised or a stylizer file (default: supervised for --label,\n"
+      "                    unsupervised otherwise; with the supervised model a reference needs its\n"
+      "                    Bandai-Namco style label beside it)\n"
+      "  --models DIR      the folder of ae.msm, gmr.msm and the stylizers (default: the shipped models)\n"
+      "  --no-cleanup      keep the raw output (no foot locking)\n"
+      "  --force           overwrite existing output files\n"
+      "  --threads N       LibTorch threads (default 2)\n"
+      "  --json            print one JSON object listing the files\n"
+      "\n"
+      "The content and references must use the Bandai-Namco skeleton (the model's); other skeletons are\n"
+      "refused until retargeting is supported. The bundled weights are for non-commercial use only\n"
+      "(CC BY-NC 4.0, from the Bandai-Namco Research Motion Datasets).\n";
 
-constexpr const char* kStylesHelp =
-    "usage: motionstyle styles [--models DIR] [--json]\n"
-    "\n"
-    "Lists the style labels of the shipped supervised stylizer (for 'stylize --label').\n";
+constexpr const char* kStylesHelp
+    = "usage: motionstyle styles [--models DIR] [--json]\n"
+      "\n"
+      "Lists the style labels of the shipped supervised stylizer (for 'stylize --label').\n";
 
 bool parseCount(const std::string& s, int& out)
 {
@@ -134,8 +134,8 @@ Result<LoadedSource> loadSource(const std::string& kind, const std::vector<std::
         }
     }
     const std::filesystem::path first(refs.front());
-    s.name = (clips.size() == 1 ? "ref-" : "refs-") + slug(first.filename().empty() ? first.parent_path().filename().string()
-                                                                                  : first.stem().string());
+    s.name = (clips.size() == 1 ? "ref-" : "refs-")
+        + slug(first.filename().empty() ? first.parent_path().filename().string() : first.stem().string());
     s.source = model::StyleSource::fromReferences(std::move(clips), std::move(labels));
     return s;
 }
@@ -148,8 +148,9 @@ int runStylize(const std::vector<std::string>& rawArgs)
     for (std::string& a : argv)
         if (a == "-o")
             a = "--out";
-    const Arguments args(argv, {"--help", "--prior", "--no-cleanup", "--force", "--json"},
-                         {"--reference", "--label", "--samples", "--seed", "--strength", "--model", "--models", "--out", "--threads", "--towards", "--mix"});
+    const Arguments args(argv, { "--help", "--prior", "--no-cleanup", "--force", "--json" },
+        { "--reference", "--label", "--samples", "--seed", "--strength", "--model", "--models", "--out", "--threads",
+            "--towards", "--mix" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -196,13 +197,12 @@ int runStylize(const std::vector<std::string>& rawArgs)
 
     const std::string kind = !refs.empty() ? "reference" : args.has("--label") ? "label" : "prior";
     const std::string modelChoice = args.value("--model", kind == "label" ? "supervised" : "unsupervised");
-    const std::filesystem::path modelsDir = args.has("--models") ? std::filesystem::path(args.value("--models"))
-                                                                 : model::modelDirectory();
-    Result<model::Stylizer> stylizer =
-        modelChoice == "supervised" || modelChoice == "unsupervised"
-            ? model::Stylizer::loadShipped(modelChoice == "supervised", threads, modelsDir)
-            : model::Stylizer::load(modelChoice, modelsDir / model::kAutoencoderFile, modelsDir / model::kRegressorFile,
-                                    threads);
+    const std::filesystem::path modelsDir
+        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
+    Result<model::Stylizer> stylizer = modelChoice == "supervised" || modelChoice == "unsupervised"
+        ? model::Stylizer::loadShipped(modelChoice == "supervised", threads, modelsDir)
+        : model::Stylizer::load(
+            modelChoice, modelsDir / model::kAutoencoderFile, modelsDir / model::kRegressorFile, threads);
     if (!stylizer)
         return fail(toDisplayString(stylizer.error()));
 
@@ -212,8 +212,8 @@ int runStylize(const std::vector<std::string>& rawArgs)
     Result<model::ClipEntry> contentEntry = model::describeClip(contentPath);
     if (contentEntry && !contentEntry->style.empty())
         o.contentLabel = contentEntry->style;
-    if (o.contentLabel.size() && stylizer->supervised() &&
-        std::find(stylizer->labels().begin(), stylizer->labels().end(), o.contentLabel) == stylizer->labels().end())
+    if (o.contentLabel.size() && stylizer->supervised()
+        && std::find(stylizer->labels().begin(), stylizer->labels().end(), o.contentLabel) == stylizer->labels().end())
         o.contentLabel.clear(); // a label of another data set: fall back to the model's default
 
     Result<LoadedSource> style = loadSource(kind, refs, args.value("--label"));
@@ -222,9 +222,9 @@ int runStylize(const std::vector<std::string>& rawArgs)
     std::string name = style->name;
     if (args.has("--towards")) {
         const std::string t = args.value("--towards");
-        Result<LoadedSource> towards = t == "prior"                ? loadSource("prior", {}, {})
-                                       : t.rfind("label:", 0) == 0 ? loadSource("label", {}, t.substr(6))
-                                                                   : loadSource("reference", {t}, {});
+        Result<LoadedSource> towards = t == "prior" ? loadSource("prior", {}, {})
+            : t.rfind("label:", 0) == 0             ? loadSource("label", {}, t.substr(6))
+                                                    : loadSource("reference", { t }, {});
         if (!towards)
             return fail(toDisplayString(towards.error()));
         o.towards = std::move(towards->source);
@@ -237,8 +237,8 @@ int runStylize(const std::vector<std::string>& rawArgs)
     const std::string stem = slug(std::filesystem::path(contentPath).stem().string());
     std::vector<std::filesystem::path> outputs;
     for (int i = 0; i < o.samples; ++i) {
-        outputs.push_back(std::filesystem::path(outDir) /
-                          (stem + "_" + name + "_s" + std::to_string(o.seed + std::uint64_t(i)) + ".bvh"));
+        outputs.push_back(std::filesystem::path(outDir)
+            / (stem + "_" + name + "_s" + std::to_string(o.seed + std::uint64_t(i)) + ".bvh"));
         if (!args.has("--force") && std::filesystem::exists(outputs.back()))
             return fail(outputs.back().string() + " exists; pass --force to overwrite it");
     }
@@ -271,21 +271,21 @@ int runStylize(const std::vector<std::string>& rawArgs)
     }
     for (std::size_t i = 0; i < outputs.size(); ++i)
         std::printf("%s  (%s, seed %llu, %d frames)\n", outputs[i].c_str(), (*results)[i].style.c_str(),
-                    (*results)[i].seed, (*results)[i].clip.frameCount);
+            (*results)[i].seed, (*results)[i].clip.frameCount);
     return kOk;
 }
 
 int runStyles(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--json"}, {"--models"});
+    const Arguments args(argv, { "--help", "--json" }, { "--models" });
     if (args.has("--help")) {
         std::fputs(kStylesHelp, stdout);
         return kOk;
     }
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle styles --help')", kUsage);
-    const std::filesystem::path dir = args.has("--models") ? std::filesystem::path(args.value("--models"))
-                                                           : model::modelDirectory();
+    const std::filesystem::path dir
+        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
     Result<model::Stylizer> s = model::Stylizer::loadShipped(true, 1, dir);
     if (!s)
         return fail(toDisplayString(s.error()));

@@ -25,13 +25,13 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"info", "describe a clip: skeleton, channels, frames, fps, height, unit", runInfo},
-    {"convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert},
-    {"stylize", "restyle a clip from a reference clip, a style label or the style prior", nullptr},
-    {"styles", "list the style labels of the shipped stylizer", nullptr},
-    {"train", "train the autoencoder (AE/VAE), the global motion regressor or the stylizer", nullptr},
-    {"evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", nullptr},
-    {"bench", "time the stylizer pipeline and report its peak memory", nullptr},
+    { "info", "describe a clip: skeleton, channels, frames, fps, height, unit", runInfo },
+    { "convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert },
+    { "stylize", "restyle a clip from a reference clip, a style label or the style prior", nullptr },
+    { "styles", "list the style labels of the shipped stylizer", nullptr },
+    { "train", "train the autoencoder (AE/VAE), the global motion regressor or the stylizer", nullptr },
+    { "evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", nullptr },
+    { "bench", "time the stylizer pipeline and report its peak memory", nullptr },
 };
 
 void printUsage(std::FILE* out)
@@ -47,7 +47,8 @@ std::filesystem::path modelProgram()
 {
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
-    for (const std::filesystem::path& p : {dir / "motionstyle-model", dir / ".." / "lib" / "motionstyle" / "motionstyle-model"})
+    for (const std::filesystem::path& p :
+        { dir / "motionstyle-model", dir / ".." / "lib" / "motionstyle" / "motionstyle-model" })
         if (::access(p.c_str(), X_OK) == 0)
             return p;
     return {};
@@ -68,7 +69,7 @@ int main(int argc, char** argv)
     std::vector<char*> helpArgv; // "help info" is "info --help"
     if (name == "help" && argc > 2) {
         name = argv[2];
-        helpArgv = {argv[0], argv[2], const_cast<char*>("--help"), nullptr};
+        helpArgv = { argv[0], argv[2], const_cast<char*>("--help"), nullptr };
         argv = helpArgv.data();
         argc = 3;
     }

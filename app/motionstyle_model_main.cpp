@@ -14,8 +14,8 @@ int main(int argc, char** argv)
         const char* name;
         int (*run)(const std::vector<std::string>&);
     };
-    static constexpr Command kCommands[] = {{"stylize", runStylize}, {"styles", runStyles}, {"train", runTrain},
-                                            {"evaluate", runEvaluate}, {"bench", runBench}};
+    static constexpr Command kCommands[] = { { "stylize", runStylize }, { "styles", runStyles }, { "train", runTrain },
+        { "evaluate", runEvaluate }, { "bench", runBench } };
     if (argc < 2)
         return fail("motionstyle-model is started by motionstyle: 'motionstyle --help' lists the commands", kUsage);
     const std::string name = argv[1];

@@ -11,12 +11,12 @@ namespace ms::model {
 
 namespace {
 
-constexpr int kMinRun = 3;   // contact runs shorter than this are dropped, gaps shorter are filled
-constexpr int kBlend = 5;    // frames to blend a lock in and out
+constexpr int kMinRun = 3; // contact runs shorter than this are dropped, gaps shorter are filled
+constexpr int kBlend = 5; // frames to blend a lock in and out
 constexpr double kContactProbability = 0.5;
 
 // Leg chains in model-skeleton slots: hip (upper leg), knee, ankle, toe.
-constexpr std::array<std::array<int, 4>, 2> kLegs{{{1, 2, 3, 4}, {5, 6, 7, 8}}};
+constexpr std::array<std::array<int, 4>, 2> kLegs { { { 1, 2, 3, 4 }, { 5, 6, 7, 8 } } };
 
 void debounce(std::vector<bool>& on)
 {
@@ -60,11 +60,11 @@ Eigen::Quaterniond rotationBetween(const Eigen::Vector3d& from, const Eigen::Vec
 
 } // namespace
 
-FootContacts plantedFeet(const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted,
-                         const ContactThresholds& thresholds)
+FootContacts plantedFeet(
+    const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted, const ContactThresholds& thresholds)
 {
     FootContacts out;
-    out.planted.assign(std::size_t(std::max(0, clip.frameCount)), {false, false});
+    out.planted.assign(std::size_t(std::max(0, clip.frameCount)), { false, false });
     Result<PoseFeatures> f = computeFeatures(clip, thresholds);
     if (!f || f->frames != clip.frameCount)
         return out;
@@ -74,8 +74,9 @@ FootContacts plantedFeet(const io::Clip& clip, const std::vector<std::array<floa
         for (int t = 0; t < clip.frameCount; ++t) {
             const int row = std::min(t, int(f->rows.rows()) - 1); // the last frame repeats the last row
             const bool byPosition = f->rows(row, L::contacts + 2 * foot) > 0.5f;
-            const bool byModel = predicted.empty() || (t < int(predicted.size()) &&
-                                                       predicted[std::size_t(t)][std::size_t(2 * foot)] > kContactProbability);
+            const bool byModel = predicted.empty()
+                || (t < int(predicted.size())
+                    && predicted[std::size_t(t)][std::size_t(2 * foot)] > kContactProbability);
             on[std::size_t(t)] = byPosition && byModel;
         }
         debounce(on);
@@ -151,8 +152,8 @@ void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
             const Eigen::Quaterniond swing = rotationBetween(C1 - A, T - A);
 
             const int hipParent = clip.skeleton.joints[std::size_t(hip)].parent;
-            const Eigen::Quaterniond parentG =
-                hipParent < 0 ? Eigen::Quaterniond::Identity() : g.rotations[std::size_t(hipParent)];
+            const Eigen::Quaterniond parentG
+                = hipParent < 0 ? Eigen::Quaterniond::Identity() : g.rotations[std::size_t(hipParent)];
             const Eigen::Quaterniond hipG = (swing * g.rotations[std::size_t(hip)]).normalized();
             const Eigen::Quaterniond kneeG = (swing * kneeTurn * g.rotations[std::size_t(knee)]).normalized();
             const Eigen::Quaterniond ankleG = g.rotations[std::size_t(ankle)]; // the sole keeps its orientation

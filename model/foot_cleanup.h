@@ -24,8 +24,8 @@ struct FootContacts {
 
 // Contacts of a clip on the model skeleton from predicted contact probabilities (frames x 4:
 // L ankle, L toe, R ankle, R toe; may be empty: position rule only) and the position rule.
-FootContacts plantedFeet(const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted,
-                         const ContactThresholds& thresholds = {});
+FootContacts plantedFeet(
+    const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted, const ContactThresholds& thresholds = {});
 
 // Locks planted feet in place (in place on `clip`, a clip on the model skeleton).
 void cleanUpFeet(io::Clip& clip, const FootContacts& contacts);

@@ -26,9 +26,9 @@ namespace F = torch::nn::functional;
 // Long clips run through the content encoder and the generator in overlapping windows, so that
 // instance-norm statistics stay close to training's (64-frame windows). Lengths in latent frames
 // (4 feature rows each): clips up to kWholeLatent are taken whole.
-constexpr int kWholeLatent = 48;  // 192 frames
+constexpr int kWholeLatent = 48; // 192 frames
 constexpr int kWindowLatent = 32; // 128 frames
-constexpr int kHopLatent = 24;    // 32 frames of crossfade
+constexpr int kHopLatent = 24; // 32 frames of crossfade
 
 double msSince(std::chrono::steady_clock::time_point t)
 {
@@ -40,7 +40,7 @@ torch::Tensor normalVector(int size, unsigned long long seed)
 {
     std::mt19937_64 rng(seed);
     std::normal_distribution<float> n(0.0f, 1.0f);
-    torch::Tensor t = torch::empty({size}, torch::kFloat32);
+    torch::Tensor t = torch::empty({ size }, torch::kFloat32);
     float* p = t.data_ptr<float>();
     for (int i = 0; i < size; ++i)
         p[i] = n(rng);
@@ -84,7 +84,10 @@ StyleSource StyleSource::fromLabel(std::string name)
     return s;
 }
 
-StyleSource StyleSource::prior() { return {}; }
+StyleSource StyleSource::prior()
+{
+    return {};
+}
 
 struct Stylizer::Impl {
     std::unique_ptr<Networks> ae, gmr;
@@ -95,8 +98,8 @@ struct Stylizer::Impl {
     // Content features normalised for the autoencoder, padded, and encoded.
     struct Prepared {
         PoseFeatures features;
-        int rows = 0;           // feature rows of the content
-        torch::Tensor z;        // (1, dz, Tz), Tz even
+        int rows = 0; // feature rows of the content
+        torch::Tensor z; // (1, dz, Tz), Tz even
         double sourceFps = kModelFps;
         int sourceFrames = 0;
     };
@@ -104,12 +107,12 @@ struct Stylizer::Impl {
     torch::Tensor normalisedRows(const PoseFeatures& f, int minRows) const
     {
         const int rows = int(f.rows.rows());
-        torch::Tensor x = torch::from_blob(const_cast<float*>(f.rows.data()), {rows, kFeatureDim}, torch::kFloat32);
+        torch::Tensor x = torch::from_blob(const_cast<float*>(f.rows.data()), { rows, kFeatureDim }, torch::kFloat32);
         x = ((x - ae->mean) / ae->std).transpose(0, 1).unsqueeze(0).contiguous();
         // Replicate the last row up to a multiple of 8 rows (the stylizer halves the latent length).
         const int padded = std::max(minRows, (rows + 7) / 8 * 8);
         if (padded > rows)
-            x = F::pad(x, F::PadFuncOptions({0, padded - rows}).mode(torch::kReplicate));
+            x = F::pad(x, F::PadFuncOptions({ 0, padded - rows }).mode(torch::kReplicate));
         return x;
     }
 
@@ -124,7 +127,7 @@ struct Stylizer::Impl {
         const AutocastScope autocast(bf16);
         torch::Tensor oneHot;
         if (nets->supervised()) {
-            oneHot = torch::zeros({z.size(0), std::int64_t(nets->labels.size())});
+            oneHot = torch::zeros({ z.size(0), std::int64_t(nets->labels.size()) });
             oneHot.select(1, label).fill_(1.0f);
         }
         return nets->style->forward(z, oneHot);
@@ -137,7 +140,7 @@ struct Stylizer::Impl {
         const std::int64_t S = w.size(0), Tz = z.size(2);
         if (Tz <= kWholeLatent) {
             const torch::Tensor c = nets->content->forward(z);
-            return nets->generator->forward(c.expand({S, -1, -1}), w).to(torch::kFloat32);
+            return nets->generator->forward(c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
         }
         // Overlapping windows, batched, blended with linear ramps over the overlaps.
         std::vector<std::int64_t> starts;
@@ -152,16 +155,16 @@ struct Stylizer::Impl {
         for (std::int64_t s : starts)
             windows.push_back(z.slice(2, s, s + kWindowLatent));
         const std::int64_t W = std::int64_t(starts.size());
-        const torch::Tensor c = nets->content->forward(torch::cat(windows, 0));               // (W, C, win/2)
-        const torch::Tensor cs = c.unsqueeze(0).expand({S, -1, -1, -1}).reshape({S * W, c.size(1), c.size(2)});
-        const torch::Tensor ws = w.unsqueeze(1).expand({-1, W, -1}).reshape({S * W, w.size(1)});
-        const torch::Tensor out = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape(
-            {S, W, z.size(1), kWindowLatent});
-        torch::Tensor acc = torch::zeros({S, z.size(1), Tz});
-        torch::Tensor weight = torch::zeros({Tz});
+        const torch::Tensor c = nets->content->forward(torch::cat(windows, 0)); // (W, C, win/2)
+        const torch::Tensor cs = c.unsqueeze(0).expand({ S, -1, -1, -1 }).reshape({ S * W, c.size(1), c.size(2) });
+        const torch::Tensor ws = w.unsqueeze(1).expand({ -1, W, -1 }).reshape({ S * W, w.size(1) });
+        const torch::Tensor out
+            = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, z.size(1), kWindowLatent });
+        torch::Tensor acc = torch::zeros({ S, z.size(1), Tz });
+        torch::Tensor weight = torch::zeros({ Tz });
         const std::int64_t overlap = kWindowLatent - kHopLatent;
         for (std::int64_t i = 0; i < W; ++i) {
-            torch::Tensor ramp = torch::ones({kWindowLatent});
+            torch::Tensor ramp = torch::ones({ kWindowLatent });
             for (std::int64_t k = 0; k < overlap; ++k) {
                 const float r = float(k + 1) / float(overlap + 1);
                 if (i > 0)
@@ -178,21 +181,21 @@ struct Stylizer::Impl {
     Result<Prepared> prepare(const io::Clip& clip, int minFrames, const char* what) const
     {
         if (clip.frameCount < minFrames)
-            return makeError(Error::Kind::Usage, std::string("a ") + what + " needs at least " +
-                                                     std::to_string(minFrames) + " frames; this one has " +
-                                                     std::to_string(clip.frameCount));
+            return makeError(Error::Kind::Usage,
+                std::string("a ") + what + " needs at least " + std::to_string(minFrames) + " frames; this one has "
+                    + std::to_string(clip.frameCount));
         Result<PoseFeatures> f = computeFeatures(clip);
         if (!f) {
             Error e = f.error();
-            e.message = "the " + std::string(what) + " is not on the model's skeleton (" + e.message +
-                        "); clips on other skeletons need retargeting, which is not supported yet";
+            e.message = "the " + std::string(what) + " is not on the model's skeleton (" + e.message
+                + "); clips on other skeletons need retargeting, which is not supported yet";
             return e;
         }
         Prepared p;
         p.rows = int(f->rows.rows());
         if (p.rows < minFrames - 1)
-            return makeError(Error::Kind::Usage, std::string("a ") + what + " needs at least " +
-                                                     std::to_string(minFrames) + " frames at 30 fps");
+            return makeError(Error::Kind::Usage,
+                std::string("a ") + what + " needs at least " + std::to_string(minFrames) + " frames at 30 fps");
         p.sourceFps = clip.fps();
         p.sourceFrames = clip.frameCount;
         // The style encoder halves the latent length three times: give it at least 8 latent frames.
@@ -218,20 +221,21 @@ struct Stylizer::Impl {
     }
 };
 
-Stylizer::Stylizer(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+Stylizer::Stylizer(std::unique_ptr<Impl> impl)
+    : m_impl(std::move(impl))
+{ }
 Stylizer::Stylizer(Stylizer&&) noexcept = default;
 Stylizer& Stylizer::operator=(Stylizer&&) noexcept = default;
 Stylizer::~Stylizer() = default;
 
 Result<Stylizer> Stylizer::load(const std::filesystem::path& stylizerFile, const std::filesystem::path& aeFile,
-                                const std::filesystem::path& gmrFile, int threads)
+    const std::filesystem::path& gmrFile, int threads)
 {
     try {
         if (threads > 0)
             at::set_num_threads(threads);
         auto impl = std::make_unique<Impl>();
-        auto read = [](const std::filesystem::path& path, const char* role,
-                       std::unique_ptr<Networks>& out) -> Status {
+        auto read = [](const std::filesystem::path& path, const char* role, std::unique_ptr<Networks>& out) -> Status {
             Result<ModelFile> f = loadModelFile(path);
             if (!f)
                 return f.error();
@@ -245,7 +249,7 @@ Result<Stylizer> Stylizer::load(const std::filesystem::path& stylizerFile, const
             if (isGmr != (std::string(role) == "regressor"))
                 return makeError(Error::Kind::Model, std::string("this is not the ") + role + " model", path);
             out = std::move(*n);
-            return Ok{};
+            return Ok {};
         };
         if (Status st = read(aeFile, "autoencoder", impl->ae); !st)
             return st.error();
@@ -263,9 +267,9 @@ Result<Stylizer> Stylizer::load(const std::filesystem::path& stylizerFile, const
         const std::string want = sf->get("stylizer.ae_fingerprint");
         if (!want.empty() && want != weightsFingerprint(*impl->ae))
             return makeError(Error::Kind::Model,
-                             "this stylizer was trained on a different autoencoder than " + aeFile.string() +
-                                 " (it names '" + sf->get("stylizer.ae_file") + "')",
-                             stylizerFile);
+                "this stylizer was trained on a different autoencoder than " + aeFile.string() + " (it names '"
+                    + sf->get("stylizer.ae_file") + "')",
+                stylizerFile);
         impl->nets = std::move(*nets);
         impl->file = std::move(*sf);
         impl->file.tensors.clear();
@@ -281,21 +285,33 @@ Result<Stylizer> Stylizer::loadShipped(bool supervised, int threads, const std::
 {
     const std::filesystem::path dir = folder.empty() ? modelDirectory() : folder;
     return load(dir / (supervised ? kSupervisedStylizerFile : kUnsupervisedStylizerFile), dir / kAutoencoderFile,
-                dir / kRegressorFile, threads);
+        dir / kRegressorFile, threads);
 }
 
-bool Stylizer::supervised() const { return m_impl->nets->supervised(); }
-const std::vector<std::string>& Stylizer::labels() const { return m_impl->nets->labels; }
-const ModelFile& Stylizer::file() const { return m_impl->file; }
-void Stylizer::setBf16(bool on) { m_impl->bf16 = on; }
+bool Stylizer::supervised() const
+{
+    return m_impl->nets->supervised();
+}
+const std::vector<std::string>& Stylizer::labels() const
+{
+    return m_impl->nets->labels;
+}
+const ModelFile& Stylizer::file() const
+{
+    return m_impl->file;
+}
+void Stylizer::setBf16(bool on)
+{
+    m_impl->bf16 = on;
+}
 
 long long Stylizer::parameterCount() const
 {
     return m_impl->nets->parameterCount() + m_impl->ae->parameterCount() + m_impl->gmr->parameterCount();
 }
 
-Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, const StyleSource& style,
-                                                    const StylizeOptions& o, StylizeTimings* timings) const
+Result<std::vector<StylizedClip>> Stylizer::stylize(
+    const io::Clip& content, const StyleSource& style, const StylizeOptions& o, StylizeTimings* timings) const
 {
     const Impl& im = *m_impl;
     if (o.samples < 1 || o.samples > 64)
@@ -321,18 +337,20 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
         const int labelCount = int(im.nets->labels.size());
 
         // Style vectors [code ; one-hot] of one source, one row per sample.
-        auto vectorsOf = [&](const StyleSource& src, unsigned long long seed, std::string* name) -> Result<torch::Tensor> {
-            torch::Tensor codes = torch::empty({S, styleSize});
+        auto vectorsOf
+            = [&](const StyleSource& src, unsigned long long seed, std::string* name) -> Result<torch::Tensor> {
+            torch::Tensor codes = torch::empty({ S, styleSize });
             int label = -1;
             switch (src.kind) {
             case StyleSource::Kind::Label: {
                 if (!supervised)
-                    return makeError(Error::Kind::Usage, "this stylizer has no labels (it is unsupervised); use a "
-                                                         "reference clip or the prior, or the supervised model");
+                    return makeError(Error::Kind::Usage,
+                        "this stylizer has no labels (it is unsupervised); use a "
+                        "reference clip or the prior, or the supervised model");
                 label = im.labelIndex(src.label);
                 if (label < 0)
-                    return makeError(Error::Kind::Usage, "unknown style label '" + src.label + "'; the labels are: " +
-                                                             im.labelList());
+                    return makeError(Error::Kind::Usage,
+                        "unknown style label '" + src.label + "'; the labels are: " + im.labelList());
                 for (int i = 0; i < S; ++i)
                     codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
                 *name = "label " + src.label;
@@ -340,8 +358,9 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
             }
             case StyleSource::Kind::Prior: {
                 if (supervised)
-                    return makeError(Error::Kind::Usage, "prior sampling needs the unsupervised stylizer (the "
-                                                         "supervised one draws styles per label: use a label)");
+                    return makeError(Error::Kind::Usage,
+                        "prior sampling needs the unsupervised stylizer (the "
+                        "supervised one draws styles per label: use a label)");
                 for (int i = 0; i < S; ++i)
                     codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
                 *name = "prior";
@@ -359,11 +378,11 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
                         refLabel = im.labelIndex(l);
                         if (refLabel < 0)
                             return makeError(Error::Kind::Usage,
-                                             "the supervised stylizer needs each reference's style label (one of: " +
-                                                 im.labelList() + "); " +
-                                                 (l.empty() ? "reference " + std::to_string(r + 1) + " has none"
-                                                            : "'" + l + "' is not one") +
-                                                 ". The unsupervised stylizer takes any clip");
+                                "the supervised stylizer needs each reference's style label (one of: " + im.labelList()
+                                    + "); "
+                                    + (l.empty() ? "reference " + std::to_string(r + 1) + " has none"
+                                                 : "'" + l + "' is not one")
+                                    + ". The unsupervised stylizer takes any clip");
                         ++votes[std::size_t(refLabel)];
                     }
                     Result<Impl::Prepared> p = im.prepare(src.references[r], kMinReferenceFrames, "style reference");
@@ -379,15 +398,17 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
                     var = var + torch::stack(mus).var(0, /*unbiased=*/false);
                 const torch::Tensor sd = var.sqrt();
                 for (int i = 0; i < S; ++i)
-                    codes[i] = (i == 0 && !o.sampleAll) ? mu : mu + sd * normalVector(styleSize, seed + std::uint64_t(i));
+                    codes[i]
+                        = (i == 0 && !o.sampleAll) ? mu : mu + sd * normalVector(styleSize, seed + std::uint64_t(i));
                 label = supervised ? int(std::max_element(votes.begin(), votes.end()) - votes.begin()) : -1;
-                *name = src.references.size() == 1 ? "reference" : "references x" + std::to_string(src.references.size());
+                *name
+                    = src.references.size() == 1 ? "reference" : "references x" + std::to_string(src.references.size());
                 break;
             }
             }
             torch::Tensor oneHot;
             if (supervised) {
-                oneHot = torch::zeros({S, labelCount});
+                oneHot = torch::zeros({ S, labelCount });
                 oneHot.select(1, label).fill_(1.0f);
             }
             return im.nets->styleVector(codes, oneHot);
@@ -410,17 +431,17 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
             int own = 0;
             if (supervised) {
                 const std::string name = !o.contentLabel.empty() ? o.contentLabel
-                                         : im.labelIndex("normal") >= 0 ? "normal"
-                                                                        : im.nets->labels.front();
+                    : im.labelIndex("normal") >= 0               ? "normal"
+                                                                 : im.nets->labels.front();
                 own = im.labelIndex(name);
                 if (own < 0)
-                    return makeError(Error::Kind::Usage, "unknown content style label '" + name + "'; the labels are: " +
-                                                             im.labelList());
+                    return makeError(Error::Kind::Usage,
+                        "unknown content style label '" + name + "'; the labels are: " + im.labelList());
             }
             const StyleCode sc = im.styleOf(c->z, own);
             torch::Tensor oneHot;
             if (supervised) {
-                oneHot = torch::zeros({1, labelCount});
+                oneHot = torch::zeros({ 1, labelCount });
                 oneHot.select(1, own).fill_(1.0f);
             }
             const torch::Tensor ownVector = im.nets->styleVector(sc.mu, oneHot);
@@ -441,22 +462,22 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
         }
         const int rows = c->rows;
         // (S, 260, T) raw features of the generated motion.
-        decoded = decoded.slice(2, 0, rows) * im.ae->std.view({1, -1, 1}) + im.ae->mean.view({1, -1, 1});
+        decoded = decoded.slice(2, 0, rows) * im.ae->std.view({ 1, -1, 1 }) + im.ae->mean.view({ 1, -1, 1 });
         tm.decodeMs = msSince(t);
         t = std::chrono::steady_clock::now();
 
         // Global motion: heading from the content, pace from the regressor on the generated pose.
-        torch::Tensor contentRows = torch::from_blob(c->features.rows.data(), {rows, kFeatureDim}, torch::kFloat32)
+        torch::Tensor contentRows = torch::from_blob(c->features.rows.data(), { rows, kFeatureDim }, torch::kFloat32)
                                         .transpose(0, 1)
                                         .unsqueeze(0);
         decoded.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1)
-            .copy_(contentRows.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1).expand({S, -1, -1}));
+            .copy_(contentRows.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1).expand({ S, -1, -1 }));
         {
-            torch::Tensor x = (decoded - im.gmr->mean.view({1, -1, 1})) / im.gmr->std.view({1, -1, 1});
+            torch::Tensor x = (decoded - im.gmr->mean.view({ 1, -1, 1 })) / im.gmr->std.view({ 1, -1, 1 });
             x = padTime(x);
             const AutocastScope autocast(im.bf16);
             torch::Tensor v = im.gmr->regressor->forward(gmrInput(x)).to(torch::kFloat32).slice(2, 0, rows);
-            v = v * im.gmr->std.slice(0, 1, 3).view({1, 2, 1}) + im.gmr->mean.slice(0, 1, 3).view({1, 2, 1});
+            v = v * im.gmr->std.slice(0, 1, 3).view({ 1, 2, 1 }) + im.gmr->mean.slice(0, 1, 3).view({ 1, 2, 1 });
             decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2).copy_(v);
         }
         const torch::Tensor out = decoded.transpose(1, 2).contiguous(); // (S, T, 260)
@@ -478,8 +499,8 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(const io::Clip& content, con
                 std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
                 for (int f = 0; f <= rows; ++f)
                     for (int k = 0; k < 4; ++k)
-                        predicted[std::size_t(f)][std::size_t(k)] =
-                            pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
+                        predicted[std::size_t(f)][std::size_t(k)]
+                            = pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
                 cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
             }
             // Back to the content's frame rate and frame count.

@@ -25,18 +25,18 @@
 namespace ms::model {
 
 struct StylizerSizes {
-    int latent = 512;              // the autoencoder's dz
-    int mid1 = 768, mid2 = 512;    // content encoder widths
+    int latent = 512; // the autoencoder's dz
+    int mid1 = 768, mid2 = 512; // content encoder widths
     int style1 = 768, style2 = 768, style = 512; // style encoder widths and the style code size
-    int gen1 = 768, gen2 = 1024, gen3 = 768;     // generator widths
+    int gen1 = 768, gen2 = 1024, gen3 = 768; // generator widths
 };
 
 // Loss weights. Defaults: the paper's supervised setting; unsupervisedWeights() gives the other.
 struct StylizerLossWeights {
     double reconstruction = 1.0; // latent and motion space, both inputs
-    double homoStyle = 1.0;      // KL(N1 || N2) between two clips of one sequence
-    double cycle = 0.1;          // swap and cycle reconstruction
-    double prior = 0.1;          // KL of each style posterior to N(0, I)
+    double homoStyle = 1.0; // KL(N1 || N2) between two clips of one sequence
+    double cycle = 0.1; // swap and cycle reconstruction
+    double prior = 0.1; // KL of each style posterior to N(0, I)
 };
 StylizerLossWeights supervisedWeights();
 StylizerLossWeights unsupervisedWeights();
@@ -45,11 +45,11 @@ struct StylizerTrainOptions {
     bool supervised = true;
     StylizerSizes sizes;
     std::optional<StylizerLossWeights> weights; // default: by `supervised`
-    std::filesystem::path autoencoder;          // the frozen AE (ae or vae model file)
+    std::filesystem::path autoencoder; // the frozen AE (ae or vae model file)
     int steps = 6000;
-    int batch = 16;         // even: the swap pairs items 2k and 2k+1
+    int batch = 16; // even: the swap pairs items 2k and 2k+1
     double learningRate = 1e-4;
-    int window = 64;        // frames, a multiple of 8
+    int window = 64; // frames, a multiple of 8
     int validateEvery = 250;
     int logEvery = 25;
     unsigned long long seed = 1;
@@ -80,14 +80,13 @@ struct StylizerTrainReport {
 
 // Trains on `data` (feature clips with style labels when supervised). Normalisation comes from the
 // autoencoder; data.norm is ignored.
-Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const StylizerTrainOptions& options,
-                                          const LogFn& log);
+Result<StylizerTrainReport> trainStylizer(
+    const TrainingSet& data, const StylizerTrainOptions& options, const LogFn& log);
 
 // A stylizer with random weights for `autoencoder` (tests, benchmarks): labels empty = unsupervised.
 // The header's stylizer.parameters lists the content encoder's, style encoder's and generator's counts.
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
-                                     const std::filesystem::path& autoencoder, unsigned long long seed,
-                                     bool storeHalf = false);
+    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf = false);
 
 // --- Inference ------------------------------------------------------------------------------------
 
@@ -117,10 +116,10 @@ struct StyleSource {
 };
 
 struct StylizeOptions {
-    int samples = 1;               // 1 to 64
-    unsigned long long seed = 1;   // sample i draws with seed + i
-    double strength = 1.0;         // 0: the content's own style, 1: the target's, between: a mix
-    bool cleanup = true;           // contact-locked feet with two-bone IK
+    int samples = 1; // 1 to 64
+    unsigned long long seed = 1; // sample i draws with seed + i
+    double strength = 1.0; // 0: the content's own style, 1: the target's, between: a mix
+    bool cleanup = true; // contact-locked feet with two-bone IK
     // Reference styles: sample 0 is the mean code (deterministic); other samples draw from the
     // spread. With sampleAll, sample 0 draws too.
     bool sampleAll = false;
@@ -133,9 +132,9 @@ struct StylizeOptions {
 };
 
 struct StylizedClip {
-    io::Clip clip;              // the content's frame count and frame rate, on the model skeleton
+    io::Clip clip; // the content's frame count and frame rate, on the model skeleton
     unsigned long long seed = 0;
-    std::string style;          // "label elderly", "prior", "reference walk_happy_01", ...
+    std::string style; // "label elderly", "prior", "reference walk_happy_01", ...
 };
 
 // Measured on one stylized sample, for reports and tests.
@@ -143,12 +142,13 @@ struct StylizeTimings {
     double encodeMs = 0, styleMs = 0, generateMs = 0, decodeMs = 0, globalMs = 0, cleanupMs = 0, totalMs = 0;
 };
 
-class Stylizer {
+class Stylizer
+{
 public:
     // The stylizer model and the autoencoder and regressor it works with (the stylizer checks that
     // the autoencoder is the one it was trained on). threads: LibTorch's intra-op threads.
     static Result<Stylizer> load(const std::filesystem::path& stylizerFile, const std::filesystem::path& aeFile,
-                                 const std::filesystem::path& gmrFile, int threads = 2);
+        const std::filesystem::path& gmrFile, int threads = 2);
     // The shipped supervised or unsupervised stylizer from modelDirectory() (or `folder`).
     static Result<Stylizer> loadShipped(bool supervised, int threads = 2, const std::filesystem::path& folder = {});
 
@@ -158,13 +158,13 @@ public:
 
     bool supervised() const;
     const std::vector<std::string>& labels() const; // empty when unsupervised
-    const ModelFile& file() const;                  // the stylizer's header (no weights)
-    long long parameterCount() const;               // stylizer, autoencoder and regressor
+    const ModelFile& file() const; // the stylizer's header (no weights)
+    long long parameterCount() const; // stylizer, autoencoder and regressor
 
     // Restyles `content` (the model skeleton: Bandai-Namco joint names; at least 16 frames, any
     // length). Returns `samples` clips with the content's frame count.
     Result<std::vector<StylizedClip>> stylize(const io::Clip& content, const StyleSource& style,
-                                              const StylizeOptions& options, StylizeTimings* timings = nullptr) const;
+        const StylizeOptions& options, StylizeTimings* timings = nullptr) const;
 
     // Runs everything in bfloat16 where the CPU supports it (faster; outputs differ from fp32 by
     // well under a millimetre on the shipped models: measured by `motionstyle bench`).

@@ -18,13 +18,14 @@ namespace ms::model::detail {
 // Instance normalisation over time, per item and channel, in float32 whatever the input precision.
 torch::Tensor instanceNorm(const torch::Tensor& x);
 
-class ContentEncoderImpl : public torch::nn::Module {
+class ContentEncoderImpl : public torch::nn::Module
+{
 public:
     explicit ContentEncoderImpl(const StylizerSizes& s);
     torch::Tensor forward(const torch::Tensor& z); // (B, dz, Tz) -> (B, content, Tz / 2)
 
 private:
-    torch::nn::Conv1d c1{nullptr}, c2{nullptr}, c3{nullptr};
+    torch::nn::Conv1d c1 { nullptr }, c2 { nullptr }, c3 { nullptr };
 };
 TORCH_MODULE(ContentEncoder);
 
@@ -32,7 +33,8 @@ struct StyleCode {
     torch::Tensor mu, logvar; // (B, style)
 };
 
-class StyleEncoderImpl : public torch::nn::Module {
+class StyleEncoderImpl : public torch::nn::Module
+{
 public:
     StyleEncoderImpl(const StylizerSizes& s, int labels);
     // z (B, dz, Tz); label one-hot (B, S) or undefined when unsupervised.
@@ -40,38 +42,40 @@ public:
 
 private:
     int m_labels, m_style;
-    torch::nn::Conv1d s1{nullptr}, s2{nullptr}, s3{nullptr}, s5{nullptr};
+    torch::nn::Conv1d s1 { nullptr }, s2 { nullptr }, s3 { nullptr }, s5 { nullptr };
 };
 TORCH_MODULE(StyleEncoder);
 
-class AdaInImpl : public torch::nn::Module {
+class AdaInImpl : public torch::nn::Module
+{
 public:
     AdaInImpl(int styleWidth, int channels);
     torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& w); // x (B, C, T), w (B, W)
 
 private:
     int m_channels;
-    torch::nn::Linear affine{nullptr};
+    torch::nn::Linear affine { nullptr };
 };
 TORCH_MODULE(AdaIn);
 
-class GeneratorImpl : public torch::nn::Module {
+class GeneratorImpl : public torch::nn::Module
+{
 public:
     GeneratorImpl(const StylizerSizes& s, int labels);
     torch::Tensor forward(const torch::Tensor& c, const torch::Tensor& w); // (B, content, Tc) -> (B, dz, 2 Tc)
 
 private:
-    torch::nn::Conv1d g1{nullptr}, g2{nullptr}, g3{nullptr}, g4{nullptr};
-    AdaIn a1{nullptr}, a2{nullptr}, a3{nullptr};
+    torch::nn::Conv1d g1 { nullptr }, g2 { nullptr }, g3 { nullptr }, g4 { nullptr };
+    AdaIn a1 { nullptr }, a2 { nullptr }, a3 { nullptr };
 };
 TORCH_MODULE(Generator);
 
 struct StylizerNets {
     StylizerSizes sizes;
     std::vector<std::string> labels; // empty: unsupervised
-    ContentEncoder content{nullptr};
-    StyleEncoder style{nullptr};
-    Generator generator{nullptr};
+    ContentEncoder content { nullptr };
+    StyleEncoder style { nullptr };
+    Generator generator { nullptr };
 
     StylizerNets(const StylizerSizes& s, std::vector<std::string> labelNames);
     bool supervised() const { return !labels.empty(); }

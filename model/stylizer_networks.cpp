@@ -7,8 +7,14 @@
 
 namespace ms::model {
 
-StylizerLossWeights supervisedWeights() { return {1.0, 1.0, 0.1, 0.1}; }
-StylizerLossWeights unsupervisedWeights() { return {1.0, 0.1, 1.0, 0.01}; }
+StylizerLossWeights supervisedWeights()
+{
+    return { 1.0, 1.0, 0.1, 0.1 };
+}
+StylizerLossWeights unsupervisedWeights()
+{
+    return { 1.0, 0.1, 1.0, 0.01 };
+}
 
 namespace detail {
 
@@ -34,7 +40,9 @@ torch::Tensor ContentEncoderImpl::forward(const torch::Tensor& z)
     return c3(h);
 }
 
-StyleEncoderImpl::StyleEncoderImpl(const StylizerSizes& s, int labels) : m_labels(labels), m_style(s.style)
+StyleEncoderImpl::StyleEncoderImpl(const StylizerSizes& s, int labels)
+    : m_labels(labels)
+    , m_style(s.style)
 {
     s1 = register_module("s1", conv(s.latent, s.style1, 3, 2));
     s2 = register_module("s2", conv(s.style1 + labels, s.style2, 3, 2));
@@ -46,14 +54,15 @@ StyleCode StyleEncoderImpl::forward(const torch::Tensor& z, const torch::Tensor&
 {
     torch::Tensor h = lrelu(s1(reflect1(z)));
     if (m_labels > 0)
-        h = torch::cat({h, label.to(h.dtype()).unsqueeze(2).expand({-1, -1, h.size(2)})}, 1);
+        h = torch::cat({ h, label.to(h.dtype()).unsqueeze(2).expand({ -1, -1, h.size(2) }) }, 1);
     h = lrelu(s2(reflect1(h)));
     h = lrelu(s3(reflect1(h)));
     h = s5(h.mean(2, /*keepdim=*/true)).squeeze(2).to(torch::kFloat32);
-    return {h.slice(1, 0, m_style), h.slice(1, m_style, 2 * m_style)};
+    return { h.slice(1, 0, m_style), h.slice(1, m_style, 2 * m_style) };
 }
 
-AdaInImpl::AdaInImpl(int styleWidth, int channels) : m_channels(channels)
+AdaInImpl::AdaInImpl(int styleWidth, int channels)
+    : m_channels(channels)
 {
     affine = register_module("affine", torch::nn::Linear(styleWidth, 2 * channels));
 }
@@ -98,7 +107,8 @@ void initAdaIn(torch::nn::Module& generator)
 } // namespace
 
 StylizerNets::StylizerNets(const StylizerSizes& s, std::vector<std::string> labelNames)
-    : sizes(s), labels(std::move(labelNames))
+    : sizes(s)
+    , labels(std::move(labelNames))
 {
     const int S = int(labels.size());
     content = ContentEncoder(s);
@@ -112,7 +122,7 @@ StylizerNets::StylizerNets(const StylizerSizes& s, std::vector<std::string> labe
 
 torch::Tensor StylizerNets::styleVector(const torch::Tensor& code, const torch::Tensor& oneHot) const
 {
-    return supervised() ? torch::cat({code, oneHot.to(code.dtype())}, 1) : code;
+    return supervised() ? torch::cat({ code, oneHot.to(code.dtype()) }, 1) : code;
 }
 
 std::vector<std::pair<std::string, torch::Tensor>> StylizerNets::namedParameters() const
@@ -194,7 +204,7 @@ Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file)
     const bool supervised = file.get("stylizer.supervised") == "1";
     if (supervised && file.styleLabels.empty())
         return makeError(Error::Kind::Model, "a supervised stylizer without style labels");
-    auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string>{});
+    auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string> {});
     torch::NoGradGuard guard;
     for (auto& [name, p] : n->namedParameters()) {
         const NamedTensor* t = file.find(name);
@@ -226,7 +236,7 @@ std::string weightsFingerprint(const Networks& ae)
 } // namespace detail
 
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
-                                     const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf)
+    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf)
 {
     using namespace detail;
     try {

@@ -36,8 +36,8 @@ torch::Tensor klToPrior(const StyleCode& s)
 // KL(N(mu1, var1) || N(mu2, var2)), averaged per element.
 torch::Tensor klBetween(const StyleCode& a, const StyleCode& b)
 {
-    return torch::mean(0.5 * (b.logvar - a.logvar) + (a.logvar.exp() + (a.mu - b.mu).pow(2)) / (2 * b.logvar.exp()) -
-                       0.5);
+    return torch::mean(
+        0.5 * (b.logvar - a.logvar) + (a.logvar.exp() + (a.mu - b.mu).pow(2)) / (2 * b.logvar.exp()) - 0.5);
 }
 
 // The exchange of items 2k and 2k+1.
@@ -51,7 +51,7 @@ torch::Tensor swapPairs(const torch::Tensor& t)
 }
 
 LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1, const torch::Tensor& m2,
-                         const torch::Tensor& label, const StylizerLossWeights& w, bool sample, bool bf16)
+    const torch::Tensor& label, const StylizerLossWeights& w, bool sample, bool bf16)
 {
     const AutocastScope autocast(bf16);
     torch::Tensor z1, z2;
@@ -72,18 +72,18 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     const torch::Tensor c1 = n.content->forward(z1), c2 = n.content->forward(z2);
     const StyleCode s1 = n.style->forward(z1, label), s2 = n.style->forward(z2, label);
     const torch::Tensor c3 = swapPairs(c2);
-    const StyleCode s3{swapPairs(s2.mu), swapPairs(s2.logvar)};
+    const StyleCode s3 { swapPairs(s2.mu), swapPairs(s2.logvar) };
 
     const torch::Tensor zr1 = G(c1, draw(s1), label), zr2 = G(c2, draw(s2), label);
     const torch::Tensor zt = G(c2.detach(), draw(s3), l3); // content of M2, style of M3
     const torch::Tensor ct = n.content->forward(zt);
     const StyleCode st = n.style->forward(zt, l3);
-    const torch::Tensor zc2 = G(ct, draw({s2.mu.detach(), s2.logvar.detach()}), label); // back to M2
-    const torch::Tensor zc3 = G(c3.detach(), draw(st), l3);                             // back to M3
+    const torch::Tensor zc2 = G(ct, draw({ s2.mu.detach(), s2.logvar.detach() }), label); // back to M2
+    const torch::Tensor zc3 = G(c3.detach(), draw(st), l3); // back to M3
 
     // One decoder call for the four latents that have motion-space targets.
     const std::int64_t B = z1.size(0);
-    const torch::Tensor decoded = ae.decoder->forward(torch::cat({zr1, zr2, zc2, zc3}, 0)).to(torch::kFloat32);
+    const torch::Tensor decoded = ae.decoder->forward(torch::cat({ zr1, zr2, zc2, zc3 }, 0)).to(torch::kFloat32);
     const auto p = decoded.split(B, 0);
 
     LossTensors l;
@@ -93,8 +93,8 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     l.cycMotion = sl1(p[2], m2) + sl1(p[3], m3);
     l.klPrior = klToPrior(s1) + klToPrior(s2) + klToPrior(st);
     l.homo = klBetween(s1, s2);
-    l.total = w.reconstruction * (l.recLatent + l.recMotion) + w.cycle * (l.cycLatent + l.cycMotion) +
-              w.prior * l.klPrior + w.homoStyle * l.homo;
+    l.total = w.reconstruction * (l.recLatent + l.recMotion) + w.cycle * (l.cycLatent + l.cycMotion)
+        + w.prior * l.klPrior + w.homoStyle * l.homo;
     return l;
 }
 
@@ -130,9 +130,12 @@ struct BatchPlan {
 
 // Picks windows: clips weighted by how many windows they hold, partners of a pair from different
 // takes, M2 from a random copy (original or mirror) of M1's take at an independent offset.
-class Sampler {
+class Sampler
+{
 public:
-    Sampler(const std::vector<FeatureClip>& clips, int window) : m_clips(clips), m_window(window)
+    Sampler(const std::vector<FeatureClip>& clips, int window)
+        : m_clips(clips)
+        , m_window(window)
     {
         double acc = 0;
         for (std::size_t i = 0; i < clips.size(); ++i) {
@@ -151,8 +154,8 @@ public:
     int pickClip(std::mt19937_64& rng) const
     {
         const double u = std::uniform_real_distribution<double>(0, m_cumulative.back())(rng);
-        const std::size_t k = std::size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), u) -
-                                          m_cumulative.begin());
+        const std::size_t k
+            = std::size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), u) - m_cumulative.begin());
         return m_usable[std::min(k, m_usable.size() - 1)];
     }
     int pickStart(int clip, std::mt19937_64& rng) const
@@ -173,7 +176,7 @@ public:
             int b = pickClip(rng);
             for (int tries = 0; tries < 32 && m_clips[std::size_t(b)].entry == m_clips[std::size_t(a)].entry; ++tries)
                 b = pickClip(rng);
-            for (int c : {a, b}) {
+            for (int c : { a, b }) {
                 p.first.emplace_back(c, pickStart(c, rng));
                 const int same = pickSameTake(c, rng);
                 p.second.emplace_back(same, pickStart(same, rng));
@@ -196,7 +199,7 @@ torch::Tensor oneHot(const std::vector<int>& labels, int count)
 {
     if (count == 0)
         return {};
-    torch::Tensor t = torch::zeros({std::int64_t(labels.size()), count}, torch::kFloat32);
+    torch::Tensor t = torch::zeros({ std::int64_t(labels.size()), count }, torch::kFloat32);
     for (std::size_t i = 0; i < labels.size(); ++i)
         t[std::int64_t(i)][labels[i]] = 1.0f;
     return t;
@@ -206,12 +209,12 @@ std::string formatLosses(const StylizerLosses& l)
 {
     char buf[200];
     std::snprintf(buf, sizeof buf, "loss %.4f  rec z %.4f m %.4f  cyc z %.4f m %.4f  kl %.4f  hsa %.4f", l.total,
-                  l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle);
+        l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle);
     return buf;
 }
 
 void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
-                    const std::vector<std::pair<std::string, torch::Tensor>>& src)
+    const std::vector<std::pair<std::string, torch::Tensor>>& src)
 {
     torch::NoGradGuard guard;
     for (std::size_t i = 0; i < dst.size(); ++i)
@@ -239,7 +242,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             return aeNets.error();
         Networks& ae = **aeNets;
         if (ae.kind == NetKind::Gmr)
-            return makeError(Error::Kind::Usage, "the stylizer needs an autoencoder, this is a regressor", o.autoencoder);
+            return makeError(
+                Error::Kind::Usage, "the stylizer needs an autoencoder, this is a regressor", o.autoencoder);
         ae.train(false);
         for (auto& p : ae.parameters())
             p.set_requires_grad(false);
@@ -257,10 +261,14 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 labelIndex[labels[i]] = int(i);
             for (const FeatureClip& f : data.train)
                 if (!labelIndex.count(f.entry->style))
-                    return makeError(Error::Kind::Usage, f.entry->name + " has no style label: supervised training "
-                                                                         "needs one on every clip (or use --unsupervised)");
+                    return makeError(Error::Kind::Usage,
+                        f.entry->name
+                            + " has no style label: supervised training "
+                              "needs one on every clip (or use --unsupervised)");
         }
-        const StylizerLossWeights w = o.weights ? *o.weights : o.supervised ? supervisedWeights() : unsupervisedWeights();
+        const StylizerLossWeights w = o.weights ? *o.weights
+            : o.supervised                      ? supervisedWeights()
+                                                : unsupervisedWeights();
         StylizerSizes sizes = o.sizes;
         sizes.latent = ae.sizes.latent;
 
@@ -287,8 +295,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             if (!restored)
                 return restored.error();
             if ((*restored)->supervised() != n.supervised() || (*restored)->parameterCount() != n.parameterCount())
-                return makeError(Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)",
-                                 lastPath);
+                return makeError(
+                    Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)", lastPath);
             copyParameters(n.namedParameters(), (*restored)->namedParameters());
             torch::load(opt, optPath.string());
             step = last->getInt("train.steps");
@@ -318,19 +326,19 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             for (std::size_t done = 0; done < windows; done += std::size_t(o.batch))
                 valPlans.push_back(valSampler.plan(o.batch, valRng, labelIndex));
         }
-        log(std::string("training stylizer (") + (o.supervised ? "supervised, " + std::to_string(labels.size()) +
-                                                                     " styles" : "unsupervised") +
-            "): " + std::to_string(report.parameters) + " parameters, " + std::to_string(sampler.usable()) +
-            " training clips of " + std::to_string(o.window) + "+ rows (mirrors included), " +
-            std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch " +
-            std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads " +
-            std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32") + "; weights rec " +
-            std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc " +
-            std::to_string(w.cycle) + " kl " + std::to_string(w.prior));
+        log(std::string("training stylizer (")
+            + (o.supervised ? "supervised, " + std::to_string(labels.size()) + " styles" : "unsupervised")
+            + "): " + std::to_string(report.parameters) + " parameters, " + std::to_string(sampler.usable())
+            + " training clips of " + std::to_string(o.window) + "+ rows (mirrors included), "
+            + std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch "
+            + std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads "
+            + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32") + "; weights rec "
+            + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc "
+            + std::to_string(w.cycle) + " kl " + std::to_string(w.prior));
 
         auto batchOf = [&](const std::vector<NormClip>& clips, const BatchPlan& p) {
             return std::make_tuple(makeBatch(clips, p.first, o.window), makeBatch(clips, p.second, o.window),
-                                   oneHot(p.labels, int(labels.size())));
+                oneHot(p.labels, int(labels.size())));
         };
         auto validate = [&]() -> StylizerLosses {
             StylizerLosses sum;
@@ -373,8 +381,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             f.header["train.best_step"] = std::to_string(report.bestStep);
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
             f.header["train.seconds_total"] = std::to_string(seconds);
-            f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) +
-                                       " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior);
+            f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle)
+                + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior);
         };
 
         const auto start = std::chrono::steady_clock::now();
@@ -388,7 +396,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             if (Status st = saveModelFile(last, lastPath); !st)
                 return st;
             torch::save(opt, optPath.string());
-            return Ok{};
+            return Ok {};
         };
 
         n.train(true);
@@ -399,8 +407,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         bool firstInterval = true;
         while (step < o.steps) {
             if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
-                log("stopping at step " + std::to_string(step) + " (" +
-                    (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+                log("stopping at step " + std::to_string(step) + " ("
+                    + (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
                 break;
             }
             const BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
@@ -415,8 +423,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             ++step;
             const StylizerLosses v = values(loss);
             if (!std::isfinite(v.total))
-                return makeError(Error::Kind::Model, "the training loss became " + std::to_string(v.total) +
-                                                         " at step " + std::to_string(step));
+                return makeError(Error::Kind::Model,
+                    "the training loss became " + std::to_string(v.total) + " at step " + std::to_string(step));
             accumulate(interval, v, 1.0);
             ++intervalCount;
 
@@ -432,8 +440,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
                 char buf[128];
                 std::snprintf(buf, sizeof buf, "  %.2f steps/s  elapsed %s  ETA %s", rate,
-                              formatDuration(previousSeconds + elapsed()).c_str(),
-                              formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                    formatDuration(previousSeconds + elapsed()).c_str(),
+                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
                 log("step " + std::to_string(step) + "/" + std::to_string(o.steps) + "  " + formatLosses(mean) + buf);
                 lastLog = now;
                 lastLogStep = step;
@@ -452,8 +460,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                         return st.error();
                     line += " (best, saved " + o.out.string() + ")";
                 } else {
-                    line += " (best " + std::to_string(report.bestValLoss) + " at step " +
-                            std::to_string(report.bestStep) + ")";
+                    line += " (best " + std::to_string(report.bestValLoss) + " at step "
+                        + std::to_string(report.bestStep) + ")";
                 }
                 log(line);
             }

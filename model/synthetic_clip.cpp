@@ -13,8 +13,8 @@
 namespace ms::model {
 
 namespace {
-const std::vector<io::Channel> kSix{io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition,
-                                    io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation};
+const std::vector<io::Channel> kSix { io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition,
+    io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation };
 
 } // namespace
 
@@ -37,7 +37,7 @@ io::Clip syntheticBandaiClip(int frames, double turnPerFrame, bool rootMoves, un
     io::Joint end;
     end.name = "Toes_L_end";
     end.parent = 5;
-    end.offset = {5, 0, 0};
+    end.offset = { 5, 0, 0 };
     end.isEndSite = true;
     clip.skeleton.joints.push_back(end);
     clip.frameTime = 1.0 / 30.0;
@@ -57,19 +57,19 @@ io::Clip syntheticBandaiClip(int frames, double turnPerFrame, bool rootMoves, un
         // Bandai's Hips local frame: the spine runs along local +x; stand it up along +Y.
         const Eigen::Quaterniond up = io::axisRotation(io::Axis::Z, io::kPi / 2);
         clip.translation(f, 1) = pos + Eigen::Vector3d(0, 2 * std::sin(0.4 * f), 0);
-        clip.rotation(f, 1) = io::axisRotation(io::Axis::Y, yaw) * up *
-                              io::axisRotation(io::Axis::X, 0.1 * std::sin(0.2 * f + phase[1][0]));
+        clip.rotation(f, 1) = io::axisRotation(io::Axis::Y, yaw) * up
+            * io::axisRotation(io::Axis::X, 0.1 * std::sin(0.2 * f + phase[1][0]));
         for (int j = 1; j < kJoints; ++j) {
             const auto& p = phase[std::size_t(j) + 1];
-            clip.rotation(f, j + 1) = io::eulerToQuaternion(
-                Eigen::Vector3d(0.4 * std::sin(0.15 * f + p[0]), 0.3 * std::sin(0.11 * f + p[1]), 0.5 * std::sin(0.13 * f + p[2])),
-                io::RotationOrder::Zxy);
+            clip.rotation(f, j + 1)
+                = io::eulerToQuaternion(Eigen::Vector3d(0.4 * std::sin(0.15 * f + p[0]),
+                                            0.3 * std::sin(0.11 * f + p[1]), 0.5 * std::sin(0.13 * f + p[2])),
+                    io::RotationOrder::Zxy);
         }
         if (rootMoves)
             clip.translation(f, 0) = Eigen::Vector3d(0, 0, 3.0 * f);
     }
     return clip;
 }
-
 
 } // namespace ms::model

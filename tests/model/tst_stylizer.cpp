@@ -5,10 +5,10 @@
 #include "model/foot_cleanup.h"
 #include "model/stylizer.h"
 
-#include "io/bvh.h"
-#include "io/kinematics.h"
 #include "../test_utils.h"
 #include "generated_clip.h"
+#include "io/bvh.h"
+#include "io/kinematics.h"
 
 #include <QTest>
 
@@ -45,8 +45,8 @@ std::filesystem::path tinyModels()
         };
         save(MotionModel::create(NetKind::Ae, tinyAe(), 3).toFile(), d / kAutoencoderFile);
         save(MotionModel::create(NetKind::Gmr, tinyAe(), 4).toFile(), d / kRegressorFile);
-        save(*createStylizerFile(tinySizes(), {"happy", "normal", "sad"}, d / kAutoencoderFile, 5),
-             d / kSupervisedStylizerFile);
+        save(*createStylizerFile(tinySizes(), { "happy", "normal", "sad" }, d / kAutoencoderFile, 5),
+            d / kSupervisedStylizerFile);
         save(*createStylizerFile(tinySizes(), {}, d / kAutoencoderFile, 6), d / kUnsupervisedStylizerFile);
         return d;
     }();
@@ -102,10 +102,10 @@ void TestStylizer::paperSizesHaveThePapersParameterCounts()
     std::vector<std::string> sixteen;
     for (int i = 0; i < 16; ++i)
         sixteen.push_back("style" + std::to_string(i));
-    Result<ModelFile> sup = createStylizerFile(StylizerSizes{}, sixteen, aeFile, 1);
+    Result<ModelFile> sup = createStylizerFile(StylizerSizes {}, sixteen, aeFile, 1);
     QVERIFY(sup.ok());
     QCOMPARE(QString::fromStdString(sup->get("stylizer.parameters")), QString("1836800 4692992 9003008"));
-    Result<ModelFile> uns = createStylizerFile(StylizerSizes{}, {}, aeFile, 1);
+    Result<ModelFile> uns = createStylizerFile(StylizerSizes {}, {}, aeFile, 1);
     QVERIFY(uns.ok());
     QCOMPARE(QString::fromStdString(uns->get("stylizer.parameters")), QString("1836800 4656128 8921088"));
 }
@@ -139,8 +139,8 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
             set.train.push_back(fc);
         }
     }
-    set.styleLabels = {"big", "small"};
-    set.sources = {"generated"};
+    set.styleLabels = { "big", "small" };
+    set.sources = { "generated" };
     // A random autoencoder normalised for this data, so that every loss term starts near 1.
     std::vector<const FeatureClip*> stats;
     for (const FeatureClip& f : set.train)
@@ -181,8 +181,8 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
     QVERIFY2(b.homoStyle < a.homoStyle, (std::to_string(a.homoStyle) + " -> " + std::to_string(b.homoStyle)).c_str());
     bool progress = false;
     for (const std::string& l : lines)
-        progress |= l.find("step 120/120") != std::string::npos && l.find("steps/s") != std::string::npos &&
-                    l.find("ETA") != std::string::npos;
+        progress |= l.find("step 120/120") != std::string::npos && l.find("steps/s") != std::string::npos
+            && l.find("ETA") != std::string::npos;
     QVERIFY(progress);
 
     // Resume continues the count from the checkpoint.
@@ -234,14 +234,14 @@ void TestStylizer::referenceMeanIsDeterministic()
     StylizeOptions o;
     o.samples = 2;
     o.seed = 1;
-    auto a = u.stylize(content, StyleSource::fromReferences({ref}), o);
+    auto a = u.stylize(content, StyleSource::fromReferences({ ref }), o);
     o.seed = 99; // the mean does not depend on the seed
-    auto b = u.stylize(content, StyleSource::fromReferences({ref}), o);
+    auto b = u.stylize(content, StyleSource::fromReferences({ ref }), o);
     QVERIFY(a.ok() && b.ok());
     QCOMPARE(maxDifference((*a)[0].clip, (*b)[0].clip), 0.0);
     QVERIFY(maxDifference((*a)[0].clip, (*a)[1].clip) > 0); // sample 2 draws around the mean
     // Several references: their mean style.
-    auto m = u.stylize(content, StyleSource::fromReferences({ref, generatedClip(64, 0.0, false, 12)}), o);
+    auto m = u.stylize(content, StyleSource::fromReferences({ ref, generatedClip(64, 0.0, false, 12) }), o);
     QVERIFY(m.ok());
     QVERIFY(maxDifference((*a)[0].clip, (*m)[0].clip) > 1e-6);
 }
@@ -249,7 +249,7 @@ void TestStylizer::referenceMeanIsDeterministic()
 void TestStylizer::outputLengthEqualsInputLength_data()
 {
     QTest::addColumn<int>("frames");
-    for (int f : {16, 17, 23, 31, 64, 161, 193, 257, 500})
+    for (int f : { 16, 17, 23, 31, 64, 161, 193, 257, 500 })
         QTest::addRow("%d", f) << f;
 }
 
@@ -302,12 +302,12 @@ void TestStylizer::strengthZeroAndOneDiffer()
     // Interpolating all the way to a second source gives that source.
     StylizeOptions t;
     t.cleanup = false;
-    t.towards = StyleSource::fromReferences({content});
+    t.towards = StyleSource::fromReferences({ content });
     t.towardsWeight = 1.0;
     StylizeOptions r;
     r.cleanup = false;
     auto towards = u.stylize(content, StyleSource::prior(), t);
-    auto ref = u.stylize(content, StyleSource::fromReferences({content}), r);
+    auto ref = u.stylize(content, StyleSource::fromReferences({ content }), r);
     QVERIFY(towards.ok() && ref.ok());
     QVERIFY(maxDifference((*towards)[0].clip, (*ref)[0].clip) < 1e-3);
 }
@@ -316,7 +316,7 @@ void TestStylizer::fp16ModelFileRoundTrip()
 {
     const std::filesystem::path dir = test::outputDir("tst_stylizer") / "half";
     std::filesystem::create_directories(dir);
-    for (const char* f : {kAutoencoderFile, kRegressorFile})
+    for (const char* f : { kAutoencoderFile, kRegressorFile })
         std::filesystem::copy_file(tinyModels() / f, dir / f, std::filesystem::copy_options::overwrite_existing);
     Result<ModelFile> full = loadModelFile(tinyModels() / kUnsupervisedStylizerFile);
     QVERIFY(full.ok());
@@ -324,8 +324,8 @@ void TestStylizer::fp16ModelFileRoundTrip()
     for (NamedTensor& t : half.tensors)
         t.storeHalf = true;
     QVERIFY(saveModelFile(half, dir / kUnsupervisedStylizerFile).ok());
-    QVERIFY(std::filesystem::file_size(dir / kUnsupervisedStylizerFile) <
-            std::filesystem::file_size(tinyModels() / kUnsupervisedStylizerFile) * 6 / 10);
+    QVERIFY(std::filesystem::file_size(dir / kUnsupervisedStylizerFile)
+        < std::filesystem::file_size(tinyModels() / kUnsupervisedStylizerFile) * 6 / 10);
     Result<ModelFile> back = loadModelFile(dir / kUnsupervisedStylizerFile);
     QVERIFY(back.ok());
     for (std::size_t i = 0; i < full->tensors.size(); ++i)
@@ -348,17 +348,18 @@ void TestStylizer::clearErrors()
     const io::Clip content = generatedClip(60, 0.0, false);
     auto bad = s.stylize(content, StyleSource::fromLabel("grumpy"), {});
     QVERIFY(!bad.ok());
-    QVERIFY2(bad.error().message.find("'grumpy'") != std::string::npos &&
-                 bad.error().message.find("happy, normal, sad") != std::string::npos,
-             bad.error().message.c_str());
+    QVERIFY2(bad.error().message.find("'grumpy'") != std::string::npos
+            && bad.error().message.find("happy, normal, sad") != std::string::npos,
+        bad.error().message.c_str());
     auto shortClip = s.stylize(generatedClip(15, 0.0, false), StyleSource::fromLabel("sad"), {});
     QVERIFY(!shortClip.ok());
-    QVERIFY2(shortClip.error().message.find("at least 16 frames") != std::string::npos, shortClip.error().message.c_str());
+    QVERIFY2(
+        shortClip.error().message.find("at least 16 frames") != std::string::npos, shortClip.error().message.c_str());
     auto prior = s.stylize(content, StyleSource::prior(), {});
     QVERIFY(!prior.ok() && prior.error().message.find("unsupervised") != std::string::npos);
-    auto noLabel = s.stylize(content, StyleSource::fromReferences({content}), {});
+    auto noLabel = s.stylize(content, StyleSource::fromReferences({ content }), {});
     QVERIFY(!noLabel.ok() && noLabel.error().message.find("style label") != std::string::npos);
-    auto shortRef = load(false).stylize(content, StyleSource::fromReferences({generatedClip(20, 0.0, false)}), {});
+    auto shortRef = load(false).stylize(content, StyleSource::fromReferences({ generatedClip(20, 0.0, false) }), {});
     QVERIFY(!shortRef.ok() && shortRef.error().message.find("at least 32 frames") != std::string::npos);
 
     // A clip on another skeleton.
@@ -366,28 +367,28 @@ void TestStylizer::clearErrors()
     if (cmu) {
         auto other = s.stylize(*cmu, StyleSource::fromLabel("sad"), {});
         QVERIFY(!other.ok());
-        QVERIFY2(other.error().message.find("not on the model's skeleton") != std::string::npos &&
-                     other.error().message.find("retargeting") != std::string::npos,
-                 other.error().message.c_str());
+        QVERIFY2(other.error().message.find("not on the model's skeleton") != std::string::npos
+                && other.error().message.find("retargeting") != std::string::npos,
+            other.error().message.c_str());
     }
 
     // A damaged model file names the file; an autoencoder it was not trained on is refused.
     const std::filesystem::path dir = test::outputDir("tst_stylizer") / "bad";
     std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(tinyModels() / kSupervisedStylizerFile, dir / "broken.msm",
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(
+        tinyModels() / kSupervisedStylizerFile, dir / "broken.msm", std::filesystem::copy_options::overwrite_existing);
     {
         std::fstream f(dir / "broken.msm", std::ios::in | std::ios::out | std::ios::binary);
         f.seekp(200);
         f.put('\x7f');
     }
-    Result<Stylizer> broken = Stylizer::load(dir / "broken.msm", tinyModels() / kAutoencoderFile,
-                                             tinyModels() / kRegressorFile, 1);
+    Result<Stylizer> broken
+        = Stylizer::load(dir / "broken.msm", tinyModels() / kAutoencoderFile, tinyModels() / kRegressorFile, 1);
     QVERIFY(!broken.ok());
     QVERIFY2(toDisplayString(broken.error()).find("broken.msm") != std::string::npos, broken.error().message.c_str());
     QVERIFY(saveModelFile(MotionModel::create(NetKind::Ae, tinyAe(), 99).toFile(), dir / "other-ae.msm").ok());
-    Result<Stylizer> mismatch = Stylizer::load(tinyModels() / kSupervisedStylizerFile, dir / "other-ae.msm",
-                                               tinyModels() / kRegressorFile, 1);
+    Result<Stylizer> mismatch = Stylizer::load(
+        tinyModels() / kSupervisedStylizerFile, dir / "other-ae.msm", tinyModels() / kRegressorFile, 1);
     QVERIFY(!mismatch.ok() && mismatch.error().message.find("different autoencoder") != std::string::npos);
 }
 
@@ -413,7 +414,7 @@ void TestStylizer::ikLocksAPlantedAnkle()
         clip.translation(f, 0) = Eigen::Vector3d(1.0 * f, 90, 0);
     }
     FootContacts contacts;
-    contacts.planted.assign(40, {false, false});
+    contacts.planted.assign(40, { false, false });
     for (int f = 10; f < 30; ++f)
         contacts.planted[std::size_t(f)][0] = true;
     const io::Clip before = clip;
@@ -422,12 +423,13 @@ void TestStylizer::ikLocksAPlantedAnkle()
     for (int f = 10; f < 30; ++f) {
         const io::GlobalPose a = io::forwardKinematics(before, f), b = io::forwardKinematics(clip, f);
         const Eigen::Vector3d target(lock.positions[3].x(), 0, lock.positions[3].z());
-        const double reach = (b.positions[1] - Eigen::Vector3d(lock.positions[3].x(), b.positions[3].y(),
-                                                               lock.positions[3].z())).norm();
+        const double reach
+            = (b.positions[1] - Eigen::Vector3d(lock.positions[3].x(), b.positions[3].y(), lock.positions[3].z()))
+                  .norm();
         const double legLength = (a.positions[2] - a.positions[1]).norm() + (a.positions[3] - a.positions[2]).norm();
         if (reach < legLength - 0.01)
             QVERIFY2(std::hypot(b.positions[3].x() - target.x(), b.positions[3].z() - target.z()) < 1e-6,
-                     qPrintable(QString("frame %1").arg(f)));
+                qPrintable(QString("frame %1").arg(f)));
         QVERIFY((b.positions[1] - a.positions[1]).norm() < 1e-9);
         QVERIFY(std::abs((b.positions[2] - b.positions[1]).norm() - (a.positions[2] - a.positions[1]).norm()) < 1e-9);
         QVERIFY(std::abs((b.positions[3] - b.positions[2]).norm() - (a.positions[3] - a.positions[2]).norm()) < 1e-9);
@@ -437,8 +439,9 @@ void TestStylizer::ikLocksAPlantedAnkle()
     }
     // Far from any contact nothing changes.
     QCOMPARE(maxDifference(io::Clip(before), clip) > 0, true);
-    for (int f : {0, 3, 36, 39})
-        QVERIFY((io::forwardKinematics(clip, f).positions[3] - io::forwardKinematics(before, f).positions[3]).norm() < 1e-12);
+    for (int f : { 0, 3, 36, 39 })
+        QVERIFY((io::forwardKinematics(clip, f).positions[3] - io::forwardKinematics(before, f).positions[3]).norm()
+            < 1e-12);
 }
 
 QTEST_GUILESS_MAIN(TestStylizer)
