@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "json_writer.h"
 
+#include "model/features.h"
 #include "model/stylizer.h"
 #include "model/synthetic_clip.h"
 
@@ -29,6 +30,7 @@ constexpr const char* kHelp
       "  samples8_ms_per_clip  eight samples of one 160-frame clip in one call, per sample\n"
       "  long_clip_s           one 10-minute clip (18,000 frames), one sample\n"
       "  peak_rss_mb           the process's peak resident memory\n"
+      "  fp32_vs_bf16_mm       mean joint distance between the fp32 and the bf16 output of one clip\n"
       "Without --content the clips are generated on the model's skeleton (timing depends on length only).\n"
       "Targets: 8 ms at batch 1, 2.5 ms per clip for 8 samples, 2 s for the 10-minute clip.\n";
 
@@ -139,8 +141,22 @@ int runBench(const std::vector<std::string>& argv)
     if (!batch1Raw || !samples8 || !samples8Raw || !longMs)
         return fail("the benchmark failed");
     model::StylizeTimings parts;
-    (void)stylizer->stylize(content160, style, one, &parts);
+    Result<std::vector<model::StylizedClip>> first = stylizer->stylize(content160, style, one, &parts);
     const double rss = peakRssMb();
+    // How far the other precision's output is from this one's: mean joint distance in mm.
+    stylizer->setBf16(!args.has("--bf16"));
+    Result<std::vector<model::StylizedClip>> other = stylizer->stylize(content160, style, one);
+    double precisionMm = -1;
+    if (first && other) {
+        Result<model::JointTrack> a = model::modelJointTrack((*first)[0].clip);
+        Result<model::JointTrack> b = model::modelJointTrack((*other)[0].clip);
+        if (a && b) {
+            double sum = 0;
+            for (std::size_t i = 0; i < a->positions.size(); ++i)
+                sum += (a->positions[i] - b->positions[i]).norm();
+            precisionMm = 10.0 * sum / double(a->positions.size());
+        }
+    }
 
     if (args.has("--json")) {
         JsonWriter w;
@@ -156,6 +172,7 @@ int runBench(const std::vector<std::string>& argv)
         w.key("long_clip_frames").value(longClip.frameCount);
         w.key("long_clip_s").value(*longMs / 1000.0);
         w.key("peak_rss_mb").value(rss);
+        w.key("fp32_vs_bf16_mm").value(precisionMm);
         w.key("batch1_parts_ms").beginObject();
         w.key("features_and_encode").value(parts.encodeMs);
         w.key("style").value(parts.styleMs);
@@ -184,6 +201,8 @@ int runBench(const std::vector<std::string>& argv)
                 "clip+clean-up %.2f ms\n",
         parts.encodeMs, parts.styleMs, parts.generateMs, parts.decodeMs, parts.globalMs, parts.cleanupMs);
     std::printf("  peak memory (RSS): %.0f MB\n", rss);
+    std::printf(
+        "  fp32 and bf16 outputs differ by %.3f mm (mean joint distance; bf16 allowed where < 1 mm)\n", precisionMm);
     return kOk;
 }
 

@@ -47,6 +47,33 @@ torch::Tensor normalVector(int size, unsigned long long seed)
     return t;
 }
 
+// The content's end sites (head top, finger and toe tips) on the result, so that viewers draw the
+// skeleton as they draw the source file.
+void addEndSites(io::Clip& out, const io::Skeleton& source)
+{
+    const int joints = out.skeleton.size();
+    io::Clip c = out;
+    for (const io::Joint& j : source.joints) {
+        if (!j.isEndSite || j.parent < 0)
+            continue;
+        const int parent = c.skeleton.find(source.joints[std::size_t(j.parent)].name);
+        if (parent < 0 || c.skeleton.joints[std::size_t(parent)].isEndSite)
+            continue;
+        io::Joint e = j;
+        e.parent = parent;
+        c.skeleton.joints.push_back(e);
+    }
+    if (c.skeleton.size() == joints)
+        return;
+    c.resetTransforms(out.frameCount);
+    for (int f = 0; f < out.frameCount; ++f)
+        for (int j = 0; j < joints; ++j) {
+            c.translation(f, j) = out.translation(f, j);
+            c.rotation(f, j) = out.rotation(f, j);
+        }
+    out = std::move(c);
+}
+
 std::filesystem::path executableDir()
 {
     std::error_code ec;
@@ -503,6 +530,7 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(
                             = pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
                 cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
             }
+            addEndSites(r.clip, content.skeleton);
             // Back to the content's frame rate and frame count.
             if (std::abs(c->sourceFps - kModelFps) > 1e-6) {
                 r.clip = io::resample(r.clip, c->sourceFps);

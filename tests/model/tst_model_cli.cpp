@@ -197,7 +197,8 @@ void TestModelCli::shippedModelsReproduceTheCard()
         QVERIFY2(!want["clips"].toString().isEmpty(), "the card must name its clip list");
         const Run r = motionstyle({"evaluate", "--model", q(models / want["model"].toString().toStdString()), "--gmr",
                                    q(models / want["gmr"].toString().toStdString()), "--clips",
-                                   q(models / want["clips"].toString().toStdString()), "--data", q(data / "dataset-2"),
+                                   q(models / want["clips"].toString().toStdString()), "--split", "test", "--data",
+                                   q(data / "dataset-2"),
                                    q(data / "dataset-1"), "--cache", q(test::outputDir("tst_model_cli") / "cache"),
                                    "--json"},
                                   600000);

@@ -155,6 +155,9 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
     o.supervised = true;
     o.sizes = tinySizes();
     o.autoencoder = dir / "ae.msm";
+    // Every term at weight 1: at the paper's weights the prior KL starts near 0 (small random
+    // posteriors) and rightly grows while the style encoder learns.
+    o.weights = StylizerLossWeights { 1.0, 1.0, 1.0, 1.0 };
     o.steps = 120;
     o.batch = 8;
     o.learningRate = 1e-3;
@@ -261,7 +264,8 @@ void TestStylizer::outputLengthEqualsInputLength()
     auto r = s.stylize(content, StyleSource::fromLabel("happy"), {});
     QVERIFY2(r.ok(), r ? "" : r.error().message.c_str());
     QCOMPARE((*r)[0].clip.frameCount, frames);
-    QCOMPARE((*r)[0].clip.skeleton.size(), kJoints);
+    QCOMPARE((*r)[0].clip.skeleton.jointCountWithoutEndSites(), kJoints);
+    QCOMPARE((*r)[0].clip.skeleton.size(), kJoints + 1); // the content's end site is kept
     QCOMPARE((*r)[0].clip.frameTime, content.frameTime);
 }
 
