@@ -1,6 +1,6 @@
 // Skeletal animation export through Assimp 5.2: a hand-built aiScene with one node per joint (end sites
 // included, without channels) under a root node, and one aiAnimation with a key per frame for every
-// joint's position and rotation. See reference-field.md C2/C3 and reference-engineering.md pitfall 19.
+// joint's position and rotation. Only glTF 2 keeps such an animation exactly in Assimp 5.2.
 
 #include "io/assimp_io.h"
 #include "io/file_io.h"

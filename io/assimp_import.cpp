@@ -1,5 +1,5 @@
-// Skeletal animation import through Assimp 5.2 (reference-field.md C2-C4, reference-engineering.md
-// pitfalls 19, 20, 24).
+// Skeletal animation import through Assimp 5.2 (FBX, glTF 2, Collada and the other formats that can
+// carry skeletal animation).
 //
 // The skeleton is the set of nodes the animation's channels target plus their ancestors below the scene
 // root (and nodes that skin a mesh), with Assimp's FBX pivot helper chains collapsed into their joint.

@@ -1,5 +1,5 @@
 #pragma once
-// BVH reading and writing. The reader follows reference-field.md C1: per-joint channel order, 0-6
+// BVH reading and writing. The reader handles the cases seen in real files: per-joint channel order, 0-6
 // channels on any joint in any order, named or unnamed End Sites, several ROOTs (all read), names
 // with spaces/':'/'.', any line ends, a UTF-8 BOM, keywords in any case, locale-free numbers.
 

@@ -1,5 +1,5 @@
 # ms_model: pose features, dataset pipeline (Eigen only) and the LibTorch networks (torch PRIVATE:
-# no public header includes torch; reference-engineering.md 2b, pitfalls 13-14).
+# no public header includes torch, so that Qt and VTK code never sees its macros).
 find_package(Torch REQUIRED)
 
 add_library(ms_model STATIC

@@ -1,5 +1,5 @@
 #pragma once
-// Pose features of the latent-space stylizer (reference-model.md section 1), Eigen only, no torch.
+// Pose features of the latent-space stylizer (GenMoStyle's 260-D representation), Eigen only, no torch.
 //
 // The model skeleton is the 21-joint body of the Bandai-Namco rig in the paper's slot order
 // (section 8.3): Hips, left leg (4), right leg (4), Spine, Chest, Neck, Head, left arm from the

@@ -1,8 +1,8 @@
 #pragma once
 // The motion autoencoder (AE / VAE) and the global motion regressor (GMR): training and inference.
-// No torch here: the LibTorch modules live in model/*.cpp (reference-engineering.md section 2b).
+// No torch here: the LibTorch modules live in model/*.cpp, behind this torch-free header.
 //
-// Networks follow reference-model.md sections 2 and 3:
+// Networks follow the official GenMoStyle implementation:
 //   encoder  normalised features [0, 256) -> Conv(k3, s2) 256->h1 -> Conv(k3, s2) h1->h2 -> 1x1 -> z
 //            (Dropout 0.2 before LReLU 0.2, reflection padding; the VAE's 1x1 gives mu and log var)
 //   decoder  z -> Conv(k3) dz->h2 -> up x2, Conv(k3) h2->h2 -> up x2, Conv(k3) h2->h1 -> 1x1 -> 260

@@ -1,5 +1,5 @@
 // The BVH reader: malformed files first (every one gets file:line:col and no crash), then every edge
-// case of reference-field.md C1 on generated files, then the real CMU and Boxing files.
+// case of the BVH edge-case list in io/bvh.h on generated files, then the real CMU and Boxing files.
 
 #include "io/bvh.h"
 #include "io/kinematics.h"

@@ -183,7 +183,7 @@ void TestNetworks::anyLengthIsPaddedAndTrimmed()
 
 void TestNetworks::paperSizes()
 {
-    // reference-model.md sections 2 and 3: encoder 1,148,288 (AE) / 1,410,944 (VAE), decoder 2,264,196,
+    // The official implementation's counts: encoder 1,148,288 (AE) / 1,410,944 (VAE), decoder 2,264,196,
     // regressor 882,816.
     QCOMPARE(MotionModel::create(NetKind::Ae, NetSizes{}, 1).parameterCount(), 1148288LL + 2264196LL);
     QCOMPARE(MotionModel::create(NetKind::Vae, NetSizes{}, 1).parameterCount(), 1410944LL + 2264196LL);
