@@ -7,7 +7,6 @@
 #include "model/motion_model.h"
 #include "model/stylizer.h"
 
-#include "io/file_io.h"
 
 #include <chrono>
 #include <cmath>
@@ -133,22 +132,12 @@ int runEvaluate(const std::vector<std::string>& argv)
     Result<model::LoadedDataset> loaded = model::loadDataset(inputs, cache);
     if (!loaded)
         return fail(toDisplayString(loaded.error()));
-    // --clips: name -> split from the list file.
-    std::map<std::string, std::string> listed;
+    std::map<std::string, std::string> listed; // --clips: name -> split from the list file
     if (args.has("--clips")) {
-        Result<std::string> text = io::readFileBytes(args.value("--clips"));
-        if (!text)
-            return fail(toDisplayString(text.error()));
-        std::istringstream in(*text);
-        std::string line;
-        while (std::getline(in, line)) {
-            if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0)
-                continue;
-            const auto a = line.find(','), b = line.find(',', a + 1);
-            if (a == std::string::npos || b == std::string::npos)
-                return fail(args.value("--clips") + ": expected 'name,split,...' lines, not '" + line + "'");
-            listed[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
-        }
+        Result<std::map<std::string, std::string>> l = model::readSplitFile(args.value("--clips"));
+        if (!l)
+            return fail(toDisplayString(l.error()));
+        listed = std::move(*l);
     }
     std::set<std::string> trainedOn;
     {

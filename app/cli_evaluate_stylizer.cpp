@@ -8,7 +8,6 @@
 #include "model/stylizer.h"
 
 #include "io/bvh.h"
-#include "io/file_io.h"
 
 #include <chrono>
 #include <cmath>
@@ -105,19 +104,12 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
     Result<std::vector<model::ClipEntry>> entries = model::scanInputs(inputs);
     if (!entries)
         return fail(toDisplayString(entries.error()));
-    std::map<std::string, std::string> listed;
+    std::map<std::string, std::string> listed; // --clips: name -> split from the list file
     if (args.has("--clips")) {
-        Result<std::string> text = io::readFileBytes(args.value("--clips"));
-        if (!text)
-            return fail(toDisplayString(text.error()));
-        std::istringstream in(*text);
-        std::string line;
-        while (std::getline(in, line)) {
-            const auto a = line.find(','), b = line.find(',', a + 1);
-            if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0 || b == std::string::npos)
-                continue;
-            listed[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
-        }
+        Result<std::map<std::string, std::string>> l = model::readSplitFile(args.value("--clips"));
+        if (!l)
+            return fail(toDisplayString(l.error()));
+        listed = std::move(*l);
     }
 
     const int samples = int(samplesD);

@@ -361,6 +361,29 @@ Split splitOfName(const std::string& stem)
     return bucket < 80 ? Split::Train : bucket < 90 ? Split::Val : Split::Test;
 }
 
+Result<std::map<std::string, std::string>> readSplitFile(const fs::path& file)
+{
+    Result<std::string> text = io::readFileBytes(file);
+    if (!text)
+        return text.error();
+    std::map<std::string, std::string> listed;
+    std::istringstream in(*text);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        if (line.empty() || line[0] == '#' || line.rfind("name,", 0) == 0)
+            continue;
+        const auto a = line.find(','), b = line.find(',', a + 1);
+        if (a == std::string::npos || b == std::string::npos)
+            return makeError(Error::Kind::Parse, "line " + std::to_string(number) +
+                                                     ": expected 'name,split,source,content,style', not '" + line + "'",
+                             file);
+        listed[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
+    }
+    return listed;
+}
+
 Result<ClipEntry> describeClip(const fs::path& file)
 {
     ClipEntry e;

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,10 @@ struct ClipEntry {
 
 // All clips of the inputs, sorted by name (then path). Errors name the unreadable input.
 Result<std::vector<ClipEntry>> scanInputs(const std::vector<std::filesystem::path>& inputs);
+
+// The clips a split file lists (as writeSplitFile writes it, the file column optional): name -> split
+// name ("train", "val", "test"). Errors name the file and line.
+Result<std::map<std::string, std::string>> readSplitFile(const std::filesystem::path& file);
 
 // One clip file with the labels of its Bandai-Namco JSON file and cfg folder, when it has them.
 Result<ClipEntry> describeClip(const std::filesystem::path& file);

@@ -185,6 +185,29 @@ torch::Tensor gmrInput(const torch::Tensor& x)
     return torch::cat({x.slice(1, 0, 1), x.slice(1, 3, kAeChannels)}, 1);
 }
 
+NamedTensor toNamedTensor(const std::string& name, const torch::Tensor& t, bool storeHalf)
+{
+    const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous().cpu();
+    NamedTensor nt;
+    nt.name = name;
+    for (auto d : c.sizes())
+        nt.shape.push_back(d);
+    nt.values.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    nt.storeHalf = storeHalf;
+    return nt;
+}
+
+Status copyTensor(const ModelFile& file, const std::string& name, torch::Tensor& dst)
+{
+    const NamedTensor* t = file.find(name);
+    if (!t)
+        return makeError(Error::Kind::Model, "the model file has no tensor '" + name + "'");
+    if (std::int64_t(t->values.size()) != dst.numel() || std::int64_t(t->shape.size()) != dst.dim())
+        return makeError(Error::Kind::Model, "tensor '" + name + "' has the wrong shape for the stated sizes");
+    std::memcpy(dst.data_ptr<float>(), t->values.data(), t->values.size() * sizeof(float));
+    return Ok{};
+}
+
 void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf)
 {
     file.header["net.kind"] = toString(n.kind);
@@ -196,14 +219,7 @@ void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf)
     file.header["net.parameters"] = std::to_string(n.parameterCount());
     file.tensors.clear();
     auto add = [&](const std::string& name, const torch::Tensor& t, bool half) {
-        const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous().cpu();
-        NamedTensor nt;
-        nt.name = name;
-        for (auto d : c.sizes())
-            nt.shape.push_back(d);
-        nt.values.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-        nt.storeHalf = half;
-        file.tensors.push_back(std::move(nt));
+        file.tensors.push_back(toNamedTensor(name, t, half));
     };
     add("norm.mean", n.mean, false);
     add("norm.std", n.std, false);
@@ -227,15 +243,7 @@ Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file)
     }
     auto n = std::make_unique<Networks>(kind, s);
     torch::NoGradGuard guard;
-    auto copyInto = [&](const std::string& name, torch::Tensor& dst) -> Status {
-        const NamedTensor* t = file.find(name);
-        if (!t)
-            return makeError(Error::Kind::Model, "the model file has no tensor '" + name + "'");
-        if (std::int64_t(t->values.size()) != dst.numel() || std::int64_t(t->shape.size()) != dst.dim())
-            return makeError(Error::Kind::Model, "tensor '" + name + "' has the wrong shape for the stated sizes");
-        std::memcpy(dst.data_ptr<float>(), t->values.data(), t->values.size() * sizeof(float));
-        return Ok{};
-    };
+    auto copyInto = [&](const std::string& name, torch::Tensor& dst) { return copyTensor(file, name, dst); };
     Status st = copyInto("norm.mean", n->mean);
     if (!st)
         return st.error();

@@ -74,6 +74,11 @@ torch::Tensor padTime(const torch::Tensor& x);
 torch::Tensor aeInput(const torch::Tensor& x);  // channels [0, 256)
 torch::Tensor gmrInput(const torch::Tensor& x); // channels {0} + [3, 256)
 
+// A tensor as a model-file entry (float32 in memory; float16 on disk when storeHalf), and back into
+// a tensor of the same shape (an error names a missing or mis-shaped tensor).
+NamedTensor toNamedTensor(const std::string& name, const torch::Tensor& t, bool storeHalf);
+Status copyTensor(const ModelFile& file, const std::string& name, torch::Tensor& dst);
+
 // Weights and sizes to/from a ModelFile (the header keys net.*).
 void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf);
 Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file);

@@ -178,16 +178,8 @@ void writeStylizer(const StylizerNets& n, ModelFile& file, bool storeHalf)
     file.header["stylizer.parameters"] = count(*n.content) + " " + count(*n.style) + " " + count(*n.generator);
     file.styleLabels = n.labels;
     file.tensors.clear();
-    for (const auto& [name, t] : n.namedParameters()) {
-        const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous().cpu();
-        NamedTensor nt;
-        nt.name = name;
-        for (auto d : c.sizes())
-            nt.shape.push_back(d);
-        nt.values.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-        nt.storeHalf = storeHalf;
-        file.tensors.push_back(std::move(nt));
-    }
+    for (const auto& [name, t] : n.namedParameters())
+        file.tensors.push_back(toNamedTensor(name, t, storeHalf));
 }
 
 Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file)
@@ -206,14 +198,9 @@ Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file)
         return makeError(Error::Kind::Model, "a supervised stylizer without style labels");
     auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string> {});
     torch::NoGradGuard guard;
-    for (auto& [name, p] : n->namedParameters()) {
-        const NamedTensor* t = file.find(name);
-        if (!t)
-            return makeError(Error::Kind::Model, "the model file has no tensor '" + name + "'");
-        if (std::int64_t(t->values.size()) != p.numel() || std::int64_t(t->shape.size()) != p.dim())
-            return makeError(Error::Kind::Model, "tensor '" + name + "' has the wrong shape for the stated sizes");
-        std::memcpy(p.data_ptr<float>(), t->values.data(), t->values.size() * sizeof(float));
-    }
+    for (auto& [name, p] : n->namedParameters())
+        if (Status st = copyTensor(file, name, p); !st)
+            return st.error();
     n->train(false);
     return n;
 }
