@@ -22,11 +22,12 @@ int runBench(const std::vector<std::string>& args);
 int fail(const std::string& message, int code = kFailed);
 
 // A tiny argument scanner: flags with or without a value, and positionals, in any order.
-class Arguments {
+class Arguments
+{
 public:
     // `valued` lists the flags that take a value ("--fps"); every other "--x" is a switch.
     Arguments(const std::vector<std::string>& args, const std::vector<std::string>& switches,
-              const std::vector<std::string>& valued);
+        const std::vector<std::string>& valued);
     bool ok() const { return m_error.empty(); }
     const std::string& error() const { return m_error; }
     bool has(const std::string& flag) const;

@@ -25,7 +25,7 @@ constexpr const char* kHelp
 
 int runConvert(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--mirror", "--help"}, {"--fps"});
+    const Arguments args(argv, { "--mirror", "--help" }, { "--fps" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;

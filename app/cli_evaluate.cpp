@@ -7,7 +7,6 @@
 #include "model/motion_model.h"
 #include "model/stylizer.h"
 
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,34 +19,34 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle evaluate [ae] [--model MODEL] --data DIR... [--gmr GMR] [--clips LIST] [--split S]\n"
-    "                            [--window N] [--json]\n"
-    "       motionstyle evaluate stylizer --help\n"
-    "\n"
-    "Measures a trained autoencoder (AE or VAE model file; default: the shipped ae.msm) and the global\n"
-    "motion regressor on clips.\n"
-    "\n"
-    "  MPJPE (mm): every clip is encoded and decoded whole (any length; padded inside, trimmed back).\n"
-    "    Joint positions are the decoded root-relative positions (ric): each joint relative to the\n"
-    "    root's ground projection, in that frame's heading frame, so the root's x/z and heading are\n"
-    "    aligned per frame and the root height error counts. Mean over all frames and 21 joints.\n"
-    "  Root error (mm): the regressor predicts the root velocity from the true features; the root is\n"
-    "    integrated with the true heading over non-overlapping windows of N frames (default 64) that\n"
-    "    start at the true root position; mean XZ distance over the window's frames and all windows.\n"
-    "\n"
-    "  --model MODEL  an ae/vae model file (.msm; default: the shipped autoencoder)\n"
-    "  --gmr GMR      the regressor (default: gmr.msm next to MODEL, when present)\n"
-    "  --data DIR     folders or manifests; repeat it or list several after it\n"
-    "  --clips LIST   only the clips a split file (name,split,... as train writes it) lists, each in\n"
-    "                 the split the file gives it: results that more data in the folders never change\n"
-    "  --split S      test, val, train or all; default: test for the model's training sources\n"
-    "                 (its split rule), all clips for other sources (unseen data)\n"
-    "  --window N     root-error window in frames (default 64)\n"
-    "  --cache DIR    feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
-    "  --threads N    torch threads (default 2)\n"
-    "  --per-content  one result per content label\n"
-    "  --json         print one JSON object\n";
+constexpr const char* kHelp
+    = "usage: motionstyle evaluate [ae] [--model MODEL] --data DIR... [--gmr GMR] [--clips LIST] [--split S]\n"
+      "                            [--window N] [--json]\n"
+      "       motionstyle evaluate stylizer --help\n"
+      "\n"
+      "Measures a trained autoencoder (AE or VAE model file; default: the shipped ae.msm) and the global\n"
+      "motion regressor on clips.\n"
+      "\n"
+      "  MPJPE (mm): every clip is encoded and decoded whole (any length; padded inside, trimmed back).\n"
+      "    Joint positions are the decoded root-relative positions (ric): each joint relative to the\n"
+      "    root's ground projection, in that frame's heading frame, so the root's x/z and heading are\n"
+      "    aligned per frame and the root height error counts. Mean over all frames and 21 joints.\n"
+      "  Root error (mm): the regressor predicts the root velocity from the true features; the root is\n"
+      "    integrated with the true heading over non-overlapping windows of N frames (default 64) that\n"
+      "    start at the true root position; mean XZ distance over the window's frames and all windows.\n"
+      "\n"
+      "  --model MODEL  an ae/vae model file (.msm; default: the shipped autoencoder)\n"
+      "  --gmr GMR      the regressor (default: gmr.msm next to MODEL, when present)\n"
+      "  --data DIR     folders or manifests; repeat it or list several after it\n"
+      "  --clips LIST   only the clips a split file (name,split,... as train writes it) lists, each in\n"
+      "                 the split the file gives it: results that more data in the folders never change\n"
+      "  --split S      test, val, train or all; default: test for the model's training sources\n"
+      "                 (its split rule), all clips for other sources (unseen data)\n"
+      "  --window N     root-error window in frames (default 64)\n"
+      "  --cache DIR    feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
+      "  --threads N    torch threads (default 2)\n"
+      "  --per-content  one result per content label\n"
+      "  --json         print one JSON object\n";
 
 struct SetResult {
     std::string source, split;
@@ -55,7 +54,7 @@ struct SetResult {
     long long frames = 0;
     double jointErrorSum = 0; // cm, over frames x joints
     long long jointCount = 0;
-    double rootErrorSum = 0;  // cm, over window frames
+    double rootErrorSum = 0; // cm, over window frames
     long long rootCount = 0;
     int windows = 0;
     double mpjpeMm() const { return jointCount ? 10.0 * jointErrorSum / double(jointCount) : -1; }
@@ -77,7 +76,8 @@ int runEvaluate(const std::vector<std::string>& argv)
 {
     if (!argv.empty() && argv[0] == "stylizer")
         return runEvaluateStylizer(argv);
-    const Arguments args(argv, {"--help", "--json", "--per-content"}, {"--model", "--gmr", "--data", "--split", "--window", "--cache", "--threads", "--clips"});
+    const Arguments args(argv, { "--help", "--json", "--per-content" },
+        { "--model", "--gmr", "--data", "--split", "--window", "--cache", "--threads", "--clips" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -127,8 +127,8 @@ int runEvaluate(const std::vector<std::string>& argv)
         gmr = std::move(*g);
     }
 
-    const std::filesystem::path cache = args.has("--cache") ? std::filesystem::path(args.value("--cache"))
-                                                            : model::defaultCacheDir();
+    const std::filesystem::path cache
+        = args.has("--cache") ? std::filesystem::path(args.value("--cache")) : model::defaultCacheDir();
     Result<model::LoadedDataset> loaded = model::loadDataset(inputs, cache);
     if (!loaded)
         return fail(toDisplayString(loaded.error()));
@@ -178,7 +178,8 @@ int runEvaluate(const std::vector<std::string>& argv)
             const float* a = f.data.data() + std::size_t(t) * model::kFeatureDim + L::ric;
             const float* b = rec->data() + std::size_t(t) * model::kFeatureDim + L::ric;
             for (int j = 0; j < model::kJoints; ++j) {
-                const double dx = a[3 * j] - b[3 * j], dy = a[3 * j + 1] - b[3 * j + 1], dz = a[3 * j + 2] - b[3 * j + 2];
+                const double dx = a[3 * j] - b[3 * j], dy = a[3 * j + 1] - b[3 * j + 1],
+                             dz = a[3 * j + 2] - b[3 * j + 2];
                 r.jointErrorSum += std::sqrt(dx * dx + dy * dy + dz * dz);
                 ++r.jointCount;
             }
@@ -252,13 +253,14 @@ int runEvaluate(const std::vector<std::string>& argv)
         std::printf("%s\n", w.str().c_str());
         return kOk;
     }
-    std::printf("model:  %s (%s, %d steps)\n", modelPath.c_str(), model::toString(ae->kind()), ae->file().getInt("train.steps"));
+    std::printf("model:  %s (%s, %d steps)\n", modelPath.c_str(), model::toString(ae->kind()),
+        ae->file().getInt("train.steps"));
     if (gmr)
         std::printf("gmr:    %s (%d steps), root error over %d-frame windows\n", gmrPath.c_str(),
-                    gmr->file().getInt("train.steps"), window);
+            gmr->file().getInt("train.steps"), window);
     for (const auto& [key, r] : results) {
         std::printf("%-12s %-5s %4d clips %7lld frames  MPJPE %7.2f mm (target <= 40)", r.source.c_str(),
-                    r.split.c_str(), r.clips, r.frames, r.mpjpeMm());
+            r.split.c_str(), r.clips, r.frames, r.mpjpeMm());
         if (gmr)
             std::printf("  root error %7.2f mm over %d windows (target <= 46)", r.rootMm(), r.windows);
         std::printf("\n");

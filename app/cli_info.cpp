@@ -47,7 +47,7 @@ int finishOutput()
 
 int runInfo(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--json", "--help"}, {});
+    const Arguments args(argv, { "--json", "--help" }, {});
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -148,7 +148,7 @@ int runInfo(const std::vector<std::string>& argv)
         std::printf("height:     %.4g file units (unit unknown)\n", height);
     else
         std::printf("height:     %.4g %s = %.2f m\n", height, std::string(io::toString(unit)).c_str(),
-                    height * io::metresPerUnit(unit));
+            height * io::metresPerUnit(unit));
     std::printf("joint names:");
     for (const std::string& n : names)
         std::printf(" %s", n.c_str());

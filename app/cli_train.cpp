@@ -18,42 +18,46 @@ namespace ms::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] [options]\n"
-    "       motionstyle train stylizer --ae MODEL --data DIR... [--unsupervised] --out MODEL [--steps N]\n"
-    "                                  [--resume] [--bf16] [options]\n"
-    "\n"
-    "Trains the motion autoencoder (ae; --vae for the VAE variant), the global motion regressor (gmr)\n"
-    "or the latent stylizer (stylizer: on the codes of the frozen autoencoder given by --ae; supervised\n"
-    "by the clips' style labels unless --unsupervised) on folders of BVH clips (Bandai-Namco layout with JSON labels, a CSV/JSON manifest, or plain\n"
-    "folders). Features are cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
-    "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
-    "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
-    "\n"
-    "  --data DIR          a folder or manifest; repeat it or list several after it\n"
-    "  --out MODEL         the model file to write (.msm)\n"
-    "  --steps N           total optimisation steps (default 20000; stylizer 6000)\n"
-    "  --resume            continue from MODEL.last.msm / MODEL.opt.pt\n"
-    "  --vae               train the VAE variant (with ae)\n"
-    "  --ae MODEL          the frozen autoencoder the stylizer works on (with stylizer)\n"
-    "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
-    "  --window N          the stylizer's training window in frames, a multiple of 8 (default 64)\n"
-    "  --batch N           batch size (default 16)\n"
-    "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
-    "  --windows A,B       training window lengths in frames, multiples of 4 (default 64,32)\n"
-    "  --validate-every N  validation interval in steps (default 500; stylizer 250)\n"
-    "  --log-every N       progress line interval in steps (default 50; stylizer 25)\n"
-    "  --seed N            random seed (default 1)\n"
-    "  --threads N         torch threads (default 2)\n"
-    "  --latent N, --hidden1 N, --hidden2 N   network sizes (default 512, 384, 512: the paper's)\n"
-    "  --bf16              bfloat16 autocast on the CPU\n"
-    "  --no-mirror         no mirror augmentation\n"
-    "  --max-minutes X     stop with a checkpoint after X minutes of wall time\n"
-    "  --cache DIR         feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
-    "  --half              store the weights as float16\n";
+constexpr const char* kHelp
+    = "usage: motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] [options]\n"
+      "       motionstyle train stylizer --ae MODEL --data DIR... [--unsupervised] --out MODEL [--steps N]\n"
+      "                                  [--resume] [--bf16] [options]\n"
+      "\n"
+      "Trains the motion autoencoder (ae; --vae for the VAE variant), the global motion regressor (gmr)\n"
+      "or the latent stylizer (stylizer: on the codes of the frozen autoencoder given by --ae; supervised\n"
+      "by the clips' style labels unless --unsupervised) on folders of BVH clips (Bandai-Namco layout with JSON "
+      "labels, a CSV/JSON manifest, or plain\n"
+      "folders). Features are cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
+      "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
+      "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
+      "\n"
+      "  --data DIR          a folder or manifest; repeat it or list several after it\n"
+      "  --out MODEL         the model file to write (.msm)\n"
+      "  --steps N           total optimisation steps (default 20000; stylizer 6000)\n"
+      "  --resume            continue from MODEL.last.msm / MODEL.opt.pt\n"
+      "  --vae               train the VAE variant (with ae)\n"
+      "  --ae MODEL          the frozen autoencoder the stylizer works on (with stylizer)\n"
+      "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
+      "  --window N          the stylizer's training window in frames, a multiple of 8 (default 64)\n"
+      "  --batch N           batch size (default 16)\n"
+      "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
+      "  --windows A,B       training window lengths in frames, multiples of 4 (default 64,32)\n"
+      "  --validate-every N  validation interval in steps (default 500; stylizer 250)\n"
+      "  --log-every N       progress line interval in steps (default 50; stylizer 25)\n"
+      "  --seed N            random seed (default 1)\n"
+      "  --threads N         torch threads (default 2)\n"
+      "  --latent N, --hidden1 N, --hidden2 N   network sizes (default 512, 384, 512: the paper's)\n"
+      "  --bf16              bfloat16 autocast on the CPU\n"
+      "  --no-mirror         no mirror augmentation\n"
+      "  --max-minutes X     stop with a checkpoint after X minutes of wall time\n"
+      "  --cache DIR         feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
+      "  --half              store the weights as float16\n";
 
-std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) { g_stop = true; }
+std::atomic<bool> g_stop { false };
+extern "C" void onSignal(int)
+{
+    g_stop = true;
+}
 
 bool parseInt(const std::string& s, int& out)
 {
@@ -76,10 +80,9 @@ std::string timestamp()
 
 int runTrain(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, {"--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised"},
-                         {"--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every",
-                          "--log-every", "--seed", "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes",
-                          "--cache", "--ae", "--window"});
+    const Arguments args(argv, { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised" },
+        { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
+            "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -114,12 +117,14 @@ int runTrain(const std::vector<std::string>& argv)
     o.resume = args.has("--resume");
     o.bf16 = args.has("--bf16");
     o.storeHalf = args.has("--half");
-    struct IntFlag { const char* name; int* target; };
+    struct IntFlag {
+        const char* name;
+        int* target;
+    };
     int seed = 1;
-    const IntFlag ints[] = {{"--steps", &o.steps}, {"--batch", &o.batch}, {"--validate-every", &o.validateEvery},
-                            {"--log-every", &o.logEvery}, {"--seed", &seed}, {"--threads", &o.threads},
-                            {"--latent", &o.sizes.latent}, {"--hidden1", &o.sizes.hidden1},
-                            {"--hidden2", &o.sizes.hidden2}};
+    const IntFlag ints[] = { { "--steps", &o.steps }, { "--batch", &o.batch }, { "--validate-every", &o.validateEvery },
+        { "--log-every", &o.logEvery }, { "--seed", &seed }, { "--threads", &o.threads },
+        { "--latent", &o.sizes.latent }, { "--hidden1", &o.sizes.hidden1 }, { "--hidden2", &o.sizes.hidden2 } };
     for (const IntFlag& f : ints)
         if (args.has(f.name) && !parseInt(args.value(f.name), *f.target))
             return fail(std::string(f.name) + " needs a positive integer, not '" + args.value(f.name) + "'", kUsage);
@@ -144,7 +149,7 @@ int runTrain(const std::vector<std::string>& argv)
     if (args.has("--latent") || args.has("--hidden1") || args.has("--hidden2")) {
         // Small stylizers for tests: every width scales with --hidden1 (the latent comes from the AE).
         const int h = o.sizes.hidden1;
-        so.sizes = {0, h, h, h, h, h, h, h, h};
+        so.sizes = { 0, h, h, h, h, h, h, h, h };
     }
     if (args.has("--window") && (!parseInt(args.value("--window"), so.window) || so.window % 8 != 0 || so.window < 16))
         return fail("--window needs a multiple of 8, at least 16", kUsage);
@@ -172,10 +177,11 @@ int runTrain(const std::vector<std::string>& argv)
         // The longest window gets 3/4 of the batches, the others share the rest.
         o.windowWeights.assign(o.windows.size(), o.windows.size() > 1 ? 0.25 / double(o.windows.size() - 1) : 1.0);
         if (o.windows.size() > 1)
-            o.windowWeights[std::size_t(std::max_element(o.windows.begin(), o.windows.end()) - o.windows.begin())] = 0.75;
+            o.windowWeights[std::size_t(std::max_element(o.windows.begin(), o.windows.end()) - o.windows.begin())]
+                = 0.75;
     }
-    const std::filesystem::path cache = args.has("--cache") ? std::filesystem::path(args.value("--cache"))
-                                                            : model::defaultCacheDir();
+    const std::filesystem::path cache
+        = args.has("--cache") ? std::filesystem::path(args.value("--cache")) : model::defaultCacheDir();
 
     auto log = [](const std::string& line) {
         std::printf("[%s] %s\n", timestamp().c_str(), line.c_str());
@@ -224,10 +230,10 @@ int runTrain(const std::vector<std::string>& argv)
     const model::LengthStats ls = model::lengthStats(lengths);
     char buf[320];
     std::snprintf(buf, sizeof buf,
-                  "%d clips (train %d, val %d, test %d); frames min %.0f p10 %.1f median %.1f p90 %.1f max %.0f, "
-                  "%lld in all; %d clips shorter than %d+1 frames are not used",
-                  ls.clips, perSplit["train"], perSplit["val"], perSplit["test"], ls.min, ls.p10, ls.median, ls.p90,
-                  ls.max, ls.totalFrames, tooShort, minWindow);
+        "%d clips (train %d, val %d, test %d); frames min %.0f p10 %.1f median %.1f p90 %.1f max %.0f, "
+        "%lld in all; %d clips shorter than %d+1 frames are not used",
+        ls.clips, perSplit["train"], perSplit["val"], perSplit["test"], ls.min, ls.p10, ls.median, ls.p90, ls.max,
+        ls.totalFrames, tooShort, minWindow);
     log(buf);
     set.sources.assign(sources.begin(), sources.end());
     set.contentLabels.assign(contents.begin(), contents.end());
@@ -245,9 +251,8 @@ int runTrain(const std::vector<std::string>& argv)
         if (!r)
             return fail(toDisplayString(r.error()));
         std::snprintf(buf, sizeof buf,
-                      "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s",
-                      r->steps, r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0,
-                      so.out.c_str());
+            "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s", r->steps,
+            r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, so.out.c_str());
         log(buf);
         return kOk;
     }
@@ -263,8 +268,9 @@ int runTrain(const std::vector<std::string>& argv)
     Result<model::TrainReport> r = model::train(set, o, log);
     if (!r)
         return fail(toDisplayString(r.error()));
-    std::snprintf(buf, sizeof buf, "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s",
-                  r->steps, r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, o.out.c_str());
+    std::snprintf(buf, sizeof buf,
+        "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s", r->steps,
+        r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, o.out.c_str());
     log(buf);
     return kOk;
 }

@@ -7,7 +7,8 @@
 
 namespace ms::cli {
 
-class JsonWriter {
+class JsonWriter
+{
 public:
     JsonWriter& beginObject();
     JsonWriter& endObject();

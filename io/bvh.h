@@ -25,8 +25,8 @@ struct BvhReadOptions {
 Result<Clip> readBvh(const std::filesystem::path& file, const BvhReadOptions& options = {});
 
 // Same, from text in memory; sourceName only appears in error messages.
-Result<Clip> parseBvh(std::string_view text, const std::filesystem::path& sourceName,
-                      const BvhReadOptions& options = {});
+Result<Clip> parseBvh(
+    std::string_view text, const std::filesystem::path& sourceName, const BvhReadOptions& options = {});
 
 struct BvhWriteOptions {
     // Digits after the decimal point; -1 writes the shortest text that reads back to the same double.

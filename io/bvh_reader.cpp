@@ -15,9 +15,18 @@ namespace ms::io {
 
 namespace {
 
-inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
-inline bool isNewline(char c) { return c == '\n' || c == '\r'; }
-inline bool isSpace(char c) { return isBlank(c) || isNewline(c); }
+inline bool isBlank(char c)
+{
+    return c == ' ' || c == '\t' || c == '\v' || c == '\f';
+}
+inline bool isNewline(char c)
+{
+    return c == '\n' || c == '\r';
+}
+inline bool isSpace(char c)
+{
+    return isBlank(c) || isNewline(c);
+}
 
 bool equalsIgnoreCase(std::string_view a, std::string_view b)
 {
@@ -25,8 +34,10 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b)
         return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
         char x = a[i], y = b[i];
-        if (x >= 'A' && x <= 'Z') x = char(x - 'A' + 'a');
-        if (y >= 'A' && y <= 'Z') y = char(y - 'A' + 'a');
+        if (x >= 'A' && x <= 'Z')
+            x = char(x - 'A' + 'a');
+        if (y >= 'A' && y <= 'Z')
+            y = char(y - 'A' + 'a');
         if (x != y)
             return false;
     }
@@ -45,10 +56,14 @@ std::string describe(std::string_view token)
     return "'" + shown + (token.size() > 24 ? "...'" : "'");
 }
 
-class Parser {
+class Parser
+{
 public:
     Parser(std::string_view text, const std::filesystem::path& name, const BvhReadOptions& options)
-        : m_p(text.data()), m_end(text.data() + text.size()), m_name(name), m_options(options)
+        : m_p(text.data())
+        , m_end(text.data() + text.size())
+        , m_name(name)
+        , m_options(options)
     {
         if (text.size() >= 3 && std::string_view(m_p, 3) == "\xEF\xBB\xBF")
             m_p += 3; // UTF-8 BOM from Windows editors
@@ -89,7 +104,7 @@ private:
         const char* q = m_p;
         while (q < m_end && !isSpace(*q))
             ++q;
-        return {m_p, std::size_t(q - m_p)};
+        return { m_p, std::size_t(q - m_p) };
     }
     std::string_view takeToken()
     {
@@ -139,8 +154,7 @@ private:
         const auto [ptr, ec] = std::from_chars(m_p, m_end, out);
         if (ec == std::errc::result_out_of_range) {
             m_p = start;
-            error = errorHere("expected " + std::string(what) + ", found " + describe(peekToken()) +
-                              " (out of range)");
+            error = errorHere("expected " + std::string(what) + ", found " + describe(peekToken()) + " (out of range)");
             return false;
         }
         if (ec != std::errc() || (ptr < m_end && !isSpace(*ptr))) {
@@ -193,12 +207,13 @@ std::optional<Error> Parser::parseChannels(Joint& joint)
     int count = -1;
     const auto [ptr, ec] = std::from_chars(countToken.data(), countToken.data() + countToken.size(), count);
     if (ec != std::errc() || ptr != countToken.data() + countToken.size() || count < 0)
-        return makeError(Error::Kind::Parse, "expected a channel count, found " + describe(countToken), m_name, line, col);
+        return makeError(
+            Error::Kind::Parse, "expected a channel count, found " + describe(countToken), m_name, line, col);
     if (count > 6)
         return makeError(Error::Kind::Parse,
-                         "expected at most 6 channels, found " + std::to_string(count) + " on joint '" + joint.name + "'",
-                         m_name, line, col);
-    bool seen[6] = {false, false, false, false, false, false};
+            "expected at most 6 channels, found " + std::to_string(count) + " on joint '" + joint.name + "'", m_name,
+            line, col);
+    bool seen[6] = { false, false, false, false, false, false };
     for (int i = 0; i < count; ++i) {
         skipSpace();
         const int cline = m_line, ccol = column();
@@ -207,8 +222,8 @@ std::optional<Error> Parser::parseChannels(Joint& joint)
         if (!channel)
             return expected("a channel name (Xposition ... Zrotation)");
         if (seen[int(*channel)])
-            return makeError(Error::Kind::Parse, "channel " + std::string(name) + " listed twice on joint '" + joint.name + "'",
-                             m_name, cline, ccol);
+            return makeError(Error::Kind::Parse,
+                "channel " + std::string(name) + " listed twice on joint '" + joint.name + "'", m_name, cline, ccol);
         seen[int(*channel)] = true;
         m_p += name.size();
         joint.channels.push_back(*channel);
@@ -234,7 +249,8 @@ std::optional<Error> Parser::parseJoint(int parent, bool endSite, int depth)
         while (!name.empty() && isBlank(name.back()))
             name.remove_suffix(1);
         if (!name.empty() && name.back() == '{')
-            return errorHere("expected one '{' after the name of joint '" + std::string(name.substr(0, name.size() - 1)) + "'");
+            return errorHere(
+                "expected one '{' after the name of joint '" + std::string(name.substr(0, name.size() - 1)) + "'");
     }
     if (name.empty() && !endSite)
         return errorHere("expected a joint name");
@@ -311,7 +327,7 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
         const auto [ptr, ec] = std::from_chars(framesToken.data(), framesToken.data() + framesToken.size(), declared);
         if (ec != std::errc() || ptr != framesToken.data() + framesToken.size() || declared < 0)
             return makeError(Error::Kind::Parse, "expected a frame count, found " + describe(framesToken), m_name,
-                             framesLine, framesCol);
+                framesLine, framesCol);
     }
     if (!takeKeyword("Frame"))
         return expected("'Frame Time:'");
@@ -341,8 +357,8 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                 + "0.0083333 for 120 fps",
             m_name, timeLine, timeCol);
     if (frameTime == 0) {
-        m_warnings.push_back("Frame Time is " + std::to_string(frameTime) + "; assumed " +
-                             std::to_string(1.0 / m_options.fallbackFrameTime) + " fps");
+        m_warnings.push_back("Frame Time is " + std::to_string(frameTime) + "; assumed "
+            + std::to_string(1.0 / m_options.fallbackFrameTime) + " fps");
         frameTime = m_options.fallbackFrameTime;
     }
     clip.frameTime = frameTime;
@@ -359,9 +375,9 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     const std::int64_t joints = std::max(1, m_skeleton.size());
     if (declared > kMaxTransforms / joints || (channels == 0 && declared > kMaxEmptyFrames))
         return makeError(Error::Kind::Parse,
-                         "frame count " + std::to_string(declared) + " x " + std::to_string(joints) +
-                             " joints is larger than this reader accepts",
-                         m_name, framesLine, framesCol);
+            "frame count " + std::to_string(declared) + " x " + std::to_string(joints)
+                + " joints is larger than this reader accepts",
+            m_name, framesLine, framesCol);
     // Values go straight into the clip's channel matrix, sized from the declared count (as far as the
     // bytes can back it): one allocation and no copy.
     ChannelMatrix values(Eigen::Index(std::min<std::size_t>(std::size_t(declared), plausible)), channels);
@@ -387,8 +403,8 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
             for (int c = 0; c < channels; ++c) {
                 skipBlanks();
                 if (m_p >= m_end || isNewline(*m_p))
-                    return errorHere("frame " + std::to_string(frames + 1) + " (line " + std::to_string(rowLine) +
-                                     ") has " + std::to_string(c) + " values, expected " + std::to_string(channels));
+                    return errorHere("frame " + std::to_string(frames + 1) + " (line " + std::to_string(rowLine)
+                        + ") has " + std::to_string(c) + " values, expected " + std::to_string(channels));
                 // Fast path for a plain number; anything else goes through number() for its message.
                 double v;
                 const auto [ptr, ec] = std::from_chars(m_p, m_end, v);
@@ -400,22 +416,22 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
             }
             skipBlanks();
             if (m_p < m_end && !isNewline(*m_p))
-                return errorHere("frame " + std::to_string(frames + 1) + " has more than " + std::to_string(channels) +
-                                 " values, expected " + std::to_string(channels) + "; found " + describe(peekToken()));
+                return errorHere("frame " + std::to_string(frames + 1) + " has more than " + std::to_string(channels)
+                    + " values, expected " + std::to_string(channels) + "; found " + describe(peekToken()));
             ++frames;
         }
         if (frames < declared)
-            return errorHere("file ends after " + std::to_string(frames) + " frames, expected " +
-                             std::to_string(declared) + " (Frames: on line " + std::to_string(framesLine) + ")");
+            return errorHere("file ends after " + std::to_string(frames) + " frames, expected "
+                + std::to_string(declared) + " (Frames: on line " + std::to_string(framesLine) + ")");
         if (frames > declared)
-            m_warnings.push_back("Frames: says " + std::to_string(declared) + " but the file has " +
-                                 std::to_string(frames) + " frames; all were read");
+            m_warnings.push_back("Frames: says " + std::to_string(declared) + " but the file has "
+                + std::to_string(frames) + " frames; all were read");
     }
     if (frames > kMaxTransforms / joints)
         return makeError(Error::Kind::Parse,
-                         "the file has " + std::to_string(frames) + " frames x " + std::to_string(joints) +
-                             " joints, more than this reader accepts",
-                         m_name, framesLine, framesCol);
+            "the file has " + std::to_string(frames) + " frames x " + std::to_string(joints)
+                + " joints, more than this reader accepts",
+            m_name, framesLine, framesCol);
     if (frames == 0)
         m_warnings.push_back("the file has no frames (skeleton only)");
 

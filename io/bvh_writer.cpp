@@ -8,9 +8,14 @@ namespace ms::io {
 
 namespace {
 
-class Writer {
+class Writer
+{
 public:
-    explicit Writer(const BvhWriteOptions& options) : m_options(options) { m_out.reserve(1 << 16); }
+    explicit Writer(const BvhWriteOptions& options)
+        : m_options(options)
+    {
+        m_out.reserve(1 << 16);
+    }
 
     void number(double v)
     {
@@ -18,9 +23,8 @@ public:
             v = 0.0; // no "-0"
         char buffer[64];
         const auto result = m_options.decimals < 0
-                                ? std::to_chars(buffer, buffer + sizeof buffer, v)
-                                : std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed,
-                                                m_options.decimals);
+            ? std::to_chars(buffer, buffer + sizeof buffer, v)
+            : std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, m_options.decimals);
         m_out.append(buffer, result.ptr);
     }
     void text(std::string_view s) { m_out += s; }
@@ -51,7 +55,7 @@ std::string writableName(const std::string& name, int index)
 }
 
 void writeJoint(Writer& w, const Skeleton& sk, const std::vector<std::vector<int>>& children, int j, int depth,
-                std::vector<int>& order)
+    std::vector<int>& order)
 {
     order.push_back(j);
     const Joint& joint = sk.joints[j];

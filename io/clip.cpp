@@ -7,18 +7,21 @@
 namespace ms::io {
 
 namespace {
-constexpr std::string_view kChannelNames[] = {"Xposition", "Yposition", "Zposition",
-                                              "Xrotation", "Yrotation", "Zrotation"};
+constexpr std::string_view kChannelNames[]
+    = { "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation" };
 
 bool equalsIgnoreCase(std::string_view a, std::string_view b)
 {
     return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-               return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-           });
+        return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+    });
 }
 } // namespace
 
-std::string_view toString(Channel channel) { return kChannelNames[int(channel)]; }
+std::string_view toString(Channel channel)
+{
+    return kChannelNames[int(channel)];
+}
 
 std::optional<Channel> channelFromName(std::string_view name)
 {
@@ -119,9 +122,24 @@ inline void multiplyByAxisRotation(double& w, double& x, double& y, double& z, A
 {
     const double w0 = w, x0 = x, y0 = y, z0 = z;
     switch (axis) {
-    case Axis::X: w = w0 * c - x0 * s; x = x0 * c + w0 * s; y = y0 * c + z0 * s; z = z0 * c - y0 * s; break;
-    case Axis::Y: w = w0 * c - y0 * s; x = x0 * c - z0 * s; y = y0 * c + w0 * s; z = z0 * c + x0 * s; break;
-    case Axis::Z: w = w0 * c - z0 * s; x = x0 * c + y0 * s; y = y0 * c - x0 * s; z = z0 * c + w0 * s; break;
+    case Axis::X:
+        w = w0 * c - x0 * s;
+        x = x0 * c + w0 * s;
+        y = y0 * c + z0 * s;
+        z = z0 * c - y0 * s;
+        break;
+    case Axis::Y:
+        w = w0 * c - y0 * s;
+        x = x0 * c - z0 * s;
+        y = y0 * c + w0 * s;
+        z = z0 * c + x0 * s;
+        break;
+    case Axis::Z:
+        w = w0 * c - z0 * s;
+        x = x0 * c + y0 * s;
+        y = y0 * c - x0 * s;
+        z = z0 * c + w0 * s;
+        break;
     }
 }
 } // namespace
@@ -157,8 +175,8 @@ void channelRowFromTransforms(const Clip& clip, int frame, const double* previou
 
         // Rotation channels in listed order; a joint with an incomplete order gets the angles of the
         // full order that starts with its axes (lossy for the missing axis, which such files cannot hold).
-        Axis listed[3] = {Axis::X, Axis::Y, Axis::Z};
-        int rotIndex[3] = {-1, -1, -1};
+        Axis listed[3] = { Axis::X, Axis::Y, Axis::Z };
+        int rotIndex[3] = { -1, -1, -1 };
         int nRot = 0;
         for (int k = 0; k < int(joint.channels.size()); ++k) {
             const Channel c = joint.channels[k];
@@ -173,7 +191,7 @@ void channelRowFromTransforms(const Clip& clip, int frame, const double* previou
         }
         if (nRot > 0) {
             // Complete the order with the unused axes.
-            bool used[3] = {false, false, false};
+            bool used[3] = { false, false, false };
             for (int r = 0; r < nRot; ++r)
                 used[int(listed[r])] = true;
             int fill = nRot;

@@ -21,15 +21,21 @@ enum class Channel : std::uint8_t { Xposition, Yposition, Zposition, Xrotation, 
 
 std::string_view toString(Channel channel);
 std::optional<Channel> channelFromName(std::string_view name); // case-insensitive
-inline bool isPosition(Channel c) { return c <= Channel::Zposition; }
-inline Axis axisOf(Channel c) { return Axis(int(c) % 3); }
+inline bool isPosition(Channel c)
+{
+    return c <= Channel::Zposition;
+}
+inline Axis axisOf(Channel c)
+{
+    return Axis(int(c) % 3);
+}
 
 struct Joint {
     std::string name;
-    int parent = -1;                   // index into Skeleton::joints; -1 for a root
-    Eigen::Vector3d offset{0, 0, 0};   // rest translation from the parent, file units
-    std::vector<Channel> channels;     // as listed in the file (any order, 0..6 of them)
-    bool isEndSite = false;            // BVH "End Site": no channels, never has children
+    int parent = -1; // index into Skeleton::joints; -1 for a root
+    Eigen::Vector3d offset { 0, 0, 0 }; // rest translation from the parent, file units
+    std::vector<Channel> channels; // as listed in the file (any order, 0..6 of them)
+    bool isEndSite = false; // BVH "End Site": no channels, never has children
 };
 
 struct Skeleton {
@@ -77,15 +83,27 @@ struct Clip {
     ChannelMatrix sourceChannels;
 
     std::filesystem::path sourcePath; // where it was read from, if anywhere
-    std::string sourceFormat;         // "BVH", "FBX", "glTF", ...
-    std::vector<std::string> warnings;// what the reader had to repair or assume
+    std::string sourceFormat; // "BVH", "FBX", "glTF", ...
+    std::vector<std::string> warnings; // what the reader had to repair or assume
 
     double fps() const { return frameTime > 0 ? 1.0 / frameTime : 0.0; }
     double duration() const { return frameCount > 1 ? (frameCount - 1) * frameTime : 0.0; }
-    Eigen::Vector3d& translation(int frame, int joint) { return translations[std::size_t(frame) * skeleton.size() + joint]; }
-    const Eigen::Vector3d& translation(int frame, int joint) const { return translations[std::size_t(frame) * skeleton.size() + joint]; }
-    Eigen::Quaterniond& rotation(int frame, int joint) { return rotations[std::size_t(frame) * skeleton.size() + joint]; }
-    const Eigen::Quaterniond& rotation(int frame, int joint) const { return rotations[std::size_t(frame) * skeleton.size() + joint]; }
+    Eigen::Vector3d& translation(int frame, int joint)
+    {
+        return translations[std::size_t(frame) * skeleton.size() + joint];
+    }
+    const Eigen::Vector3d& translation(int frame, int joint) const
+    {
+        return translations[std::size_t(frame) * skeleton.size() + joint];
+    }
+    Eigen::Quaterniond& rotation(int frame, int joint)
+    {
+        return rotations[std::size_t(frame) * skeleton.size() + joint];
+    }
+    const Eigen::Quaterniond& rotation(int frame, int joint) const
+    {
+        return rotations[std::size_t(frame) * skeleton.size() + joint];
+    }
 
     // Allocates identity transforms (offsets as translations) for frameCount frames.
     void resetTransforms(int frames);

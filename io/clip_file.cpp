@@ -12,11 +12,16 @@ ClipFormat formatFromPath(const std::filesystem::path& file)
 {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".bvh") return ClipFormat::Bvh;
-    if (ext == ".fbx") return ClipFormat::Fbx;
-    if (ext == ".gltf") return ClipFormat::Gltf;
-    if (ext == ".glb") return ClipFormat::Glb;
-    if (ext == ".dae") return ClipFormat::Collada;
+    if (ext == ".bvh")
+        return ClipFormat::Bvh;
+    if (ext == ".fbx")
+        return ClipFormat::Fbx;
+    if (ext == ".gltf")
+        return ClipFormat::Gltf;
+    if (ext == ".glb")
+        return ClipFormat::Glb;
+    if (ext == ".dae")
+        return ClipFormat::Collada;
     return ClipFormat::Other;
 }
 
@@ -62,7 +67,10 @@ Result<Clip> readClip(const std::filesystem::path& file)
     return importWithAssimp(file);
 }
 
-std::vector<std::string> writableExtensions() { return {".bvh", ".gltf", ".glb", ".fbx"}; }
+std::vector<std::string> writableExtensions()
+{
+    return { ".bvh", ".gltf", ".glb", ".fbx" };
+}
 
 Status writeClip(const Clip& clip, const std::filesystem::path& file)
 {
@@ -75,9 +83,8 @@ Status writeClip(const Clip& clip, const std::filesystem::path& file)
     case ClipFormat::Other: break;
     }
     return makeError(Error::Kind::Unsupported,
-                     "cannot write '" + file.extension().string() +
-                         "': skeletal animation is written as .bvh, .gltf, .glb or .fbx",
-                     file);
+        "cannot write '" + file.extension().string() + "': skeletal animation is written as .bvh, .gltf, .glb or .fbx",
+        file);
 }
 
 } // namespace ms::io

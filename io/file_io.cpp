@@ -61,7 +61,7 @@ std::filesystem::path writeTarget(const std::filesystem::path& file)
 
 std::filesystem::path temporarySibling(const std::filesystem::path& file)
 {
-    static thread_local std::mt19937 rng{std::random_device{}()};
+    static thread_local std::mt19937 rng { std::random_device {}() };
     std::filesystem::path tmp = writeTarget(file); // same folder, so the same file system as the target
     tmp += ".tmp" + std::to_string(rng() % 1000000);
     return tmp;
@@ -81,7 +81,7 @@ Status replaceFile(const std::filesystem::path& temporary, const std::filesystem
         std::filesystem::remove(temporary, ec);
         return makeError(Error::Kind::Io, "cannot write: " + ec.message(), file);
     }
-    return Ok{};
+    return Ok {};
 }
 
 Status writeFileAtomically(const std::filesystem::path& file, std::string_view bytes)

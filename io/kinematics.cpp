@@ -104,7 +104,8 @@ std::vector<int> mirrorPairs(const Skeleton& skeleton)
             // Unnamed end sites pair through their parents.
             const int parentPartner = pairs[joint.parent];
             for (int k = 0; k < skeleton.size(); ++k)
-                if (skeleton.joints[k].isEndSite && skeleton.joints[k].parent == parentPartner && parentPartner != joint.parent)
+                if (skeleton.joints[k].isEndSite && skeleton.joints[k].parent == parentPartner
+                    && parentPartner != joint.parent)
                     pairs[j] = k;
             continue;
         }
@@ -124,7 +125,7 @@ std::vector<int> mirrorPairs(const Skeleton& skeleton)
 Axis mirrorAxis(const Skeleton& skeleton)
 {
     const std::vector<int> pairs = mirrorPairs(skeleton);
-    double error[3] = {0, 0, 0};
+    double error[3] = { 0, 0, 0 };
     bool any = false;
     for (int j = 0; j < skeleton.size(); ++j) {
         if (pairs[j] == j)

@@ -11,7 +11,7 @@ namespace ms::io {
 
 struct GlobalPose {
     std::vector<Eigen::Quaterniond> rotations; // per joint, world frame
-    std::vector<Eigen::Vector3d> positions;    // per joint, world frame, file units
+    std::vector<Eigen::Vector3d> positions; // per joint, world frame, file units
 };
 
 // World rotations and positions of every joint (end sites included) at one frame, in one loop

@@ -8,14 +8,14 @@ namespace ms::io {
 std::array<Axis, 3> axesOf(RotationOrder order)
 {
     switch (order) {
-    case RotationOrder::Xyz: return {Axis::X, Axis::Y, Axis::Z};
-    case RotationOrder::Xzy: return {Axis::X, Axis::Z, Axis::Y};
-    case RotationOrder::Yxz: return {Axis::Y, Axis::X, Axis::Z};
-    case RotationOrder::Yzx: return {Axis::Y, Axis::Z, Axis::X};
-    case RotationOrder::Zxy: return {Axis::Z, Axis::X, Axis::Y};
-    case RotationOrder::Zyx: return {Axis::Z, Axis::Y, Axis::X};
+    case RotationOrder::Xyz: return { Axis::X, Axis::Y, Axis::Z };
+    case RotationOrder::Xzy: return { Axis::X, Axis::Z, Axis::Y };
+    case RotationOrder::Yxz: return { Axis::Y, Axis::X, Axis::Z };
+    case RotationOrder::Yzx: return { Axis::Y, Axis::Z, Axis::X };
+    case RotationOrder::Zxy: return { Axis::Z, Axis::X, Axis::Y };
+    case RotationOrder::Zyx: return { Axis::Z, Axis::Y, Axis::X };
     }
-    return {Axis::X, Axis::Y, Axis::Z};
+    return { Axis::X, Axis::Y, Axis::Z };
 }
 
 std::string_view toString(RotationOrder order)
@@ -83,7 +83,7 @@ Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, RotationOrder ord
         const int j2 = (i + 1) % 3, k2 = (i + 2) % 3;
         a = std::atan2(ri(k2, j2), ri(j2, j2));
     }
-    return {a, b, c};
+    return { a, b, c };
 }
 
 namespace {
@@ -93,12 +93,11 @@ double wrapNear(double angle, double target)
 }
 } // namespace
 
-Eigen::Vector3d quaternionToEulerNear(const Eigen::Quaterniond& q, RotationOrder order,
-                                      const Eigen::Vector3d& previous)
+Eigen::Vector3d quaternionToEulerNear(const Eigen::Quaterniond& q, RotationOrder order, const Eigen::Vector3d& previous)
 {
     const Eigen::Vector3d e = quaternionToEuler(q, order);
     // Every three-axis order has a second solution (a + pi, pi - b, c + pi).
-    Eigen::Vector3d candidates[2] = {e, {e[0] + kPi, kPi - e[1], e[2] + kPi}};
+    Eigen::Vector3d candidates[2] = { e, { e[0] + kPi, kPi - e[1], e[2] + kPi } };
     Eigen::Vector3d best;
     double bestDistance = INFINITY;
     for (Eigen::Vector3d& cand : candidates) {

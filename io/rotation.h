@@ -20,9 +20,8 @@ enum class Axis : unsigned char { X = 0, Y = 1, Z = 2 };
 // A three-axis rotation order, first axis applied outermost: Zxy means R = Rz * Rx * Ry.
 enum class RotationOrder : unsigned char { Xyz, Xzy, Yxz, Yzx, Zxy, Zyx };
 
-inline constexpr std::array<RotationOrder, 6> kAllRotationOrders{
-    RotationOrder::Xyz, RotationOrder::Xzy, RotationOrder::Yxz,
-    RotationOrder::Yzx, RotationOrder::Zxy, RotationOrder::Zyx};
+inline constexpr std::array<RotationOrder, 6> kAllRotationOrders { RotationOrder::Xyz, RotationOrder::Xzy,
+    RotationOrder::Yxz, RotationOrder::Yzx, RotationOrder::Zxy, RotationOrder::Zyx };
 
 // The three axes of an order, in listed order.
 std::array<Axis, 3> axesOf(RotationOrder order);
@@ -33,8 +32,14 @@ std::string_view toString(Axis axis);
 // The order whose axes are a1 a2 a3; nullopt when they repeat.
 std::optional<RotationOrder> rotationOrderFromAxes(Axis a1, Axis a2, Axis a3);
 
-inline Eigen::Quaterniond quatFromWxyz(double w, double x, double y, double z) { return {w, x, y, z}; }
-inline std::array<double, 4> quatToWxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+inline Eigen::Quaterniond quatFromWxyz(double w, double x, double y, double z)
+{
+    return { w, x, y, z };
+}
+inline std::array<double, 4> quatToWxyz(const Eigen::Quaterniond& q)
+{
+    return { q.w(), q.x(), q.y(), q.z() };
+}
 
 // Rotation of `angle` radians about one coordinate axis.
 Eigen::Quaterniond axisRotation(Axis axis, double angle);
@@ -48,14 +53,20 @@ Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, RotationOrder ord
 
 // Same, but of the two equivalent solutions (and their 2*pi wraps) returns the one nearest to
 // `previous`, so a sequence of frames converts without flips.
-Eigen::Vector3d quaternionToEulerNear(const Eigen::Quaterniond& q, RotationOrder order,
-                                      const Eigen::Vector3d& previous);
+Eigen::Vector3d quaternionToEulerNear(
+    const Eigen::Quaterniond& q, RotationOrder order, const Eigen::Vector3d& previous);
 
 // Shortest-path spherical interpolation (hemisphere-corrected), t in [0, 1].
 Eigen::Quaterniond slerpShortest(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double t);
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double degToRad(double d) { return d * (kPi / 180.0); }
-constexpr double radToDeg(double r) { return r * (180.0 / kPi); }
+constexpr double degToRad(double d)
+{
+    return d * (kPi / 180.0);
+}
+constexpr double radToDeg(double r)
+{
+    return r * (180.0 / kPi);
+}
 
 } // namespace ms::io

@@ -44,9 +44,12 @@ struct JsonValue {
     }
 };
 
-class JsonParser {
+class JsonParser
+{
 public:
-    explicit JsonParser(std::string_view s) : m_s(s) {}
+    explicit JsonParser(std::string_view s)
+        : m_s(s)
+    { }
     bool parse(JsonValue& out)
     {
         if (!value(out))
@@ -229,7 +232,7 @@ Status readLabels(const std::vector<std::string>& contents, const std::vector<st
     fs::path label = e.file;
     label.replace_extension(".json");
     if (!fs::exists(label))
-        return Ok{};
+        return Ok {};
     Result<std::string> text = io::readFileBytes(label);
     JsonValue v;
     if (!text || !JsonParser(*text).parse(v) || v.type != JsonValue::Type::Object)
@@ -245,7 +248,7 @@ Status readLabels(const std::vector<std::string>& contents, const std::vector<st
     };
     e.content = name("content", contents);
     e.style = name("style", styles);
-    return Ok{};
+    return Ok {};
 }
 
 Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
@@ -275,7 +278,7 @@ Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
             return st;
         out.push_back(std::move(e));
     }
-    return Ok{};
+    return Ok {};
 }
 
 Status scanManifest(const fs::path& file, std::vector<ClipEntry>& out)
@@ -297,7 +300,8 @@ Status scanManifest(const fs::path& file, std::vector<ClipEntry>& out)
     if (file.extension() == ".json") {
         JsonValue v;
         if (!JsonParser(*text).parse(v) || v.type != JsonValue::Type::Array)
-            return makeError(Error::Kind::Parse, "a JSON manifest must be an array of {\"file\", \"content\", \"style\"}", file);
+            return makeError(
+                Error::Kind::Parse, "a JSON manifest must be an array of {\"file\", \"content\", \"style\"}", file);
         for (const JsonValue& item : v.items) {
             const JsonValue* f = item.find("file");
             if (!f || f->type != JsonValue::Type::String)
@@ -306,7 +310,7 @@ Status scanManifest(const fs::path& file, std::vector<ClipEntry>& out)
             const JsonValue* s = item.find("style");
             add(f->text, c ? c->text : std::string(), s ? s->text : std::string());
         }
-        return Ok{};
+        return Ok {};
     }
     std::istringstream in(*text);
     std::string line;
@@ -325,16 +329,14 @@ Status scanManifest(const fs::path& file, std::vector<ClipEntry>& out)
             return makeError(Error::Kind::Parse, "expected 'file,content,style'", file, lineNo);
         add(cells[0], cells.size() > 1 ? cells[1] : "", cells.size() > 2 ? cells[2] : "");
     }
-    return Ok{};
+    return Ok {};
 }
 
-template <class T>
-void put(std::string& s, const T& v)
+template <class T> void put(std::string& s, const T& v)
 {
     s.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
-template <class T>
-bool get(const std::string& s, std::size_t& i, T& v)
+template <class T> bool get(const std::string& s, std::size_t& i, T& v)
 {
     if (i + sizeof(T) > s.size())
         return false;
@@ -376,9 +378,9 @@ Result<std::map<std::string, std::string>> readSplitFile(const fs::path& file)
             continue;
         const auto a = line.find(','), b = line.find(',', a + 1);
         if (a == std::string::npos || b == std::string::npos)
-            return makeError(Error::Kind::Parse, "line " + std::to_string(number) +
-                                                     ": expected 'name,split,source,content,style', not '" + line + "'",
-                             file);
+            return makeError(Error::Kind::Parse,
+                "line " + std::to_string(number) + ": expected 'name,split,source,content,style', not '" + line + "'",
+                file);
         listed[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
     }
     return listed;
@@ -392,8 +394,10 @@ Result<ClipEntry> describeClip(const fs::path& file)
     e.split = splitOfName(e.name);
     const fs::path cfg = findCfg(fs::absolute(file).parent_path());
     e.source = cfg.empty() ? std::string() : sourceNameOf(cfg.parent_path());
-    const std::vector<std::string> contents = cfg.empty() ? std::vector<std::string>{} : readLabelNames(cfg / "content_label.txt");
-    const std::vector<std::string> styles = cfg.empty() ? std::vector<std::string>{} : readLabelNames(cfg / "style_label.txt");
+    const std::vector<std::string> contents
+        = cfg.empty() ? std::vector<std::string> {} : readLabelNames(cfg / "content_label.txt");
+    const std::vector<std::string> styles
+        = cfg.empty() ? std::vector<std::string> {} : readLabelNames(cfg / "style_label.txt");
     if (Status st = readLabels(contents, styles, e); !st)
         return st.error();
     return e;
@@ -404,7 +408,7 @@ Result<std::vector<ClipEntry>> scanInputs(const std::vector<fs::path>& inputs)
     std::vector<ClipEntry> out;
     for (const fs::path& input : inputs) {
         std::error_code ec;
-        Status st = Ok{};
+        Status st = Ok {};
         if (fs::is_directory(input, ec))
             st = scanFolder(input, out);
         else if (fs::is_regular_file(input, ec))
@@ -414,9 +418,8 @@ Result<std::vector<ClipEntry>> scanInputs(const std::vector<fs::path>& inputs)
         if (!st)
             return st.error();
     }
-    std::sort(out.begin(), out.end(), [](const ClipEntry& a, const ClipEntry& b) {
-        return a.name != b.name ? a.name < b.name : a.file < b.file;
-    });
+    std::sort(out.begin(), out.end(),
+        [](const ClipEntry& a, const ClipEntry& b) { return a.name != b.name ? a.name < b.name : a.file < b.file; });
     for (ClipEntry& e : out)
         e.split = splitOfName(e.name);
     return out;
@@ -427,8 +430,8 @@ Status writeSplitFile(const std::vector<ClipEntry>& clips, const fs::path& file)
     std::string text = "# split by FNV-1a(file stem) % 100: 0-79 train, 80-89 val, 90-99 test\n"
                        "name,split,source,content,style,file\n";
     for (const ClipEntry& e : clips)
-        text += e.name + "," + toString(e.split) + "," + e.source + "," + e.content + "," + e.style + "," +
-                e.file.string() + "\n";
+        text += e.name + "," + toString(e.split) + "," + e.source + "," + e.content + "," + e.style + ","
+            + e.file.string() + "\n";
     return io::writeFileAtomically(file, text);
 }
 
@@ -440,8 +443,8 @@ Result<FeatureClip> loadFeatures(const ClipEntry& entry, const fs::path& cacheDi
     if (ec)
         return makeError(Error::Kind::Io, "cannot read the clip: " + ec.message(), entry.file);
     const auto mtime = fs::last_write_time(abs, ec).time_since_epoch().count();
-    const std::string key = abs.string() + "|" + std::to_string(size) + "|" + std::to_string(mtime) + "|" +
-                            std::to_string(kFeatureVersion);
+    const std::string key = abs.string() + "|" + std::to_string(size) + "|" + std::to_string(mtime) + "|"
+        + std::to_string(kFeatureVersion);
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(key)));
     const fs::path cacheFile = cacheDir.empty() ? fs::path() : cacheDir / (entry.name + "-" + hex + ".feat");
@@ -454,11 +457,11 @@ Result<FeatureClip> loadFeatures(const ClipEntry& entry, const fs::path& cacheDi
         std::size_t i = 0;
         std::uint32_t magic = 0, version = 0, dim = 0;
         std::int32_t rows = 0;
-        if (bytes && get(*bytes, i, magic) && magic == kMagic && get(*bytes, i, version) &&
-            version == kFeatureVersion && get(*bytes, i, dim) && dim == kFeatureDim && get(*bytes, i, rows) &&
-            get(*bytes, i, out.placement.floorY) && get(*bytes, i, out.placement.startXZ.x()) &&
-            get(*bytes, i, out.placement.startXZ.y()) && get(*bytes, i, out.placement.startYaw) &&
-            bytes->size() - i == std::size_t(rows) * kFeatureDim * sizeof(float)) {
+        if (bytes && get(*bytes, i, magic) && magic == kMagic && get(*bytes, i, version) && version == kFeatureVersion
+            && get(*bytes, i, dim) && dim == kFeatureDim && get(*bytes, i, rows) && get(*bytes, i, out.placement.floorY)
+            && get(*bytes, i, out.placement.startXZ.x()) && get(*bytes, i, out.placement.startXZ.y())
+            && get(*bytes, i, out.placement.startYaw)
+            && bytes->size() - i == std::size_t(rows) * kFeatureDim * sizeof(float)) {
             out.rows = rows;
             out.data.resize(std::size_t(rows) * kFeatureDim);
             std::memcpy(out.data.data(), bytes->data() + i, out.data.size() * sizeof(float));

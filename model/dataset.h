@@ -30,9 +30,9 @@ Split splitOfName(const std::string& stem);
 
 struct ClipEntry {
     std::filesystem::path file;
-    std::string name;      // file stem
-    std::string source;    // the input (folder or manifest) name it came from, e.g. "dataset-2"
-    std::string content;   // label names; empty when unlabelled
+    std::string name; // file stem
+    std::string source; // the input (folder or manifest) name it came from, e.g. "dataset-2"
+    std::string content; // label names; empty when unlabelled
     std::string style;
     Split split = Split::Train;
 };
@@ -64,7 +64,7 @@ Result<FeatureClip> loadFeatures(const ClipEntry& entry, const std::filesystem::
 
 struct Normalisation {
     std::vector<float> mean; // kFeatureDim
-    std::vector<float> std;  // kFeatureDim, one averaged value per group (section 1.6)
+    std::vector<float> std; // kFeatureDim, one averaged value per group (section 1.6)
 };
 // Per-channel mean; std with ddof 0, replaced by its average over each of the seven groups.
 Normalisation computeNormalisation(const std::vector<const FeatureClip*>& clips);
@@ -84,7 +84,8 @@ struct LoadedDataset {
     std::vector<FeatureClip> features;
     std::vector<std::string> skipped;
 };
-Result<LoadedDataset> loadDataset(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& cacheDir);
+Result<LoadedDataset> loadDataset(
+    const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& cacheDir);
 
 // $MS_CACHE_DIR, else $XDG_CACHE_HOME/motionstyle/features, else ~/.cache/motionstyle/features.
 std::filesystem::path defaultCacheDir();

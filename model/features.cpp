@@ -10,13 +10,16 @@ namespace ms::model {
 
 namespace {
 
-constexpr std::array<int, kJoints> kParents{-1, 0, 1, 2, 3, 0, 5, 6, 7, 0, 9, 10, 11, 10, 13, 14, 15, 10, 17, 18, 19};
-const std::array<const char*, kJoints> kBandaiNames{
-    "Hips",       "UpperLeg_L", "LowerLeg_L", "Foot_L",     "Toes_L",     "UpperLeg_R", "LowerLeg_R",
-    "Foot_R",     "Toes_R",     "Spine",      "Chest",      "Neck",       "Head",       "Shoulder_L",
-    "UpperArm_L", "LowerArm_L", "Hand_L",     "Shoulder_R", "UpperArm_R", "LowerArm_R", "Hand_R"};
+constexpr std::array<int, kJoints> kParents { -1, 0, 1, 2, 3, 0, 5, 6, 7, 0, 9, 10, 11, 10, 13, 14, 15, 10, 17, 18,
+    19 };
+const std::array<const char*, kJoints> kBandaiNames { "Hips", "UpperLeg_L", "LowerLeg_L", "Foot_L", "Toes_L",
+    "UpperLeg_R", "LowerLeg_R", "Foot_R", "Toes_R", "Spine", "Chest", "Neck", "Head", "Shoulder_L", "UpperArm_L",
+    "LowerArm_L", "Hand_L", "Shoulder_R", "UpperArm_R", "LowerArm_R", "Hand_R" };
 
-Eigen::Quaterniond rotY(double angle) { return io::axisRotation(io::Axis::Y, angle); }
+Eigen::Quaterniond rotY(double angle)
+{
+    return io::axisRotation(io::Axis::Y, angle);
+}
 
 double wrapPi(double a)
 {
@@ -29,7 +32,7 @@ std::vector<double> gaussianSmooth(const std::vector<double>& x)
 {
     constexpr int kRadius = 40;
     constexpr double kSigma = 10.0;
-    std::array<double, 2 * kRadius + 1> w{};
+    std::array<double, 2 * kRadius + 1> w {};
     double sum = 0;
     for (int k = -kRadius; k <= kRadius; ++k)
         sum += w[std::size_t(k + kRadius)] = std::exp(-0.5 * k * k / (kSigma * kSigma));
@@ -51,12 +54,13 @@ std::vector<double> gaussianSmooth(const std::vector<double>& x)
 std::vector<std::array<int, 2>> featureGroups()
 {
     using L = FeatureLayout;
-    return {{0, 1}, {1, 3}, {3, 4}, {L::ric, L::rot}, {L::rot, L::vel}, {L::vel, L::contacts}, {L::contacts, kFeatureDim}};
+    return { { 0, 1 }, { 1, 3 }, { 3, 4 }, { L::ric, L::rot }, { L::rot, L::vel }, { L::vel, L::contacts },
+        { L::contacts, kFeatureDim } };
 }
 
 std::array<int, kJoints> ModelSkeleton::mirrorPartner()
 {
-    std::array<int, kJoints> p{};
+    std::array<int, kJoints> p {};
     for (int j = 0; j < kJoints; ++j)
         p[std::size_t(j)] = j;
     for (int k = 0; k < 4; ++k) {
@@ -71,14 +75,14 @@ std::array<int, kJoints> ModelSkeleton::mirrorPartner()
 ModelSkeleton bandaiSkeleton()
 {
     ModelSkeleton s;
-    const std::array<Eigen::Vector3d, kJoints> offsets{
-        Eigen::Vector3d(0, 0, 0),          Eigen::Vector3d(-2.19, -6.47, 0), Eigen::Vector3d(39.08, 0, 0),
-        Eigen::Vector3d(40.99, 0, 0),      Eigen::Vector3d(11.75, 0, 0),     Eigen::Vector3d(-2.19, 6.47, 0),
-        Eigen::Vector3d(-39.08, 0, 0),     Eigen::Vector3d(-40.99, 0, 0),    Eigen::Vector3d(-11.75, 0, 0),
-        Eigen::Vector3d(15.74, 0, 0),      Eigen::Vector3d(8.98, -0.41, 0),  Eigen::Vector3d(16.38, 0, 0),
-        Eigen::Vector3d(6.46, 0, 0),       Eigen::Vector3d(12.99, -0.24, 4.98), Eigen::Vector3d(5.35, 0, 0),
-        Eigen::Vector3d(24.33, 0, 0),      Eigen::Vector3d(22.29, 0, 0),     Eigen::Vector3d(12.99, -0.24, -4.98),
-        Eigen::Vector3d(-5.35, 0, 0),      Eigen::Vector3d(-24.33, 0, 0),    Eigen::Vector3d(-22.29, 0, 0)};
+    const std::array<Eigen::Vector3d, kJoints> offsets { Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(-2.19, -6.47, 0),
+        Eigen::Vector3d(39.08, 0, 0), Eigen::Vector3d(40.99, 0, 0), Eigen::Vector3d(11.75, 0, 0),
+        Eigen::Vector3d(-2.19, 6.47, 0), Eigen::Vector3d(-39.08, 0, 0), Eigen::Vector3d(-40.99, 0, 0),
+        Eigen::Vector3d(-11.75, 0, 0), Eigen::Vector3d(15.74, 0, 0), Eigen::Vector3d(8.98, -0.41, 0),
+        Eigen::Vector3d(16.38, 0, 0), Eigen::Vector3d(6.46, 0, 0), Eigen::Vector3d(12.99, -0.24, 4.98),
+        Eigen::Vector3d(5.35, 0, 0), Eigen::Vector3d(24.33, 0, 0), Eigen::Vector3d(22.29, 0, 0),
+        Eigen::Vector3d(12.99, -0.24, -4.98), Eigen::Vector3d(-5.35, 0, 0), Eigen::Vector3d(-24.33, 0, 0),
+        Eigen::Vector3d(-22.29, 0, 0) };
     for (int j = 0; j < kJoints; ++j) {
         s.names[std::size_t(j)] = kBandaiNames[std::size_t(j)];
         s.parents[std::size_t(j)] = kParents[std::size_t(j)];
@@ -93,8 +97,9 @@ Result<ModelSkeleton> matchSkeleton(const io::Skeleton& skeleton)
     for (int j = 0; j < kJoints; ++j) {
         const int idx = skeleton.find(s.names[std::size_t(j)]);
         if (idx < 0 || skeleton.joints[std::size_t(idx)].isEndSite)
-            return makeError(Error::Kind::Unsupported, "the skeleton has no joint '" + s.names[std::size_t(j)] +
-                                                           "' (the model expects the Bandai-Namco 21-joint body)");
+            return makeError(Error::Kind::Unsupported,
+                "the skeleton has no joint '" + s.names[std::size_t(j)]
+                    + "' (the model expects the Bandai-Namco 21-joint body)");
         if (j > 0)
             s.offsets[std::size_t(j)] = skeleton.joints[std::size_t(idx)].offset;
     }
@@ -115,7 +120,7 @@ Result<JointTrack> modelJointTrack(const io::Clip& clip)
         resampled = std::move(*r);
         src = &resampled;
     }
-    std::array<int, kJoints> idx{};
+    std::array<int, kJoints> idx {};
     for (int j = 0; j < kJoints; ++j)
         idx[std::size_t(j)] = src->skeleton.find(sk->names[std::size_t(j)]);
     JointTrack t;
@@ -144,13 +149,13 @@ Result<PoseFeatures> computeFeatures(const io::Clip& clip, const ContactThreshol
     return computeFeatures(*track, *sk, thresholds);
 }
 
-Result<PoseFeatures> computeFeatures(const JointTrack& input, const ModelSkeleton& skeleton,
-                                     const ContactThresholds& thresholds)
+Result<PoseFeatures> computeFeatures(
+    const JointTrack& input, const ModelSkeleton& skeleton, const ContactThresholds& thresholds)
 {
     const int F = input.frames;
     if (F < 2)
-        return makeError(Error::Kind::Unsupported, "a clip needs at least 2 frames for features, it has " +
-                                                       std::to_string(F));
+        return makeError(
+            Error::Kind::Unsupported, "a clip needs at least 2 frames for features, it has " + std::to_string(F));
     if (input.rotations.size() != input.positions.size())
         return makeError(Error::Kind::Unsupported, "the joint track has no rotations");
     std::vector<Eigen::Vector3d> P = input.positions;
@@ -166,7 +171,7 @@ Result<PoseFeatures> computeFeatures(const JointTrack& input, const ModelSkeleto
     for (const Eigen::Vector3d& p : P)
         floorY = std::min(floorY, p.y());
     pl.floorY = floorY;
-    pl.startXZ = {P[at(0, 0)].x(), P[at(0, 0)].z()};
+    pl.startXZ = { P[at(0, 0)].x(), P[at(0, 0)].z() };
     for (Eigen::Vector3d& p : P)
         p -= Eigen::Vector3d(pl.startXZ.x(), floorY, pl.startXZ.y());
 
@@ -333,14 +338,16 @@ io::Clip featuresToClip(const PoseFeatures& features)
         joint.parent = features.skeleton.parents[std::size_t(j)];
         joint.offset = features.skeleton.offsets[std::size_t(j)];
         if (j == 0)
-            joint.channels = {io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition};
-        joint.channels.insert(joint.channels.end(), {io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation});
+            joint.channels = { io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition };
+        joint.channels.insert(
+            joint.channels.end(), { io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation });
         clip.skeleton.joints.push_back(joint);
     }
     const int F = pos.frames;
     clip.resetTransforms(F);
     const Eigen::Quaterniond place = rotY(-features.placement.startYaw);
-    const Eigen::Vector3d shift(features.placement.startXZ.x(), features.placement.floorY, features.placement.startXZ.y());
+    const Eigen::Vector3d shift(
+        features.placement.startXZ.x(), features.placement.floorY, features.placement.startXZ.y());
     std::array<Eigen::Quaterniond, kJoints> global;
     for (int f = 0; f < F; ++f) {
         // The last frame has no rotation row: it reuses the previous row's heading-free rotations.
@@ -349,7 +356,8 @@ io::Clip featuresToClip(const PoseFeatures& features)
         for (int j = 0; j < kJoints; ++j) {
             global[std::size_t(j)] = (heading * Eigen::Quaterniond(matrixFrom6d(row + L::rot + 6 * j))).normalized();
             const int p = features.skeleton.parents[std::size_t(j)];
-            clip.rotation(f, j) = p < 0 ? global[std::size_t(j)] : (global[std::size_t(p)].conjugate() * global[std::size_t(j)]).normalized();
+            clip.rotation(f, j) = p < 0 ? global[std::size_t(j)]
+                                        : (global[std::size_t(p)].conjugate() * global[std::size_t(j)]).normalized();
         }
         clip.translation(f, 0) = place * pos.position(f, 0) + shift;
     }
@@ -363,12 +371,12 @@ void mirrorFeatures(float* rows, int rowCount)
     // Column signs of M' = S M L_j for the two stored columns (section 8.4).
     auto columnSigns = [](int j) -> std::array<float, 2> {
         if (j == 0)
-            return {1.f, -1.f};  // Hips: L = diag(1, -1, 1)
+            return { 1.f, -1.f }; // Hips: L = diag(1, -1, 1)
         if (j >= 9 && j <= 12)
-            return {1.f, 1.f};   // Spine, Chest, Neck, Head: L = diag(1, 1, -1)
-        return {-1.f, -1.f};     // limbs: L = -I
+            return { 1.f, 1.f }; // Spine, Chest, Neck, Head: L = diag(1, 1, -1)
+        return { -1.f, -1.f }; // limbs: L = -I
     };
-    std::array<float, kFeatureDim> src{};
+    std::array<float, kFeatureDim> src {};
     for (int t = 0; t < rowCount; ++t) {
         float* row = rows + std::size_t(t) * kFeatureDim;
         std::copy(row, row + kFeatureDim, src.begin());
@@ -376,7 +384,7 @@ void mirrorFeatures(float* rows, int rowCount)
         row[L::vel2] = -src[L::vel2];
         for (int j = 0; j < kJoints; ++j) {
             const int s = partner[std::size_t(j)];
-            for (int base : {int(L::ric), int(L::vel)}) {
+            for (int base : { int(L::ric), int(L::vel) }) {
                 row[base + 3 * j] = -src[std::size_t(base + 3 * s)];
                 row[base + 3 * j + 1] = src[std::size_t(base + 3 * s + 1)];
                 row[base + 3 * j + 2] = src[std::size_t(base + 3 * s + 2)];

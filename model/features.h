@@ -27,9 +27,9 @@
 namespace ms::model {
 
 inline constexpr int kJoints = 21;
-inline constexpr int kFeatureDim = 12 * kJoints + 8;          // 260
-inline constexpr int kAeChannels = kFeatureDim - 4;           // 256: everything but the contacts
-inline constexpr int kGmrInChannels = 1 + (kAeChannels - 3);  // 254: omega + [3, 256)
+inline constexpr int kFeatureDim = 12 * kJoints + 8; // 260
+inline constexpr int kAeChannels = kFeatureDim - 4; // 256: everything but the contacts
+inline constexpr int kGmrInChannels = 1 + (kAeChannels - 3); // 254: omega + [3, 256)
 inline constexpr double kModelFps = 30.0;
 // Bumped whenever the feature definition changes (feature caches and model files record it).
 inline constexpr int kFeatureVersion = 1;
@@ -37,11 +37,11 @@ inline constexpr int kFeatureVersion = 1;
 // Channel ranges [start, end) of the feature groups, section 1.3.
 struct FeatureLayout {
     static constexpr int omega = 0;
-    static constexpr int vel2 = 1;                    // v_x, v_z
+    static constexpr int vel2 = 1; // v_x, v_z
     static constexpr int height = 3;
-    static constexpr int ric = 4;                     // 3J
-    static constexpr int rot = 4 + 3 * kJoints;       // 6J
-    static constexpr int vel = 4 + 9 * kJoints;       // 3J
+    static constexpr int ric = 4; // 3J
+    static constexpr int rot = 4 + 3 * kJoints; // 6J
+    static constexpr int vel = 4 + 9 * kJoints; // 3J
     static constexpr int contacts = 4 + 12 * kJoints; // 4
 };
 
@@ -53,11 +53,11 @@ std::vector<std::array<int, 2>> featureGroups();
 using ContactThresholds = io::FootContactRule;
 
 struct ModelSkeleton {
-    std::array<std::string, kJoints> names;   // joint names in the source rig
-    std::array<int, kJoints> parents;         // paper parent array
+    std::array<std::string, kJoints> names; // joint names in the source rig
+    std::array<int, kJoints> parents; // paper parent array
     std::array<Eigen::Vector3d, kJoints> offsets; // rest offset from the parent, cm (root: 0)
-    static constexpr std::array<int, 4> kFacing{5, 1, 18, 14}; // r_hip, l_hip, r_shoulder, l_shoulder
-    static constexpr std::array<int, 4> kFeet{3, 4, 7, 8};     // l ankle, l toe, r ankle, r toe
+    static constexpr std::array<int, 4> kFacing { 5, 1, 18, 14 }; // r_hip, l_hip, r_shoulder, l_shoulder
+    static constexpr std::array<int, 4> kFeet { 3, 4, 7, 8 }; // l ankle, l toe, r ankle, r toe
     // Left/right partner of each slot: (1-4 <-> 5-8), (13-16 <-> 17-20).
     static std::array<int, kJoints> mirrorPartner();
 };
@@ -67,13 +67,13 @@ ModelSkeleton bandaiSkeleton();
 
 // Where the decoded motion sat in the source file: features always start at the XZ origin facing +Z.
 struct Placement {
-    double floorY = 0;          // subtracted from every y
-    Eigen::Vector2d startXZ{0, 0}; // root x, z of frame 0 after the floor step, subtracted
-    double startYaw = 0;        // theta_0: the heading rotation rotY(theta_0) applied to the clip
+    double floorY = 0; // subtracted from every y
+    Eigen::Vector2d startXZ { 0, 0 }; // root x, z of frame 0 after the floor step, subtracted
+    double startYaw = 0; // theta_0: the heading rotation rotY(theta_0) applied to the clip
 };
 
 struct PoseFeatures {
-    int frames = 0;                 // F: source frames; rows() == F - 1
+    int frames = 0; // F: source frames; rows() == F - 1
     Eigen::Matrix<float, Eigen::Dynamic, kFeatureDim, Eigen::RowMajor> rows;
     Placement placement;
     ModelSkeleton skeleton;
@@ -82,7 +82,7 @@ struct PoseFeatures {
 // Global joint positions (cm) and rotations per frame, in the model skeleton's slots.
 struct JointTrack {
     int frames = 0;
-    std::vector<Eigen::Vector3d> positions;    // frame * kJoints + j
+    std::vector<Eigen::Vector3d> positions; // frame * kJoints + j
     std::vector<Eigen::Quaterniond> rotations; // frame * kJoints + j (may be empty)
     const Eigen::Vector3d& position(int f, int j) const { return positions[std::size_t(f) * kJoints + j]; }
 };
@@ -98,8 +98,8 @@ Result<JointTrack> modelJointTrack(const io::Clip& clip);
 // The feature rows of a clip (at least 2 frames).
 Result<PoseFeatures> computeFeatures(const io::Clip& clip, const ContactThresholds& thresholds = {});
 // Same, from a joint track already in model slots (positions and rotations required).
-Result<PoseFeatures> computeFeatures(const JointTrack& track, const ModelSkeleton& skeleton,
-                                     const ContactThresholds& thresholds = {});
+Result<PoseFeatures> computeFeatures(
+    const JointTrack& track, const ModelSkeleton& skeleton, const ContactThresholds& thresholds = {});
 
 // Joint positions recovered from features rows (ric + integrated root): F = rows + 1 frames in the
 // feature frame (start at the origin facing +Z, floor at 0). The last frame comes from vel.

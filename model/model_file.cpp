@@ -12,10 +12,9 @@ namespace ms::model {
 
 namespace {
 
-constexpr char kMagic[8] = {'M', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
+constexpr char kMagic[8] = { 'M', 'S', 'M', 'O', 'D', 'E', 'L', '\0' };
 
-template <class T>
-void put(std::string& s, const T& v)
+template <class T> void put(std::string& s, const T& v)
 {
     s.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
@@ -23,8 +22,7 @@ void put(std::string& s, const T& v)
 struct Reader {
     const std::string& s;
     std::size_t i = 0;
-    template <class T>
-    bool get(T& v)
+    template <class T> bool get(T& v)
     {
         if (i + sizeof(T) > s.size())
             return false;
@@ -81,7 +79,7 @@ Error damaged(const std::filesystem::path& name, const std::string& what)
 std::uint32_t crc32(const void* data, std::size_t size)
 {
     static const std::array<std::uint32_t, 256> table = [] {
-        std::array<std::uint32_t, 256> t{};
+        std::array<std::uint32_t, 256> t {};
         for (std::uint32_t i = 0; i < 256; ++i) {
             std::uint32_t c = i;
             for (int k = 0; k < 8; ++k)
@@ -138,9 +136,9 @@ std::string encodeModelFile(const ModelFile& model)
     std::map<std::string, std::string> header = model.header;
     for (int j = 0; j < kJoints; ++j) {
         const Eigen::Vector3d& o = model.skeleton.offsets[std::size_t(j)];
-        header["joint." + std::string(j < 10 ? "0" : "") + std::to_string(j)] =
-            model.skeleton.names[std::size_t(j)] + " " + std::to_string(model.skeleton.parents[std::size_t(j)]) + " " +
-            formatDouble(o.x()) + " " + formatDouble(o.y()) + " " + formatDouble(o.z());
+        header["joint." + std::string(j < 10 ? "0" : "") + std::to_string(j)] = model.skeleton.names[std::size_t(j)]
+            + " " + std::to_string(model.skeleton.parents[std::size_t(j)]) + " " + formatDouble(o.x()) + " "
+            + formatDouble(o.y()) + " " + formatDouble(o.z());
     }
     header["labels.content"] = joinLabels(model.contentLabels);
     header["labels.style"] = joinLabels(model.styleLabels);
@@ -177,14 +175,14 @@ Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesyste
 {
     if (bytes.size() < sizeof kMagic + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
         return makeError(Error::Kind::Model, "not a motionstyle model file (no MSMODEL signature)", name);
-    Reader r{bytes, sizeof kMagic};
+    Reader r { bytes, sizeof kMagic };
     ModelFile m;
     r.get(m.formatVersion);
     if (m.formatVersion != kModelFormatVersion)
         return makeError(Error::Kind::Model,
-                         "the model file has format version " + std::to_string(m.formatVersion) +
-                             "; this build reads version " + std::to_string(kModelFormatVersion),
-                         name);
+            "the model file has format version " + std::to_string(m.formatVersion) + "; this build reads version "
+                + std::to_string(kModelFormatVersion),
+            name);
     if (bytes.size() < sizeof kMagic + 4 + 8 + 4 + 4)
         return damaged(name, "it is truncated");
     std::uint32_t stored = 0;
@@ -206,10 +204,10 @@ Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesyste
     }
     if (m.getInt("feature.dim") != kFeatureDim || m.getInt("feature.version") != kFeatureVersion)
         return makeError(Error::Kind::Model,
-                         "the model file uses feature layout " + m.get("feature.version", "?") + " with " +
-                             m.get("feature.dim", "?") + " channels; this build uses layout " +
-                             std::to_string(kFeatureVersion) + " with " + std::to_string(kFeatureDim),
-                         name);
+            "the model file uses feature layout " + m.get("feature.version", "?") + " with " + m.get("feature.dim", "?")
+                + " channels; this build uses layout " + std::to_string(kFeatureVersion) + " with "
+                + std::to_string(kFeatureDim),
+            name);
     for (int j = 0; j < kJoints; ++j) {
         const std::string v = m.get("joint." + std::string(j < 10 ? "0" : "") + std::to_string(j));
         std::istringstream in(v);

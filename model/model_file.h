@@ -29,7 +29,7 @@ struct NamedTensor {
     std::string name;
     std::vector<std::int64_t> shape;
     std::vector<float> values; // always float32 in memory
-    bool storeHalf = false;    // write as float16
+    bool storeHalf = false; // write as float16
 };
 
 struct ModelFile {

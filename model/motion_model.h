@@ -30,7 +30,7 @@ const char* toString(NetKind kind);
 struct NetSizes {
     int hidden1 = 384; // encoder E1 output, decoder D3 output
     int hidden2 = 512; // encoder E2 output, decoder D1/D2 width
-    int latent = 512;  // dz
+    int latent = 512; // dz
     int gmr1 = 512, gmr2 = 256, gmr3 = 128;
 };
 
@@ -49,31 +49,31 @@ struct TrainOptions {
     NetSizes sizes;
     int steps = 20000;
     int batch = 16;
-    double learningRate = 0;          // 0: 1e-4 for AE/VAE, 2e-4 for the GMR (section 2, 3)
-    std::vector<int> windows{64, 32}; // training window lengths (frames of features)
-    std::vector<double> windowWeights{0.75, 0.25};
+    double learningRate = 0; // 0: 1e-4 for AE/VAE, 2e-4 for the GMR (section 2, 3)
+    std::vector<int> windows { 64, 32 }; // training window lengths (frames of features)
+    std::vector<double> windowWeights { 0.75, 0.25 };
     int validateEvery = 500;
     int logEvery = 50;
     unsigned long long seed = 1;
     int threads = 2;
-    bool bf16 = false;                // CPU autocast to bfloat16
+    bool bf16 = false; // CPU autocast to bfloat16
     bool resume = false;
-    double maxMinutes = 0;            // stop (with a checkpoint) after this wall time; 0 = no limit
-    std::filesystem::path out;        // best model; OUT.last.msm and OUT.opt.pt hold the resume state
+    double maxMinutes = 0; // stop (with a checkpoint) after this wall time; 0 = no limit
+    std::filesystem::path out; // best model; OUT.last.msm and OUT.opt.pt hold the resume state
     double lambdaSparsity = 1e-3, lambdaSmooth = 1e-3, lambdaKld = 1e-3;
     double noiseProb = 0.5, noiseScale = 0.1; // GMR input noise
     double gradClip = 0.5;
-    bool storeHalf = false;           // write weights as float16
+    bool storeHalf = false; // write weights as float16
     const std::atomic<bool>* stop = nullptr; // polled every step (e.g. set by SIGINT)
 };
 
 struct TrainReport {
-    int steps = 0;          // total steps done (including earlier runs when resumed)
+    int steps = 0; // total steps done (including earlier runs when resumed)
     int bestStep = 0;
     double bestValLoss = 0;
     double lastTrainLoss = 0;
-    double seconds = 0;     // this run's wall time
-    double totalSeconds = 0;// all runs
+    double seconds = 0; // this run's wall time
+    double totalSeconds = 0; // all runs
     long long parameters = 0;
 };
 
@@ -83,7 +83,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& options, 
 // Inference with a trained model file. All inputs and outputs are raw feature rows (x 260), the
 // normalisation is applied inside. Any row count >= 1 works: the networks pad to a multiple of 4
 // (at least 8) by repeating the last row and trim the output back.
-class MotionModel {
+class MotionModel
+{
 public:
     static Result<MotionModel> load(const std::filesystem::path& file, int threads = 2);
     // Builds a model with random weights (tests).

@@ -19,13 +19,25 @@ const char* toString(NetKind kind)
     return "ae";
 }
 
-int paddedLength(int frames) { return std::max(8, (frames + 3) / 4 * 4); }
+int paddedLength(int frames)
+{
+    return std::max(8, (frames + 3) / 4 * 4);
+}
 
 namespace detail {
 
-torch::Tensor lrelu(const torch::Tensor& x) { return F::leaky_relu(x, F::LeakyReLUFuncOptions().negative_slope(0.2)); }
-torch::Tensor reflect1(const torch::Tensor& x) { return F::pad(x, F::PadFuncOptions({1, 1}).mode(torch::kReflect)); }
-torch::Tensor up2(const torch::Tensor& x) { return x.repeat_interleave(2, /*dim=*/2); } // nearest x2
+torch::Tensor lrelu(const torch::Tensor& x)
+{
+    return F::leaky_relu(x, F::LeakyReLUFuncOptions().negative_slope(0.2));
+}
+torch::Tensor reflect1(const torch::Tensor& x)
+{
+    return F::pad(x, F::PadFuncOptions({ 1, 1 }).mode(torch::kReflect));
+}
+torch::Tensor up2(const torch::Tensor& x)
+{
+    return x.repeat_interleave(2, /*dim=*/2);
+} // nearest x2
 torch::nn::Conv1d conv(int in, int out, int k, int stride, int pad, bool bias)
 {
     return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, k).stride(stride).padding(pad).bias(bias));
@@ -55,7 +67,9 @@ void xavierInit(torch::nn::Module& m)
     }
 }
 
-MotionEncoderImpl::MotionEncoderImpl(const NetSizes& s, bool vae) : m_vae(vae), m_latent(s.latent)
+MotionEncoderImpl::MotionEncoderImpl(const NetSizes& s, bool vae)
+    : m_vae(vae)
+    , m_latent(s.latent)
 {
     e1 = register_module("e1", conv(kAeChannels, s.hidden1, 3, 2));
     e2 = register_module("e2", conv(s.hidden1, s.hidden2, 3, 2));
@@ -112,7 +126,9 @@ torch::Tensor GlobalRegressorImpl::forward(const torch::Tensor& x)
     return r4(h);
 }
 
-Networks::Networks(NetKind k, const NetSizes& s) : kind(k), sizes(s)
+Networks::Networks(NetKind k, const NetSizes& s)
+    : kind(k)
+    , sizes(s)
 {
     if (k == NetKind::Gmr) {
         regressor = GlobalRegressor(s);
@@ -123,8 +139,8 @@ Networks::Networks(NetKind k, const NetSizes& s) : kind(k), sizes(s)
         xavierInit(*encoder);
         xavierInit(*decoder);
     }
-    mean = torch::zeros({kFeatureDim});
-    std = torch::ones({kFeatureDim});
+    mean = torch::zeros({ kFeatureDim });
+    std = torch::ones({ kFeatureDim });
 }
 
 std::vector<std::pair<std::string, torch::Tensor>> Networks::namedParameters() const
@@ -175,14 +191,17 @@ torch::Tensor padTime(const torch::Tensor& x)
     const int Tp = paddedLength(T);
     if (Tp == T)
         return x;
-    return F::pad(x, F::PadFuncOptions({0, Tp - T}).mode(torch::kReplicate));
+    return F::pad(x, F::PadFuncOptions({ 0, Tp - T }).mode(torch::kReplicate));
 }
 
-torch::Tensor aeInput(const torch::Tensor& x) { return x.slice(1, 0, kAeChannels); }
+torch::Tensor aeInput(const torch::Tensor& x)
+{
+    return x.slice(1, 0, kAeChannels);
+}
 
 torch::Tensor gmrInput(const torch::Tensor& x)
 {
-    return torch::cat({x.slice(1, 0, 1), x.slice(1, 3, kAeChannels)}, 1);
+    return torch::cat({ x.slice(1, 0, 1), x.slice(1, 3, kAeChannels) }, 1);
 }
 
 NamedTensor toNamedTensor(const std::string& name, const torch::Tensor& t, bool storeHalf)
@@ -205,7 +224,7 @@ Status copyTensor(const ModelFile& file, const std::string& name, torch::Tensor&
     if (std::int64_t(t->values.size()) != dst.numel() || std::int64_t(t->shape.size()) != dst.dim())
         return makeError(Error::Kind::Model, "tensor '" + name + "' has the wrong shape for the stated sizes");
     std::memcpy(dst.data_ptr<float>(), t->values.data(), t->values.size() * sizeof(float));
-    return Ok{};
+    return Ok {};
 }
 
 void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf)
@@ -214,8 +233,8 @@ void writeNetworks(const Networks& n, ModelFile& file, bool storeHalf)
     file.header["net.hidden1"] = std::to_string(n.sizes.hidden1);
     file.header["net.hidden2"] = std::to_string(n.sizes.hidden2);
     file.header["net.latent"] = std::to_string(n.sizes.latent);
-    file.header["net.gmr"] = std::to_string(n.sizes.gmr1) + " " + std::to_string(n.sizes.gmr2) + " " +
-                             std::to_string(n.sizes.gmr3);
+    file.header["net.gmr"]
+        = std::to_string(n.sizes.gmr1) + " " + std::to_string(n.sizes.gmr2) + " " + std::to_string(n.sizes.gmr3);
     file.header["net.parameters"] = std::to_string(n.parameterCount());
     file.tensors.clear();
     auto add = [&](const std::string& name, const torch::Tensor& t, bool half) {
@@ -232,7 +251,8 @@ Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file)
     bool ok = false;
     const NetKind kind = kindFromString(file.get("net.kind"), &ok);
     if (!ok)
-        return makeError(Error::Kind::Model, "the model file names no known network kind ('" + file.get("net.kind") + "')");
+        return makeError(
+            Error::Kind::Model, "the model file names no known network kind ('" + file.get("net.kind") + "')");
     NetSizes s;
     s.hidden1 = file.getInt("net.hidden1", s.hidden1);
     s.hidden2 = file.getInt("net.hidden2", s.hidden2);
@@ -270,13 +290,15 @@ struct MotionModel::Impl {
     // (1, 260, T) normalised, padded input from raw rows.
     torch::Tensor input(const float* rows, int count) const
     {
-        torch::Tensor x = torch::from_blob(const_cast<float*>(rows), {count, kFeatureDim}, torch::kFloat32);
+        torch::Tensor x = torch::from_blob(const_cast<float*>(rows), { count, kFeatureDim }, torch::kFloat32);
         x = ((x - nets->mean) / nets->std).transpose(0, 1).unsqueeze(0).contiguous();
         return padTime(x);
     }
 };
 
-MotionModel::MotionModel(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+MotionModel::MotionModel(std::unique_ptr<Impl> impl)
+    : m_impl(std::move(impl))
+{ }
 MotionModel::MotionModel(MotionModel&&) noexcept = default;
 MotionModel& MotionModel::operator=(MotionModel&&) noexcept = default;
 MotionModel::~MotionModel() = default;
@@ -315,9 +337,18 @@ MotionModel MotionModel::create(NetKind kind, const NetSizes& sizes, unsigned lo
     return MotionModel(std::move(impl));
 }
 
-NetKind MotionModel::kind() const { return m_impl->nets->kind; }
-const ModelFile& MotionModel::file() const { return m_impl->file; }
-long long MotionModel::parameterCount() const { return m_impl->nets->parameterCount(); }
+NetKind MotionModel::kind() const
+{
+    return m_impl->nets->kind;
+}
+const ModelFile& MotionModel::file() const
+{
+    return m_impl->file;
+}
+long long MotionModel::parameterCount() const
+{
+    return m_impl->nets->parameterCount();
+}
 
 ModelFile MotionModel::toFile() const
 {

@@ -11,7 +11,8 @@ struct EncoderOut {
     torch::Tensor z, mu, logvar; // mu/logvar undefined for the AE
 };
 
-class MotionEncoderImpl : public torch::nn::Module {
+class MotionEncoderImpl : public torch::nn::Module
+{
 public:
     MotionEncoderImpl(const NetSizes& s, bool vae);
     // x: (B, 256, T) with T a multiple of 4 -> z (B, dz, T / 4). `sample`: VAE draws z, else z = mu.
@@ -20,28 +21,30 @@ public:
 private:
     bool m_vae;
     int m_latent;
-    torch::nn::Conv1d e1{nullptr}, e2{nullptr}, e3{nullptr};
-    torch::nn::Dropout drop1{nullptr}, drop2{nullptr};
+    torch::nn::Conv1d e1 { nullptr }, e2 { nullptr }, e3 { nullptr };
+    torch::nn::Dropout drop1 { nullptr }, drop2 { nullptr };
 };
 TORCH_MODULE(MotionEncoder);
 
-class MotionDecoderImpl : public torch::nn::Module {
+class MotionDecoderImpl : public torch::nn::Module
+{
 public:
     explicit MotionDecoderImpl(const NetSizes& s);
     torch::Tensor forward(const torch::Tensor& z); // (B, dz, Tz) -> (B, 260, 4 Tz)
 
 private:
-    torch::nn::Conv1d d1{nullptr}, d2{nullptr}, d3{nullptr}, d4{nullptr};
+    torch::nn::Conv1d d1 { nullptr }, d2 { nullptr }, d3 { nullptr }, d4 { nullptr };
 };
 TORCH_MODULE(MotionDecoder);
 
-class GlobalRegressorImpl : public torch::nn::Module {
+class GlobalRegressorImpl : public torch::nn::Module
+{
 public:
     explicit GlobalRegressorImpl(const NetSizes& s);
     torch::Tensor forward(const torch::Tensor& x); // (B, 254, T) -> (B, 2, T)
 
 private:
-    torch::nn::Conv1d r1{nullptr}, r2{nullptr}, r3{nullptr}, r4{nullptr};
+    torch::nn::Conv1d r1 { nullptr }, r2 { nullptr }, r3 { nullptr }, r4 { nullptr };
 };
 TORCH_MODULE(GlobalRegressor);
 
@@ -49,9 +52,9 @@ TORCH_MODULE(GlobalRegressor);
 struct Networks {
     NetKind kind = NetKind::Ae;
     NetSizes sizes;
-    MotionEncoder encoder{nullptr};
-    MotionDecoder decoder{nullptr};
-    GlobalRegressor regressor{nullptr};
+    MotionEncoder encoder { nullptr };
+    MotionDecoder decoder { nullptr };
+    GlobalRegressor regressor { nullptr };
     torch::Tensor mean, std; // (260)
 
     Networks(NetKind k, const NetSizes& s);
@@ -71,7 +74,7 @@ torch::nn::Conv1d conv(int in, int out, int k, int stride = 1, int pad = 0, bool
 // (B, C, T) -> replicate-padded to paddedLength(T).
 torch::Tensor padTime(const torch::Tensor& x);
 // (B, 260, T) normalised features -> network inputs.
-torch::Tensor aeInput(const torch::Tensor& x);  // channels [0, 256)
+torch::Tensor aeInput(const torch::Tensor& x); // channels [0, 256)
 torch::Tensor gmrInput(const torch::Tensor& x); // channels {0} + [3, 256)
 
 // A tensor as a model-file entry (float32 in memory; float16 on disk when storeHalf), and back into
@@ -86,7 +89,8 @@ Result<std::unique_ptr<Networks>> readNetworks(const ModelFile& file);
 NetKind kindFromString(const std::string& s, bool* ok);
 
 // bfloat16 autocast on the CPU for the scope's lifetime (a no-op when `on` is false).
-class AutocastScope {
+class AutocastScope
+{
 public:
     explicit AutocastScope(bool on);
     ~AutocastScope();
@@ -96,6 +100,5 @@ public:
 private:
     bool m_on;
 };
-
 
 } // namespace ms::model::detail

@@ -18,16 +18,16 @@ namespace {
 
 struct Pool {
     int window = 0;
-    std::vector<int> clips;          // indices into the normalised clip list
-    std::vector<double> cumulative;  // cumulative crop counts (rows - window + 1)
+    std::vector<int> clips; // indices into the normalised clip list
+    std::vector<double> cumulative; // cumulative crop counts (rows - window + 1)
 };
 
 struct Losses {
     torch::Tensor total, rec, reg;
 };
 
-Losses computeLoss(Networks& n, const torch::Tensor& batch, const TrainOptions& o, bool training, bool bf16,
-                   std::mt19937_64* rng)
+Losses computeLoss(
+    Networks& n, const torch::Tensor& batch, const TrainOptions& o, bool training, bool bf16, std::mt19937_64* rng)
 {
     Losses l;
     const AutocastScope autocast(bf16);
@@ -50,8 +50,8 @@ Losses computeLoss(Networks& n, const torch::Tensor& batch, const TrainOptions& 
             l.reg = o.lambdaKld * (-0.5 * torch::mean(1 + lv - mu.pow(2) - lv.exp()));
         } else {
             torch::Tensor z = e.z.to(torch::kFloat32);
-            l.reg = o.lambdaSparsity * z.abs().mean() +
-                    o.lambdaSmooth * sl1(z.slice(2, 1, z.size(2)), z.slice(2, 0, z.size(2) - 1));
+            l.reg = o.lambdaSparsity * z.abs().mean()
+                + o.lambdaSmooth * sl1(z.slice(2, 1, z.size(2)), z.slice(2, 0, z.size(2) - 1));
         }
         l.total = l.rec + l.reg;
     }
@@ -79,8 +79,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         torch::manual_seed(o.seed);
         std::mt19937_64 rng(o.seed);
         Networks n(o.kind, o.sizes);
-        n.mean = torch::from_blob(const_cast<float*>(data.norm.mean.data()), {kFeatureDim}, torch::kFloat32).clone();
-        n.std = torch::from_blob(const_cast<float*>(data.norm.std.data()), {kFeatureDim}, torch::kFloat32).clone();
+        n.mean = torch::from_blob(const_cast<float*>(data.norm.mean.data()), { kFeatureDim }, torch::kFloat32).clone();
+        n.std = torch::from_blob(const_cast<float*>(data.norm.std.data()), { kFeatureDim }, torch::kFloat32).clone();
         const double lr = o.learningRate > 0 ? o.learningRate : (o.kind == NetKind::Gmr ? 2e-4 : 1e-4);
         torch::optim::Adam opt(n.parameters(), torch::optim::AdamOptions(lr));
 
@@ -94,8 +94,9 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             if (!last)
                 return last.error();
             if (last->get("net.kind") != toString(o.kind))
-                return makeError(Error::Kind::Usage, "the checkpoint is a '" + last->get("net.kind") + "' model, not '" +
-                                                         toString(o.kind) + "'", lastPath);
+                return makeError(Error::Kind::Usage,
+                    "the checkpoint is a '" + last->get("net.kind") + "' model, not '" + toString(o.kind) + "'",
+                    lastPath);
             Result<std::unique_ptr<Networks>> restored = readNetworks(*last);
             if (!restored)
                 return restored.error();
@@ -116,8 +117,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             std::istringstream rs(last->get("train.rng"));
             rs >> rng;
             torch::manual_seed(o.seed + std::uint64_t(step));
-            log("resumed from " + lastPath.string() + " at step " + std::to_string(step) + " (best val " +
-                std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")");
+            log("resumed from " + lastPath.string() + " at step " + std::to_string(step) + " (best val "
+                + std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")");
         }
 
         const std::vector<NormClip> trainClips = normalise(data.train, data.norm);
@@ -154,18 +155,19 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             }
             for (auto& [T, crops] : byT)
                 for (std::size_t b = 0; b < crops.size(); b += 64)
-                    valBatches.emplace_back(T, std::vector<std::pair<int, int>>(
-                                                   crops.begin() + std::ptrdiff_t(b),
-                                                   crops.begin() + std::ptrdiff_t(std::min(crops.size(), b + 64))));
+                    valBatches.emplace_back(T,
+                        std::vector<std::pair<int, int>>(crops.begin() + std::ptrdiff_t(b),
+                            crops.begin() + std::ptrdiff_t(std::min(crops.size(), b + 64))));
         }
         std::size_t valWindows = 0;
         for (auto& b : valBatches)
             valWindows += b.second.size();
-        log(std::string("training ") + toString(o.kind) + ": " + std::to_string(report.parameters) + " parameters, " +
-            std::to_string(data.train.size()) + " training clips (mirrors included), " + std::to_string(data.val.size()) +
-            " validation clips (" + std::to_string(valWindows) + " windows), windows " + joinInts(o.windows) +
-            ", batch " + std::to_string(o.batch) + ", lr " + std::to_string(lr) + ", threads " +
-            std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32"));
+        log(std::string("training ") + toString(o.kind) + ": " + std::to_string(report.parameters) + " parameters, "
+            + std::to_string(data.train.size()) + " training clips (mirrors included), "
+            + std::to_string(data.val.size()) + " validation clips (" + std::to_string(valWindows)
+            + " windows), windows " + joinInts(o.windows) + ", batch " + std::to_string(o.batch) + ", lr "
+            + std::to_string(lr) + ", threads " + std::to_string(at::get_num_threads())
+            + (o.bf16 ? ", bf16 autocast" : ", fp32"));
 
         auto validate = [&]() -> double {
             if (valBatches.empty())
@@ -207,10 +209,9 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
             f.header["train.seconds_total"] = std::to_string(seconds);
             f.header["train.lambda"] = o.kind == NetKind::Vae ? "kld " + std::to_string(o.lambdaKld)
-                                       : o.kind == NetKind::Ae ? "sparsity " + std::to_string(o.lambdaSparsity) +
-                                                                     " smooth " + std::to_string(o.lambdaSmooth)
-                                                               : "noise " + std::to_string(o.noiseProb) + " x " +
-                                                                     std::to_string(o.noiseScale);
+                : o.kind == NetKind::Ae
+                ? "sparsity " + std::to_string(o.lambdaSparsity) + " smooth " + std::to_string(o.lambdaSmooth)
+                : "noise " + std::to_string(o.noiseProb) + " x " + std::to_string(o.noiseScale);
         };
 
         n.train(true);
@@ -232,21 +233,21 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             if (!st)
                 return st;
             torch::save(opt, optPath.string());
-            return Ok{};
+            return Ok {};
         };
 
         while (step < o.steps) {
             if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
-                log("stopping at step " + std::to_string(step) + " (" +
-                    (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+                log("stopping at step " + std::to_string(step) + " ("
+                    + (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
                 break;
             }
             const Pool& pool = pools[std::size_t(pickWindow(rng))];
             std::vector<std::pair<int, int>> crops;
             for (int b = 0; b < o.batch; ++b) {
                 const double u = std::uniform_real_distribution<double>(0, pool.cumulative.back())(rng);
-                const std::size_t k = std::size_t(std::upper_bound(pool.cumulative.begin(), pool.cumulative.end(), u) -
-                                                  pool.cumulative.begin());
+                const std::size_t k = std::size_t(
+                    std::upper_bound(pool.cumulative.begin(), pool.cumulative.end(), u) - pool.cumulative.begin());
                 const int clip = pool.clips[std::min(k, pool.clips.size() - 1)];
                 const int maxStart = trainClips[std::size_t(clip)].rows - pool.window;
                 crops.emplace_back(clip, std::uniform_int_distribution<int>(0, maxStart)(rng));
@@ -265,8 +266,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             ++step;
             const double lt = l.total.item<double>();
             if (!std::isfinite(lt))
-                return makeError(Error::Kind::Model, "the training loss became " + std::to_string(lt) + " at step " +
-                                                         std::to_string(step));
+                return makeError(Error::Kind::Model,
+                    "the training loss became " + std::to_string(lt) + " at step " + std::to_string(step));
             lossSum += lt;
             recSum += l.rec.item<double>();
             ++lossCount;
@@ -278,9 +279,9 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
                 char buf[256];
                 std::snprintf(buf, sizeof buf, "step %d/%d  loss %.5f  rec %.5f  %.2f steps/s  elapsed %s  ETA %s",
-                              step, o.steps, lossSum / lossCount, recSum / lossCount, rate,
-                              formatDuration(previousSeconds + elapsed()).c_str(),
-                              formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                    step, o.steps, lossSum / lossCount, recSum / lossCount, rate,
+                    formatDuration(previousSeconds + elapsed()).c_str(),
+                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
                 log(buf);
                 lastLog = now;
                 lastLogStep = step;
@@ -300,7 +301,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                         return st.error();
                     line += " (best, saved " + o.out.string() + ")";
                 } else {
-                    line += " (best " + std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")";
+                    line += " (best " + std::to_string(report.bestValLoss) + " at step "
+                        + std::to_string(report.bestStep) + ")";
                 }
                 log(line);
                 Status st = checkpoint(step);
@@ -350,17 +352,20 @@ std::vector<NormClip> normalise(const std::vector<FeatureClip>& clips, const Nor
 // (B, 260, T) from crops (clip, start).
 torch::Tensor makeBatch(const std::vector<NormClip>& clips, const std::vector<std::pair<int, int>>& crops, int T)
 {
-    torch::Tensor b = torch::empty({std::int64_t(crops.size()), T, kFeatureDim}, torch::kFloat32);
+    torch::Tensor b = torch::empty({ std::int64_t(crops.size()), T, kFeatureDim }, torch::kFloat32);
     float* dst = b.data_ptr<float>();
     for (std::size_t i = 0; i < crops.size(); ++i) {
         const NormClip& c = clips[std::size_t(crops[i].first)];
         std::memcpy(dst + i * std::size_t(T) * kFeatureDim, c.data.data() + std::size_t(crops[i].second) * kFeatureDim,
-                    std::size_t(T) * kFeatureDim * sizeof(float));
+            std::size_t(T) * kFeatureDim * sizeof(float));
     }
     return b.transpose(1, 2).contiguous();
 }
 
-torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b) { return torch::smooth_l1_loss(a, b); }
+torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b)
+{
+    return torch::smooth_l1_loss(a, b);
+}
 
 std::string formatDuration(double s)
 {
@@ -383,7 +388,8 @@ std::string joinInts(const std::vector<int>& v)
     return s;
 }
 
-AutocastScope::AutocastScope(bool on) : m_on(on)
+AutocastScope::AutocastScope(bool on)
+    : m_on(on)
 {
     if (m_on) {
         at::autocast::set_cpu_enabled(true);

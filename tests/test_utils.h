@@ -13,8 +13,14 @@
 
 namespace ms::test {
 
-inline std::filesystem::path assimpModels() { return MS_ASSIMP_MODELS; }
-inline std::filesystem::path sharedData() { return MS_SHARED_DATA; }
+inline std::filesystem::path assimpModels()
+{
+    return MS_ASSIMP_MODELS;
+}
+inline std::filesystem::path sharedData()
+{
+    return MS_SHARED_DATA;
+}
 
 // A fresh folder under the build tree for files a test writes.
 inline std::filesystem::path outputDir(const std::string& suite)
@@ -38,14 +44,12 @@ inline double rotationDistance(const Eigen::Quaterniond& a, const Eigen::Quatern
 
 } // namespace ms::test
 
-
 #include "io/kinematics.h"
 #include "io/rotation.h"
 
 namespace ms::test {
 // QCOMPARE cannot print enum classes in Qt 6.4; compare their names instead.
-template <class Enum>
-QString name(Enum e)
+template <class Enum> QString name(Enum e)
 {
     return QString::fromUtf8(ms::io::toString(e).data(), qsizetype(ms::io::toString(e).size()));
 }

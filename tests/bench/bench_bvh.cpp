@@ -37,13 +37,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <time.h>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <time.h>
 #include <utility>
 #include <vector>
 
@@ -57,13 +57,17 @@ namespace {
 
 struct Method {
     using Run = std::function<bool(std::size_t fileIndex, std::string& error)>; // one file; false = failed
-    Method(std::string n, std::string d, Run r) : name(std::move(n)), description(std::move(d)), run(std::move(r)) {}
+    Method(std::string n, std::string d, Run r)
+        : name(std::move(n))
+        , description(std::move(d))
+        , run(std::move(r))
+    { }
     std::string name;
     std::string description;
     Run run;
-    std::vector<double> seconds;    // wall clock, one entry per repeat
+    std::vector<double> seconds; // wall clock, one entry per repeat
     std::vector<double> cpuSeconds; // this thread's CPU time, one entry per repeat
-    int failures = 0;               // in the last repeat
+    int failures = 0; // in the last repeat
     std::string firstError;
     static double medianOf(std::vector<double> s)
     {
@@ -80,7 +84,7 @@ struct Method {
 // held the core (cache and memory contention still count).
 double threadCpuSeconds()
 {
-    timespec ts{};
+    timespec ts {};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
@@ -94,7 +98,10 @@ bool hasBvhExtension(const fs::path& p)
     return ext == ".bvh";
 }
 
-std::string jsonString(std::string_view s) { return ms::cli::jsonEscape(s); }
+std::string jsonString(std::string_view s)
+{
+    return ms::cli::jsonEscape(s);
+}
 
 std::string fmt(const char* format, double v)
 {
@@ -263,54 +270,53 @@ int main(int argc, char** argv)
     volatile double sink = 0; // keeps the optimiser from dropping work
     std::size_t numericTokens = 0;
     std::vector<Method> methods;
-    methods.push_back(Method{"ours_file", "ms::io::readBvh(path)",
-                       [&](std::size_t i, std::string& error) {
-                           auto clip = ms::io::readBvh(files[i]);
-                           if (!clip) {
-                               error = ms::toDisplayString(clip.error());
-                               return false;
-                           }
-                           sink = sink + clip->frameCount;
-                           return true;
-                       }});
-    methods.push_back(Method{"ours_memory", "ms::io::parseBvh(bytes in memory)",
-                       [&](std::size_t i, std::string& error) {
-                           auto clip = ms::io::parseBvh(bytes[i], files[i]);
-                           if (!clip) {
-                               error = ms::toDisplayString(clip.error());
-                               return false;
-                           }
-                           sink = sink + clip->frameCount;
-                           return true;
-                       }});
-    methods.push_back(Method{"assimp", "Assimp 5.2 Importer::ReadFile(path, 0), new importer per file",
-                       [&](std::size_t i, std::string& error) {
-                           Assimp::Importer importer; // one per file: reuse breaks BVH (pitfall 24)
-                           const aiScene* scene = importer.ReadFile(files[i].string(), 0);
-                           if (!scene) {
-                               error = files[i].string() + ": " + importer.GetErrorString();
-                               return false;
-                           }
-                           sink = sink + scene->mNumAnimations;
-                           return true;
-                       }});
-    methods.push_back(Method{"ceiling", "std::from_chars loop over every token (bytes in memory)",
-                       [&](std::size_t i, std::string&) {
-                           std::size_t n = 0;
-                           sink = sink + tokenLoop(bytes[i], n);
-                           numericTokens += n;
-                           return true;
-                       }});
-    methods.push_back(Method{"read_bytes", "ms::io::readFileBytes(path) only (I/O share)",
-                       [&](std::size_t i, std::string& error) {
-                           auto r = ms::io::readFileBytes(files[i]);
-                           if (!r) {
-                               error = ms::toDisplayString(r.error());
-                               return false;
-                           }
-                           sink = sink + double(r->size());
-                           return true;
-                       }});
+    methods.push_back(Method { "ours_file", "ms::io::readBvh(path)", [&](std::size_t i, std::string& error) {
+                                  auto clip = ms::io::readBvh(files[i]);
+                                  if (!clip) {
+                                      error = ms::toDisplayString(clip.error());
+                                      return false;
+                                  }
+                                  sink = sink + clip->frameCount;
+                                  return true;
+                              } });
+    methods.push_back(
+        Method { "ours_memory", "ms::io::parseBvh(bytes in memory)", [&](std::size_t i, std::string& error) {
+                    auto clip = ms::io::parseBvh(bytes[i], files[i]);
+                    if (!clip) {
+                        error = ms::toDisplayString(clip.error());
+                        return false;
+                    }
+                    sink = sink + clip->frameCount;
+                    return true;
+                } });
+    methods.push_back(Method { "assimp", "Assimp 5.2 Importer::ReadFile(path, 0), new importer per file",
+        [&](std::size_t i, std::string& error) {
+            Assimp::Importer importer; // one per file: reuse breaks BVH (pitfall 24)
+            const aiScene* scene = importer.ReadFile(files[i].string(), 0);
+            if (!scene) {
+                error = files[i].string() + ": " + importer.GetErrorString();
+                return false;
+            }
+            sink = sink + scene->mNumAnimations;
+            return true;
+        } });
+    methods.push_back(Method {
+        "ceiling", "std::from_chars loop over every token (bytes in memory)", [&](std::size_t i, std::string&) {
+            std::size_t n = 0;
+            sink = sink + tokenLoop(bytes[i], n);
+            numericTokens += n;
+            return true;
+        } });
+    methods.push_back(
+        Method { "read_bytes", "ms::io::readFileBytes(path) only (I/O share)", [&](std::size_t i, std::string& error) {
+                    auto r = ms::io::readFileBytes(files[i]);
+                    if (!r) {
+                        error = ms::toDisplayString(r.error());
+                        return false;
+                    }
+                    sink = sink + double(r->size());
+                    return true;
+                } });
     if (!only.empty()) {
         const std::string list = "," + only + ",";
         std::vector<Method> kept;
@@ -352,9 +358,12 @@ int main(int argc, char** argv)
     const Method* ourMemory = nullptr;
     const Method* assimp = nullptr;
     for (const Method& m : methods) {
-        if (m.name == "ours_file") ourFile = &m;
-        if (m.name == "ours_memory") ourMemory = &m;
-        if (m.name == "assimp") assimp = &m;
+        if (m.name == "ours_file")
+            ourFile = &m;
+        if (m.name == "ours_memory")
+            ourMemory = &m;
+        if (m.name == "assimp")
+            assimp = &m;
     }
     auto rate = [&](const Method* m) { return m && m->median() > 0 ? megabytes / m->median() : 0.0; };
     auto cpuRate = [&](const Method* m) { return m && m->cpuMedian() > 0 ? megabytes / m->cpuMedian() : 0.0; };
@@ -364,13 +373,13 @@ int main(int argc, char** argv)
     std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S%z", std::localtime(&now));
 
     std::ostringstream table;
-    table << "bench_bvh " << date << ": " << files.size() << " files, " << fmt("%.1f", megabytes)
-          << " MB, median of " << repeat << " repeat" << (repeat > 1 ? "s" : "") << ", single thread\n";
+    table << "bench_bvh " << date << ": " << files.size() << " files, " << fmt("%.1f", megabytes) << " MB, median of "
+          << repeat << " repeat" << (repeat > 1 ? "s" : "") << ", single thread\n";
     table << "  method        MB     wall s (median)   MB/s   cpu s (median)  MB/s by cpu  failures  what\n";
     for (const Method& m : methods) {
         char line[320];
-        std::snprintf(line, sizeof line, "  %-12s %7.1f %14.3f %9.1f %14.3f %12.1f %9d  %s\n", m.name.c_str(), megabytes,
-                      m.median(), rate(&m), m.cpuMedian(), cpuRate(&m), m.failures, m.description.c_str());
+        std::snprintf(line, sizeof line, "  %-12s %7.1f %14.3f %9.1f %14.3f %12.1f %9d  %s\n", m.name.c_str(),
+            megabytes, m.median(), rate(&m), m.cpuMedian(), cpuRate(&m), m.failures, m.description.c_str());
         table << line;
     }
     if (assimp && rate(assimp) > 0) {
@@ -378,8 +387,8 @@ int main(int argc, char** argv)
             table << "  ratio ours_file / assimp   = " << fmt("%.2f", rate(ourFile) / rate(assimp)) << "x (by cpu time "
                   << fmt("%.2f", cpuRate(ourFile) / cpuRate(assimp)) << "x)\n";
         if (ourMemory)
-            table << "  ratio ours_memory / assimp = " << fmt("%.2f", rate(ourMemory) / rate(assimp)) << "x (by cpu time "
-                  << fmt("%.2f", cpuRate(ourMemory) / cpuRate(assimp)) << "x)\n";
+            table << "  ratio ours_memory / assimp = " << fmt("%.2f", rate(ourMemory) / rate(assimp))
+                  << "x (by cpu time " << fmt("%.2f", cpuRate(ourMemory) / cpuRate(assimp)) << "x)\n";
     }
     if (ourFile)
         table << "  target ours_file >= 200 MB/s: " << (rate(ourFile) >= 200 ? "met" : "NOT met") << "\n";

@@ -28,15 +28,22 @@ Run motionstyle(const QStringList& args)
     p.start(MS_CLI, args);
     if (!p.waitForFinished(120000))
         qFatal("motionstyle %s did not finish", qPrintable(args.join(' ')));
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(), p.readAllStandardError()};
+    return { p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+        p.readAllStandardError() };
 }
 
-QString model(const char* relative) { return QString::fromStdString((ms::test::assimpModels() / relative).string()); }
-QString output(const char* name) { return QString::fromStdString((ms::test::outputDir("cli") / name).string()); }
+QString model(const char* relative)
+{
+    return QString::fromStdString((ms::test::assimpModels() / relative).string());
+}
+QString output(const char* name)
+{
+    return QString::fromStdString((ms::test::outputDir("cli") / name).string());
+}
 
 QJsonObject infoJson(const QString& file)
 {
-    const Run r = motionstyle({"info", file, "--json"});
+    const Run r = motionstyle({ "info", file, "--json" });
     if (r.exitCode != 0)
         qFatal("info failed: %s", r.err.constData());
     QJsonParseError error;
@@ -91,13 +98,15 @@ void TestCli::badUsage_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
-    QTest::addRow("no command") << QStringList{} << "usage: motionstyle";
-    QTest::addRow("unknown command") << QStringList{"frobnicate"} << "unknown command 'frobnicate'";
-    QTest::addRow("info without clip") << QStringList{"info"} << "info takes one clip";
-    QTest::addRow("unknown option") << QStringList{"info", "x.bvh", "--colour"} << "unknown option '--colour'";
-    QTest::addRow("fps without value") << QStringList{"convert", "a.bvh", "b.bvh", "--fps"} << "--fps needs a value";
-    QTest::addRow("fps not a number") << QStringList{"convert", "a.bvh", "b.bvh", "--fps", "fast"} << "--fps needs a positive number";
-    QTest::addRow("fps zero") << QStringList{"convert", "a.bvh", "b.bvh", "--fps=0"} << "--fps needs a positive number";
+    QTest::addRow("no command") << QStringList {} << "usage: motionstyle";
+    QTest::addRow("unknown command") << QStringList { "frobnicate" } << "unknown command 'frobnicate'";
+    QTest::addRow("info without clip") << QStringList { "info" } << "info takes one clip";
+    QTest::addRow("unknown option") << QStringList { "info", "x.bvh", "--colour" } << "unknown option '--colour'";
+    QTest::addRow("fps without value") << QStringList { "convert", "a.bvh", "b.bvh", "--fps" } << "--fps needs a value";
+    QTest::addRow("fps not a number") << QStringList { "convert", "a.bvh", "b.bvh", "--fps", "fast" }
+                                      << "--fps needs a positive number";
+    QTest::addRow("fps zero") << QStringList { "convert", "a.bvh", "b.bvh", "--fps=0" }
+                              << "--fps needs a positive number";
 }
 
 void TestCli::badUsage()
@@ -112,7 +121,7 @@ void TestCli::badUsage()
 
 void TestCli::missingAndMalformedFiles()
 {
-    const Run missing = motionstyle({"info", "/nonexistent/walk.bvh"});
+    const Run missing = motionstyle({ "info", "/nonexistent/walk.bvh" });
     QCOMPARE(missing.exitCode, 1);
     QVERIFY2(missing.err.startsWith("motionstyle: error: /nonexistent/walk.bvh"), missing.err.constData());
     QCOMPARE(missing.err.count('\n'), 1); // one clear line
@@ -123,22 +132,23 @@ void TestCli::missingAndMalformedFiles()
     f.write("HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n\tEnd Site\n\t{\n"
             "\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5\n");
     f.close();
-    const Run malformed = motionstyle({"info", broken});
+    const Run malformed = motionstyle({ "info", broken });
     QCOMPARE(malformed.exitCode, 1);
-    QVERIFY2(malformed.err.contains("broken.bvh:15:4: frame 2 (line 15) has 2 values, expected 3"), malformed.err.constData());
-    const Run convert = motionstyle({"convert", broken, output("never.bvh")});
+    QVERIFY2(malformed.err.contains("broken.bvh:15:4: frame 2 (line 15) has 2 values, expected 3"),
+        malformed.err.constData());
+    const Run convert = motionstyle({ "convert", broken, output("never.bvh") });
     QCOMPARE(convert.exitCode, 1);
     QVERIFY(!QFile::exists(output("never.bvh")));
 }
 
 void TestCli::everyCommandHasHelp()
 {
-    for (const char* command : {"info", "convert"}) {
-        const Run r = motionstyle({command, "--help"});
+    for (const char* command : { "info", "convert" }) {
+        const Run r = motionstyle({ command, "--help" });
         QCOMPARE(r.exitCode, 0);
         QVERIFY(r.out.startsWith("usage: motionstyle " + QByteArray(command)));
     }
-    const Run top = motionstyle({"--help"});
+    const Run top = motionstyle({ "--help" });
     QCOMPARE(top.exitCode, 0);
     QVERIFY(top.out.contains("info") && top.out.contains("convert"));
 }
@@ -154,7 +164,7 @@ void TestCli::infoOnCmuClip()
     QCOMPARE(info["jointNames"].toArray().size(), 31);
     QCOMPARE(info["unit"].toString(), QString("CMU units"));
     QCOMPARE(info["rotationOrders"].toObject()["ZYX"].toInt(), 31);
-    const Run text = motionstyle({"info", model("BVH/01_01.bvh")});
+    const Run text = motionstyle({ "info", model("BVH/01_01.bvh") });
     QCOMPARE(text.exitCode, 0);
     QVERIFY(text.out.contains("joints:     31"));
     QVERIFY(text.out.contains("fps:        120"));
@@ -162,7 +172,7 @@ void TestCli::infoOnCmuClip()
 
 void TestCli::infoOnFbxSample()
 {
-    const Run r = motionstyle({"info", model("FBX/animation_with_skeleton.fbx"), "--json"});
+    const Run r = motionstyle({ "info", model("FBX/animation_with_skeleton.fbx"), "--json" });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const QJsonObject info = QJsonDocument::fromJson(r.out).object();
     QCOMPARE(info["format"].toString(), QString("FBX"));
@@ -175,7 +185,7 @@ void TestCli::infoOnFbxSample()
 void TestCli::convertRoundTripIsExact()
 {
     const QString out = output("01_01.bvh");
-    const Run r = motionstyle({"convert", model("BVH/01_01.bvh"), out});
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const auto a = ms::io::readBvh(model("BVH/01_01.bvh").toStdString());
     const auto b = ms::io::readBvh(out.toStdString());
@@ -186,7 +196,7 @@ void TestCli::convertRoundTripIsExact()
 void TestCli::convertResamplesAndMirrors()
 {
     const QString out = output("01_01_30fps_mirrored.bvh");
-    const Run r = motionstyle({"convert", model("BVH/01_01.bvh"), out, "--fps", "30", "--mirror"});
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out, "--fps", "30", "--mirror" });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const QJsonObject info = infoJson(out);
     QCOMPARE(info["frames"].toInt(), 688);
@@ -196,7 +206,7 @@ void TestCli::convertResamplesAndMirrors()
 
 void TestCli::convertRefusesUnknownFormats()
 {
-    const Run r = motionstyle({"convert", model("BVH/01_01.bvh"), output("x.obj")});
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), output("x.obj") });
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("use .bvh, .gltf, .glb or .fbx"));
 }
@@ -409,8 +419,8 @@ void TestCli::bandaiConvertRoundTrip()
         QSKIP("reads ../shared/data: run as the 'data' test tst_cli_data");
     const auto clip = firstBandaiClip();
     const QString out = output("bandai.bvh"), back = output("bandai_back.bvh");
-    QCOMPARE(motionstyle({"convert", QString::fromStdString(clip.string()), out}).exitCode, 0);
-    QCOMPARE(motionstyle({"convert", out, back}).exitCode, 0);
+    QCOMPARE(motionstyle({ "convert", QString::fromStdString(clip.string()), out }).exitCode, 0);
+    QCOMPARE(motionstyle({ "convert", out, back }).exitCode, 0);
     const auto a = ms::io::readBvh(clip), b = ms::io::readBvh(back.toStdString());
     QVERIFY(a.ok() && b.ok());
     QVERIFY((a->sourceChannels - b->sourceChannels).cwiseAbs().maxCoeff() <= 1e-4);

@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
     if (size < 1)
         return 0;
-    static const char* const kExtensions[] = {"fbx", "gltf", "glb"};
+    static const char* const kExtensions[] = { "fbx", "gltf", "glb" };
     const std::string extension = kExtensions[data[0] % 3];
     const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
     const auto clip = ms::io::detail::importFromMemory(bytes, extension);
@@ -48,8 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         fail("over the clip cap");
     if (!(c.frameTime > 0) || !std::isfinite(c.frameTime))
         fail("frame time");
-    if (c.translations.size() != std::size_t(c.frameCount) * std::size_t(c.skeleton.size()) ||
-        c.rotations.size() != c.translations.size())
+    if (c.translations.size() != std::size_t(c.frameCount) * std::size_t(c.skeleton.size())
+        || c.rotations.size() != c.translations.size())
         fail("transform count");
     for (std::size_t i = 0; i < c.rotations.size(); ++i) {
         if (!c.translations[i].allFinite())

@@ -45,15 +45,18 @@ void TestBandaiData::everyClipReadsAndRoundTrips()
         minFrames = std::min(minFrames, clip->frameCount);
         maxFrames = std::max(maxFrames, clip->frameCount);
     }
-    qInfo("%zu clips, %d to %d frames, worst round-trip channel difference %g", files.size(), minFrames, maxFrames, worst);
+    qInfo("%zu clips, %d to %d frames, worst round-trip channel difference %g", files.size(), minFrames, maxFrames,
+        worst);
     QVERIFY(worst <= 1e-4);
 }
 
 void TestBandaiData::mirroringABandaiClipKeepsItsSkeleton()
 {
     std::filesystem::path file;
-    for (const auto& entry : std::filesystem::directory_iterator(ms::test::sharedData() / "bandai-namco/dataset-2/data"))
-        if (entry.path().extension() == ".bvh" && entry.path().filename().string().find("_walk_") != std::string::npos) {
+    for (const auto& entry :
+        std::filesystem::directory_iterator(ms::test::sharedData() / "bandai-namco/dataset-2/data"))
+        if (entry.path().extension() == ".bvh"
+            && entry.path().filename().string().find("_walk_") != std::string::npos) {
             file = entry.path();
             break;
         }
@@ -74,7 +77,8 @@ void TestBandaiData::mirroringABandaiClipKeepsItsSkeleton()
                 continue;
             Eigen::Vector3d want = a.positions[pairs[j]];
             want.x() = -want.x();
-            QVERIFY2(ms::test::near(b.positions[j], want, 1e-9), qPrintable(QString("frame %1 joint %2").arg(f).arg(j)));
+            QVERIFY2(
+                ms::test::near(b.positions[j], want, 1e-9), qPrintable(QString("frame %1 joint %2").arg(f).arg(j)));
         }
     }
 }

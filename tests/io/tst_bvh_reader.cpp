@@ -43,8 +43,14 @@ const QStringList kBaseLines = {
     "1 90 0 5 0 0 15 25 35",
 };
 
-QByteArray joined(const QStringList& lines, const char* eol = "\n") { return (lines.join(eol) + eol).toUtf8(); }
-QByteArray base() { return joined(kBaseLines); }
+QByteArray joined(const QStringList& lines, const char* eol = "\n")
+{
+    return (lines.join(eol) + eol).toUtf8();
+}
+QByteArray base()
+{
+    return joined(kBaseLines);
+}
 
 // The base file with 1-based line n replaced (an empty replacement keeps an empty line).
 QByteArray withLine(int n, const QString& replacement)
@@ -62,7 +68,10 @@ QByteArray withoutLine(int n)
 }
 
 // The first n lines only.
-QByteArray truncatedAfter(int n) { return joined(kBaseLines.mid(0, n)); }
+QByteArray truncatedAfter(int n)
+{
+    return joined(kBaseLines.mid(0, n));
+}
 
 Clip parseOrFail(const QByteArray& text, const char* name = "test.bvh")
 {
@@ -120,7 +129,9 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addColumn<int>("line");
 
     QTest::addRow("empty file") << QByteArray() << "expected 'HIERARCHY', found end of file" << 1;
-    QTest::addRow("binary garbage") << QByteArray("\x7f" "ELF\x01\x02\x00\x00", 8) << "expected 'HIERARCHY'" << 1;
+    QTest::addRow("binary garbage") << QByteArray("\x7f"
+                                                  "ELF\x01\x02\x00\x00",
+        8) << "expected 'HIERARCHY'" << 1;
     QTest::addRow("hierarchy only") << QByteArray("HIERARCHY\n") << "expected 'ROOT'" << 2;
     QTest::addRow("truncated in a joint") << truncatedAfter(8) << "expected '}' closing joint 'Spine'" << 9;
     QTest::addRow("truncated before motion") << truncatedAfter(15) << "expected 'ROOT' or 'MOTION'" << 16;
@@ -132,32 +143,39 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addRow("no OFFSET") << withLine(8, "") << "joint 'Spine' has no OFFSET" << 14;
     QTest::addRow("second OFFSET") << withLine(9, "\t\tOFFSET 1 2 3") << "second OFFSET" << 9;
     QTest::addRow("short OFFSET") << withLine(4, "\tOFFSET 0 0") << "expected an OFFSET value, found 'CHANNELS'" << 5;
-    QTest::addRow("inf in OFFSET") << withLine(4, "\tOFFSET 0 inf 0") << "expected an OFFSET value (a finite number), found 'inf'" << 4;
-    QTest::addRow("seven channels") << withLine(5, "\tCHANNELS 7 Xposition Yposition Zposition Zrotation Xrotation Yrotation Xrotation")
+    QTest::addRow("inf in OFFSET") << withLine(4, "\tOFFSET 0 inf 0")
+                                   << "expected an OFFSET value (a finite number), found 'inf'" << 4;
+    QTest::addRow("seven channels") << withLine(
+        5, "\tCHANNELS 7 Xposition Yposition Zposition Zrotation Xrotation Yrotation Xrotation")
                                     << "expected at most 6 channels, found 7" << 5;
-    QTest::addRow("absurd channel count") << withLine(5, "\tCHANNELS 99999999999 Xposition")
-                                          << "expected a channel count, found '99999999999'" << 5;
+    QTest::addRow("absurd channel count")
+        << withLine(5, "\tCHANNELS 99999999999 Xposition") << "expected a channel count, found '99999999999'" << 5;
     QTest::addRow("unknown channel") << withLine(9, "\t\tCHANNELS 3 Zrotation Xrotation Wrotation")
                                      << "expected a channel name (Xposition ... Zrotation), found 'Wrotation'" << 9;
-    QTest::addRow("repeated position channel") << withLine(5, "\tCHANNELS 3 Xposition Xposition Zposition")
-                                               << "channel Xposition listed twice" << 5;
+    QTest::addRow("repeated position channel")
+        << withLine(5, "\tCHANNELS 3 Xposition Xposition Zposition") << "channel Xposition listed twice" << 5;
     QTest::addRow("End without Site") << withLine(10, "\t\tEnd") << "expected 'Site' after 'End'" << 11;
     QTest::addRow("negative frame count") << withLine(17, "Frames: -1") << "expected a frame count, found '-1'" << 17;
     QTest::addRow("Frames without number") << withLine(17, "Frames:") << "expected a frame count, found 'Frame'" << 18;
     QTest::addRow("Frame Time missing") << withLine(18, "Frame 0.03") << "expected 'Time:' after 'Frame'" << 18;
-    QTest::addRow("frame time not a number") << withLine(18, "Frame Time: fast")
-                                             << "expected a frame time in seconds, found 'fast'" << 18;
-    QTest::addRow("too few values") << withLine(20, "1 90 0 5 0 0 15 25") << "frame 2 (line 20) has 8 values, expected 9" << 20;
+    QTest::addRow("frame time not a number")
+        << withLine(18, "Frame Time: fast") << "expected a frame time in seconds, found 'fast'" << 18;
+    QTest::addRow("too few values") << withLine(20, "1 90 0 5 0 0 15 25")
+                                    << "frame 2 (line 20) has 8 values, expected 9" << 20;
     QTest::addRow("too many values") << withLine(19, "0 90 0 0 0 0 10 20 30 7")
                                      << "frame 1 has more than 9 values, expected 9; found '7'" << 19;
-    QTest::addRow("NaN value") << withLine(19, "0 90 nan 0 0 0 10 20 30") << "expected a channel value (a finite number), found 'nan'" << 19;
+    QTest::addRow("NaN value") << withLine(19, "0 90 nan 0 0 0 10 20 30")
+                               << "expected a channel value (a finite number), found 'nan'" << 19;
     QTest::addRow("infinite value") << withLine(19, "0 90 -inf 0 0 0 10 20 30") << "found '-inf'" << 19;
     QTest::addRow("out of range value") << withLine(19, "0 90 1e999 0 0 0 10 20 30") << "(out of range)" << 19;
-    QTest::addRow("hex value") << withLine(19, "0 90 0x5 0 0 0 10 20 30") << "expected a channel value, found '0x5'" << 19;
+    QTest::addRow("hex value") << withLine(19, "0 90 0x5 0 0 0 10 20 30") << "expected a channel value, found '0x5'"
+                               << 19;
     QTest::addRow("comma decimal") << withLine(19, "0 90,5 0 0 0 0 10 20 30") << "found '90,5'" << 19;
-    QTest::addRow("fewer frames than declared") << withLine(17, "Frames: 3") << "file ends after 2 frames, expected 3 (Frames: on line 17)" << 21;
+    QTest::addRow("fewer frames than declared")
+        << withLine(17, "Frames: 3") << "file ends after 2 frames, expected 3 (Frames: on line 17)" << 21;
     QTest::addRow("absurd frame count") << withLine(17, "Frames: 99999999999999")
-                                        << "frame count 99999999999999 x 3 joints is larger than this reader accepts" << 17;
+                                        << "frame count 99999999999999 x 3 joints is larger than this reader accepts"
+                                        << 17;
     // Found by fuzzing (tests/fuzz/found/): an int64-sized count on a skeleton without channels, a
     // huge count of empty frames, and a second brace after a name.
     QTest::addRow("no channels, int64 frame count")
@@ -170,7 +188,8 @@ void TestBvhReader::rejectsMalformed_data()
     QTest::addRow("no channels, 20 million frames")
         << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 19999999\nFrame Time: 0.1\n")
         << "frame count 19999999 x 1 joints is larger than this reader accepts" << 8;
-    QTest::addRow("two braces after a name") << withLine(6, "\tJOINT Spine{\t{") << "expected one '{' after the name of joint 'Spine'" << 6;
+    QTest::addRow("two braces after a name")
+        << withLine(6, "\tJOINT Spine{\t{") << "expected one '{' after the name of joint 'Spine'" << 6;
     QTest::addRow("no channels, trailing data")
         << QByteArray("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n")
         << "expected end of file (the skeleton has no channels), found '1'" << 9;
@@ -253,14 +272,14 @@ void TestBvhReader::honoursEachJointsRotationOrder()
 {
     QStringList lines = kBaseLines;
     lines[4] = "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"; // ZYX
-    lines[8] = "\t\tCHANNELS 3 Xrotation Zrotation Yrotation";                              // XZY
+    lines[8] = "\t\tCHANNELS 3 Xrotation Zrotation Yrotation"; // XZY
     const Clip clip = parseOrFail(joined(lines));
     const Eigen::Quaterniond root = eulerToQuaternion(Eigen::Vector3d(degToRad(5), 0, 0), RotationOrder::Zyx);
     QVERIFY(ms::test::rotationDistance(clip.rotation(1, 0), root) < 1e-12);
-    const Eigen::Quaterniond spine =
-        eulerToQuaternion(Eigen::Vector3d(degToRad(15), degToRad(25), degToRad(35)), RotationOrder::Xzy);
+    const Eigen::Quaterniond spine
+        = eulerToQuaternion(Eigen::Vector3d(degToRad(15), degToRad(25), degToRad(35)), RotationOrder::Xzy);
     QVERIFY(ms::test::rotationDistance(clip.rotation(1, 1), spine) < 1e-12);
-    QVERIFY(ms::test::near(clip.translation(1, 0), {1, 90, 0}, 1e-12));
+    QVERIFY(ms::test::near(clip.translation(1, 0), { 1, 90, 0 }, 1e-12));
 }
 
 void TestBvhReader::channelsInAnyOrderAndCount()
@@ -283,13 +302,16 @@ void TestBvhReader::channelsInAnyOrderAndCount()
     const Clip clip = parseOrFail(joined(lines));
     QCOMPARE(clip.skeleton.size(), 4);
     QCOMPARE(clip.skeleton.channelCount(), 10);
-    QVERIFY(ms::test::near(clip.translation(0, 0), {2, 3, 1}, 1e-12)); // Z X Y positions listed
-    const Eigen::Quaterniond rootQ =
-        eulerToQuaternion(Eigen::Vector3d(degToRad(10), degToRad(20), degToRad(30)), RotationOrder::Yxz);
+    QVERIFY(ms::test::near(clip.translation(0, 0), { 2, 3, 1 }, 1e-12)); // Z X Y positions listed
+    const Eigen::Quaterniond rootQ
+        = eulerToQuaternion(Eigen::Vector3d(degToRad(10), degToRad(20), degToRad(30)), RotationOrder::Yxz);
     QVERIFY(ms::test::rotationDistance(clip.rotation(0, 0), rootQ) < 1e-12);
-    QVERIFY(ms::test::near(clip.translation(0, 1), {4, 5, 6}, 1e-12));
+    QVERIFY(ms::test::near(clip.translation(0, 1), { 4, 5, 6 }, 1e-12));
     QVERIFY(ms::test::rotationDistance(clip.rotation(0, 2), axisRotation(Axis::Z, degToRad(90))) < 1e-12);
-    QVERIFY(ms::test::near(forwardKinematics(clip, 0).positions[3], Eigen::Vector3d(2, 3, 1) + rootQ * (Eigen::Vector3d(4, 5, 6) + Eigen::Vector3d(3, 0, 0) + Eigen::Vector3d(0, 1, 0)), 1e-9));
+    QVERIFY(ms::test::near(forwardKinematics(clip, 0).positions[3],
+        Eigen::Vector3d(2, 3, 1)
+            + rootQ * (Eigen::Vector3d(4, 5, 6) + Eigen::Vector3d(3, 0, 0) + Eigen::Vector3d(0, 1, 0)),
+        1e-9));
 }
 
 void TestBvhReader::acceptsNamedEndSitesAndBracesOnTheNameLine()
@@ -307,8 +329,8 @@ void TestBvhReader::acceptsNamedEndSitesAndBracesOnTheNameLine()
 void TestBvhReader::readsSeveralRoots()
 {
     QStringList lines = kBaseLines;
-    const QStringList prop = {"ROOT Prop", "{", "\tOFFSET 1 2 3", "\tCHANNELS 3 Xposition Yposition Zposition",
-                              "\tEnd Site", "\t{", "\t\tOFFSET 0 1 0", "\t}", "}"};
+    const QStringList prop = { "ROOT Prop", "{", "\tOFFSET 1 2 3", "\tCHANNELS 3 Xposition Yposition Zposition",
+        "\tEnd Site", "\t{", "\t\tOFFSET 0 1 0", "\t}", "}" };
     for (int i = 0; i < prop.size(); ++i)
         lines.insert(15 + i, prop[i]);
     const int motion = int(lines.indexOf("MOTION"));
@@ -317,7 +339,7 @@ void TestBvhReader::readsSeveralRoots()
     const Clip clip = parseOrFail(joined(lines));
     QCOMPARE(clip.skeleton.roots().size(), std::size_t(2));
     QCOMPARE(clip.skeleton.joints[3].name, std::string("Prop"));
-    QVERIFY(ms::test::near(clip.translation(1, 3), {7, 8, 10}, 1e-12));
+    QVERIFY(ms::test::near(clip.translation(1, 3), { 7, 8, 10 }, 1e-12));
     QCOMPARE(clip.warnings.size(), std::size_t(1));
     QVERIFY(QString::fromStdString(clip.warnings[0]).contains("2 ROOTs"));
 }
@@ -421,9 +443,12 @@ void TestBvhReader::veryLongLines()
 {
     // 2,000 joints of 6 channels: one 12,000-value line per frame.
     const int n = 2000;
-    QByteArray text = "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+    QByteArray text = "HIERARCHY\nROOT root\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation "
+                      "Xrotation Yrotation\n";
     for (int i = 0; i < n - 1; ++i)
-        text += "JOINT j" + QByteArray::number(i) + "\n{\nOFFSET 1 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\n";
+        text += "JOINT j" + QByteArray::number(i)
+            + "\n{\nOFFSET 1 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\nEnd "
+              "Site\n{\nOFFSET 0 1 0\n}\n}\n";
     text += "}\nMOTION\nFrames: 2\nFrame Time: 0.01\n";
     for (int f = 0; f < 2; ++f) {
         QByteArray row;

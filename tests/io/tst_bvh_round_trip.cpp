@@ -70,7 +70,7 @@ void TestBvhRoundTrip::writeRefusesAnInvalidSkeleton()
     a.name = "a";
     a.parent = 1; // child before parent
     b.name = "b";
-    clip.skeleton.joints = {a, b};
+    clip.skeleton.joints = { a, b };
     clip.resetTransforms(1);
     const auto path = ms::test::outputDir("round_trip") / "invalid.bvh";
     const ms::Status written = writeBvh(clip, path);
@@ -90,7 +90,7 @@ void TestBvhRoundTrip::writeToAMissingFolderFails()
 void TestBvhRoundTrip::exactRoundTrip_data()
 {
     QTest::addColumn<QString>("file");
-    for (const char* name : {"01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh"})
+    for (const char* name : { "01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh" })
         QTest::addRow("%s", name) << QString::fromStdString((ms::test::assimpModels() / "BVH" / name).string());
 }
 
@@ -109,7 +109,10 @@ void TestBvhRoundTrip::exactRoundTrip()
     QVERIFY(back.warnings.empty()); // e.g. Boxing's surplus frame is now declared
 }
 
-void TestBvhRoundTrip::derivedChannelsKeepThePose_data() { exactRoundTrip_data(); }
+void TestBvhRoundTrip::derivedChannelsKeepThePose_data()
+{
+    exactRoundTrip_data();
+}
 
 void TestBvhRoundTrip::derivedChannelsKeepThePose()
 {

@@ -20,22 +20,22 @@ Joint makeJoint(std::string name, int parent, Eigen::Vector3d offset, std::vecto
     return j;
 }
 
-const std::vector<Channel> kRootChannels{Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                                         Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
-const std::vector<Channel> kRotChannels{Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+const std::vector<Channel> kRootChannels { Channel::Xposition, Channel::Yposition, Channel::Zposition,
+    Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+const std::vector<Channel> kRotChannels { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
 
 // A little humanoid: hips, spine, and a two-bone leg on each side (X is lateral).
 Clip makeBiped(int frames)
 {
     Clip clip;
     Skeleton& s = clip.skeleton;
-    s.joints.push_back(makeJoint("Hips", -1, {0, 90, 0}, kRootChannels));
-    s.joints.push_back(makeJoint("Spine", 0, {0, 10, 0}, kRotChannels));
-    s.joints.push_back(makeJoint("LeftUpLeg", 0, {10, 0, 0}, kRotChannels));
-    s.joints.push_back(makeJoint("LeftLeg", 2, {0, -45, 0}, kRotChannels));
-    s.joints.push_back(makeJoint("RightUpLeg", 0, {-10, 0, 0}, kRotChannels));
-    s.joints.push_back(makeJoint("RightLeg", 4, {0, -45, 0}, kRotChannels));
-    Joint end = makeJoint("", 5, {0, -40, 0});
+    s.joints.push_back(makeJoint("Hips", -1, { 0, 90, 0 }, kRootChannels));
+    s.joints.push_back(makeJoint("Spine", 0, { 0, 10, 0 }, kRotChannels));
+    s.joints.push_back(makeJoint("LeftUpLeg", 0, { 10, 0, 0 }, kRotChannels));
+    s.joints.push_back(makeJoint("LeftLeg", 2, { 0, -45, 0 }, kRotChannels));
+    s.joints.push_back(makeJoint("RightUpLeg", 0, { -10, 0, 0 }, kRotChannels));
+    s.joints.push_back(makeJoint("RightLeg", 4, { 0, -45, 0 }, kRotChannels));
+    Joint end = makeJoint("", 5, { 0, -40, 0 });
     end.isEndSite = true;
     s.joints.push_back(end);
     clip.frameTime = 1.0 / 30.0;
@@ -85,18 +85,19 @@ void TestKinematics::forwardKinematicsOnAChain()
     // root at (1,2,3) turned 90 degrees about Y; child offset +X 10 -> world -Z 10; grandchild
     // offset +X 5 under a child turned 90 degrees about Z -> world +Y 5.
     Clip clip;
-    clip.skeleton.joints = {makeJoint("a", -1, {1, 2, 3}), makeJoint("b", 0, {10, 0, 0}),
-                            makeJoint("c", 1, {5, 0, 0})};
+    clip.skeleton.joints
+        = { makeJoint("a", -1, { 1, 2, 3 }), makeJoint("b", 0, { 10, 0, 0 }), makeJoint("c", 1, { 5, 0, 0 }) };
     clip.resetTransforms(1);
     clip.rotation(0, 0) = axisRotation(Axis::Y, kPi / 2);
     clip.rotation(0, 1) = axisRotation(Axis::Z, kPi / 2);
     const GlobalPose pose = forwardKinematics(clip, 0);
-    QVERIFY(ms::test::near(pose.positions[0], {1, 2, 3}, 1e-12));
-    QVERIFY(ms::test::near(pose.positions[1], {1, 2, 3 - 10}, 1e-12));
+    QVERIFY(ms::test::near(pose.positions[0], { 1, 2, 3 }, 1e-12));
+    QVERIFY(ms::test::near(pose.positions[1], { 1, 2, 3 - 10 }, 1e-12));
     // b's world rotation is Ry(90) * Rz(90): +X -> (Rz) +Y -> (Ry) +Y.
-    QVERIFY(ms::test::near(pose.positions[2], {1, 2 + 5, 3 - 10}, 1e-12));
-    QVERIFY(ms::test::rotationDistance(pose.rotations[2],
-                                       axisRotation(Axis::Y, kPi / 2) * axisRotation(Axis::Z, kPi / 2)) < 1e-12);
+    QVERIFY(ms::test::near(pose.positions[2], { 1, 2 + 5, 3 - 10 }, 1e-12));
+    QVERIFY(
+        ms::test::rotationDistance(pose.rotations[2], axisRotation(Axis::Y, kPi / 2) * axisRotation(Axis::Z, kPi / 2))
+        < 1e-12);
 }
 
 void TestKinematics::positionChannelsReplaceOffsets()
@@ -108,9 +109,9 @@ void TestKinematics::positionChannelsReplaceOffsets()
     const auto clip = parseBvh(text, "positions.bvh");
     QVERIFY2(clip.ok(), clip.ok() ? "" : ms::toDisplayString(clip.error()).c_str());
     const GlobalPose pose = forwardKinematics(*clip, 0);
-    QVERIFY(ms::test::near(pose.positions[0], {5, 6, 7}, 1e-12));    // not 100 + 5
-    QVERIFY(ms::test::near(pose.positions[1], {5, 6, 10}, 1e-12));   // (0,0,3) replaces OFFSET (1,0,0)
-    QVERIFY(ms::test::near(pose.positions[2], {5, 7, 10}, 1e-12));   // Y rotation keeps +Y
+    QVERIFY(ms::test::near(pose.positions[0], { 5, 6, 7 }, 1e-12)); // not 100 + 5
+    QVERIFY(ms::test::near(pose.positions[1], { 5, 6, 10 }, 1e-12)); // (0,0,3) replaces OFFSET (1,0,0)
+    QVERIFY(ms::test::near(pose.positions[2], { 5, 7, 10 }, 1e-12)); // Y rotation keeps +Y
 }
 
 void TestKinematics::resampleKeepsDurationAndKeys()
@@ -184,12 +185,18 @@ void TestKinematics::mirrorPairsByName_data()
 {
     QTest::addColumn<QString>("a");
     QTest::addColumn<QString>("b");
-    QTest::addRow("words") << "LeftUpLeg" << "RightUpLeg";
-    QTest::addRow("cmu prefix") << "LHipJoint" << "RHipJoint";
-    QTest::addRow("bandai suffix") << "Shoulder_L" << "Shoulder_R";
-    QTest::addRow("blender suffix") << "thigh.L" << "thigh.R";
-    QTest::addRow("namespace") << "mixamorig:LeftHand" << "mixamorig:RightHand";
-    QTest::addRow("biped spaces") << "Bip01 L Thigh" << "Bip01 R Thigh";
+    QTest::addRow("words") << "LeftUpLeg"
+                           << "RightUpLeg";
+    QTest::addRow("cmu prefix") << "LHipJoint"
+                                << "RHipJoint";
+    QTest::addRow("bandai suffix") << "Shoulder_L"
+                                   << "Shoulder_R";
+    QTest::addRow("blender suffix") << "thigh.L"
+                                    << "thigh.R";
+    QTest::addRow("namespace") << "mixamorig:LeftHand"
+                               << "mixamorig:RightHand";
+    QTest::addRow("biped spaces") << "Bip01 L Thigh"
+                                  << "Bip01 R Thigh";
 }
 
 void TestKinematics::mirrorPairsByName()
@@ -197,8 +204,8 @@ void TestKinematics::mirrorPairsByName()
     QFETCH(QString, a);
     QFETCH(QString, b);
     Skeleton s;
-    s.joints = {makeJoint("Hips", -1, {0, 0, 0}), makeJoint(a.toStdString(), 0, {1, 0, 0}),
-                makeJoint(b.toStdString(), 0, {-1, 0, 0}), makeJoint("LowerBack", 0, {0, 1, 0})};
+    s.joints = { makeJoint("Hips", -1, { 0, 0, 0 }), makeJoint(a.toStdString(), 0, { 1, 0, 0 }),
+        makeJoint(b.toStdString(), 0, { -1, 0, 0 }), makeJoint("LowerBack", 0, { 0, 1, 0 }) };
     const auto pairs = mirrorPairs(s);
     QCOMPARE(pairs[0], 0);
     QCOMPARE(pairs[1], 2);
@@ -219,7 +226,8 @@ void TestKinematics::mirrorReflectsWorldPositions()
         for (int j = 0; j < 6; ++j) { // the unpaired end site is left out
             Eigen::Vector3d want = a.positions[pairs[j]];
             want.x() = -want.x();
-            QVERIFY2(ms::test::near(b.positions[j], want, 1e-9), qPrintable(QString("frame %1 joint %2").arg(f).arg(j)));
+            QVERIFY2(
+                ms::test::near(b.positions[j], want, 1e-9), qPrintable(QString("frame %1 joint %2").arg(f).arg(j)));
         }
     }
 }

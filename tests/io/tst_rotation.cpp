@@ -101,13 +101,16 @@ void TestRotation::eulerMatchesMatrixProduct()
     // The quaternion product in listed order, written with Eigen's AngleAxis as a second reference.
     const auto axes = axesOf(RotationOrder(order));
     const Eigen::Vector3d e(0.3, -1.1, 2.0);
-    const Eigen::Quaterniond byAngleAxis = Eigen::AngleAxisd(e[0], Eigen::Vector3d::Unit(int(axes[0]))) *
-                                           Eigen::AngleAxisd(e[1], Eigen::Vector3d::Unit(int(axes[1]))) *
-                                           Eigen::AngleAxisd(e[2], Eigen::Vector3d::Unit(int(axes[2])));
+    const Eigen::Quaterniond byAngleAxis = Eigen::AngleAxisd(e[0], Eigen::Vector3d::Unit(int(axes[0])))
+        * Eigen::AngleAxisd(e[1], Eigen::Vector3d::Unit(int(axes[1])))
+        * Eigen::AngleAxisd(e[2], Eigen::Vector3d::Unit(int(axes[2])));
     QVERIFY(ms::test::rotationDistance(byAngleAxis, eulerToQuaternion(e, RotationOrder(order))) < 1e-12);
 }
 
-void TestRotation::eulerRoundTrip_data() { eulerMatchesMatrixProduct_data(); }
+void TestRotation::eulerRoundTrip_data()
+{
+    eulerMatchesMatrixProduct_data();
+}
 
 void TestRotation::eulerRoundTrip()
 {
@@ -120,7 +123,7 @@ void TestRotation::eulerRoundTrip()
         const Eigen::Vector3d back = quaternionToEuler(q, RotationOrder(order));
         // Within the principal ranges the angles themselves come back.
         QVERIFY2((back - e).cwiseAbs().maxCoeff() < 1e-9,
-                 qPrintable(QString("sample %1: %2 %3 %4").arg(i).arg(back[0]).arg(back[1]).arg(back[2])));
+            qPrintable(QString("sample %1: %2 %3 %4").arg(i).arg(back[0]).arg(back[1]).arg(back[2])));
     }
 }
 
@@ -138,7 +141,7 @@ void TestRotation::gimbalLockRoundTrip()
 {
     QFETCH(int, order);
     QFETCH(double, middle);
-    const Eigen::Quaterniond q = eulerToQuaternion({0.7, middle, -0.4}, RotationOrder(order));
+    const Eigen::Quaterniond q = eulerToQuaternion({ 0.7, middle, -0.4 }, RotationOrder(order));
     const Eigen::Vector3d back = quaternionToEuler(q, RotationOrder(order));
     QVERIFY(std::abs(std::abs(back[1]) - kPi / 2) < 1e-6);
     QVERIFY(ms::test::rotationDistance(eulerToQuaternion(back, RotationOrder(order)), q) < 1e-6);
@@ -150,10 +153,11 @@ void TestRotation::nearSolutionAvoidsFlips()
     // one keeps going.
     Eigen::Vector3d previous(0, 0, 0);
     for (int deg = 0; deg <= 400; deg += 10) {
-        const Eigen::Quaterniond q = eulerToQuaternion({degToRad(deg), 0.2, 0.1}, RotationOrder::Zxy);
+        const Eigen::Quaterniond q = eulerToQuaternion({ degToRad(deg), 0.2, 0.1 }, RotationOrder::Zxy);
         const Eigen::Vector3d e = quaternionToEulerNear(q, RotationOrder::Zxy, previous);
         QVERIFY(ms::test::rotationDistance(eulerToQuaternion(e, RotationOrder::Zxy), q) < 1e-9);
-        QVERIFY2(std::abs(radToDeg(e[0]) - deg) < 1e-6, qPrintable(QString("at %1 got %2").arg(deg).arg(radToDeg(e[0]))));
+        QVERIFY2(
+            std::abs(radToDeg(e[0]) - deg) < 1e-6, qPrintable(QString("at %1 got %2").arg(deg).arg(radToDeg(e[0]))));
         previous = e;
     }
 }

@@ -4,10 +4,10 @@
 #include "model/dataset.h"
 #include "model/features.h"
 
-#include "io/bvh.h"
-#include "io/kinematics.h"
 #include "../test_utils.h"
 #include "generated_clip.h"
+#include "io/bvh.h"
+#include "io/kinematics.h"
 
 #include <QFile>
 #include <QTest>
@@ -95,7 +95,7 @@ void TestFeatures::contactChannelsFollowTheSharedRule()
         for (int k = 0; k < 4; ++k) {
             const int j = ModelSkeleton::kFeet[std::size_t(k)];
             const bool expected = io::footInContact(track->position(t, j) - down, track->position(t + 1, j) - down,
-                                                    k % 2 == 0 ? io::FootJoint::Ankle : io::FootJoint::Toe);
+                k % 2 == 0 ? io::FootJoint::Ankle : io::FootJoint::Toe);
             QCOMPARE(f->rows(t, FeatureLayout::contacts + k), expected ? 1.0f : 0.0f);
             ++(expected ? on : off);
         }
@@ -165,7 +165,7 @@ void TestFeatures::mirrorIsAReflection()
     QVERIFY(f.ok());
     PoseFeatures m = *f;
     mirrorFeatures(m.rows.data(), int(m.rows.rows()));
-    m.placement = Placement{};
+    m.placement = Placement {};
     const JointTrack orig = recoverPositions(f->rows.data(), int(f->rows.rows()));
     const JointTrack mirr = recoverPositions(m.rows.data(), int(m.rows.rows()));
     const auto partner = ModelSkeleton::mirrorPartner();
@@ -206,7 +206,7 @@ void TestFeatures::groupStdIsAveraged()
     FeatureClip c;
     c.rows = int(f->rows.rows());
     c.data.assign(f->rows.data(), f->rows.data() + f->rows.size());
-    const Normalisation n = computeNormalisation({&c});
+    const Normalisation n = computeNormalisation({ &c });
     for (const auto& g : featureGroups())
         for (int d = g[0]; d < g[1]; ++d) {
             QCOMPARE(n.std[std::size_t(d)], n.std[std::size_t(g[0])]);
@@ -216,7 +216,7 @@ void TestFeatures::groupStdIsAveraged()
 
 void TestFeatures::splitIsStableByName()
 {
-    int counts[3] = {0, 0, 0};
+    int counts[3] = { 0, 0, 0 };
     for (int i = 0; i < 2000; ++i)
         ++counts[int(splitOfName("clip_" + std::to_string(i)))];
     QVERIFY(counts[0] > 1500 && counts[0] < 1700);
@@ -225,7 +225,7 @@ void TestFeatures::splitIsStableByName()
     // Stable: every clip keeps the split the shipped models were trained with.
     QFile file(QStringLiteral(MS_MODELS_DIR "/split-dataset-2.csv"));
     QVERIFY(file.open(QIODevice::ReadOnly | QIODevice::Text));
-    const char* names[] = {"train", "val", "test"};
+    const char* names[] = { "train", "val", "test" };
     int checked = 0;
     while (!file.atEnd()) {
         const QList<QByteArray> cells = file.readLine().trimmed().split(',');
@@ -244,7 +244,7 @@ void TestFeatures::recoversBandaiClips()
     const std::filesystem::path root = test::sharedData() / "bandai-namco";
     double worst = 0;
     int clips = 0;
-    for (const char* set : {"dataset-1", "dataset-2"}) {
+    for (const char* set : { "dataset-1", "dataset-2" }) {
         std::vector<std::filesystem::path> files;
         for (const auto& e : std::filesystem::directory_iterator(root / set / "data"))
             if (e.path().extension() == ".bvh")
@@ -259,7 +259,8 @@ void TestFeatures::recoversBandaiClips()
             QVERIFY2(f.ok(), f ? "" : f.error().message.c_str());
             const double err = recoveryError(*clip, *f);
             // The claim of the README and the model card: within 2e-5 cm (the worst clip is at 1.03e-5).
-            QVERIFY2(err < 2e-5, qPrintable(QString("%1: recovery error %2 cm").arg(QString::fromStdString(name)).arg(err)));
+            QVERIFY2(
+                err < 2e-5, qPrintable(QString("%1: recovery error %2 cm").arg(QString::fromStdString(name)).arg(err)));
             worst = std::max(worst, err);
             ++clips;
         }

@@ -2,9 +2,9 @@
 // run on generated BVH clips (labelled by a CSV manifest), resume, and the evaluation JSON.
 // With MS_DATA_TESTS=1 the shipped models are evaluated and must reproduce their model card numbers.
 
-#include "io/bvh.h"
 #include "../test_utils.h"
 #include "generated_clip.h"
+#include "io/bvh.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -34,7 +34,10 @@ Run motionstyle(const QStringList& args, int timeoutMs = 120000)
     return r;
 }
 
-QString q(const std::filesystem::path& p) { return QString::fromStdString(p.string()); }
+QString q(const std::filesystem::path& p)
+{
+    return QString::fromStdString(p.string());
+}
 
 } // namespace
 
@@ -55,29 +58,34 @@ void TestModelCli::usageErrors_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
-    QTest::addRow("no kind") << QStringList{"train"} << "needs 'ae', 'gmr' or 'stylizer'";
-    QTest::addRow("unknown kind") << QStringList{"train", "classifier", "--data", "x", "--out", "y"} << "not 'classifier'";
-    QTest::addRow("stylizer without ae") << QStringList{"train", "stylizer", "--data", "x", "--out", "y"} << "needs --ae";
-    QTest::addRow("stylizer odd batch") << QStringList{"train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
-                                                       "--batch", "7"} << "even";
-    QTest::addRow("stylizer window") << QStringList{"train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
-                                                    "--window", "60"} << "multiple of 8";
-    QTest::addRow("no data") << QStringList{"train", "ae", "--out", "y"} << "needs --data";
-    QTest::addRow("vae with gmr") << QStringList{"train", "gmr", "--vae", "--data", "x", "--out", "y"} << "--vae";
-    QTest::addRow("bad steps") << QStringList{"train", "ae", "--data", "x", "--out", "y", "--steps", "-3"} << "--steps";
-    QTest::addRow("bad windows") << QStringList{"train", "ae", "--data", "x", "--out", "y", "--windows", "30"} << "multiples of 4";
-    QTest::addRow("evaluate unknown kind") << QStringList{"evaluate", "classifier"} << "knows 'ae'";
-    QTest::addRow("stylize no source") << QStringList{"stylize", "a.bvh", "-o", "out"} << "exactly one style source";
-    QTest::addRow("stylize two sources") << QStringList{"stylize", "a.bvh", "--prior", "--label", "x", "-o", "out"}
+    QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr' or 'stylizer'";
+    QTest::addRow("unknown kind") << QStringList { "train", "classifier", "--data", "x", "--out", "y" }
+                                  << "not 'classifier'";
+    QTest::addRow("stylizer without ae") << QStringList { "train", "stylizer", "--data", "x", "--out", "y" }
+                                         << "needs --ae";
+    QTest::addRow("stylizer odd batch") << QStringList { "train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
+        "--batch", "7" } << "even";
+    QTest::addRow("stylizer window") << QStringList { "train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
+        "--window", "60" } << "multiple of 8";
+    QTest::addRow("no data") << QStringList { "train", "ae", "--out", "y" } << "needs --data";
+    QTest::addRow("vae with gmr") << QStringList { "train", "gmr", "--vae", "--data", "x", "--out", "y" } << "--vae";
+    QTest::addRow("bad steps") << QStringList { "train", "ae", "--data", "x", "--out", "y", "--steps", "-3" }
+                               << "--steps";
+    QTest::addRow("bad windows") << QStringList { "train", "ae", "--data", "x", "--out", "y", "--windows", "30" }
+                                 << "multiples of 4";
+    QTest::addRow("evaluate unknown kind") << QStringList { "evaluate", "classifier" } << "knows 'ae'";
+    QTest::addRow("stylize no source") << QStringList { "stylize", "a.bvh", "-o", "out" } << "exactly one style source";
+    QTest::addRow("stylize two sources") << QStringList { "stylize", "a.bvh", "--prior", "--label", "x", "-o", "out" }
                                          << "exactly one style source";
-    QTest::addRow("stylize no out") << QStringList{"stylize", "a.bvh", "--prior"} << "needs -o OUTDIR";
-    QTest::addRow("stylize bad samples") << QStringList{"stylize", "a.bvh", "--prior", "-o", "o", "--samples", "65"}
+    QTest::addRow("stylize no out") << QStringList { "stylize", "a.bvh", "--prior" } << "needs -o OUTDIR";
+    QTest::addRow("stylize bad samples") << QStringList { "stylize", "a.bvh", "--prior", "-o", "o", "--samples", "65" }
                                          << "--samples";
-    QTest::addRow("stylize bad strength") << QStringList{"stylize", "a.bvh", "--prior", "-o", "o", "--strength", "2"}
-                                          << "--strength";
-    QTest::addRow("stylize mix alone") << QStringList{"stylize", "a.bvh", "--prior", "-o", "o", "--mix", "0.5"}
+    QTest::addRow("stylize bad strength")
+        << QStringList { "stylize", "a.bvh", "--prior", "-o", "o", "--strength", "2" } << "--strength";
+    QTest::addRow("stylize mix alone") << QStringList { "stylize", "a.bvh", "--prior", "-o", "o", "--mix", "0.5" }
                                        << "--mix needs --towards";
-    QTest::addRow("evaluate bad split") << QStringList{"evaluate", "ae", "--model", "m", "--data", "x", "--split", "dev"} << "--split";
+    QTest::addRow("evaluate bad split") << QStringList { "evaluate", "ae", "--model", "m", "--data", "x", "--split",
+        "dev" } << "--split";
 }
 
 void TestModelCli::usageErrors()
@@ -94,7 +102,7 @@ void TestModelCli::usageErrors()
 void TestModelCli::missingModelFails()
 {
     const std::filesystem::path dir = test::outputDir("tst_model_cli");
-    const Run r = motionstyle({"evaluate", "ae", "--model", q(dir / "nope.msm"), "--data", q(dir)});
+    const Run r = motionstyle({ "evaluate", "ae", "--model", q(dir / "nope.msm"), "--data", q(dir) });
     QCOMPARE(r.code, 1);
     QVERIFY2(r.err.contains("nope.msm"), qPrintable(r.err));
 }
@@ -108,30 +116,31 @@ void TestModelCli::trainResumeEvaluate()
     manifest << "file,content,style\n";
     for (int i = 0; i < 24; ++i) {
         const std::string name = "gen_" + std::to_string(i);
-        QVERIFY(io::writeBvh(generatedClip(40 + 3 * i, 0.01 * (i % 7) - 0.03, i % 5 == 0, unsigned(i)),
-                             dir / "clips" / (name + ".bvh")).ok());
+        QVERIFY(io::writeBvh(
+            generatedClip(40 + 3 * i, 0.01 * (i % 7) - 0.03, i % 5 == 0, unsigned(i)), dir / "clips" / (name + ".bvh"))
+                    .ok());
         manifest << "clips/" << name << ".bvh,walk," << (i % 2 ? "happy" : "sad") << "\n";
     }
     manifest.close();
-    const QStringList common{"--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--latent", "16",
-                             "--hidden1", "32", "--hidden2", "32", "--windows", "32,16", "--validate-every", "10",
-                             "--log-every", "5", "--threads", "1"};
-    Run r = motionstyle(QStringList{"train", "ae", "--out", q(dir / "ae.msm"), "--steps", "20"} + common);
+    const QStringList common { "--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--latent", "16",
+        "--hidden1", "32", "--hidden2", "32", "--windows", "32,16", "--validate-every", "10", "--log-every", "5",
+        "--threads", "1" };
+    Run r = motionstyle(QStringList { "train", "ae", "--out", q(dir / "ae.msm"), "--steps", "20" } + common);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("step 20/20"));
     QVERIFY(r.out.contains("steps/s") && r.out.contains("ETA"));
     QVERIFY(std::filesystem::exists(dir / "ae.msm"));
     QVERIFY(std::filesystem::exists(dir / "ae.msm.split.csv"));
     QVERIFY(!std::filesystem::is_empty(dir / "cache"));
-    r = motionstyle(QStringList{"train", "ae", "--out", q(dir / "ae.msm"), "--steps", "30", "--resume"} + common);
+    r = motionstyle(QStringList { "train", "ae", "--out", q(dir / "ae.msm"), "--steps", "30", "--resume" } + common);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("resumed from"));
     QVERIFY(r.out.contains("step 30/30"));
-    r = motionstyle(QStringList{"train", "gmr", "--out", q(dir / "gmr.msm"), "--steps", "20"} + common);
+    r = motionstyle(QStringList { "train", "gmr", "--out", q(dir / "gmr.msm"), "--steps", "20" } + common);
     QVERIFY2(r.code == 0, qPrintable(r.err));
 
-    r = motionstyle({"evaluate", "ae", "--model", q(dir / "ae.msm"), "--data", q(dir / "manifest.csv"), "--cache",
-                     q(dir / "cache"), "--split", "all", "--window", "16", "--json"});
+    r = motionstyle({ "evaluate", "ae", "--model", q(dir / "ae.msm"), "--data", q(dir / "manifest.csv"), "--cache",
+        q(dir / "cache"), "--split", "all", "--window", "16", "--json" });
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
     QCOMPARE(o["modelSteps"].toInt(), 30);
@@ -148,34 +157,38 @@ void TestModelCli::trainResumeEvaluate()
     std::filesystem::create_directories(models);
     std::filesystem::copy_file(dir / "ae.msm", models / "ae.msm");
     std::filesystem::copy_file(dir / "gmr.msm", models / "gmr.msm");
-    const QStringList stylizerCommon{"--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--hidden1", "16",
-                                     "--window", "32", "--batch", "4", "--validate-every", "10", "--log-every", "5",
-                                     "--threads", "1", "--ae", q(models / "ae.msm"), "--steps", "10"};
-    r = motionstyle(QStringList{"train", "stylizer", "--out", q(models / "stylizer-supervised.msm")} + stylizerCommon);
+    const QStringList stylizerCommon { "--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--hidden1",
+        "16", "--window", "32", "--batch", "4", "--validate-every", "10", "--log-every", "5", "--threads", "1", "--ae",
+        q(models / "ae.msm"), "--steps", "10" };
+    r = motionstyle(
+        QStringList { "train", "stylizer", "--out", q(models / "stylizer-supervised.msm") } + stylizerCommon);
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QVERIFY2(r.out.contains("step 10/10") && r.out.contains("rec z") && r.out.contains("hsa") &&
-                 r.out.contains("supervised, 2 styles"),
-             qPrintable(r.out));
-    r = motionstyle(QStringList{"train", "stylizer", "--unsupervised", "--out", q(models / "stylizer-unsupervised.msm")} +
-                    stylizerCommon);
+    QVERIFY2(r.out.contains("step 10/10") && r.out.contains("rec z") && r.out.contains("hsa")
+            && r.out.contains("supervised, 2 styles"),
+        qPrintable(r.out));
+    r = motionstyle(
+        QStringList { "train", "stylizer", "--unsupervised", "--out", q(models / "stylizer-unsupervised.msm") }
+        + stylizerCommon);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("unsupervised"));
     const QString content = q(dir / "clips" / "gen_20.bvh");
-    r = motionstyle({"stylize", content, "--models", q(models), "--label", "happy", "--samples", "2", "-o",
-                     q(dir / "out"), "--json"});
+    r = motionstyle({ "stylize", content, "--models", q(models), "--label", "happy", "--samples", "2", "-o",
+        q(dir / "out"), "--json" });
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QJsonArray files = QJsonDocument::fromJson(r.out.toUtf8()).object()["files"].toArray();
     QCOMPARE(files.size(), 2);
     QVERIFY(files[0].toString().endsWith("gen_20_label-happy_s1.bvh"));
-    const QJsonObject info = QJsonDocument::fromJson(motionstyle({"info", files[1].toString(), "--json"}).out.toUtf8()).object();
+    const QJsonObject info
+        = QJsonDocument::fromJson(motionstyle({ "info", files[1].toString(), "--json" }).out.toUtf8()).object();
     QCOMPARE(info["frames"].toInt(), 40 + 3 * 20);
-    r = motionstyle({"stylize", content, "--models", q(models), "--label", "grumpy", "-o", q(dir / "out")});
+    r = motionstyle({ "stylize", content, "--models", q(models), "--label", "grumpy", "-o", q(dir / "out") });
     QCOMPARE(r.code, 1);
     QVERIFY2(r.err.contains("'grumpy'") && r.err.contains("happy, sad"), qPrintable(r.err));
-    r = motionstyle({"stylize", content, "--models", q(models), "--reference", q(dir / "clips"), "-o", q(dir / "out")});
+    r = motionstyle(
+        { "stylize", content, "--models", q(models), "--reference", q(dir / "clips"), "-o", q(dir / "out") });
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("refs-clips"));
-    r = motionstyle({"styles", "--models", q(models)});
+    r = motionstyle({ "styles", "--models", q(models) });
     QCOMPARE(r.code, 0);
     QCOMPARE(r.out, QString("happy\nsad\n"));
 }
@@ -195,13 +208,12 @@ void TestModelCli::shippedModelsReproduceTheCard()
         // The card names its model, regressor and clip list relative to the model folder; the clip
         // list pins the measured clips, so that more data in ../shared never changes the figures.
         QVERIFY2(!want["clips"].toString().isEmpty(), "the card must name its clip list");
-        const Run r = motionstyle({"evaluate", "--model", q(models / want["model"].toString().toStdString()), "--gmr",
-                                   q(models / want["gmr"].toString().toStdString()), "--clips",
-                                   q(models / want["clips"].toString().toStdString()), "--split", "test", "--data",
-                                   q(data / "dataset-2"),
-                                   q(data / "dataset-1"), "--cache", q(test::outputDir("tst_model_cli") / "cache"),
-                                   "--json"},
-                                  600000);
+        const Run r = motionstyle(
+            { "evaluate", "--model", q(models / want["model"].toString().toStdString()), "--gmr",
+                q(models / want["gmr"].toString().toStdString()), "--clips",
+                q(models / want["clips"].toString().toStdString()), "--split", "test", "--data", q(data / "dataset-2"),
+                q(data / "dataset-1"), "--cache", q(test::outputDir("tst_model_cli") / "cache"), "--json" },
+            600000);
         QVERIFY2(r.code == 0, qPrintable(r.err));
         const QJsonArray got = QJsonDocument::fromJson(r.out.toUtf8()).object()["sets"].toArray();
         const QJsonArray sets = want["sets"].toArray();
@@ -226,26 +238,25 @@ void TestModelCli::shippedStylizersOnABandaiWalk()
     const std::filesystem::path dir = test::outputDir("tst_model_cli") / "stylize";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir / "refs");
-    for (const char* r : {"dataset-2_walk_elderly_001", "dataset-2_walk_elderly_002", "dataset-2_run_elderly_001"})
+    for (const char* r : { "dataset-2_walk_elderly_001", "dataset-2_walk_elderly_002", "dataset-2_run_elderly_001" })
         std::filesystem::copy_file(data / (std::string(r) + ".bvh"), dir / "refs" / (std::string(r) + ".bvh"));
-    const int frames = QString(motionstyle({"info", q(walk), "--json"}).out).contains("frames")
-                           ? QJsonDocument::fromJson(motionstyle({"info", q(walk), "--json"}).out.toUtf8())
-                                 .object()["frames"].toInt()
-                           : -1;
+    const int frames = QString(motionstyle({ "info", q(walk), "--json" }).out).contains("frames")
+        ? QJsonDocument::fromJson(motionstyle({ "info", q(walk), "--json" }).out.toUtf8()).object()["frames"].toInt()
+        : -1;
     QVERIFY(frames > 16);
-    const QList<QStringList> sources{{"--label", "elderly"},
-                                     {"--reference", q(data / "dataset-2_walk_elderly_001.bvh")},
-                                     {"--reference", q(dir / "refs")},
-                                     {"--prior"}};
+    const QList<QStringList> sources { { "--label", "elderly" },
+        { "--reference", q(data / "dataset-2_walk_elderly_001.bvh") }, { "--reference", q(dir / "refs") },
+        { "--prior" } };
     for (const QStringList& source : sources) {
         const std::filesystem::path out = dir / source[0].mid(2).toStdString();
-        Run r = motionstyle(QStringList{"stylize", q(walk)} + source + QStringList{"--samples", "3", "-o", q(out), "--json"});
+        Run r = motionstyle(
+            QStringList { "stylize", q(walk) } + source + QStringList { "--samples", "3", "-o", q(out), "--json" });
         QVERIFY2(r.code == 0, qPrintable(r.err));
         const QJsonArray files = QJsonDocument::fromJson(r.out.toUtf8()).object()["files"].toArray();
         QCOMPARE(files.size(), 3);
         QSet<QByteArray> contents;
         for (const auto& f : files) {
-            const Run info = motionstyle({"info", f.toString(), "--json"});
+            const Run info = motionstyle({ "info", f.toString(), "--json" });
             QVERIFY2(info.code == 0, qPrintable(info.err));
             QCOMPARE(QJsonDocument::fromJson(info.out.toUtf8()).object()["frames"].toInt(), frames);
             QFile file(f.toString());
@@ -254,14 +265,14 @@ void TestModelCli::shippedStylizersOnABandaiWalk()
         }
         QCOMPARE(contents.size(), 3); // three different clips
         // The same command again refuses to overwrite; --force overwrites.
-        r = motionstyle(QStringList{"stylize", q(walk)} + source + QStringList{"--samples", "3", "-o", q(out)});
+        r = motionstyle(QStringList { "stylize", q(walk) } + source + QStringList { "--samples", "3", "-o", q(out) });
         QCOMPARE(r.code, 1);
         QVERIFY2(r.err.contains("--force"), qPrintable(r.err));
     }
-    Run bad = motionstyle({"stylize", q(walk), "--label", "grumpy", "-o", q(dir / "bad")});
+    Run bad = motionstyle({ "stylize", q(walk), "--label", "grumpy", "-o", q(dir / "bad") });
     QCOMPARE(bad.code, 1);
     QVERIFY2(bad.err.contains("elderly") && bad.err.contains("'grumpy'"), qPrintable(bad.err));
-    const Run styles = motionstyle({"styles"});
+    const Run styles = motionstyle({ "styles" });
     QCOMPARE(styles.code, 0);
     QVERIFY(styles.out.contains("elderly") && styles.out.contains("youthful"));
 }
@@ -271,12 +282,12 @@ void TestModelCli::clipCommandsDoNotLoadTorch()
     // info and convert live in motionstyle, which must not link LibTorch (its start-up costs ~0.7 s);
     // the model commands run in motionstyle-model.
     QProcess p;
-    p.start("readelf", {"-d", MS_CLI});
+    p.start("readelf", { "-d", MS_CLI });
     QVERIFY(p.waitForFinished(30000));
     const QString dynamic = QString::fromUtf8(p.readAllStandardOutput());
     QVERIFY2(dynamic.contains("NEEDED"), qPrintable(dynamic));
     QVERIFY2(!dynamic.contains("torch") && !dynamic.contains("c10"), qPrintable(dynamic));
-    const Run help = motionstyle({"stylize", "--help"});
+    const Run help = motionstyle({ "stylize", "--help" });
     QCOMPARE(help.code, 0);
     QVERIFY(help.out.contains("--reference"));
 }

@@ -33,8 +33,8 @@ FeatureClip syntheticClip(int rows, unsigned seed)
     }
     for (int t = 0; t < rows; ++t)
         for (int d = 0; d < kFeatureDim; ++d)
-            c.data[std::size_t(t) * kFeatureDim + std::size_t(d)] =
-                amp[std::size_t(d)] * std::sin(freq[std::size_t(d)] * float(t) + phase[std::size_t(d)]);
+            c.data[std::size_t(t) * kFeatureDim + std::size_t(d)]
+                = amp[std::size_t(d)] * std::sin(freq[std::size_t(d)] * float(t) + phase[std::size_t(d)]);
     return c;
 }
 
@@ -108,11 +108,11 @@ void TestNetworks::modelFileRejectsBadInput()
 
 void TestNetworks::modelFileRoundTrip()
 {
-    for (NetKind kind : {NetKind::Ae, NetKind::Vae, NetKind::Gmr}) {
+    for (NetKind kind : { NetKind::Ae, NetKind::Vae, NetKind::Gmr }) {
         MotionModel m = MotionModel::create(kind, tinySizes(), 3);
         ModelFile f = m.toFile();
-        f.contentLabels = {"walk", "run"};
-        f.styleLabels = {"normal", "old age"};
+        f.contentLabels = { "walk", "run" };
+        f.styleLabels = { "normal", "old age" };
         f.header["train.sources"] = "dataset-2";
         f.skeleton.offsets[3] = Eigen::Vector3d(1.5, -2.25, 0.125);
         const std::filesystem::path file = test::outputDir("tst_networks") / (std::string(toString(kind)) + ".msm");
@@ -143,14 +143,15 @@ void TestNetworks::modelFileRoundTrip()
         QVERIFY(h.ok());
         for (std::size_t i = 0; i < f.tensors.size(); ++i)
             for (std::size_t k = 0; k < f.tensors[i].values.size(); ++k)
-                QVERIFY(std::abs(h->tensors[i].values[k] - f.tensors[i].values[k]) <= 1e-3f * (1 + std::abs(f.tensors[i].values[k])));
+                QVERIFY(std::abs(h->tensors[i].values[k] - f.tensors[i].values[k])
+                    <= 1e-3f * (1 + std::abs(f.tensors[i].values[k])));
     }
 }
 
 void TestNetworks::anyLengthIsPaddedAndTrimmed_data()
 {
     QTest::addColumn<int>("rows");
-    for (int r : {1, 2, 3, 4, 5, 7, 8, 9, 31, 64, 65, 117})
+    for (int r : { 1, 2, 3, 4, 5, 7, 8, 9, 31, 64, 65, 117 })
         QTest::addRow("%d rows", r) << r;
 }
 
@@ -185,9 +186,9 @@ void TestNetworks::paperSizes()
 {
     // The official implementation's counts: encoder 1,148,288 (AE) / 1,410,944 (VAE), decoder 2,264,196,
     // regressor 882,816.
-    QCOMPARE(MotionModel::create(NetKind::Ae, NetSizes{}, 1).parameterCount(), 1148288LL + 2264196LL);
-    QCOMPARE(MotionModel::create(NetKind::Vae, NetSizes{}, 1).parameterCount(), 1410944LL + 2264196LL);
-    QCOMPARE(MotionModel::create(NetKind::Gmr, NetSizes{}, 1).parameterCount(), 882816LL);
+    QCOMPARE(MotionModel::create(NetKind::Ae, NetSizes {}, 1).parameterCount(), 1148288LL + 2264196LL);
+    QCOMPARE(MotionModel::create(NetKind::Vae, NetSizes {}, 1).parameterCount(), 1410944LL + 2264196LL);
+    QCOMPARE(MotionModel::create(NetKind::Gmr, NetSizes {}, 1).parameterCount(), 882816LL);
 }
 
 void TestNetworks::tinyTrainingLowersTheLoss_data()
@@ -215,8 +216,8 @@ void TestNetworks::tinyTrainingLowersTheLoss()
     o.steps = 150;
     o.batch = 8;
     o.learningRate = 2e-3;
-    o.windows = {32, 16};
-    o.windowWeights = {0.75, 0.25};
+    o.windows = { 32, 16 };
+    o.windowWeights = { 0.75, 0.25 };
     o.validateEvery = 50;
     o.logEvery = 10;
     o.threads = 1;
@@ -255,8 +256,8 @@ void TestNetworks::resumeContinuesTheRun()
     o.sizes = tinySizes();
     o.steps = 40;
     o.batch = 4;
-    o.windows = {32};
-    o.windowWeights = {1.0};
+    o.windows = { 32 };
+    o.windowWeights = { 1.0 };
     o.validateEvery = 20;
     o.logEvery = 20;
     o.threads = 1;
