@@ -15,8 +15,8 @@ constexpr int kMinRun = 3; // contact runs shorter than this are dropped, gaps s
 constexpr int kBlend = 5; // frames to blend a lock in and out
 constexpr double kContactProbability = 0.5;
 
-// Leg chains in model-skeleton slots: hip (upper leg), knee, ankle, toe.
-constexpr std::array<std::array<int, 4>, 2> kLegs { { { 1, 2, 3, 4 }, { 5, 6, 7, 8 } } };
+// Leg chains in model-skeleton slots: hip (upper leg), knee, ankle.
+constexpr std::array<std::array<int, 3>, 2> kLegs { { { 1, 2, 3 }, { 5, 6, 7 } } };
 
 void debounce(std::vector<bool>& on)
 {
@@ -96,8 +96,8 @@ void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
         io::forwardKinematics(clip, f, poses[std::size_t(f)]);
 
     for (int foot = 0; foot < 2; ++foot) {
-        const auto [hip, knee, ankle, toe] = kLegs[std::size_t(foot)];
-        (void)toe;
+        // The toe follows the foot: the ankle keeps its world orientation below.
+        const auto [hip, knee, ankle] = kLegs[std::size_t(foot)];
         // Lock targets and blend weights per frame.
         std::vector<Eigen::Vector3d> target(static_cast<std::size_t>(F));
         std::vector<double> weight(std::size_t(F), 0.0);
@@ -169,7 +169,10 @@ Result<double> footSkating(const io::Clip& clip, const ContactThresholds& thresh
     Result<JointTrack> track = modelJointTrack(clip);
     if (!track)
         return track.error();
-    Result<PoseFeatures> f = computeFeatures(clip, thresholds);
+    Result<ModelSkeleton> skeleton = matchSkeleton(clip.skeleton);
+    if (!skeleton)
+        return skeleton.error();
+    Result<PoseFeatures> f = computeFeatures(*track, *skeleton, thresholds); // the track's FK, not a second pass
     if (!f)
         return f.error();
     using L = FeatureLayout;

@@ -194,7 +194,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             for (std::size_t i = 0; i < data.sources.size(); ++i)
                 sources += (i ? "|" : "") + data.sources[i];
             f.header["train.sources"] = sources;
-            f.header["train.split_file"] = data.splitFile;
+            f.header["train.split_file"]
+                = std::filesystem::path(data.splitFile).filename().string(); // no machine paths
             f.header["train.split_rule"] = "fnv1a64(stem) % 100: 0-79 train, 80-89 val, 90-99 test";
             f.header["train.clips_train"] = std::to_string(data.train.size());
             f.header["train.clips_val"] = std::to_string(data.val.size());

@@ -240,9 +240,8 @@ void TestModelCli::shippedStylizersOnABandaiWalk()
     std::filesystem::create_directories(dir / "refs");
     for (const char* r : { "dataset-2_walk_elderly_001", "dataset-2_walk_elderly_002", "dataset-2_run_elderly_001" })
         std::filesystem::copy_file(data / (std::string(r) + ".bvh"), dir / "refs" / (std::string(r) + ".bvh"));
-    const int frames = QString(motionstyle({ "info", q(walk), "--json" }).out).contains("frames")
-        ? QJsonDocument::fromJson(motionstyle({ "info", q(walk), "--json" }).out.toUtf8()).object()["frames"].toInt()
-        : -1;
+    const int frames
+        = QJsonDocument::fromJson(motionstyle({ "info", q(walk), "--json" }).out.toUtf8()).object()["frames"].toInt();
     QVERIFY(frames > 16);
     const QList<QStringList> sources { { "--label", "elderly" },
         { "--reference", q(data / "dataset-2_walk_elderly_001.bvh") }, { "--reference", q(dir / "refs") },

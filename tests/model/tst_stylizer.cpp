@@ -368,7 +368,8 @@ void TestStylizer::clearErrors()
 
     // A clip on another skeleton.
     Result<io::Clip> cmu = io::readBvh(std::filesystem::path(MS_ASSIMP_MODELS) / "BVH" / "01_01.bvh");
-    if (cmu) {
+    QVERIFY2(cmu.ok(), "assimp-testmodels' 01_01.bvh is needed (installed by .ci/install-deps)");
+    {
         auto other = s.stylize(*cmu, StyleSource::fromLabel("sad"), {});
         QVERIFY(!other.ok());
         QVERIFY2(other.error().message.find("not on the model's skeleton") != std::string::npos
@@ -424,6 +425,7 @@ void TestStylizer::ikLocksAPlantedAnkle()
     const io::Clip before = clip;
     cleanUpFeet(clip, contacts);
     const io::GlobalPose lock = io::forwardKinematics(before, 10);
+    int reachable = 0;
     for (int f = 10; f < 30; ++f) {
         const io::GlobalPose a = io::forwardKinematics(before, f), b = io::forwardKinematics(clip, f);
         const Eigen::Vector3d target(lock.positions[3].x(), 0, lock.positions[3].z());
@@ -431,9 +433,11 @@ void TestStylizer::ikLocksAPlantedAnkle()
             = (b.positions[1] - Eigen::Vector3d(lock.positions[3].x(), b.positions[3].y(), lock.positions[3].z()))
                   .norm();
         const double legLength = (a.positions[2] - a.positions[1]).norm() + (a.positions[3] - a.positions[2]).norm();
-        if (reach < legLength - 0.01)
+        if (reach < legLength - 0.01) {
             QVERIFY2(std::hypot(b.positions[3].x() - target.x(), b.positions[3].z() - target.z()) < 1e-6,
                 qPrintable(QString("frame %1").arg(f)));
+            ++reachable;
+        }
         QVERIFY((b.positions[1] - a.positions[1]).norm() < 1e-9);
         QVERIFY(std::abs((b.positions[2] - b.positions[1]).norm() - (a.positions[2] - a.positions[1]).norm()) < 1e-9);
         QVERIFY(std::abs((b.positions[3] - b.positions[2]).norm() - (a.positions[3] - a.positions[2]).norm()) < 1e-9);
@@ -441,6 +445,7 @@ void TestStylizer::ikLocksAPlantedAnkle()
         // The right leg is not touched.
         QVERIFY((b.positions[7] - a.positions[7]).norm() < 1e-9);
     }
+    QVERIFY2(reachable >= 10, qPrintable(QString("only %1 of 20 planted frames could reach the lock").arg(reachable)));
     // Far from any contact nothing changes.
     QCOMPARE(maxDifference(io::Clip(before), clip) > 0, true);
     for (int f : { 0, 3, 36, 39 })
