@@ -16,3 +16,10 @@ if(MS_BUILD_STUDIO)
   add_executable(motionstyle-studio studio_main.cpp)
   target_link_libraries(motionstyle-studio PRIVATE ms_widgets ms_render ms_io ms_warnings)
 endif()
+
+# A build-tree `evaluate stylizer` finds the Bandai-Namco folders beside the checkout when they are
+# there (they are never copied into the repository).
+set(MS_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bandai-namco" CACHE PATH
+    "Default data folder of 'motionstyle evaluate stylizer'")
+set_source_files_properties(cli_evaluate_stylizer.cpp PROPERTIES
+  COMPILE_DEFINITIONS "MS_DEFAULT_DATA_DIR=\"${MS_DEFAULT_DATA_DIR}\"")

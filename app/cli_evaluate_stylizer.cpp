@@ -1,234 +1,334 @@
-// motionstyle evaluate stylizer: reconstruction, diversity and foot skating of the shipped stylizers.
+// motionstyle evaluate stylizer: the paper's protocol on our data (model/evaluation.h), as JSON, a
+// markdown report and a CSV.
 
 #include "cli.h"
 #include "json_writer.h"
 
-#include "model/dataset.h"
-#include "model/foot_cleanup.h"
-#include "model/stylizer.h"
+#include "model/evaluation.h"
 
-#include "io/bvh.h"
+#include "io/file_io.h"
 
-#include <chrono>
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
-#include <map>
-#include <optional>
+#include <ctime>
 #include <sstream>
+
+#ifndef MS_DEFAULT_DATA_DIR
+#define MS_DEFAULT_DATA_DIR ""
+#endif
 
 namespace ms::cli {
 
 namespace {
 
 constexpr const char* kHelp
-    = "usage: motionstyle evaluate stylizer [--models DIR] --data DIR... [--clips LIST] [--split S]\n"
-      "                                     [--samples N] [--max-clips N] [--json]\n"
+    = "usage: motionstyle evaluate stylizer [--models DIR] [--model STYLIZER]... [--data DIR...] [--repeats N]\n"
+      "                                     [--seed N] [--json] [--out results.md] [--csv results.csv]\n"
       "\n"
-      "Measures the shipped stylizers on real clips (default: the test split):\n"
-      "  reconstruction  each clip restyled with itself as the reference (mean style, no clean-up):\n"
-      "                  MPJPE in mm of the hips-relative joint positions, supervised and unsupervised\n"
-      "  diversity       N samples (default 3) per clip, label-based (supervised; the labels in turn) and\n"
-      "                  prior-based (unsupervised): mean distance between samples, and from the content\n"
-      "                  (hips-relative joint positions, mm)\n"
-      "  foot skating    mean horizontal speed of a foot in contact (cm/s) of the content clips and of\n"
-      "                  the label-based samples with and without the clean-up\n";
+      "Scores the stylizers with the paper's protocol on the test split: every test clip is a content\n"
+      "(a random crop of up to 160 frames), restyled from a random test clip of another style (motion-\n"
+      "based), from that clip's style label (label-based), or from the prior (prior-based), and judged\n"
+      "by the shipped style and content classifiers. Metrics: style and content accuracy, style and\n"
+      "content FID of the classifiers' embeddings, geodesic distance (rad) of the local joint rotations\n"
+      "to the content, diversity of samples, foot skating (cm/s), each as the mean and 95% confidence\n"
+      "interval over the repeats. Clips of sources the supervised model was not trained on are zero-shot\n"
+      "contents, reported apart.\n"
+      "\n"
+      "  --models DIR      the model folder (default: the shipped models)\n"
+      "  --model FILE      a stylizer to score in place of the shipped one of its kind (repeatable)\n"
+      "  --data DIR...     dataset folders (default: $MOTIONSTYLE_DATA, folders separated by ':', else the\n"
+      "                    Bandai-Namco folders the build was configured with)\n"
+      "  --repeats N       repeats (default 30)\n"
+      "  --seed N          seed of the crops, partners and style draws (default 1)\n"
+      "  --crop N          crop length in frames (default 160)\n"
+      "  --max-contents N  at most N contents per domain (quick runs)\n"
+      "  --all-splits      every clip, not only the test split (small data sets)\n"
+      "  --threads N       torch threads (default 2)\n"
+      "  --json            print {\"rows\": [...]} on standard output\n"
+      "  --out FILE        write the markdown report (docs/results.md is made this way)\n"
+      "  --csv FILE        write the rows as CSV\n";
 
-struct Mean {
-    double sum = 0;
-    long long n = 0;
-    void add(double v, long long k = 1)
-    {
-        sum += v;
-        n += k;
-    }
-    double value() const { return n ? sum / double(n) : 0; }
-};
-
-// Hips-relative joint positions per frame (cm), frames x 21.
-Result<std::vector<Eigen::Vector3d>> relativePositions(const io::Clip& clip)
+std::atomic<bool> g_stop { false };
+extern "C" void onEvaluateSignal(int)
 {
-    Result<model::JointTrack> t = model::modelJointTrack(clip);
-    if (!t)
-        return t.error();
-    std::vector<Eigen::Vector3d> out(t->positions.size());
-    for (int f = 0; f < t->frames; ++f)
-        for (int j = 0; j < model::kJoints; ++j)
-            out[std::size_t(f) * model::kJoints + std::size_t(j)] = t->position(f, j) - t->position(f, 0);
+    g_stop = true;
+}
+
+std::vector<std::string> defaultDataFolders()
+{
+    std::vector<std::string> out;
+    if (const char* env = std::getenv("MOTIONSTYLE_DATA"); env && *env) {
+        std::istringstream in(env);
+        std::string item;
+        while (std::getline(in, item, ':'))
+            if (!item.empty())
+                out.push_back(item);
+        return out;
+    }
+    const std::filesystem::path root = MS_DEFAULT_DATA_DIR;
+    std::error_code ec;
+    if (root.empty() || !std::filesystem::is_directory(root, ec))
+        return out;
+    for (const auto& e : std::filesystem::directory_iterator(root, ec))
+        if (e.is_directory(ec))
+            out.push_back(e.path().string());
+    std::sort(out.begin(), out.end());
     return out;
 }
 
-// Mean per-joint distance in mm between two position tracks (the shorter length).
-double distanceMm(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b)
+std::string cell(const std::optional<model::MeanCi>& v, int decimals)
 {
-    const std::size_t n = std::min(a.size(), b.size());
-    double s = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        s += (a[i] - b[i]).norm();
-    return n ? 10.0 * s / double(n) : 0;
+    if (!v)
+        return "–";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f ± %.*f", decimals, v->mean, decimals, v->ci95);
+    return buf;
+}
+
+int decimalsOf(const std::string& key)
+{
+    return key == "foot_skating_cm_s" ? 2 : 3;
+}
+
+const model::EvaluationRow* findRow(
+    const model::EvaluationReport& r, const std::string& domain, const std::string& name)
+{
+    for (const model::EvaluationRow& row : r.rows)
+        if (row.domain == domain && row.name == name)
+            return &row;
+    return nullptr;
+}
+
+std::optional<double> meanOf(const model::EvaluationRow* row, const std::string& key)
+{
+    if (!row)
+        return std::nullopt;
+    const auto it = row->metrics.find(key);
+    if (it == row->metrics.end() || !it->second)
+        return std::nullopt;
+    return it->second->mean;
+}
+
+// The targets, checked on the in-domain rows: one line each, saying by how much.
+std::vector<std::string> targetLines(const model::EvaluationReport& r, const std::string& domain)
+{
+    std::vector<std::string> out;
+    char buf[320];
+    const model::EvaluationRow* real = findRow(r, domain, "real");
+    const model::EvaluationRow* ms = findRow(r, domain, "ours motion-based supervised");
+    auto ratio = [&](const char* what, const char* key, double target) {
+        const std::optional<double> a = meanOf(ms, key), b = meanOf(real, key);
+        if (!a || !b || *b <= 0)
+            return;
+        const double q = *a / *b;
+        std::snprintf(buf, sizeof buf,
+            "- %s: motion-based supervised %.3f against real %.3f, %.3f of real (target %.2f): %s %.3f", what, *a, *b,
+            q, target, q >= target ? "met by" : "missed by", std::abs(q - target));
+        out.push_back(buf);
+    };
+    ratio("Style accuracy", "style_accuracy", 0.95);
+    ratio("Content accuracy", "content_accuracy", 0.9);
+    const std::optional<double> own = meanOf(real, "foot_skating_cm_s");
+    for (const model::EvaluationRow& row : r.rows) {
+        if (row.domain != domain || row.name.rfind("ours", 0) != 0 || row.name.find("no clean-up") != std::string::npos)
+            continue;
+        const std::optional<double> fs = meanOf(&row, "foot_skating_cm_s");
+        if (!fs || !own)
+            continue;
+        std::snprintf(buf, sizeof buf, "- Foot skating, %s: %.2f cm/s against the contents' own %.2f: %s (%.2fx)",
+            row.name.c_str(), *fs, *own, *fs <= *own ? "met" : "missed", *fs / *own);
+        out.push_back(buf);
+    }
+    for (const char* setting : { "motion-based supervised", "label-based supervised" }) {
+        const model::EvaluationRow* ours = findRow(r, domain, std::string("ours ") + setting);
+        const model::EvaluationRow* plain = findRow(r, domain, std::string("without latent ") + setting);
+        if (!ours || !plain)
+            continue;
+        for (const char* key : { "style_accuracy", "content_accuracy" }) {
+            const std::optional<double> a = meanOf(ours, key), b = meanOf(plain, key);
+            if (!a || !b)
+                continue;
+            std::snprintf(buf, sizeof buf, "- Latent beats without latent, %s, %s: %.3f against %.3f: %s", setting, key,
+                *a, *b, *a > *b ? "met" : "missed");
+            out.push_back(buf);
+        }
+    }
+    return out;
+}
+
+std::string markdown(const model::EvaluationReport& r, const std::string& command)
+{
+    std::ostringstream md;
+    md << "# Stylizer evaluation\n\n"
+       << "Made by `" << command << "` (" << r.repeats << " repeats, " << std::lround(r.seconds / 60.0)
+       << " min on this machine). Each cell is the mean over the repeats ± the 95% confidence half-width. "
+       << "Accuracy and FID come from our own classifiers (see `resources/models/README.md`), so absolute "
+       << "values are not the paper's; compare rows with each other. Geodesic distance in radians, foot "
+       << "skating in cm/s. `–`: the metric does not apply.\n\n";
+    md << "Models:";
+    for (const auto& [role, file] : r.models)
+        md << " " << role << " `" << file << "`;";
+    md << "\n\n";
+    std::vector<std::string> domains;
+    for (const model::EvaluationRow& row : r.rows)
+        if (std::find(domains.begin(), domains.end(), row.domain) == domains.end())
+            domains.push_back(row.domain);
+    for (const std::string& d : domains) {
+        const auto n = r.contents.find(d);
+        md << "## " << d << " (" << (n == r.contents.end() ? 0 : n->second) << " contents)\n\n";
+        md << "| row | style acc | style FID | content acc | content FID | geodesic | diversity | foot skating |\n"
+           << "|---|---|---|---|---|---|---|---|\n";
+        for (const model::EvaluationRow& row : r.rows) {
+            if (row.domain != d)
+                continue;
+            md << "| " << row.name;
+            for (const char* key : model::kMetricKeys)
+                md << " | " << cell(row.metrics.at(key), decimalsOf(key));
+            md << " |\n";
+        }
+        const std::vector<std::string> targets = targetLines(r, d);
+        if (!targets.empty() && d.find("zero shot") == std::string::npos) {
+            md << "\nTargets:\n";
+            for (const std::string& t : targets)
+                md << t << "\n";
+        }
+        md << "\n";
+    }
+    return md.str();
+}
+
+std::string csv(const model::EvaluationReport& r)
+{
+    std::ostringstream out;
+    out << "domain,row";
+    for (const char* key : model::kMetricKeys)
+        out << "," << key << "," << key << "_ci95";
+    out << "\n";
+    char buf[64];
+    for (const model::EvaluationRow& row : r.rows) {
+        out << '"' << row.domain << "\",\"" << row.name << '"';
+        for (const char* key : model::kMetricKeys) {
+            const std::optional<model::MeanCi>& v = row.metrics.at(key);
+            if (v) {
+                std::snprintf(buf, sizeof buf, ",%.6g,%.6g", v->mean, v->ci95);
+                out << buf;
+            } else {
+                out << ",,";
+            }
+        }
+        out << "\n";
+    }
+    return out.str();
+}
+
+std::string json(const model::EvaluationReport& r)
+{
+    JsonWriter w;
+    w.beginObject();
+    w.key("rows").beginArray();
+    for (const model::EvaluationRow& row : r.rows) {
+        w.beginObject();
+        w.key("name").value(row.name);
+        w.key("domain").value(row.domain);
+        for (const char* key : model::kMetricKeys) {
+            w.key(key);
+            const std::optional<model::MeanCi>& v = row.metrics.at(key);
+            if (v) {
+                w.beginObject();
+                w.key("mean").value(v->mean);
+                w.key("ci95").value(v->ci95);
+                w.endObject();
+            } else {
+                w.null();
+            }
+        }
+        w.endObject();
+    }
+    w.endArray();
+    w.key("repeats").value(r.repeats);
+    w.key("contents").beginObject();
+    for (const auto& [d, n] : r.contents)
+        w.key(d).value(n);
+    w.endObject();
+    w.key("seconds").value(r.seconds);
+    w.endObject();
+    return w.str();
 }
 
 } // namespace
 
 int runEvaluateStylizer(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, { "--help", "--json" },
-        { "--models", "--data", "--clips", "--split", "--samples", "--max-clips", "--cache", "--threads" });
-    if (args.has("--help")) {
+    const Arguments args(std::vector<std::string>(argv.begin() + 1, argv.end()),
+        { "--help", "-h", "--json", "--all-splits" },
+        { "--models", "--model", "--data", "--repeats", "--seed", "--crop", "--max-contents", "--threads", "--out",
+            "--csv" });
+    if (args.has("--help") || args.has("-h")) {
         std::fputs(kHelp, stdout);
         return kOk;
     }
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle evaluate stylizer --help')", kUsage);
-    std::vector<std::filesystem::path> inputs;
-    for (const std::string& d : dataFolders(args))
-        inputs.emplace_back(d);
-    if (inputs.empty())
-        return fail("evaluate stylizer needs --data DIR", kUsage);
-    double samplesD = 3, maxClipsD = 1e9, threadsD = 2;
-    if (args.has("--samples") && (!parsePositive(args.value("--samples"), samplesD) || samplesD < 2 || samplesD > 64))
-        return fail("--samples needs an integer from 2 to 64", kUsage);
-    if (args.has("--max-clips") && !parsePositive(args.value("--max-clips"), maxClipsD))
-        return fail("--max-clips needs a positive integer", kUsage);
-    if (args.has("--threads") && !parsePositive(args.value("--threads"), threadsD))
-        return fail("--threads needs a positive integer", kUsage);
-    const std::string split = args.value("--split", "test");
-    const std::filesystem::path dir
-        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
-    Result<model::Stylizer> sup = model::Stylizer::loadShipped(true, int(threadsD), dir);
-    if (!sup)
-        return fail(toDisplayString(sup.error()));
-    Result<model::Stylizer> uns = model::Stylizer::loadShipped(false, int(threadsD), dir);
-    if (!uns)
-        return fail(toDisplayString(uns.error()));
-
-    Result<std::vector<model::ClipEntry>> entries = model::scanInputs(inputs);
-    if (!entries)
-        return fail(toDisplayString(entries.error()));
-    std::map<std::string, std::string> listed; // --clips: name -> split from the list file
-    if (args.has("--clips")) {
-        Result<std::map<std::string, std::string>> l = model::readSplitFile(args.value("--clips"));
-        if (!l)
-            return fail(toDisplayString(l.error()));
-        listed = std::move(*l);
+    model::EvaluationOptions o;
+    o.models = args.value("--models");
+    o.allSplits = args.has("--all-splits");
+    for (const std::string& m : args.values("--model"))
+        o.stylizers.emplace_back(m);
+    struct IntFlag {
+        const char* name;
+        int* target;
+    };
+    int seed = 1;
+    for (const IntFlag& f :
+        { IntFlag { "--repeats", &o.repeats }, IntFlag { "--seed", &seed }, IntFlag { "--crop", &o.crop },
+            IntFlag { "--max-contents", &o.maxContents }, IntFlag { "--threads", &o.threads } }) {
+        if (!args.has(f.name))
+            continue;
+        double d = 0;
+        if (!parsePositive(args.value(f.name), d) || d != std::floor(d) || d > 1e6)
+            return fail(std::string(f.name) + " needs a positive integer, not '" + args.value(f.name) + "'", kUsage);
+        *f.target = int(d);
     }
+    o.seed = static_cast<unsigned long long>(seed);
+    std::vector<std::string> data = dataFolders(args);
+    if (data.empty())
+        data = defaultDataFolders();
+    if (data.empty())
+        return fail("no data: give --data DIR (the Bandai-Namco dataset folders) or set MOTIONSTYLE_DATA", kUsage);
+    for (const std::string& d : data)
+        o.data.emplace_back(d);
+    o.stop = &g_stop;
+    std::signal(SIGINT, onEvaluateSignal);
+    std::signal(SIGTERM, onEvaluateSignal);
 
-    const int samples = int(samplesD);
-    Mean recSup, recUns, divLabel, fromLabel, divPrior, fromPrior, skateContent, skateRaw, skateClean;
-    std::map<std::string, int> perSource;
-    int clips = 0, labelTurn = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const model::ClipEntry& e : *entries) {
-        if (clips >= int(maxClipsD))
-            break;
-        std::string s = model::toString(e.split);
-        if (!listed.empty()) {
-            const auto it = listed.find(e.name);
-            if (it == listed.end())
-                continue;
-            s = it->second;
-        }
-        if (split != "all" && s != split)
-            continue;
-        Result<io::Clip> clip = io::readBvh(e.file);
-        if (!clip || clip->frameCount < model::kMinReferenceFrames)
-            continue;
-        Result<std::vector<Eigen::Vector3d>> content = relativePositions(*clip);
-        if (!content)
-            continue;
-        ++clips;
-        ++perSource[e.source];
+    auto log = [](const std::string& line) {
+        std::time_t t = std::time(nullptr);
+        char stamp[32];
+        std::strftime(stamp, sizeof stamp, "%H:%M:%S", std::gmtime(&t));
+        std::fprintf(stderr, "[%s] %s\n", stamp, line.c_str());
+    };
+    Result<model::EvaluationReport> r = model::evaluateStylizers(o, log);
+    if (!r)
+        return fail(toDisplayString(r.error()));
 
-        model::StylizeOptions raw;
-        raw.cleanup = false;
-        const bool knownLabel = std::find(sup->labels().begin(), sup->labels().end(), e.style) != sup->labels().end();
-        if (knownLabel) {
-            raw.contentLabel = e.style;
-            auto r = sup->stylize(*clip, model::StyleSource::fromReferences({ *clip }, { e.style }), raw);
-            if (!r)
-                return fail(e.name + ": " + r.error().message);
-            recSup.add(distanceMm(*content, *relativePositions((*r)[0].clip)));
-        }
-        auto u = uns->stylize(*clip, model::StyleSource::fromReferences({ *clip }), raw);
-        if (!u)
-            return fail(e.name + ": " + u.error().message);
-        recUns.add(distanceMm(*content, *relativePositions((*u)[0].clip)));
-
-        auto diversity = [&](const model::Stylizer& st, const model::StyleSource& src, bool cleanup, Mean& between,
-                             Mean& from, Mean* skate) -> Status {
-            model::StylizeOptions o;
-            o.samples = samples;
-            o.seed = 1000 + std::uint64_t(clips) * 100;
-            o.cleanup = cleanup;
-            auto r = st.stylize(*clip, src, o);
-            if (!r)
-                return r.error();
-            std::vector<std::vector<Eigen::Vector3d>> pos;
-            for (const auto& sc : *r) {
-                pos.push_back(*relativePositions(sc.clip));
-                from.add(distanceMm(*content, pos.back()));
-                if (skate)
-                    skate->add(*model::footSkating(sc.clip));
-            }
-            for (std::size_t i = 0; i < pos.size(); ++i)
-                for (std::size_t k = i + 1; k < pos.size(); ++k)
-                    between.add(distanceMm(pos[i], pos[k]));
-            return Ok {};
-        };
-        const model::StyleSource label
-            = model::StyleSource::fromLabel(sup->labels()[std::size_t(labelTurn++) % sup->labels().size()]);
-        Mean unusedBetween, unusedFrom;
-        if (Status st = diversity(*sup, label, false, divLabel, fromLabel, &skateRaw); !st)
-            return fail(e.name + ": " + st.error().message);
-        if (Status st = diversity(*sup, label, true, unusedBetween, unusedFrom, &skateClean); !st)
-            return fail(e.name + ": " + st.error().message);
-        if (Status st = diversity(*uns, model::StyleSource::prior(), false, divPrior, fromPrior, nullptr); !st)
-            return fail(e.name + ": " + st.error().message);
-        skateContent.add(*model::footSkating(*clip));
-    }
-    if (clips == 0)
-        return fail("no clips of the " + split + " split in the data folders");
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
+    std::string command = "motionstyle evaluate stylizer";
+    for (std::size_t i = 1; i < argv.size(); ++i)
+        if (argv[i] != "--json")
+            command += " " + argv[i];
+    if (args.has("--out"))
+        if (Status st = io::writeFileAtomically(args.value("--out"), markdown(*r, command)); !st)
+            return fail(toDisplayString(st.error()));
+    if (args.has("--csv"))
+        if (Status st = io::writeFileAtomically(args.value("--csv"), csv(*r)); !st)
+            return fail(toDisplayString(st.error()));
     if (args.has("--json")) {
-        JsonWriter w;
-        w.beginObject();
-        w.key("split").value(split);
-        w.key("clips").value(clips);
-        w.key("sources").beginObject();
-        for (const auto& [src, n] : perSource)
-            w.key(src).value(n);
-        w.endObject();
-        w.key("samples").value(samples);
-        w.key("reconstructionMpjpeMm").beginObject();
-        w.key("supervised").value(recSup.value());
-        w.key("unsupervised").value(recUns.value());
-        w.endObject();
-        w.key("diversityMm").beginObject();
-        w.key("labelBetweenSamples").value(divLabel.value());
-        w.key("labelFromContent").value(fromLabel.value());
-        w.key("priorBetweenSamples").value(divPrior.value());
-        w.key("priorFromContent").value(fromPrior.value());
-        w.endObject();
-        w.key("footSkatingCmPerS").beginObject();
-        w.key("content").value(skateContent.value());
-        w.key("labelRaw").value(skateRaw.value());
-        w.key("labelCleanup").value(skateClean.value());
-        w.endObject();
-        w.key("seconds").value(seconds);
-        w.endObject();
-        std::printf("%s\n", w.str().c_str());
-        return kOk;
+        std::printf("%s\n", json(*r).c_str());
+    } else {
+        std::fputs(markdown(*r, command).c_str(), stdout);
     }
-    std::printf("%d clips (%s split), %d samples each\n", clips, split.c_str(), samples);
-    std::printf("reconstruction (clip as its own reference), MPJPE: supervised %.1f mm, unsupervised %.1f mm\n",
-        recSup.value(), recUns.value());
-    std::printf(
-        "label-based: %.1f mm between samples, %.1f mm from the content\n", divLabel.value(), fromLabel.value());
-    std::printf(
-        "prior-based: %.1f mm between samples, %.1f mm from the content\n", divPrior.value(), fromPrior.value());
-    std::printf("foot skating: content %.2f cm/s, stylized %.2f cm/s raw, %.2f cm/s with clean-up\n",
-        skateContent.value(), skateRaw.value(), skateClean.value());
-    return kOk;
+    return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kOk : fail("cannot write the output");
 }
 
 } // namespace ms::cli

@@ -38,6 +38,8 @@ constexpr const char* kHelp
       "  --vae               train the VAE variant (with ae)\n"
       "  --ae MODEL          the frozen autoencoder the stylizer works on (with stylizer)\n"
       "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
+      "  --without-latent    the ablation: the same stylizer on pose features, not on the autoencoder's\n"
+      "                      codes (the autoencoder then only gives the normalisation)\n"
       "  --window N          the stylizer's training window in frames, a multiple of 8 (default 64)\n"
       "  --batch N           batch size (default 16)\n"
       "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
@@ -80,7 +82,8 @@ std::string timestamp()
 
 int runTrain(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised" },
+    const Arguments args(argv,
+        { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised", "--without-latent" },
         { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
             "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window" });
     if (args.has("--help")) {
@@ -99,8 +102,9 @@ int runTrain(const std::vector<std::string>& argv)
     const bool stylizer = what == "stylizer";
     if (stylizer && !args.has("--ae"))
         return fail("train stylizer needs --ae MODEL (the autoencoder it works on)", kUsage);
-    if (!stylizer && (args.has("--ae") || args.has("--unsupervised") || args.has("--window")))
-        return fail("--ae, --unsupervised and --window apply to 'train stylizer' only", kUsage);
+    if (!stylizer
+        && (args.has("--ae") || args.has("--unsupervised") || args.has("--window") || args.has("--without-latent")))
+        return fail("--ae, --unsupervised, --without-latent and --window apply to 'train stylizer' only", kUsage);
 
     // --data may be repeated and may be followed by more folders (the extra positionals).
     std::vector<std::filesystem::path> inputs;
@@ -131,6 +135,7 @@ int runTrain(const std::vector<std::string>& argv)
     o.seed = static_cast<unsigned long long>(seed);
     model::StylizerTrainOptions so;
     so.supervised = !args.has("--unsupervised");
+    so.featureSpace = args.has("--without-latent");
     so.autoencoder = args.value("--ae");
     so.out = o.out;
     so.resume = o.resume;

@@ -177,4 +177,11 @@ JsonWriter& JsonWriter::value(bool v)
     return *this;
 }
 
+JsonWriter& JsonWriter::null()
+{
+    separate();
+    m_out += "null";
+    return *this;
+}
+
 } // namespace ms::cli

@@ -20,6 +20,7 @@ public:
     JsonWriter& value(double v);
     JsonWriter& value(int v);
     JsonWriter& value(bool v);
+    JsonWriter& null();
     const std::string& str() const { return m_out; }
 
 private:

@@ -12,6 +12,8 @@ add_library(ms_model STATIC
   stylizer_trainer.cpp
   stylizer.cpp
   foot_cleanup.cpp
+  metrics.cpp
+  evaluation.cpp
   synthetic_clip.cpp
 )
 target_link_libraries(ms_model PUBLIC ms_io PRIVATE ms_warnings ${TORCH_LIBRARIES})

@@ -4,7 +4,9 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -17,6 +19,12 @@ constexpr char kMagic[8] = { 'M', 'S', 'M', 'O', 'D', 'E', 'L', '\0' };
 template <class T> void put(std::string& s, const T& v)
 {
     s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+// An int8 tensor has one scale per slice of its first dimension (one in all for a scalar).
+std::size_t int8Slices(const std::vector<std::int64_t>& shape)
+{
+    return shape.empty() ? 1 : std::size_t(shape.front());
 }
 
 struct Reader {
@@ -156,11 +164,25 @@ std::string encodeModelFile(const ModelFile& model)
     for (const NamedTensor& t : model.tensors) {
         put(out, std::uint32_t(t.name.size()));
         out += t.name;
-        put(out, std::uint8_t(t.storeHalf ? 1 : 0));
+        put(out, std::uint8_t(t.storeInt8 ? 2 : t.storeHalf ? 1 : 0));
         put(out, std::uint32_t(t.shape.size()));
         for (std::int64_t d : t.shape)
             put(out, d);
-        if (t.storeHalf) {
+        if (t.storeInt8) {
+            const std::size_t slices = int8Slices(t.shape), per = slices ? t.values.size() / slices : 0;
+            std::vector<float> scales(slices, 0.0f);
+            for (std::size_t s = 0; s < slices; ++s) {
+                for (std::size_t i = 0; i < per; ++i)
+                    scales[s] = std::max(scales[s], std::abs(t.values[s * per + i]));
+                scales[s] /= 127.0f;
+                put(out, scales[s]);
+            }
+            for (std::size_t s = 0; s < slices; ++s)
+                for (std::size_t i = 0; i < per; ++i) {
+                    const float q = scales[s] > 0 ? std::round(t.values[s * per + i] / scales[s]) : 0.0f;
+                    put(out, std::int8_t(std::clamp(q, -127.0f, 127.0f)));
+                }
+        } else if (t.storeHalf) {
             for (float v : t.values)
                 put(out, Eigen::half(v).x);
         } else {
@@ -226,7 +248,7 @@ Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesyste
         NamedTensor t;
         std::uint32_t len = 0, rank = 0;
         std::uint8_t dtype = 0;
-        if (!r.get(len) || !r.bytes(len, t.name) || !r.get(dtype) || !r.get(rank) || rank > 8 || dtype > 1)
+        if (!r.get(len) || !r.bytes(len, t.name) || !r.get(dtype) || !r.get(rank) || rank > 8 || dtype > 2)
             return damaged(name, "tensor " + std::to_string(k) + " has a bad description");
         std::int64_t n = 1;
         for (std::uint32_t d = 0; d < rank; ++d) {
@@ -236,12 +258,24 @@ Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesyste
             t.shape.push_back(dim);
             n *= dim;
         }
-        const std::size_t elem = dtype == 1 ? 2 : 4;
-        if (std::uint64_t(n) * elem > bytes.size() - 4 - r.i)
+        const std::size_t elem = dtype == 2 ? 1 : dtype == 1 ? 2 : 4;
+        const std::size_t slices = dtype == 2 ? int8Slices(t.shape) : 0;
+        if (std::uint64_t(n) * elem + slices * 4 > bytes.size() - 4 - r.i)
             return damaged(name, "tensor '" + t.name + "' is truncated");
         t.values.resize(std::size_t(n));
         t.storeHalf = dtype == 1;
-        if (t.storeHalf) {
+        t.storeInt8 = dtype == 2;
+        if (t.storeInt8) {
+            std::vector<float> scales(slices);
+            for (float& sc : scales)
+                r.get(sc);
+            const std::size_t per = slices ? std::size_t(n) / slices : 0;
+            for (std::size_t i = 0; i < std::size_t(n); ++i) {
+                std::int8_t q = 0;
+                r.get(q);
+                t.values[i] = float(q) * scales[i / per];
+            }
+        } else if (t.storeHalf) {
             for (std::int64_t i = 0; i < n; ++i) {
                 std::uint16_t h = 0;
                 r.get(h);

@@ -6,8 +6,9 @@
 //   u32 formatVersion      kModelFormatVersion; other versions are refused with a clear error
 //   u64 headerBytes        then that many bytes of UTF-8 "key value" lines (sizes, skeleton, labels,
 //                          training record); values run to the end of the line
-//   u32 tensorCount        then per tensor: u32 nameLength, name, u8 dtype (0 float32, 1 float16),
-//                          u32 rank, rank x i64 dims, the values
+//   u32 tensorCount        then per tensor: u32 nameLength, name, u8 dtype (0 float32, 1 float16,
+//                          2 int8), u32 rank, rank x i64 dims, the values (int8: first one float32
+//                          scale per slice of the first dimension, then the int8 values)
 //   u32 crc32              of every byte before it: a damaged or truncated file is detected
 // The normalisation mean/std (260 each) are stored as the tensors "norm.mean" and "norm.std".
 
@@ -30,6 +31,9 @@ struct NamedTensor {
     std::vector<std::int64_t> shape;
     std::vector<float> values; // always float32 in memory
     bool storeHalf = false; // write as float16
+    // Write as int8 with one float32 scale per slice of the first dimension (max |value| / 127):
+    // a quarter of float32's size, for models that only need to be close (ablation baselines).
+    bool storeInt8 = false;
 };
 
 struct ModelFile {

@@ -24,11 +24,11 @@ namespace {
 namespace F = torch::nn::functional;
 
 // Long clips run through the content encoder and the generator in overlapping windows, so that
-// instance-norm statistics stay close to training's (64-frame windows). Lengths in latent frames
-// (4 feature rows each): clips up to kWholeLatent are taken whole.
-constexpr int kWholeLatent = 48; // 192 frames
-constexpr int kWindowLatent = 32; // 128 frames
-constexpr int kHopLatent = 24; // 32 frames of crossfade
+// instance-norm statistics stay close to training's (64-frame windows). Lengths in feature rows:
+// clips up to kWholeRows are taken whole.
+constexpr int kWholeRows = 192;
+constexpr int kWindowRows = 128;
+constexpr int kHopRows = 96; // 32 rows of crossfade
 
 double msSince(std::chrono::steady_clock::time_point t)
 {
@@ -143,10 +143,24 @@ struct Stylizer::Impl {
         return x;
     }
 
+    // Feature rows per code frame: the autoencoder's codes are 4 rows long; the feature-space
+    // ("without latent") stylizer works on the rows themselves.
+    int rowsPerCode() const { return nets->featureSpace ? 1 : 4; }
+
     torch::Tensor encode(const torch::Tensor& x) const
     {
+        if (nets->featureSpace)
+            return x;
         const AutocastScope autocast(bf16);
         return ae->encoder->forward(aeInput(x), false).z.to(torch::kFloat32);
+    }
+
+    torch::Tensor decode(const torch::Tensor& z) const
+    {
+        if (nets->featureSpace)
+            return z;
+        const AutocastScope autocast(bf16);
+        return ae->decoder->forward(z).to(torch::kFloat32);
     }
 
     StyleCode styleOf(const torch::Tensor& z, int label) const
@@ -165,42 +179,44 @@ struct Stylizer::Impl {
     {
         const AutocastScope autocast(bf16);
         const std::int64_t S = w.size(0), Tz = z.size(2);
-        if (Tz <= kWholeLatent) {
+        const std::int64_t whole = kWholeRows / rowsPerCode(), window = kWindowRows / rowsPerCode(),
+                           hop = kHopRows / rowsPerCode();
+        if (Tz <= whole) {
             const torch::Tensor c = nets->content->forward(z);
             return nets->generator->forward(c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
         }
         // Overlapping windows, batched, blended with linear ramps over the overlaps.
         std::vector<std::int64_t> starts;
-        for (std::int64_t s = 0;; s += kHopLatent) {
-            if (s + kWindowLatent >= Tz) {
-                starts.push_back(Tz - kWindowLatent); // Tz and the window are even: so is the start
+        for (std::int64_t s = 0;; s += hop) {
+            if (s + window >= Tz) {
+                starts.push_back(Tz - window); // Tz and the window are even: so is the start
                 break;
             }
             starts.push_back(s);
         }
         std::vector<torch::Tensor> windows;
         for (std::int64_t s : starts)
-            windows.push_back(z.slice(2, s, s + kWindowLatent));
+            windows.push_back(z.slice(2, s, s + window));
         const std::int64_t W = std::int64_t(starts.size());
         const torch::Tensor c = nets->content->forward(torch::cat(windows, 0)); // (W, C, win/2)
         const torch::Tensor cs = c.unsqueeze(0).expand({ S, -1, -1, -1 }).reshape({ S * W, c.size(1), c.size(2) });
         const torch::Tensor ws = w.unsqueeze(1).expand({ -1, W, -1 }).reshape({ S * W, w.size(1) });
         const torch::Tensor out
-            = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, z.size(1), kWindowLatent });
+            = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, z.size(1), window });
         torch::Tensor acc = torch::zeros({ S, z.size(1), Tz });
         torch::Tensor weight = torch::zeros({ Tz });
-        const std::int64_t overlap = kWindowLatent - kHopLatent;
+        const std::int64_t overlap = window - hop;
         for (std::int64_t i = 0; i < W; ++i) {
-            torch::Tensor ramp = torch::ones({ kWindowLatent });
+            torch::Tensor ramp = torch::ones({ window });
             for (std::int64_t k = 0; k < overlap; ++k) {
                 const float r = float(k + 1) / float(overlap + 1);
                 if (i > 0)
                     ramp[k] = r;
                 if (i + 1 < W)
-                    ramp[kWindowLatent - 1 - k] = std::min(ramp[kWindowLatent - 1 - k].item<float>(), r);
+                    ramp[window - 1 - k] = std::min(ramp[window - 1 - k].item<float>(), r);
             }
-            acc.slice(2, starts[std::size_t(i)], starts[std::size_t(i)] + kWindowLatent) += out.select(1, i) * ramp;
-            weight.slice(0, starts[std::size_t(i)], starts[std::size_t(i)] + kWindowLatent) += ramp;
+            acc.slice(2, starts[std::size_t(i)], starts[std::size_t(i)] + window) += out.select(1, i) * ramp;
+            weight.slice(0, starts[std::size_t(i)], starts[std::size_t(i)] + window) += ramp;
         }
         return acc / weight;
     }
@@ -482,11 +498,7 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(
         tm.generateMs = msSince(t);
         t = std::chrono::steady_clock::now();
 
-        torch::Tensor decoded;
-        {
-            const AutocastScope autocast(im.bf16);
-            decoded = im.ae->decoder->forward(zhat).to(torch::kFloat32);
-        }
+        torch::Tensor decoded = im.decode(zhat);
         const int rows = c->rows;
         // (S, 260, T) raw features of the generated motion.
         decoded = decoded.slice(2, 0, rows) * im.ae->std.view({ 1, -1, 1 }) + im.ae->mean.view({ 1, -1, 1 });
@@ -522,6 +534,10 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(
             StylizedClip r;
             r.clip = featuresToClip(pf);
             r.clip.sourceFormat = "stylized";
+            r.features.assign(pf.rows.data(), pf.rows.data() + pf.rows.size());
+            r.featureRows = rows;
+            r.raw = r.clip;
+            addEndSites(r.raw, content.skeleton);
             if (o.cleanup) {
                 std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
                 for (int f = 0; f <= rows; ++f)

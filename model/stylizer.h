@@ -43,6 +43,9 @@ StylizerLossWeights unsupervisedWeights();
 
 struct StylizerTrainOptions {
     bool supervised = true;
+    // The "without latent" ablation: train the same networks on the normalised pose features
+    // directly (the autoencoder then only supplies the normalisation).
+    bool featureSpace = false;
     StylizerSizes sizes;
     std::optional<StylizerLossWeights> weights; // default: by `supervised`
     std::filesystem::path autoencoder; // the frozen AE (ae or vae model file)
@@ -86,7 +89,8 @@ Result<StylizerTrainReport> trainStylizer(
 // A stylizer with random weights for `autoencoder` (tests, benchmarks): labels empty = unsupervised.
 // The header's stylizer.parameters lists the content encoder's, style encoder's and generator's counts.
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
-    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf = false);
+    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf = false,
+    bool featureSpace = false);
 
 // --- Inference ------------------------------------------------------------------------------------
 
@@ -99,6 +103,8 @@ inline constexpr const char* kAutoencoderFile = "ae.msm";
 inline constexpr const char* kRegressorFile = "gmr.msm";
 inline constexpr const char* kSupervisedStylizerFile = "stylizer-supervised.msm";
 inline constexpr const char* kUnsupervisedStylizerFile = "stylizer-unsupervised.msm";
+// The "without latent" ablation (StylizerTrainOptions::featureSpace), for the evaluation only.
+inline constexpr const char* kWithoutLatentStylizerFile = "stylizer-without-latent.msm";
 
 // Where the style comes from.
 struct StyleSource {
@@ -135,6 +141,11 @@ struct StylizedClip {
     io::Clip clip; // the content's frame count and frame rate, on the model skeleton
     unsigned long long seed = 0;
     std::string style; // "label elderly", "prior", "reference walk_happy_01", ...
+    // The generated pose features (rows x kFeatureDim, 30 fps, the regressor's root velocity) and the
+    // clip they make before the foot clean-up (at 30 fps): for evaluation, which scores both.
+    std::vector<float> features;
+    int featureRows = 0;
+    io::Clip raw;
 };
 
 // Measured on one stylized sample, for reports and tests.

@@ -73,6 +73,9 @@ TORCH_MODULE(Generator);
 struct StylizerNets {
     StylizerSizes sizes;
     std::vector<std::string> labels; // empty: unsupervised
+    // The "without latent" ablation: the same networks on normalised pose features (260 x T) instead
+    // of autoencoder codes (dz x T/4); the autoencoder then only supplies the normalisation.
+    bool featureSpace = false;
     ContentEncoder content { nullptr };
     StyleEncoder style { nullptr };
     Generator generator { nullptr };
@@ -86,7 +89,8 @@ struct StylizerNets {
     long long parameterCount() const;
 };
 
-// Weights and sizes to/from a ModelFile (net.kind "stylizer", keys stylizer.*; labels in styleLabels).
+// Weights and sizes to/from a ModelFile (net.kind "stylizer", keys stylizer.*; labels in styleLabels;
+// stylizer.space "latent" or "features").
 void writeStylizer(const StylizerNets& n, ModelFile& file, bool storeHalf);
 Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file);
 

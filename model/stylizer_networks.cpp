@@ -168,6 +168,7 @@ void writeStylizer(const StylizerNets& n, ModelFile& file, bool storeHalf)
     file.header["net.kind"] = "stylizer";
     file.header["stylizer.sizes"] = joinSizes(n.sizes);
     file.header["stylizer.supervised"] = n.supervised() ? "1" : "0";
+    file.header["stylizer.space"] = n.featureSpace ? "features" : "latent";
     file.header["net.parameters"] = std::to_string(n.parameterCount());
     auto count = [](const torch::nn::Module& m) {
         long long c = 0;
@@ -196,7 +197,15 @@ Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file)
     const bool supervised = file.get("stylizer.supervised") == "1";
     if (supervised && file.styleLabels.empty())
         return makeError(Error::Kind::Model, "a supervised stylizer without style labels");
+    const std::string space = file.get("stylizer.space", "latent");
+    if (space != "latent" && space != "features")
+        return makeError(Error::Kind::Model, "unknown stylizer space '" + space + "' (expected latent or features)");
+    if (space == "features" && s.latent != kFeatureDim)
+        return makeError(Error::Kind::Model,
+            "a feature-space stylizer must work on " + std::to_string(kFeatureDim) + " channels, this one has "
+                + std::to_string(s.latent));
     auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string> {});
+    n->featureSpace = space == "features";
     torch::NoGradGuard guard;
     for (auto& [name, p] : n->namedParameters())
         if (Status st = copyTensor(file, name, p); !st)
@@ -223,7 +232,7 @@ std::string weightsFingerprint(const Networks& ae)
 } // namespace detail
 
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
-    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf)
+    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf, bool featureSpace)
 {
     using namespace detail;
     try {
@@ -235,8 +244,9 @@ Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vect
             return ae.error();
         torch::manual_seed(seed);
         StylizerSizes s = sizes;
-        s.latent = (*ae)->sizes.latent;
+        s.latent = featureSpace ? kFeatureDim : (*ae)->sizes.latent;
         StylizerNets n(s, labels);
+        n.featureSpace = featureSpace;
         ModelFile f;
         f.skeleton = aeFile->skeleton;
         writeStylizer(n, f, storeHalf);

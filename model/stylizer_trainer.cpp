@@ -54,8 +54,8 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     const torch::Tensor& label, const StylizerLossWeights& w, bool sample, bool bf16)
 {
     const AutocastScope autocast(bf16);
-    torch::Tensor z1, z2;
-    {
+    torch::Tensor z1 = m1, z2 = m2; // feature space: the "codes" are the normalised features
+    if (!n.featureSpace) {
         torch::NoGradGuard frozen;
         z1 = ae.encoder->forward(aeInput(m1), false).z.to(torch::kFloat32);
         z2 = ae.encoder->forward(aeInput(m2), false).z.to(torch::kFloat32);
@@ -81,16 +81,19 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     const torch::Tensor zc2 = G(ct, draw({ s2.mu.detach(), s2.logvar.detach() }), label); // back to M2
     const torch::Tensor zc3 = G(c3.detach(), draw(st), l3); // back to M3
 
-    // One decoder call for the four latents that have motion-space targets.
-    const std::int64_t B = z1.size(0);
-    const torch::Tensor decoded = ae.decoder->forward(torch::cat({ zr1, zr2, zc2, zc3 }, 0)).to(torch::kFloat32);
-    const auto p = decoded.split(B, 0);
-
     LossTensors l;
     l.recLatent = sl1(zr1, z1) + sl1(zr2, z2);
-    l.recMotion = sl1(p[0], m1) + sl1(p[1], m2);
     l.cycLatent = sl1(zc2, z2) + sl1(zc3, z3);
-    l.cycMotion = sl1(p[2], m2) + sl1(p[3], m3);
+    if (n.featureSpace) { // latent and motion space are one: count each term once
+        l.recMotion = torch::zeros({}, l.recLatent.options());
+        l.cycMotion = torch::zeros({}, l.cycLatent.options());
+    } else { // one decoder call for the four latents that have motion-space targets
+        const std::int64_t B = z1.size(0);
+        const torch::Tensor decoded = ae.decoder->forward(torch::cat({ zr1, zr2, zc2, zc3 }, 0)).to(torch::kFloat32);
+        const auto p = decoded.split(B, 0);
+        l.recMotion = sl1(p[0], m1) + sl1(p[1], m2);
+        l.cycMotion = sl1(p[2], m2) + sl1(p[3], m3);
+    }
     l.klPrior = klToPrior(s1) + klToPrior(s2) + klToPrior(st);
     l.homo = klBetween(s1, s2);
     l.total = w.reconstruction * (l.recLatent + l.recMotion) + w.cycle * (l.cycLatent + l.cycMotion)
@@ -270,11 +273,12 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             : o.supervised                      ? supervisedWeights()
                                                 : unsupervisedWeights();
         StylizerSizes sizes = o.sizes;
-        sizes.latent = ae.sizes.latent;
+        sizes.latent = o.featureSpace ? kFeatureDim : ae.sizes.latent;
 
         torch::manual_seed(o.seed);
         std::mt19937_64 rng(o.seed);
         StylizerNets n(sizes, labels);
+        n.featureSpace = o.featureSpace;
         std::vector<torch::Tensor> params;
         for (auto& p : n.namedParameters())
             params.push_back(p.second);
@@ -294,7 +298,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             Result<std::unique_ptr<StylizerNets>> restored = readStylizer(*last);
             if (!restored)
                 return restored.error();
-            if ((*restored)->supervised() != n.supervised() || (*restored)->parameterCount() != n.parameterCount())
+            if ((*restored)->supervised() != n.supervised() || (*restored)->featureSpace != n.featureSpace
+                || (*restored)->parameterCount() != n.parameterCount())
                 return makeError(
                     Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)", lastPath);
             copyParameters(n.namedParameters(), (*restored)->namedParameters());
@@ -328,6 +333,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         }
         log(std::string("training stylizer (")
             + (o.supervised ? "supervised, " + std::to_string(labels.size()) + " styles" : "unsupervised")
+            + (o.featureSpace ? ", on pose features without the latent space" : "")
             + "): " + std::to_string(report.parameters) + " parameters, " + std::to_string(sampler.usable())
             + " training clips of " + std::to_string(o.window) + "+ rows (mirrors included), "
             + std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch "

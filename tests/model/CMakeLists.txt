@@ -7,6 +7,7 @@ if(MS_HAVE_SHARED_DATA)
   set_tests_properties(tst_features_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
 ms_add_qtest(NAME tst_networks SOURCES tst_networks.cpp LIBS ms_model LABELS unit)
+ms_add_qtest(NAME tst_metrics SOURCES tst_metrics.cpp LIBS ms_model LABELS unit)
 # train/evaluate through the motionstyle executable.
 # Several small trainings run as processes: allow more than Qt Test's 5 minutes per test function on a
 # loaded 2-core machine.

@@ -59,8 +59,7 @@ void TestModelCli::usageErrors_data()
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
     QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr' or 'stylizer'";
-    QTest::addRow("unknown kind") << QStringList { "train", "classifier", "--data", "x", "--out", "y" }
-                                  << "not 'classifier'";
+    QTest::addRow("unknown kind") << QStringList { "train", "painter", "--data", "x", "--out", "y" } << "not 'painter'";
     QTest::addRow("stylizer without ae") << QStringList { "train", "stylizer", "--data", "x", "--out", "y" }
                                          << "needs --ae";
     QTest::addRow("stylizer odd batch") << QStringList { "train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
@@ -191,6 +190,69 @@ void TestModelCli::trainResumeEvaluate()
     r = motionstyle({ "styles", "--models", q(models) });
     QCOMPARE(r.code, 0);
     QCOMPARE(r.out, QString("happy\nsad\n"));
+
+    // The evaluation of all of them: the without-latent ablation and the two classifiers first.
+    r = motionstyle(
+        QStringList { "train", "stylizer", "--without-latent", "--out", q(models / "stylizer-without-latent.msm") }
+        + stylizerCommon);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("without the latent space"), qPrintable(r.out));
+    for (const char* target : { "style", "content" }) {
+        r = motionstyle({ "train", "classifier", "--target", target, "--data", q(dir / "manifest.csv"), "--cache",
+            q(dir / "cache"), "--out", q(models / (std::string("classifier-") + target + ".msm")), "--steps", "10",
+            "--threads", "1" });
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+    }
+    r = motionstyle({ "evaluate", "stylizer", "--models", q(models), "--data", q(dir / "manifest.csv"), "--all-splits",
+                        "--repeats", "2", "--max-contents", "6", "--threads", "1", "--json", "--out",
+                        q(dir / "results.md"), "--csv", q(dir / "results.csv") },
+        600000);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("repeat 2/2") && r.err.contains("left"), qPrintable(r.err));
+    const QJsonArray rows = QJsonDocument::fromJson(r.out.toUtf8()).object()["rows"].toArray();
+    const QStringList keys { "style_accuracy", "content_accuracy", "style_fid", "content_fid", "geodesic", "diversity",
+        "foot_skating_cm_s" };
+    QMap<QString, QJsonObject> byName;
+    for (const auto& v : rows) {
+        const QJsonObject row = v.toObject();
+        byName[row["name"].toString()] = row;
+        for (const QString& k : keys) {
+            QVERIFY2(row.contains(k), qPrintable(row["name"].toString() + " has no " + k));
+            if (row[k].isNull())
+                continue;
+            const QJsonObject m = row[k].toObject();
+            QVERIFY2(m["mean"].isDouble() && m["ci95"].isDouble() && m["ci95"].toDouble() >= 0,
+                qPrintable(row["name"].toString() + " " + k));
+            if (k.endsWith("accuracy"))
+                QVERIFY(m["mean"].toDouble() >= 0 && m["mean"].toDouble() <= 1);
+        }
+    }
+    for (const char* name : { "real", "identity", "ours motion-based supervised", "ours label-based supervised",
+             "ours motion-based unsupervised", "ours prior-based unsupervised",
+             "ours motion-based supervised, no clean-up", "ours prior-based unsupervised, no clean-up",
+             "without latent motion-based supervised", "without latent label-based supervised" })
+        QVERIFY2(byName.contains(name), name);
+    // What applies where: the real motions keep no content, a prior draw has no target style, only
+    // sampled settings have a diversity, and the identity is the content itself.
+    QVERIFY(byName["real"]["geodesic"].isNull() && byName["real"]["diversity"].isNull());
+    QVERIFY(byName["real"]["style_accuracy"].isObject() && byName["real"]["foot_skating_cm_s"].isObject());
+    QVERIFY(byName["ours prior-based unsupervised"]["style_accuracy"].isNull());
+    QVERIFY(byName["ours prior-based unsupervised"]["style_fid"].isNull());
+    QVERIFY(byName["ours prior-based unsupervised"]["diversity"].toObject()["mean"].toDouble() > 0);
+    QVERIFY(byName["ours label-based supervised"]["diversity"].isObject());
+    QVERIFY(byName["ours motion-based supervised"]["diversity"].isNull());
+    QVERIFY(byName["identity"]["geodesic"].toObject()["mean"].toDouble() < 1e-6);
+    QVERIFY(byName["identity"]["content_fid"].toObject()["mean"].toDouble() < 1e-6);
+    QCOMPARE(byName["identity"]["foot_skating_cm_s"].toObject()["mean"].toDouble(),
+        byName["real"]["foot_skating_cm_s"].toObject()["mean"].toDouble());
+    QVERIFY(byName["ours motion-based supervised"]["geodesic"].toObject()["mean"].toDouble() > 1e-3);
+    std::ifstream md(dir / "results.md"), csvFile(dir / "results.csv");
+    const std::string mdText((std::istreambuf_iterator<char>(md)), {});
+    QVERIFY(mdText.find("| row | style acc |") != std::string::npos);
+    QVERIFY(mdText.find("| ours prior-based unsupervised | – |") != std::string::npos);
+    std::string csvHeader;
+    std::getline(csvFile, csvHeader);
+    QVERIFY2(csvHeader.rfind("domain,row,style_accuracy,style_accuracy_ci95", 0) == 0, csvHeader.c_str());
 }
 
 void TestModelCli::shippedModelsReproduceTheCard()

@@ -145,6 +145,32 @@ void TestNetworks::modelFileRoundTrip()
             for (std::size_t k = 0; k < f.tensors[i].values.size(); ++k)
                 QVERIFY(std::abs(h->tensors[i].values[k] - f.tensors[i].values[k])
                     <= 1e-3f * (1 + std::abs(f.tensors[i].values[k])));
+        // int8 storage: a quarter of float32's size; each value within half a step of its slice's
+        // scale (the slice's largest magnitude / 127), and the largest magnitude kept exactly.
+        for (NamedTensor& t : f.tensors) {
+            t.storeHalf = false;
+            t.storeInt8 = t.name.rfind("norm.", 0) != 0;
+        }
+        const std::string q = encodeModelFile(f);
+        QVERIFY(q.size() < encodeModelFile(m.toFile()).size() * 3 / 10);
+        Result<ModelFile> b = decodeModelFile(q, "int8.msm");
+        QVERIFY2(b.ok(), b ? "" : toDisplayString(b.error()).c_str());
+        for (std::size_t i = 0; i < f.tensors.size(); ++i) {
+            const NamedTensor& t = f.tensors[i];
+            QCOMPARE(b->tensors[i].shape, t.shape);
+            const std::size_t slices = t.shape.empty() ? 1 : std::size_t(t.shape[0]);
+            const std::size_t per = t.values.size() / slices;
+            for (std::size_t s = 0; s < slices; ++s) {
+                float largest = 0;
+                for (std::size_t k = 0; k < per; ++k)
+                    largest = std::max(largest, std::abs(t.values[s * per + k]));
+                const float step = t.storeInt8 ? largest / 127.0f : 0.0f;
+                for (std::size_t k = 0; k < per; ++k) {
+                    const float err = std::abs(b->tensors[i].values[s * per + k] - t.values[s * per + k]);
+                    QVERIFY2(err <= 0.5f * step + 1e-6f * largest, t.name.c_str());
+                }
+            }
+        }
     }
 }
 

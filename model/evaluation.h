@@ -1,0 +1,78 @@
+#pragma once
+// The stylizer evaluation (`motionstyle evaluate stylizer`), torch-free: the paper's protocol (its
+// Tables 2, 3 and 9) on Bandai-Namco clips, judged by our own style and content classifiers.
+//
+// Per repeat, every test clip of the in-domain data (the sources the supervised stylizer was trained
+// on) is a content: a random crop of up to `crop` frames. Its style partner is a crop of a random
+// in-domain test clip of another style, and the target label is that clip's style. Each setting
+// restyles the content (motion-based: from the partner; label-based: from the target label;
+// prior-based: a prior draw, seeded), and each output is scored:
+//   style_accuracy     the style classifier's argmax against the target label
+//   style_fid          Frechet distance of style-classifier embeddings: partners vs outputs
+//   content_accuracy   the content classifier's argmax against the content's action label
+//   content_fid        Frechet distance of content-classifier embeddings: contents vs outputs
+//   geodesic           mean angle (rad) between the local joint rotations of output and content
+//   diversity          (label- and prior-based) every `diversityEvery`-th content gets
+//                      `diversitySamples` samples; the mean embedding distance of `diversityPairs`
+//                      pairs of distinct samples
+//   foot_skating_cm_s  mean horizontal speed of a foot in contact (cm/s; model/foot_cleanup.h)
+// Each metric is the mean over repeats with a 95% confidence interval (model/metrics.h).
+//
+// Rows: "real" (the partners scored as outputs; FIDs against a second independent draw: the noise
+// floor), "identity" (output = content), the shipped supervised and unsupervised models in their
+// settings with the foot clean-up and without it, and the "without latent" ablation (the same
+// stylizer trained on pose features) when its model file is present. Clips of other sources are
+// contents too (zero shot, styles from the in-domain partners), reported apart; their actions that
+// the content classifier does not know get no content accuracy.
+
+#include "model/metrics.h"
+#include "model/motion_model.h"
+
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ms::model {
+
+// The metric keys, in table order.
+inline constexpr const char* kMetricKeys[] = { "style_accuracy", "style_fid", "content_accuracy", "content_fid",
+    "geodesic", "diversity", "foot_skating_cm_s" };
+
+struct EvaluationOptions {
+    std::filesystem::path models; // the model folder (default: modelDirectory())
+    // Stylizer files scored in place of the folder's of the same kind (supervised, unsupervised or
+    // without latent, read from their headers).
+    std::vector<std::filesystem::path> stylizers;
+    std::vector<std::filesystem::path> data; // dataset folders
+    bool allSplits = false; // every clip, not only the test split (small data sets, tests)
+    int repeats = 30;
+    unsigned long long seed = 1;
+    int crop = 160; // content and partner crops, frames
+    int diversityEvery = 10;
+    int diversitySamples = 30;
+    int diversityPairs = 10;
+    int maxContents = 0; // per domain, for quick runs (0: all)
+    int threads = 2;
+    const std::atomic<bool>* stop = nullptr;
+};
+
+struct EvaluationRow {
+    std::string name; // "real", "identity", "ours motion-based supervised", ...
+    std::string domain; // "dataset-2 test", "dataset-1 test, zero shot", ...
+    std::map<std::string, std::optional<MeanCi>> metrics; // every key of kMetricKeys; nullopt: n/a
+};
+
+struct EvaluationReport {
+    std::vector<EvaluationRow> rows;
+    int repeats = 0;
+    std::map<std::string, int> contents; // per domain
+    std::map<std::string, std::string> models; // role -> file name
+    double seconds = 0;
+};
+
+Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& options, const LogFn& log);
+
+} // namespace ms::model
