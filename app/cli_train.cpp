@@ -1,7 +1,8 @@
-// motionstyle train ae|gmr|stylizer --data DIR... --out MODEL [--steps N] [--resume] [--vae] ...
+// motionstyle train ae|gmr|stylizer|classifier --data DIR... --out MODEL [--steps N] [--resume] [--vae] ...
 
 #include "cli.h"
 
+#include "model/classifier.h"
 #include "model/dataset.h"
 #include "model/motion_model.h"
 #include "model/stylizer.h"
@@ -22,27 +23,35 @@ constexpr const char* kHelp
     = "usage: motionstyle train ae|gmr --data DIR... --out MODEL [--steps N] [--resume] [--vae] [options]\n"
       "       motionstyle train stylizer --ae MODEL --data DIR... [--unsupervised] --out MODEL [--steps N]\n"
       "                                  [--resume] [--bf16] [options]\n"
+      "       motionstyle train classifier --target style|content --data DIR... --out MODEL [--steps N]\n"
+      "                                    [--resume] [--bf16] [options]\n"
       "\n"
-      "Trains the motion autoencoder (ae; --vae for the VAE variant), the global motion regressor (gmr)\n"
-      "or the latent stylizer (stylizer: on the codes of the frozen autoencoder given by --ae; supervised\n"
-      "by the clips' style labels unless --unsupervised) on folders of BVH clips (Bandai-Namco layout with JSON "
-      "labels, a CSV/JSON manifest, or plain\n"
-      "folders). Features are cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
+      "Trains the motion autoencoder (ae; --vae for the VAE variant), the global motion regressor (gmr),\n"
+      "the latent stylizer (stylizer: on the codes of the frozen autoencoder given by --ae; supervised\n"
+      "by the clips' style labels unless --unsupervised) or a classifier of the evaluation (classifier:\n"
+      "the clips' style or content labels by --target, every clip needs one; its own normalisation;\n"
+      "float16 weights; the test split's accuracy is printed at the end) on folders of BVH clips\n"
+      "(Bandai-Namco layout with JSON labels, a CSV/JSON manifest, or plain folders). Features are\n"
+      "cached on disk; the split (by file name) is written to MODEL.split.csv.\n"
       "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
       "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
       "\n"
       "  --data DIR          a folder or manifest; repeat it or list several after it\n"
       "  --out MODEL         the model file to write (.msm)\n"
-      "  --steps N           total optimisation steps (default 20000; stylizer 6000)\n"
+      "  --steps N           total optimisation steps (default 20000; stylizer 6000; classifier 4000)\n"
       "  --resume            continue from MODEL.last.msm / MODEL.opt.pt\n"
       "  --vae               train the VAE variant (with ae)\n"
       "  --ae MODEL          the frozen autoencoder the stylizer works on (with stylizer)\n"
       "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
+      "  --target T          what the classifier tells apart: style or content (with classifier)\n"
+      "  --min-window N, --max-window N   the classifier's random crop lengths in rows, multiples of 8\n"
+      "                      (default 32 and 160)\n"
+      "  --widths A,B,C,D    the classifier's convolution widths (default 256,256,256,256)\n"
       "  --window N          the stylizer's training window in frames, a multiple of 8 (default 64)\n"
-      "  --batch N           batch size (default 16)\n"
-      "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr)\n"
+      "  --batch N           batch size (default 16; classifier 32)\n"
+      "  --lr X              learning rate (default 1e-4 ae/vae, 2e-4 gmr and classifier)\n"
       "  --windows A,B       training window lengths in frames, multiples of 4 (default 64,32)\n"
-      "  --validate-every N  validation interval in steps (default 500; stylizer 250)\n"
+      "  --validate-every N  validation interval in steps (default 500; stylizer and classifier 250)\n"
       "  --log-every N       progress line interval in steps (default 50; stylizer 25)\n"
       "  --seed N            random seed (default 1)\n"
       "  --threads N         torch threads (default 2)\n"
@@ -82,7 +91,8 @@ int runTrain(const std::vector<std::string>& argv)
 {
     const Arguments args(argv, { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised" },
         { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
-            "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window" });
+            "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window",
+            "--target", "--min-window", "--max-window", "--widths" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -90,10 +100,10 @@ int runTrain(const std::vector<std::string>& argv)
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle train --help')", kUsage);
     if (args.positionals().empty())
-        return fail("train needs 'ae', 'gmr' or 'stylizer' (see 'motionstyle train --help')", kUsage);
+        return fail("train needs 'ae', 'gmr', 'stylizer' or 'classifier' (see 'motionstyle train --help')", kUsage);
     const std::string what = args.positionals()[0];
-    if (what != "ae" && what != "gmr" && what != "stylizer")
-        return fail("train knows 'ae', 'gmr' and 'stylizer', not '" + what + "'", kUsage);
+    if (what != "ae" && what != "gmr" && what != "stylizer" && what != "classifier")
+        return fail("train knows 'ae', 'gmr', 'stylizer' and 'classifier', not '" + what + "'", kUsage);
     if (what != "ae" && args.has("--vae"))
         return fail("--vae applies to 'train ae' only", kUsage);
     const bool stylizer = what == "stylizer";
@@ -101,6 +111,14 @@ int runTrain(const std::vector<std::string>& argv)
         return fail("train stylizer needs --ae MODEL (the autoencoder it works on)", kUsage);
     if (!stylizer && (args.has("--ae") || args.has("--unsupervised") || args.has("--window")))
         return fail("--ae, --unsupervised and --window apply to 'train stylizer' only", kUsage);
+    const bool classifier = what == "classifier";
+    if (classifier && !args.has("--target"))
+        return fail("train classifier needs --target style or --target content", kUsage);
+    if (classifier && args.value("--target") != "style" && args.value("--target") != "content")
+        return fail("--target is 'style' or 'content', not '" + args.value("--target") + "'", kUsage);
+    if (!classifier
+        && (args.has("--target") || args.has("--min-window") || args.has("--max-window") || args.has("--widths")))
+        return fail("--target, --min-window, --max-window and --widths apply to 'train classifier' only", kUsage);
 
     // --data may be repeated and may be followed by more folders (the extra positionals).
     std::vector<std::filesystem::path> inputs;
@@ -180,6 +198,46 @@ int runTrain(const std::vector<std::string>& argv)
             o.windowWeights[std::size_t(std::max_element(o.windows.begin(), o.windows.end()) - o.windows.begin())]
                 = 0.75;
     }
+    model::ClassifierTrainOptions co;
+    if (classifier) {
+        co.target
+            = args.value("--target") == "style" ? model::ClassifierTarget::Style : model::ClassifierTarget::Content;
+        co.out = o.out;
+        co.resume = o.resume;
+        co.bf16 = o.bf16;
+        co.seed = o.seed;
+        co.threads = o.threads;
+        co.maxMinutes = o.maxMinutes;
+        if (args.has("--steps"))
+            co.steps = o.steps;
+        if (args.has("--batch"))
+            co.batch = o.batch;
+        if (args.has("--validate-every"))
+            co.validateEvery = o.validateEvery;
+        if (args.has("--log-every"))
+            co.logEvery = o.logEvery;
+        if (o.learningRate > 0)
+            co.learningRate = o.learningRate;
+        if (args.has("--min-window") && !parseInt(args.value("--min-window"), co.minWindow))
+            return fail("--min-window needs a positive integer", kUsage);
+        if (args.has("--max-window") && !parseInt(args.value("--max-window"), co.maxWindow))
+            return fail("--max-window needs a positive integer", kUsage);
+        if (co.minWindow < 16 || co.minWindow % 8 != 0 || co.maxWindow % 8 != 0 || co.maxWindow < co.minWindow)
+            return fail("--min-window and --max-window need multiples of 8, at least 16, the shortest first", kUsage);
+        if (args.has("--widths")) {
+            co.sizes.widths.clear();
+            const std::string s = args.value("--widths");
+            std::size_t pos = 0;
+            while (pos <= s.size()) {
+                const std::size_t comma = std::min(s.find(',', pos), s.size());
+                int w = 0;
+                if (!parseInt(s.substr(pos, comma - pos), w))
+                    return fail("--widths needs positive integers separated by commas", kUsage);
+                co.sizes.widths.push_back(w);
+                pos = comma + 1;
+            }
+        }
+    }
     const std::filesystem::path cache
         = args.has("--cache") ? std::filesystem::path(args.value("--cache")) : model::defaultCacheDir();
 
@@ -197,7 +255,9 @@ int runTrain(const std::vector<std::string>& argv)
     if (ds.features.empty())
         return fail("no usable clips in the data folders");
 
-    const int minWindow = stylizer ? so.window : *std::min_element(o.windows.begin(), o.windows.end());
+    const int minWindow = stylizer ? so.window
+        : classifier               ? co.minWindow
+                                   : *std::min_element(o.windows.begin(), o.windows.end());
     model::TrainingSet set;
     std::map<std::string, int> perSplit;
     std::set<std::string> sources, contents, styles;
@@ -261,6 +321,40 @@ int runTrain(const std::vector<std::string>& argv)
     for (const model::FeatureClip& f : set.train)
         statClips.push_back(&f);
     set.norm = model::computeNormalisation(statClips); // training split only, mirrors included
+
+    if (classifier) {
+        co.stop = &g_stop;
+        std::signal(SIGINT, onSignal);
+        std::signal(SIGTERM, onSignal);
+        Result<model::ClassifierTrainReport> r = model::trainClassifier(set, co, log);
+        if (!r)
+            return fail(toDisplayString(r.error()));
+        std::snprintf(buf, sizeof buf,
+            "done: %d steps, best validation loss %.5f (accuracy %.4f) at step %d, %.1f min this run (%.1f in all) "
+            "-> %s",
+            r->steps, r->bestValLoss, r->bestValAccuracy, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0,
+            co.out.c_str());
+        log(buf);
+        // The ceiling of the evaluation: the best model on the test split, whole clips and 160-row crops.
+        Result<model::MotionClassifier> best = model::MotionClassifier::load(co.out, co.threads);
+        if (!best)
+            return fail(toDisplayString(best.error()));
+        std::vector<const model::FeatureClip*> test;
+        for (const model::FeatureClip& f : ds.features)
+            if (f.entry->split == model::Split::Test)
+                test.push_back(&f);
+        for (int crop : { 0, 160 }) {
+            Result<model::ClassifierAccuracy> a = model::measureAccuracy(*best, test, crop, co.seed);
+            if (!a) {
+                log("no test-split accuracy: " + toDisplayString(a.error()));
+                break;
+            }
+            std::snprintf(buf, sizeof buf, "test split (%s): accuracy %.4f (%d of %d clips)",
+                crop ? "one random 160-row crop per clip" : "whole clips", a->accuracy, a->correct, a->clips);
+            log(buf);
+        }
+        return kOk;
+    }
 
     o.stop = &g_stop;
     std::signal(SIGINT, onSignal);

@@ -11,6 +11,7 @@ add_library(ms_model STATIC
   stylizer_networks.cpp
   stylizer_trainer.cpp
   stylizer.cpp
+  classifier.cpp
   foot_cleanup.cpp
   synthetic_clip.cpp
 )

@@ -23,3 +23,12 @@ if(MS_HAVE_SHARED_DATA)
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
 ms_add_qtest(NAME tst_stylizer SOURCES tst_stylizer.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
+# The evaluation's style and content classifiers: a tiny one trained on generated gaits; the shipped
+# ones on dataset-2's test split (data).
+ms_add_qtest(NAME tst_classifier SOURCES tst_classifier.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_classifier PRIVATE MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
+if(MS_HAVE_SHARED_DATA)
+  add_test(NAME tst_classifier_data COMMAND tst_classifier shippedClassifiersOnTheTestSplit)
+  set_tests_properties(tst_classifier_data PROPERTIES LABELS data TIMEOUT 900
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
+endif()
