@@ -349,8 +349,9 @@ int runTrain(const std::vector<std::string>& argv)
                 log("no test-split accuracy: " + toDisplayString(a.error()));
                 break;
             }
-            std::snprintf(buf, sizeof buf, "test split (%s): accuracy %.4f (%d of %d clips)",
-                crop ? "one random 160-row crop per clip" : "whole clips", a->accuracy, a->correct, a->clips);
+            std::snprintf(buf, sizeof buf, "test split (%s): accuracy %.4f (%d of %d clips%s)",
+                crop ? "one random 160-row crop per clip" : "whole clips", a->accuracy, a->correct, a->clips,
+                crop ? (", " + std::to_string(a->cropped) + " of them longer and cropped").c_str() : "");
             log(buf);
         }
         return kOk;

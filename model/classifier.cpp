@@ -733,12 +733,15 @@ Result<ClassifierAccuracy> measureAccuracy(
     const MotionClassifier& classifier, const std::vector<const FeatureClip*>& clips, int crop, unsigned long long seed)
 {
     std::mt19937_64 rng(seed);
+    ClassifierAccuracy a;
     std::vector<const float*> rows;
     std::vector<int> counts, truth;
     for (const FeatureClip* f : clips) {
         if (f->rows < kMinClassifierRows)
             continue;
-        const std::string& l = classifierLabel(*f->entry, classifier.target());
+        const std::string l = f->mirrored
+            ? mirroredLabel(classifierLabel(*f->entry, classifier.target()), classifier.labels())
+            : classifierLabel(*f->entry, classifier.target());
         const int k = classifier.labelIndex(l);
         if (l.empty())
             return makeError(Error::Kind::Usage, f->entry->name + " has no " + toString(classifier.target()) + " label",
@@ -752,12 +755,12 @@ Result<ClassifierAccuracy> measureAccuracy(
         if (crop > 0 && T > crop) {
             first = std::uniform_int_distribution<int>(0, T - crop)(rng);
             T = crop;
+            ++a.cropped;
         }
         rows.push_back(f->data.data() + std::size_t(first) * kFeatureDim);
         counts.push_back(T);
         truth.push_back(k);
     }
-    ClassifierAccuracy a;
     const std::size_t K = classifier.labels().size();
     a.confusion.assign(K, std::vector<int>(K, 0));
     if (rows.empty())

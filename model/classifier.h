@@ -127,10 +127,11 @@ std::string mirroredLabel(const std::string& label, const std::vector<std::strin
 
 // Accuracy on labelled clips: whole clips (crop 0) or one random crop of `crop` rows per clip (clips
 // shorter than that are used whole), seeded. Clips shorter than kMinClassifierRows are skipped; a clip
-// whose label the classifier does not know is an error.
+// whose label the classifier does not know is an error. Mirrored copies count with mirroredLabel().
 struct ClassifierAccuracy {
     int clips = 0;
     int correct = 0;
+    int cropped = 0; // clips longer than the crop (the others were used whole)
     double accuracy = 0;
     std::vector<std::vector<int>> confusion; // [true][predicted], labels() order
 };

@@ -419,9 +419,15 @@ void TestClassifier::shippedClassifiersOnTheTestSplit()
         QVERIFY2(whole.ok(), whole ? "" : whole.error().message.c_str());
         Result<ClassifierAccuracy> crops = measureAccuracy(*c, clips, 160, 1);
         QVERIFY(crops.ok());
-        qInfo("%s classifier: %d test clips, accuracy %.4f whole, %.4f on 160-row crops (card: %.4f, %.4f)",
-            toString(t), whole->clips, whole->accuracy, crops->accuracy, want["accuracy"].toDouble(),
+        qInfo("%s classifier: %d test clips, accuracy %.4f whole, %.4f on 160-row crops (%d clips cropped; card: "
+              "%.4f, %.4f)",
+            toString(t), whole->clips, whole->accuracy, crops->accuracy, crops->cropped, want["accuracy"].toDouble(),
             want["crop160Accuracy"].toDouble());
+        for (std::size_t i = 0; i < whole->confusion.size(); ++i)
+            for (std::size_t j = 0; j < whole->confusion.size(); ++j)
+                if (i != j && whole->confusion[i][j])
+                    qInfo("  %d %s clip(s) taken for %s", whole->confusion[i][j], c->labels()[i].c_str(),
+                        c->labels()[j].c_str());
         QVERIFY(whole->accuracy >= 0.8 * want["accuracy"].toDouble());
         QVERIFY(crops->accuracy >= 0.8 * want["crop160Accuracy"].toDouble());
     }
