@@ -58,9 +58,16 @@ void TestModelCli::usageErrors_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
-    QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr' or 'stylizer'";
-    QTest::addRow("unknown kind") << QStringList { "train", "classifier", "--data", "x", "--out", "y" }
-                                  << "not 'classifier'";
+    QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr', 'stylizer' or 'classifier'";
+    QTest::addRow("unknown kind") << QStringList { "train", "mood", "--data", "x", "--out", "y" } << "not 'mood'";
+    QTest::addRow("classifier without target") << QStringList { "train", "classifier", "--data", "x", "--out", "y" }
+                                               << "needs --target style or --target content";
+    QTest::addRow("classifier bad target")
+        << QStringList { "train", "classifier", "--target", "mood", "--data", "x", "--out", "y" } << "not 'mood'";
+    QTest::addRow("target without classifier") << QStringList { "train", "ae", "--target", "style", "--data", "x",
+        "--out", "y" } << "apply to 'train classifier' only";
+    QTest::addRow("classifier crops") << QStringList { "train", "classifier", "--target", "style", "--min-window", "20",
+        "--data", "x", "--out", "y" } << "multiples of 8";
     QTest::addRow("stylizer without ae") << QStringList { "train", "stylizer", "--data", "x", "--out", "y" }
                                          << "needs --ae";
     QTest::addRow("stylizer odd batch") << QStringList { "train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
@@ -204,6 +211,8 @@ void TestModelCli::shippedModelsReproduceTheCard()
     const std::filesystem::path data = test::sharedData() / "bandai-namco";
     QVERIFY(expected.contains("ae"));
     for (const QString& kind : expected.keys()) {
+        if (kind == "classifiers")
+            continue; // tst_classifier_data checks those
         const QJsonObject want = expected[kind].toObject();
         // The card names its model, regressor and clip list relative to the model folder; the clip
         // list pins the measured clips, so that more data in ../shared never changes the figures.
