@@ -198,6 +198,30 @@ void TestModelCli::trainResumeEvaluate()
     r = motionstyle({ "styles", "--models", q(models) });
     QCOMPARE(r.code, 0);
     QCOMPARE(r.out, QString("happy\nsad\n"));
+
+    // The classifiers: style (two labels) trains, resumes and reports the test split; content cannot
+    // (every clip is a walk).
+    const QStringList classifierCommon { "--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--widths",
+        "16,16,16,16", "--min-window", "32", "--max-window", "32", "--batch", "4", "--validate-every", "5",
+        "--log-every", "5", "--threads", "1" };
+    r = motionstyle(
+        QStringList { "train", "classifier", "--target", "style", "--out", q(dir / "cls.msm"), "--steps", "10" }
+        + classifierCommon);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("step 10/10") && r.out.contains("accuracy") && r.out.contains("2 classes (happy, sad)")
+            && r.out.contains("test split (whole clips)"),
+        qPrintable(r.out));
+    QVERIFY(std::filesystem::exists(dir / "cls.msm") && std::filesystem::exists(dir / "cls.msm.opt.pt"));
+    r = motionstyle(QStringList { "train", "classifier", "--target", "style", "--out", q(dir / "cls.msm"), "--steps",
+                        "15", "--resume" }
+        + classifierCommon);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY(r.out.contains("resumed from") && r.out.contains("step 15/15"));
+    r = motionstyle(
+        QStringList { "train", "classifier", "--target", "content", "--out", q(dir / "content.msm"), "--steps", "10" }
+        + classifierCommon);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("at least two content labels"), qPrintable(r.err));
 }
 
 void TestModelCli::shippedModelsReproduceTheCard()
