@@ -8,6 +8,7 @@
 
 #include "io/file_io.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>

@@ -58,8 +58,16 @@ void TestModelCli::usageErrors_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
-    QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr' or 'stylizer'";
-    QTest::addRow("unknown kind") << QStringList { "train", "painter", "--data", "x", "--out", "y" } << "not 'painter'";
+    QTest::addRow("no kind") << QStringList { "train" } << "needs 'ae', 'gmr', 'stylizer' or 'classifier'";
+    QTest::addRow("unknown kind") << QStringList { "train", "mood", "--data", "x", "--out", "y" } << "not 'mood'";
+    QTest::addRow("classifier without target") << QStringList { "train", "classifier", "--data", "x", "--out", "y" }
+                                               << "needs --target style or --target content";
+    QTest::addRow("classifier bad target")
+        << QStringList { "train", "classifier", "--target", "mood", "--data", "x", "--out", "y" } << "not 'mood'";
+    QTest::addRow("target without classifier") << QStringList { "train", "ae", "--target", "style", "--data", "x",
+        "--out", "y" } << "apply to 'train classifier' only";
+    QTest::addRow("classifier crops") << QStringList { "train", "classifier", "--target", "style", "--min-window", "20",
+        "--data", "x", "--out", "y" } << "multiples of 8";
     QTest::addRow("stylizer without ae") << QStringList { "train", "stylizer", "--data", "x", "--out", "y" }
                                          << "needs --ae";
     QTest::addRow("stylizer odd batch") << QStringList { "train", "stylizer", "--ae", "a", "--data", "x", "--out", "y",
@@ -191,19 +199,51 @@ void TestModelCli::trainResumeEvaluate()
     QCOMPARE(r.code, 0);
     QCOMPARE(r.out, QString("happy\nsad\n"));
 
+    // The classifiers: style (two labels) trains, resumes and reports the test split; content cannot
+    // (every clip is a walk).
+    const QStringList classifierCommon { "--data", q(dir / "manifest.csv"), "--cache", q(dir / "cache"), "--widths",
+        "16,16,16,16", "--min-window", "32", "--max-window", "32", "--batch", "4", "--validate-every", "5",
+        "--log-every", "5", "--threads", "1" };
+    r = motionstyle(
+        QStringList { "train", "classifier", "--target", "style", "--out", q(dir / "cls.msm"), "--steps", "10" }
+        + classifierCommon);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("step 10/10") && r.out.contains("accuracy") && r.out.contains("2 classes (happy, sad)")
+            && r.out.contains("test split (whole clips)"),
+        qPrintable(r.out));
+    QVERIFY(std::filesystem::exists(dir / "cls.msm") && std::filesystem::exists(dir / "cls.msm.opt.pt"));
+    r = motionstyle(QStringList { "train", "classifier", "--target", "style", "--out", q(dir / "cls.msm"), "--steps",
+                        "15", "--resume" }
+        + classifierCommon);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY(r.out.contains("resumed from") && r.out.contains("step 15/15"));
+    r = motionstyle(
+        QStringList { "train", "classifier", "--target", "content", "--out", q(dir / "content.msm"), "--steps", "10" }
+        + classifierCommon);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("at least two content labels"), qPrintable(r.err));
+
     // The evaluation of all of them: the without-latent ablation and the two classifiers first.
     r = motionstyle(
         QStringList { "train", "stylizer", "--without-latent", "--out", q(models / "stylizer-without-latent.msm") }
         + stylizerCommon);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.out.contains("without the latent space"), qPrintable(r.out));
+    // Two actions in a second manifest of the same clips, so that a content classifier can be trained.
+    {
+        std::ofstream actions(dir / "actions.csv");
+        actions << "file,content,style\n";
+        for (int i = 0; i < 24; ++i)
+            actions << "clips/gen_" << i << ".bvh," << (i % 3 ? "walk" : "run") << "," << (i % 2 ? "happy" : "sad")
+                    << "\n";
+    }
     for (const char* target : { "style", "content" }) {
-        r = motionstyle({ "train", "classifier", "--target", target, "--data", q(dir / "manifest.csv"), "--cache",
-            q(dir / "cache"), "--out", q(models / (std::string("classifier-") + target + ".msm")), "--steps", "10",
-            "--threads", "1" });
+        r = motionstyle(QStringList { "train", "classifier", "--target", target, "--out",
+                            q(models / (std::string("classifier-") + target + ".msm")), "--steps", "10" }
+            + classifierCommon.mid(2) + QStringList { "--data", q(dir / "actions.csv") });
         QVERIFY2(r.code == 0, qPrintable(r.err));
     }
-    r = motionstyle({ "evaluate", "stylizer", "--models", q(models), "--data", q(dir / "manifest.csv"), "--all-splits",
+    r = motionstyle({ "evaluate", "stylizer", "--models", q(models), "--data", q(dir / "actions.csv"), "--all-splits",
                         "--repeats", "2", "--max-contents", "6", "--threads", "1", "--json", "--out",
                         q(dir / "results.md"), "--csv", q(dir / "results.csv") },
         600000);
@@ -266,6 +306,8 @@ void TestModelCli::shippedModelsReproduceTheCard()
     const std::filesystem::path data = test::sharedData() / "bandai-namco";
     QVERIFY(expected.contains("ae"));
     for (const QString& kind : expected.keys()) {
+        if (kind == "classifiers")
+            continue; // tst_classifier_data checks those
         const QJsonObject want = expected[kind].toObject();
         // The card names its model, regressor and clip list relative to the model folder; the clip
         // list pins the measured clips, so that more data in ../shared never changes the figures.
