@@ -46,7 +46,8 @@ constexpr const char* kHelp
       "  --crop N          crop length in frames (default 160)\n"
       "  --max-contents N  at most N contents per domain (quick runs)\n"
       "  --all-splits      every clip, not only the test split (small data sets)\n"
-      "  --threads N       torch threads (default 2)\n"
+      "  --threads N       torch threads per worker (default 1: the networks run on one clip at a time)\n"
+      "  --jobs N          repeats evaluated at once (default 2, one per core)\n"
       "  --json            print {\"rows\": [...]} on standard output\n"
       "  --out FILE        write the markdown report (docs/results.md is made this way)\n"
       "  --csv FILE        write the rows as CSV\n";
@@ -264,8 +265,8 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
 {
     const Arguments args(std::vector<std::string>(argv.begin() + 1, argv.end()),
         { "--help", "-h", "--json", "--all-splits" },
-        { "--models", "--model", "--data", "--repeats", "--seed", "--crop", "--max-contents", "--threads", "--out",
-            "--csv" });
+        { "--models", "--model", "--data", "--repeats", "--seed", "--crop", "--max-contents", "--threads", "--jobs",
+            "--out", "--csv" });
     if (args.has("--help") || args.has("-h")) {
         std::fputs(kHelp, stdout);
         return kOk;

@@ -13,9 +13,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace ms::model {
 
@@ -326,13 +328,19 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
         log(line);
     }
 
-    for (int repeat = 0; repeat < o.repeats; ++repeat) {
+    // Repeats run on `workers` threads (one torch thread each); each repeat has its own seed and its
+    // own slot, so that the figures do not depend on the scheduling.
+    std::vector<std::map<std::string, std::vector<RowValues>>> perRepeat(std::size_t(o.repeats));
+    auto runRepeat = [&](int repeat) -> Status {
         if (o.stop && o.stop->load())
             return makeError(Error::Kind::Usage, "evaluation interrupted");
+        std::map<std::string, std::vector<RowValues>>& slot = perRepeat[std::size_t(repeat)];
+        for (const std::string& d : domainOrder)
+            slot[d].resize(rowNames.size());
         std::mt19937_64 rng(o.seed * 1000003ULL + std::uint64_t(repeat));
         for (const std::string& domain : domainOrder) {
             std::vector<RepeatTally> tally(rowNames.size());
-            const std::vector<int>& list = domains[domain];
+            const std::vector<int>& list = domains.at(domain);
             for (std::size_t k = 0; k < list.size(); ++k) {
                 const TestClip& source = clips[std::size_t(list[k])];
                 const io::Clip content = randomCrop(source.clip, o.crop, rng);
@@ -383,7 +391,7 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                     return Ok {};
                 };
                 const int contentRows = int(cf->rows.rows());
-                if (Status st = addOutput(rowIndex["identity"],
+                if (Status st = addOutput(rowIndex.at("identity"),
                         std::vector<float>(cf->rows.data(), cf->rows.data() + cf->rows.size()), contentRows, content);
                     !st)
                     return st.error();
@@ -405,14 +413,14 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                     Result<PoseFeatures> cleaned = computeFeatures(r.clip);
                     if (!cleaned)
                         return cleaned.error();
-                    if (Status st = addOutput(rowIndex[s.name],
+                    if (Status st = addOutput(rowIndex.at(s.name),
                             std::vector<float>(cleaned->rows.data(), cleaned->rows.data() + cleaned->rows.size()),
                             int(cleaned->rows.rows()), r.clip);
                         !st)
                         return st.error();
                     if (s.uncleanedRow)
                         if (Status st = addOutput(
-                                rowIndex[s.name + ", no clean-up"], std::move(r.features), r.featureRows, r.raw);
+                                rowIndex.at(s.name + ", no clean-up"), std::move(r.features), r.featureRows, r.raw);
                             !st)
                             return st.error();
                     if (s.diverse && measureDiversity) {
@@ -433,7 +441,8 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                             return emb.error();
                         std::mt19937_64 pairRng(seed ^ 0xd1ce);
                         const double d = diversity(emb->embeddings, o.diversityPairs, pairRng);
-                        for (int row : { rowIndex[s.name], s.uncleanedRow ? rowIndex[s.name + ", no clean-up"] : -1 })
+                        for (int row :
+                            { rowIndex.at(s.name), s.uncleanedRow ? rowIndex.at(s.name + ", no clean-up") : -1 })
                             if (row >= 0) {
                                 tally[std::size_t(row)].diversity += d;
                                 ++tally[std::size_t(row)].diversityCount;
@@ -484,7 +493,7 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                     ++t.skatingCount;
                 }
                 // Real motions: the partners as outputs (style), the contents as themselves (content).
-                RepeatTally& real = tally[std::size_t(rowIndex["real"])];
+                RepeatTally& real = tally[std::size_t(rowIndex.at("real"))];
                 real.stylePredicted.push_back(sc->predicted[std::size_t(n + 2)]);
                 real.styleTarget.push_back(targetLabel);
                 real.styleOut.push_back(partnerEmb);
@@ -497,13 +506,53 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                 ++real.skatingCount;
             }
             for (std::size_t r = 0; r < rowNames.size(); ++r)
-                closeRepeat(tally[r], values[domain][r]);
+                closeRepeat(tally[r], slot[domain][r]);
         }
-        const double done = elapsed();
-        const double left = done / (repeat + 1) * (o.repeats - repeat - 1);
-        log("repeat " + std::to_string(repeat + 1) + "/" + std::to_string(o.repeats) + " done, elapsed "
-            + formatSeconds(done) + ", about " + formatSeconds(left) + " left");
+        return Ok {};
+    };
+    std::atomic<int> next { 0 };
+    int finished = 0;
+    std::mutex mutex;
+    std::optional<Error> failure;
+    auto worker = [&] {
+        for (;;) {
+            const int repeat = next++;
+            if (repeat >= o.repeats)
+                return;
+            {
+                const std::lock_guard<std::mutex> lock(mutex);
+                if (failure)
+                    return;
+            }
+            Status st = runRepeat(repeat);
+            const std::lock_guard<std::mutex> lock(mutex);
+            if (!st) {
+                if (!failure)
+                    failure = st.error();
+                return;
+            }
+            ++finished;
+            const double done = elapsed();
+            const double left = done / finished * (o.repeats - finished);
+            log("repeat " + std::to_string(finished) + "/" + std::to_string(o.repeats) + " done, elapsed "
+                + formatSeconds(done) + ", about " + formatSeconds(left) + " left");
+        }
+    };
+    {
+        std::vector<std::thread> pool;
+        for (int w = 1; w < std::min(std::max(1, o.workers), o.repeats); ++w)
+            pool.emplace_back(worker);
+        worker();
+        for (std::thread& t : pool)
+            t.join();
     }
+    if (failure)
+        return *failure;
+    for (const auto& one : perRepeat)
+        for (const auto& [domain, rows] : one)
+            for (std::size_t r = 0; r < rows.size(); ++r)
+                for (const auto& [key, v] : rows[r].values)
+                    values[domain][r].values[key].insert(values[domain][r].values[key].end(), v.begin(), v.end());
 
     for (const std::string& domain : domainOrder)
         for (std::size_t r = 0; r < rowNames.size(); ++r) {

@@ -55,7 +55,8 @@ struct EvaluationOptions {
     int diversitySamples = 30;
     int diversityPairs = 10;
     int maxContents = 0; // per domain, for quick runs (0: all)
-    int threads = 2;
+    int threads = 1; // torch threads per call: the calls are small, and spinning OpenMP threads cost more
+    int workers = 2; // repeats evaluated at once (one per core)
     const std::atomic<bool>* stop = nullptr;
 };
 

@@ -58,7 +58,17 @@ double frechetDistance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b)
     Eigen::MatrixXd s1, s2;
     moments(a, mu1, s1);
     moments(b, mu2, s2);
-    return frechetDistance(mu1, s1, mu2, s2);
+    if (b.rows() - 1 >= b.cols())
+        return frechetDistance(mu1, s1, mu2, s2);
+    // Fewer samples than dimensions (512-D embeddings of a few hundred clips): with S2 = Y^T Y,
+    // Y = (b - mu2) / sqrt(n - 1), the non-zero eigenvalues of S1 S2 are those of the small symmetric
+    // Y S1 Y^T, so tr (S1 S2)^(1/2) comes from an n x n problem instead of a D x D one.
+    const Eigen::MatrixXd y
+        = (b.rowwise() - mu2.transpose()) / std::sqrt(double(std::max<Eigen::Index>(1, b.rows() - 1)));
+    const Eigen::MatrixXd m = y * s1 * y.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly);
+    const double traceRoot = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().sum();
+    return std::max(0.0, (mu1 - mu2).squaredNorm() + s1.trace() + s2.trace() - 2.0 * traceRoot);
 }
 
 double geodesicAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b)

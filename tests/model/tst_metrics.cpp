@@ -20,6 +20,7 @@ private slots:
     void frechetOfIdenticalSetsIsZero();
     void frechetOfKnownGaussiansMatchesTheClosedForm();
     void frechetOfSamplesApproachesTheClosedForm();
+    void frechetWithFewerSamplesThanDimensions();
     void geodesicOfKnownRotations();
     void diversityOfIdenticalSamplesIsZero();
     void diversityNeverPairsASampleWithItself();
@@ -79,6 +80,36 @@ void TestMetrics::frechetOfSamplesApproachesTheClosedForm()
     }
     const double fid = frechetDistance(a, b);
     QVERIFY2(std::abs(fid - 10.0) < 0.3, std::to_string(fid).c_str());
+}
+
+void TestMetrics::frechetWithFewerSamplesThanDimensions()
+{
+    // 12 samples in 40-D and the same samples shifted by c: equal covariances, so FID = |c|^2 exactly.
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n;
+    Eigen::MatrixXd a(12, 40);
+    for (Eigen::Index i = 0; i < a.size(); ++i)
+        a.data()[i] = n(rng);
+    Eigen::RowVectorXd c = Eigen::RowVectorXd::LinSpaced(40, -0.5, 0.5);
+    const Eigen::MatrixXd b = a.rowwise() + c;
+    QVERIFY2(std::abs(frechetDistance(a, b) - c.squaredNorm()) < 1e-8, std::to_string(frechetDistance(a, b)).c_str());
+    // Against the D x D route through the moments, on two different sets.
+    Eigen::MatrixXd d(9, 40);
+    for (Eigen::Index i = 0; i < d.size(); ++i)
+        d.data()[i] = 2 * n(rng) + 1;
+    auto moments = [](const Eigen::MatrixXd& x, Eigen::VectorXd& mu, Eigen::MatrixXd& cov) {
+        mu = x.colwise().mean().transpose();
+        const Eigen::MatrixXd centred = x.rowwise() - mu.transpose();
+        cov = centred.transpose() * centred / double(x.rows() - 1);
+    };
+    Eigen::VectorXd m1, m2;
+    Eigen::MatrixXd s1, s2;
+    moments(a, m1, s1);
+    moments(d, m2, s2);
+    // The D x D route takes square roots of eigenvalues that are zero up to round-off (about 1e-8
+    // each here), so it agrees to about 1e-6 of the distance, not to the last digits.
+    const double small = frechetDistance(a, d), large = frechetDistance(m1, s1, m2, s2);
+    QVERIFY2(std::abs(small - large) < 1e-5 * large, (std::to_string(small) + " vs " + std::to_string(large)).c_str());
 }
 
 void TestMetrics::geodesicOfKnownRotations()
