@@ -109,6 +109,15 @@ Eigen::Vector3d quaternionToEulerNear(const Eigen::Quaterniond& q, RotationOrder
             best = cand;
         }
     }
+    // Nearest the previous frame's angles, but never past +-360 degrees: unbounded unwrapping drifted to
+    // 1,303 degrees on imported clips. A joint that keeps turning steps back by a whole turn at +-360 (the
+    // same rotation) and goes on from there.
+    for (int axis = 0; axis < 3; ++axis) {
+        if (best[axis] > 2.0 * kPi)
+            best[axis] -= 2.0 * kPi;
+        else if (best[axis] < -2.0 * kPi)
+            best[axis] += 2.0 * kPi;
+    }
     return best;
 }
 

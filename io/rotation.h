@@ -52,7 +52,8 @@ Eigen::Quaterniond eulerToQuaternion(const Eigen::Vector3d& angles, RotationOrde
 Eigen::Vector3d quaternionToEuler(const Eigen::Quaterniond& q, RotationOrder order);
 
 // Same, but of the two equivalent solutions (and their 2*pi wraps) returns the one nearest to
-// `previous`, so a sequence of frames converts without flips.
+// `previous`, so a sequence of frames converts without flips; each angle stays within +-360 degrees
+// (2 pi), so a joint that keeps turning jumps by 360 degrees there instead of growing without bound.
 Eigen::Vector3d quaternionToEulerNear(
     const Eigen::Quaterniond& q, RotationOrder order, const Eigen::Vector3d& previous);
 

@@ -150,14 +150,27 @@ void TestRotation::gimbalLockRoundTrip()
 void TestRotation::nearSolutionAvoidsFlips()
 {
     // A rotation about Z sweeping through 180 degrees: the principal solution jumps by 360, the near
-    // one keeps going.
+    // one keeps going, up to 360 degrees; past that it steps back by 360 (the same rotation), so that a
+    // joint that keeps turning (or drifts near gimbal lock) stays within +-360 (issue 13: imported clips
+    // reached 1,303 degrees).
     Eigen::Vector3d previous(0, 0, 0);
-    for (int deg = 0; deg <= 400; deg += 10) {
+    for (int deg = 0; deg <= 1500; deg += 10) {
         const Eigen::Quaterniond q = eulerToQuaternion({ degToRad(deg), 0.2, 0.1 }, RotationOrder::Zxy);
         const Eigen::Vector3d e = quaternionToEulerNear(q, RotationOrder::Zxy, previous);
         QVERIFY(ms::test::rotationDistance(eulerToQuaternion(e, RotationOrder::Zxy), q) < 1e-9);
-        QVERIFY2(
-            std::abs(radToDeg(e[0]) - deg) < 1e-6, qPrintable(QString("at %1 got %2").arg(deg).arg(radToDeg(e[0]))));
+        const double expected = deg <= 360 ? deg : deg - 360.0 * std::floor((deg - 1) / 360.0);
+        QVERIFY2(std::abs(radToDeg(e[0]) - expected) < 1e-6,
+            qPrintable(QString("at %1 got %2, expected %3").arg(deg).arg(radToDeg(e[0])).arg(expected)));
+        QVERIFY(std::abs(e[0]) <= 2 * kPi + 1e-12);
+        previous = e;
+    }
+    // Descending too.
+    previous.setZero();
+    for (int deg = 0; deg >= -1500; deg -= 10) {
+        const Eigen::Quaterniond q = eulerToQuaternion({ degToRad(deg), 0.2, 0.1 }, RotationOrder::Zxy);
+        const Eigen::Vector3d e = quaternionToEulerNear(q, RotationOrder::Zxy, previous);
+        QVERIFY(ms::test::rotationDistance(eulerToQuaternion(e, RotationOrder::Zxy), q) < 1e-9);
+        QVERIFY2(std::abs(e[0]) <= 2 * kPi + 1e-12, qPrintable(QString("at %1 got %2").arg(deg).arg(radToDeg(e[0]))));
         previous = e;
     }
 }
