@@ -11,6 +11,7 @@ add_library(ms_io STATIC
   bvh_writer.cpp
   clip_file.cpp
   assimp_import.cpp
+  assimp_contained.cpp
   assimp_export.cpp
 )
 target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})

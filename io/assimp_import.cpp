@@ -31,6 +31,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -474,6 +476,30 @@ void configureImporter(Assimp::Importer& importer)
     importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
 }
 
+// Assimp's read in a child process (assimp_contained.cpp), then the clip built here from what came back.
+Result<Clip> importContained(const std::function<const aiScene*(Assimp::Importer&, std::string&)>& read,
+    std::uint64_t bytes, const AssimpImportOptions& options, const std::filesystem::path& file)
+{
+    detail::ContainmentLimits limits = detail::defaultLimits(bytes);
+    if (options.timeLimitSeconds > 0)
+        limits.seconds = options.timeLimitSeconds;
+    if (options.memoryLimitBytes > 0)
+        limits.memoryBytes = options.memoryLimitBytes;
+    Result<std::string> sent = detail::runContained(read, options.animationIndex, limits);
+    if (!sent)
+        return makeError(sent.error().kind, sent.error().message, file);
+    Result<std::unique_ptr<aiScene>> scene = detail::decodeScene(*sent);
+    if (!scene) {
+        const std::string& why = scene.error().message;
+        return makeError(Error::Kind::Parse,
+            why == "out of memory" || why.find("bad_alloc") != std::string::npos ? "Assimp needed more than the "
+                    + std::to_string(limits.memoryBytes >> 20) + " MiB of memory this program lets one import use"
+                                                                                 : "Assimp cannot read it: " + why,
+            file);
+    }
+    return detail::clipFromScene(**scene, options, file, formatNameFor(file));
+}
+
 } // namespace
 
 namespace detail {
@@ -483,17 +509,15 @@ Result<Clip> importFromMemory(std::string_view bytes, const std::string& extensi
     const std::filesystem::path name = "memory." + extension;
     if (bytes.size() > kMaxAssimpFileBytes)
         return makeError(Error::Kind::Unsupported, "larger than the limit for Assimp", name);
-    Assimp::Importer importer;
-    configureImporter(importer);
-    const aiScene* scene = nullptr;
-    try {
-        scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, extension.c_str());
-    } catch (const std::exception& e) {
-        return makeError(Error::Kind::Parse, std::string("Assimp failed on it: ") + e.what(), name);
-    }
-    if (!scene)
-        return makeError(Error::Kind::Parse, std::string("Assimp cannot read it: ") + importer.GetErrorString(), name);
-    return clipFromScene(*scene, options, name, formatNameFor(name));
+    return importContained(
+        [&](Assimp::Importer& importer, std::string& why) -> const aiScene* {
+            configureImporter(importer);
+            const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, extension.c_str());
+            if (!scene)
+                why = importer.GetErrorString();
+            return scene;
+        },
+        bytes.size(), options, name);
 }
 
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
@@ -883,22 +907,18 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
     if (effective.fps <= 0 && lowerExtension(file) == ".ase")
         effective.fps = aseFrameSpeed(file);
 
-    // One importer per call: a reused importer fails on every BVH file after the first (pitfall 24).
-    Assimp::Importer importer;
-    configureImporter(importer);
-    const aiScene* scene = nullptr;
-    try {
-        scene = importer.ReadFile(file.string(), 0); // no post-processing: only nodes and keys are used
-    } catch (const std::exception& e) {
-        return makeError(Error::Kind::Parse, std::string("Assimp failed on it: ") + e.what(), file);
-    }
-    if (!scene) {
-        std::string why = importer.GetErrorString();
-        if (why.empty())
-            why = "unknown error";
-        return makeError(Error::Kind::Parse, "Assimp cannot read it: " + why, file);
-    }
-    return detail::clipFromScene(*scene, effective, file, formatNameFor(file));
+    // One importer per call (a reused importer fails on every BVH file after the first, pitfall 24), in
+    // a child process of its own.
+    const std::string path = file.string();
+    return importContained(
+        [&](Assimp::Importer& importer, std::string& why) -> const aiScene* {
+            configureImporter(importer);
+            const aiScene* scene = importer.ReadFile(path, 0); // no post-processing: only nodes and keys
+            if (!scene)
+                why = importer.GetErrorString();
+            return scene;
+        },
+        ec ? 0 : size, effective, file);
 }
 
 } // namespace ms::io

@@ -16,6 +16,11 @@ struct AssimpImportOptions {
     // rate (mTicksPerSecond, 30 when the file gives none).
     double fps = 0.0;
     int animationIndex = 0; // which aiAnimation to take
+    // Assimp runs in a child process held to these limits (0: from the file's size, 60 s of CPU + 1 s per
+    // MB, 4 GiB + 16x the file of memory): a crash, a hang or a runaway allocation inside Assimp is
+    // then an error about the file instead of the end of the program.
+    double timeLimitSeconds = 0.0;
+    std::uint64_t memoryLimitBytes = 0;
 };
 
 // The largest file importWithAssimp hands to Assimp (1 GiB): Assimp reads it whole and builds its

@@ -25,7 +25,8 @@ target_compile_options(fuzz_bvh PRIVATE -fsanitize=fuzzer ${ms_fuzz_compile_flag
 target_link_options(fuzz_bvh PRIVATE -fsanitize=fuzzer)
 set_target_properties(fuzz_bvh PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF) # no Qt in here
 
-# fuzz_assimp: the glTF/FBX import path (Assimp's readers, then our clip building).
+# fuzz_assimp: our glTF/FBX/Collada import path (Assimp's readers in a contained child process, then the
+# decoding of what it sends and our clip building).
 add_executable(fuzz_assimp fuzz_assimp.cpp)
 target_link_libraries(fuzz_assimp PRIVATE ms_io ms_warnings)
 target_compile_options(fuzz_assimp PRIVATE -fsanitize=fuzzer ${ms_fuzz_compile_flags})
@@ -33,14 +34,15 @@ target_link_options(fuzz_assimp PRIVATE -fsanitize=fuzzer)
 set_target_properties(fuzz_assimp PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # Its seeds: small animated samples of Debian's assimp-testmodels, each prefixed with the byte that
-# picks its reader (0 FBX, 1 glTF, 2 GLB). The samples hold no small animated GLB; the
+# picks its reader (0 FBX, 1 glTF, 2 GLB, 3 Collada). The samples hold no small animated GLB; the
 # fuzzer reaches the GLB reader from the others' bytes. Run it with -max_len=262144 (the FBX seeds
 # are 110 and 190 KB):
 #   build-fuzz/bin/fuzz_assimp build-fuzz/fuzz-corpus/assimp build-fuzz/tests/fuzz/seed-corpus-assimp \
 #     -max_total_time=600 -rss_limit_mb=2048 -max_len=262144 -timeout=10 -jobs=1
 set(ms_assimp_seed_dir "${CMAKE_CURRENT_BINARY_DIR}/seed-corpus-assimp")
 file(MAKE_DIRECTORY "${ms_assimp_seed_dir}")
-foreach(pair "0;FBX/huesitos.fbx" "0;FBX/animation_with_skeleton.fbx" "1;glTF2/simple_skin/simple_skin.gltf")
+foreach(pair "0;FBX/huesitos.fbx" "0;FBX/animation_with_skeleton.fbx" "1;glTF2/simple_skin/simple_skin.gltf"
+             "3;Collada/box_nested_animation.dae")
   list(GET pair 0 selector)
   list(GET pair 1 relative)
   if(EXISTS "${MS_ASSIMP_MODELS}/${relative}")

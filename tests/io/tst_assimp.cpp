@@ -14,20 +14,26 @@
 #include "test_utils.h"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/scene.h>
 
 #include <QObject>
 #include <QTest>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace ms;
@@ -351,6 +357,12 @@ private slots:
     void gltfKeyTimesMustIncrease();
     void importRefusesFilesOverTheSizeCap();
     void overflowingTransformsAreRefused();
+    // Assimp in a child process
+    void containedImportMatchesInProcessImport();
+    void crashInsideAssimpIsAnError();
+    void hangInsideAssimpIsStopped();
+    void runawayAllocationInsideAssimpIsStopped();
+    void damagedTransportIsRefused();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -909,4 +921,168 @@ void TestAssimp::overflowingTransformsAreRefused()
 }
 
 QTEST_APPLESS_MAIN(TestAssimp)
+
+namespace {
+
+// The import as importWithAssimp configures it, in the test's own process (for comparison).
+const aiScene* readLikeTheProgram(Assimp::Importer& importer, const std::filesystem::path& file)
+{
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
+    return importer.ReadFile(file.string(), 0);
+}
+
+detail::ContainmentLimits shortLimits()
+{
+    detail::ContainmentLimits limits;
+    limits.seconds = 1; // CPU; the wall clock gets 3 s
+    limits.memoryBytes = std::uint64_t(256) << 20;
+    return limits;
+}
+
+} // namespace
+
+void TestAssimp::containedImportMatchesInProcessImport()
+{
+    // What comes back from the child is every part of the scene the clip is built from: the clip is
+    // the same, value for value, as one built from Assimp's scene in this process.
+    for (const char* name : { "FBX/huesitos.fbx", "FBX/animation_with_skeleton.fbx",
+             "glTF2/simple_skin/simple_skin.gltf", "Collada/box_nested_animation.dae" }) {
+        Assimp::Importer importer;
+        const aiScene* direct = readLikeTheProgram(importer, sample(name));
+        QVERIFY2(direct, name);
+        const std::string format = std::string(name).rfind("FBX", 0) == 0 ? "FBX"
+            : std::string(name).rfind("glTF", 0) == 0                     ? "glTF"
+                                                                          : "Collada";
+        const auto expected = detail::clipFromScene(*direct, {}, sample(name), format);
+        const auto contained = importWithAssimp(sample(name));
+        QCOMPARE(bool(contained), bool(expected));
+        if (!expected) {
+            QCOMPARE(text(contained.error().message), text(expected.error().message));
+            continue;
+        }
+        const Clip& a = *contained;
+        const Clip& b = *expected;
+        QCOMPARE(a.skeleton.size(), b.skeleton.size());
+        QCOMPARE(a.frameCount, b.frameCount);
+        QCOMPARE(a.frameTime, b.frameTime);
+        QCOMPARE(a.warnings.size(), b.warnings.size());
+        for (int j = 0; j < a.skeleton.size(); ++j) {
+            QCOMPARE(text(a.skeleton.joints[j].name), text(b.skeleton.joints[j].name));
+            QCOMPARE(a.skeleton.joints[j].parent, b.skeleton.joints[j].parent);
+            QVERIFY(a.skeleton.joints[j].offset == b.skeleton.joints[j].offset);
+            QVERIFY(a.skeleton.joints[j].channels == b.skeleton.joints[j].channels);
+        }
+        for (std::size_t i = 0; i < a.translations.size(); ++i) {
+            QVERIFY(a.translations[i] == b.translations[i]);
+            QVERIFY(a.rotations[i].coeffs() == b.rotations[i].coeffs());
+        }
+    }
+}
+
+void TestAssimp::crashInsideAssimpIsAnError()
+{
+    // Fuzzing found double frees inside Debian's Assimp 5.2 (after its FBX reader fails): in the
+    // program's own process they ended it. A fault in the child is a message, and the caller goes on.
+    const auto doubleFree = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        char* volatile p = static_cast<char*>(std::malloc(64));
+        std::free(p);
+        std::free(p);
+        return nullptr;
+    };
+    const auto sent = detail::runContained(doubleFree, 0, shortLimits());
+    QVERIFY(!sent);
+    qInfo("%s", sent.error().message.c_str());
+    QVERIFY2(contains(sent.error().message, "Assimp crashed while reading it")
+            || contains(sent.error().message, "Assimp failed inside the library"),
+        sent.error().message.c_str());
+    QVERIFY2(contains(sent.error().message, "double"), sent.error().message.c_str()); // glibc's or ASan's report
+
+    const auto segfault = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::raise(SIGSEGV);
+        return nullptr;
+    };
+    const auto crashed = detail::runContained(segfault, 0, shortLimits());
+    QVERIFY(!crashed);
+    QVERIFY2(
+        contains(crashed.error().message, "Assimp crashed while reading it (SIGSEGV"), crashed.error().message.c_str());
+    // The caller is intact: the next import works.
+    QVERIFY(importWithAssimp(sample("FBX/huesitos.fbx")));
+}
+
+void TestAssimp::hangInsideAssimpIsStopped()
+{
+    // Assimp's Collada reader spent minutes on 14 KB inputs: busy, the CPU limit stops it; stuck (a
+    // lock, a sleep), the wall clock does.
+    const auto busy = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        volatile unsigned long n = 0;
+        for (;;)
+            n = n + 1;
+    };
+    const auto start = std::chrono::steady_clock::now();
+    const auto spun = detail::runContained(busy, 0, shortLimits());
+    QVERIFY(!spun);
+    QVERIFY2(
+        contains(spun.error().message, "Assimp used more than 1 s of CPU time on it"), spun.error().message.c_str());
+    const auto stuck = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::this_thread::sleep_for(std::chrono::seconds(60));
+        return nullptr;
+    };
+    const auto slept = detail::runContained(stuck, 0, shortLimits());
+    QVERIFY(!slept);
+    QVERIFY2(contains(slept.error().message, "Assimp took longer than 3 s on it"), slept.error().message.c_str());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY2(seconds < 15, std::to_string(seconds).c_str());
+}
+
+void TestAssimp::runawayAllocationInsideAssimpIsStopped()
+{
+    // A reader that trusts a count in the file (OFF: 309 bytes asked for 15.9 GB) runs into the
+    // memory limit; the caller's memory is untouched.
+    const auto greedy = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::vector<std::unique_ptr<char[]>> blocks;
+        static volatile char sink = 0; // read back, so that the compiler cannot drop the allocations
+        for (;;) {
+            blocks.emplace_back(new char[std::size_t(64) << 20]);
+            std::memset(blocks.back().get(), 1, std::size_t(64) << 20);
+            sink = sink + blocks.back()[std::size_t(1) << 20];
+        }
+    };
+    // CPU time to spare: the child may first reuse heap the test process has freed (inside the limit,
+    // which is counted on top of the address space the process already has), copy-on-write faults and all.
+    detail::ContainmentLimits limits = shortLimits();
+    limits.seconds = 20;
+    const auto sent = detail::runContained(greedy, 0, limits);
+    QVERIFY2(sent, sent ? "" : sent.error().message.c_str()); // the child reported it
+    const auto scene = detail::decodeScene(*sent);
+    QVERIFY(!scene);
+    QCOMPARE(text(scene.error().message), QString("out of memory"));
+}
+
+void TestAssimp::damagedTransportIsRefused()
+{
+    // The bytes from the child are decoded with every count checked: cut or altered, they give an
+    // error or a scene, never a crash or an allocation beyond what the bytes could hold.
+    const auto read = [](Assimp::Importer& importer, std::string&) {
+        return readLikeTheProgram(importer, sample("FBX/animation_with_skeleton.fbx"));
+    };
+    const auto sent = detail::runContained(read, 0, detail::defaultLimits(0));
+    QVERIFY(sent);
+    QVERIFY(detail::decodeScene(*sent));
+    const std::string& bytes = *sent;
+    for (std::size_t cut : { std::size_t(0), std::size_t(3), std::size_t(5), bytes.size() / 2, bytes.size() - 1 })
+        QVERIFY(!detail::decodeScene(bytes.substr(0, cut)));
+    QVERIFY(!detail::decodeScene(bytes + "x"));
+    std::mt19937 rng(13);
+    for (int i = 0; i < 300; ++i) {
+        std::string damaged = bytes;
+        for (int k = 0; k < 4; ++k)
+            damaged[rng() % damaged.size()] = char(rng() & 0xff);
+        const auto scene = detail::decodeScene(damaged);
+        if (scene) // whatever decoded must still make a consistent clip or a clear error
+            (void)detail::clipFromScene(**scene, {}, "damaged.fbx", "FBX");
+    }
+}
+
 #include "tst_assimp.moc"
