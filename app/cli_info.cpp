@@ -69,7 +69,9 @@ int runInfo(const std::vector<std::string>& argv)
     const double skeletal = io::skeletonHeight(sk);
     const bool fromSkeleton = skeletal > 0;
     const double height = fromSkeleton ? skeletal : io::standingHeight(clip);
-    const io::LengthUnit unit = io::guessUnit(height);
+    const io::ClipUnit clipUnit = io::clipUnit(clip, height);
+    const io::LengthUnit unit = clipUnit.unit;
+    const bool unitKnown = clipUnit.declared || unit != io::LengthUnit::Unknown;
     std::vector<std::string> names, roots;
     std::map<std::string, int> orders, layouts; // rotation order / channel count -> joints
     int endSites = 0;
@@ -115,8 +117,10 @@ int runInfo(const std::vector<std::string>& argv)
         w.key("duration").value(clip.duration());
         w.key("standingHeight").value(height);
         w.key("heightFrom").value(fromSkeleton ? "skeleton" : "motion");
-        w.key("unit").value(io::toString(unit));
-        w.key("standingHeightMetres").value(unit == io::LengthUnit::Unknown ? -1.0 : height * io::metresPerUnit(unit));
+        w.key("unit").value(clipUnit.declared && unit == io::LengthUnit::Unknown ? "declared" : io::toString(unit));
+        w.key("unitFrom").value(clipUnit.declared ? "file" : "height");
+        w.key("metresPerUnit").value(unitKnown ? clipUnit.metresPerUnit : -1.0);
+        w.key("standingHeightMetres").value(unitKnown ? height * clipUnit.metresPerUnit : -1.0);
         w.key("warnings").beginArray();
         for (const std::string& warning : clip.warnings)
             w.value(warning);
@@ -144,11 +148,14 @@ int runInfo(const std::vector<std::string>& argv)
     std::printf(")\nframes:     %d\n", clip.frameCount);
     std::printf("fps:        %.6g (frame time %.7g s)\n", clip.fps(), clip.frameTime);
     std::printf("duration:   %.3f s\n", clip.duration());
-    if (unit == io::LengthUnit::Unknown)
+    if (!unitKnown)
         std::printf("height:     %.4g file units (unit unknown)\n", height);
+    else if (unit == io::LengthUnit::Unknown)
+        std::printf("height:     %.4g file units of %.6g m = %.2f m (unit declared by the file)\n", height,
+            clipUnit.metresPerUnit, height * clipUnit.metresPerUnit);
     else
-        std::printf("height:     %.4g %s = %.2f m\n", height, std::string(io::toString(unit)).c_str(),
-            height * io::metresPerUnit(unit));
+        std::printf("height:     %.4g %s = %.2f m%s\n", height, std::string(io::toString(unit)).c_str(),
+            height * clipUnit.metresPerUnit, clipUnit.declared ? " (unit declared by the file)" : "");
     std::printf("joint names:");
     for (const std::string& n : names)
         std::printf(" %s", n.c_str());

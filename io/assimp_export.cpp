@@ -3,15 +3,20 @@
 // joint's position and rotation. Only glTF 2 keeps such an animation exactly in Assimp 5.2.
 
 #include "io/assimp_io.h"
+#include "io/assimp_scene.h"
 #include "io/file_io.h"
+#include "io/kinematics.h"
 #include "io/rotation.h"
 
 #include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <map>
 #include <memory>
 #include <string_view>
 #include <unordered_set>
@@ -77,6 +82,16 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     // No meshes and no materials: 5.2's gltf2, glb2 and fbxa exporters accept that (tried; an unused
     // default material would only end up in the files).
     auto scene = std::make_unique<aiScene>();
+    if (target.keyTimesInSeconds) {
+        // FBX says what its unit is (UnitScaleFactor, centimetres per unit); the clip's is declared by its
+        // source or guessed from its height. Unknown: Assimp's default (1, centimetres) stays.
+        const double skeletal = skeletonHeight(sk);
+        const ClipUnit unit = clipUnit(clip, skeletal > 0 ? skeletal : standingHeight(clip));
+        if (unit.declared || unit.unit != LengthUnit::Unknown) {
+            scene->mMetaData = aiMetadata::Alloc(1);
+            scene->mMetaData->Set(0, "UnitScaleFactor", unit.metresPerUnit * 100.0);
+        }
+    }
 
     // Nodes: rest translation = offset, rest rotation = frame 0's (a clip has no other rest rotation).
     scene->mRootNode = new aiNode(rootName);
@@ -143,6 +158,176 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
         ch->mScalingKeys = new aiVectorKey[1] { aiVectorKey(0.0, aiVector3D(1, 1, 1)) };
     }
     return scene;
+}
+
+// A joint's channel list as BVH writes it ("Zrotation Xrotation Yrotation"), empty for an end site.
+std::string channelList(const Joint& joint)
+{
+    std::string out;
+    for (Channel c : joint.channels)
+        out += (out.empty() ? "" : " ") + std::string(toString(c));
+    return out;
+}
+
+// Assimp 5.2's exporters drop node metadata, so the channel order of each joint (kChannelOrderKey) is
+// written into the files afterwards; its importers read it back as node metadata (FBX: a Model
+// property it does not interpret; glTF: the node's extras).
+
+// ASCII FBX: one property line at the top of each Model's Properties70.
+std::string addFbxChannelOrders(const std::string& text, const std::map<std::string, std::string>& orders)
+{
+    std::string out;
+    out.reserve(text.size() + orders.size() * 80);
+    std::size_t pos = 0;
+    const std::string* pending = nullptr;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        end = end == std::string::npos ? text.size() : end + 1;
+        const std::string_view line(text.data() + pos, end - pos);
+        out.append(line);
+        const std::size_t first = line.find_first_not_of(" \t");
+        if (first != std::string_view::npos && line.substr(first, 7) == "Model: ") {
+            pending = nullptr;
+            const std::size_t open = line.find("\"Model::");
+            const std::size_t close = open == std::string_view::npos ? open : line.find("\", \"", open);
+            if (close != std::string_view::npos) {
+                const auto it = orders.find(std::string(line.substr(open + 8, close - open - 8)));
+                if (it != orders.end())
+                    pending = &it->second;
+            }
+        } else if (pending && first != std::string_view::npos && line.substr(first, 13) == "Properties70:") {
+            out.append(line.substr(0, first)).append("\tP: \"").append(detail::kChannelOrderKey);
+            out.append("\", \"KString\", \"\", \"\", \"").append(*pending).append("\"\n");
+            pending = nullptr;
+        }
+        pos = end;
+    }
+    return out;
+}
+
+// glTF JSON: `"extras": {"motionstyleChannels": "..."}` first in each node object, found by its name.
+std::string addGltfChannelOrders(const std::string& json, const std::map<std::string, std::string>& orders)
+{
+    const std::size_t key = json.find("\"nodes\"");
+    const std::size_t start = key == std::string::npos ? key : json.find('[', key);
+    if (start == std::string::npos)
+        return json;
+    // Unescapes the JSON string starting at json[i] == '"'; i ends after the closing quote.
+    const auto readString = [&](std::size_t& i) {
+        std::string s;
+        for (++i; i < json.size() && json[i] != '"'; ++i) {
+            if (json[i] != '\\' || i + 1 >= json.size()) {
+                s += json[i];
+                continue;
+            }
+            const char e = json[++i];
+            switch (e) {
+            case 'n': s += '\n'; break;
+            case 't': s += '\t'; break;
+            case 'r': s += '\r'; break;
+            case 'b': s += '\b'; break;
+            case 'f': s += '\f'; break;
+            case 'u':
+                if (i + 4 < json.size()) {
+                    const unsigned long cp = std::strtoul(json.substr(i + 1, 4).c_str(), nullptr, 16);
+                    s += cp < 0x80 ? char(cp) : '?';
+                    i += 4;
+                }
+                break;
+            default: s += e;
+            }
+        }
+        ++i;
+        return s;
+    };
+    std::vector<std::pair<std::size_t, const std::string*>> inserts; // position after a node's '{'
+    int depth = 0;
+    std::size_t objectStart = 0;
+    for (std::size_t i = start; i < json.size();) {
+        const char c = json[i];
+        if (c == '"') {
+            const std::string s = readString(i);
+            if (depth == 2 && s == "name") {
+                std::size_t j = json.find_first_not_of(" \t\r\n", i);
+                if (j != std::string::npos && json[j] == ':') {
+                    j = json.find_first_not_of(" \t\r\n", j + 1);
+                    if (j != std::string::npos && json[j] == '"') {
+                        const auto it = orders.find(readString(j));
+                        if (it != orders.end())
+                            inserts.emplace_back(objectStart, &it->second);
+                        i = j;
+                    }
+                }
+            }
+            continue;
+        }
+        if (c == '[' || c == '{') {
+            ++depth;
+            if (depth == 2 && c == '{')
+                objectStart = i + 1;
+        } else if (c == ']' || c == '}') {
+            if (--depth == 0)
+                break;
+        }
+        ++i;
+    }
+    std::string out;
+    out.reserve(json.size() + inserts.size() * 80);
+    std::size_t from = 0;
+    for (const auto& [at, order] : inserts) {
+        out.append(json, from, at - from);
+        out.append("\"extras\": {\"").append(detail::kChannelOrderKey).append("\": \"").append(*order).append("\"}, ");
+        from = at;
+    }
+    out.append(json, from, std::string::npos);
+    return out;
+}
+
+// The same for a GLB: its JSON chunk rewritten (padded with spaces to 4 bytes) and the lengths fixed.
+std::string addGlbChannelOrders(const std::string& glb, const std::map<std::string, std::string>& orders)
+{
+    const auto u32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, glb.data() + at, 4);
+        return v;
+    };
+    if (glb.size() < 20 || glb.compare(0, 4, "glTF") != 0 || glb.compare(16, 4, "JSON") != 0)
+        return glb;
+    const std::uint32_t jsonLength = u32(12);
+    if (20 + std::size_t(jsonLength) > glb.size())
+        return glb;
+    std::string json = addGltfChannelOrders(glb.substr(20, jsonLength), orders);
+    while (json.size() % 4 != 0)
+        json += ' ';
+    std::string out = glb.substr(0, 12);
+    const auto put = [&](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+    put(std::uint32_t(json.size()));
+    out.append("JSON").append(json);
+    out.append(glb, 20 + jsonLength, std::string::npos);
+    const std::uint32_t total = std::uint32_t(out.size());
+    std::memcpy(out.data() + 8, &total, 4);
+    return out;
+}
+
+Status addChannelOrders(const std::filesystem::path& file, const std::string& assimpId, const Clip& clip)
+{
+    std::string rootName;
+    const std::vector<std::string> names = nodeNames(clip.skeleton, rootName);
+    std::map<std::string, std::string> orders;
+    for (int j = 0; j < clip.skeleton.size(); ++j)
+        if (!clip.skeleton.joints[j].isEndSite)
+            orders[names[j]] = channelList(clip.skeleton.joints[j]);
+    Result<std::string> bytes = readFileBytes(file);
+    if (!bytes)
+        return bytes.error();
+    std::string patched;
+    if (assimpId == "fbxa")
+        patched = addFbxChannelOrders(*bytes, orders);
+    else if (assimpId == "gltf2")
+        patched = addGltfChannelOrders(*bytes, orders);
+    else
+        patched = addGlbChannelOrders(*bytes, orders);
+    return writeFileAtomically(file, patched);
 }
 
 // Assimp 5.2's ASCII FBX writer always says 24 fps (TimeMode 11), a one-second time span and a stack
@@ -302,6 +487,11 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
             removeAll(staging);
             return fixed.error(); // already "cannot write: <why>"
         }
+    }
+
+    if (const Status ordered = addChannelOrders(staged, target.assimpId, clip); !ordered) {
+        removeAll(staging);
+        return ordered.error();
     }
 
     // Companion files first, the main file last: a reader never sees the new file without its buffers.

@@ -467,6 +467,30 @@ std::optional<double> inferFrameRate(std::vector<double> times)
     return fps;
 }
 
+// The channel list our exporter records in a node's metadata (kChannelOrderKey); nullopt when absent or
+// not a valid BVH channel list (unknown name, a channel twice, more than six).
+std::optional<std::vector<Channel>> recordedChannels(const aiNode* node)
+{
+    aiString text;
+    if (!node || !node->mMetaData || !node->mMetaData->Get(detail::kChannelOrderKey, text))
+        return std::nullopt;
+    std::vector<Channel> out;
+    const std::string_view all(text.C_Str(), text.length);
+    for (std::size_t pos = 0; pos < all.size();) {
+        const std::size_t end = std::min(all.find(' ', pos), all.size());
+        if (end > pos) {
+            const std::optional<Channel> c = channelFromName(all.substr(pos, end - pos));
+            if (!c || std::find(out.begin(), out.end(), *c) != out.end() || out.size() == 6)
+                return std::nullopt;
+            out.push_back(*c);
+        }
+        pos = end + 1;
+    }
+    if (out.empty())
+        return std::nullopt;
+    return out;
+}
+
 // No synthetic BVH skeleton mesh (pitfall 20); pivot helpers kept so nodes and channels agree (C4);
 // bones without weights kept so that skinned rigs keep their static bones.
 void configureImporter(Assimp::Importer& importer)
@@ -665,6 +689,18 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     Clip clip;
     clip.sourcePath = file;
     clip.sourceFormat = formatName;
+    // FBX declares its unit (GlobalSettings UnitScaleFactor, in centimetres); Assimp leaves the lengths in
+    // file units (no GlobalScale step is run) and the factor in the scene's metadata.
+    if (formatName == "FBX" && scene.mMetaData) {
+        double factor = 0;
+        float factorF = 0;
+        if (!scene.mMetaData->Get("UnitScaleFactor", factor) && scene.mMetaData->Get("UnitScaleFactor", factorF))
+            factor = factorF;
+        if (std::isfinite(factor) && factor > 0 && factor < 1e7)
+            clip.declaredMetresPerUnit = factor * 0.01;
+        else if (factor != 0)
+            warnings.push_back("the file's UnitScaleFactor (" + numberText(factor) + ") was ignored");
+    }
     std::vector<int> jointOf(n, -1), nodeOf;
     std::vector<std::optional<Matrix4>> prefix;
     std::unordered_set<std::string> usedNames;
@@ -860,19 +896,32 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
                 clip.translation(f, j) = joint.offset;
             continue;
         }
-        // Six channels where the translation moves (so the BVH writer keeps it), three elsewhere.
+        // The channels our exporter recorded for the joint, when it wrote the file; otherwise six channels
+        // where the translation moves (so the BVH writer keeps it), three elsewhere, in the Euler order
+        // the format itself uses: FBX's default XYZ (Rz * Ry * Rx, a BVH "Zrotation Yrotation Xrotation";
+        // Assimp bakes a Model's own RotationOrder into the matrices and does not say which it was), the
+        // BVH convention ZXY for the formats that store quaternions or matrices.
         const double tolerance = 1e-5 * (1.0 + joint.offset.norm());
         bool moves = joint.parent < 0;
         for (int f = 0; f < frames && !moves; ++f)
             moves = (clip.translation(f, j) - joint.offset).cwiseAbs().maxCoeff() > tolerance;
-        if (moves) {
-            joint.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
-                Channel::Xrotation, Channel::Yrotation };
+        const std::optional<std::vector<Channel>> recorded = recordedChannels(nodes[nodeOf[j]].parts.back().node);
+        const bool fbx = formatName == "FBX";
+        const std::vector<Channel> rotation = fbx
+            ? std::vector<Channel> { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation }
+            : std::vector<Channel> { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+        if (recorded) {
+            joint.channels = *recorded;
+            moves = std::any_of(joint.channels.begin(), joint.channels.end(), isPosition);
         } else {
-            joint.channels = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+            joint.channels = rotation;
+            if (moves)
+                joint.channels.insert(
+                    joint.channels.begin(), { Channel::Xposition, Channel::Yposition, Channel::Zposition });
+        }
+        if (!moves)
             for (int f = 0; f < frames; ++f)
                 clip.translation(f, j) = joint.offset;
-        }
     }
 
     const std::string problem = clip.skeleton.validate();

@@ -84,6 +84,10 @@ struct Clip {
 
     std::filesystem::path sourcePath; // where it was read from, if anywhere
     std::string sourceFormat; // "BVH", "FBX", "glTF", ...
+    // Metres per file unit when the file declares its unit (FBX GlobalSettings UnitScaleFactor, which
+    // counts centimetres: 1 = cm, 100 = m, 2.54 = inch); 0 when it does not (BVH, glTF as written by
+    // most tools). clipUnit() in io/kinematics.h prefers it to a guess from the height.
+    double declaredMetresPerUnit = 0.0;
     std::vector<std::string> warnings; // what the reader had to repair or assume
 
     double fps() const { return frameTime > 0 ? 1.0 / frameTime : 0.0; }

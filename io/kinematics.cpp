@@ -286,4 +286,21 @@ LengthUnit guessUnit(double h)
     return LengthUnit::Unknown;
 }
 
+ClipUnit clipUnit(const Clip& clip, double height)
+{
+    ClipUnit out;
+    const double declared = clip.declaredMetresPerUnit;
+    if (declared > 0 && std::isfinite(declared)) {
+        out.declared = true;
+        out.metresPerUnit = declared;
+        for (LengthUnit u : { LengthUnit::Metre, LengthUnit::Centimetre, LengthUnit::Inch, LengthUnit::CmuUnit })
+            if (std::abs(declared - metresPerUnit(u)) <= 1e-4 * metresPerUnit(u)) // FBX writes 6 digits
+                out.unit = u;
+        return out;
+    }
+    out.unit = guessUnit(height);
+    out.metresPerUnit = metresPerUnit(out.unit);
+    return out;
+}
+
 } // namespace ms::io

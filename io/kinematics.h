@@ -64,4 +64,14 @@ double skeletonHeight(const Skeleton& skeleton);
 // Unit from the standing height of a human: 1.2-2.2 m, 120-220 cm, 47-87 in, 20-40 CMU units.
 LengthUnit guessUnit(double standingHeight);
 
+// The unit of a clip's lengths: the one its file declares (Clip::declaredMetresPerUnit, e.g. an FBX
+// UnitScaleFactor) when there is one, whatever the height; otherwise guessed from `height` (file units).
+// A declared unit that is none of LengthUnit's keeps unit == Unknown with its metresPerUnit.
+struct ClipUnit {
+    LengthUnit unit = LengthUnit::Unknown;
+    double metresPerUnit = 1.0; // 1 when unknown
+    bool declared = false;
+};
+ClipUnit clipUnit(const Clip& clip, double height);
+
 } // namespace ms::io

@@ -3,6 +3,7 @@
 #include "io/bvh.h"
 #include "test_utils.h"
 
+#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -89,6 +90,7 @@ private slots:
     void convertWritesThroughSymlinksAndKeepsTheMode();
     void failedFileWriteSaysWhy();
     void assimpAssertionIsAnErrorNotAnAbort();
+    void fbxUnitIsTheFilesNotAGuess();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
     void bandaiHeightIsTheSkeletons();
@@ -445,6 +447,38 @@ void TestCli::bandaiHeightIsTheSkeletons()
     QCOMPARE(a["heightFrom"].toString(), QString("skeleton"));
     QCOMPARE(a["standingHeight"].toDouble(), b["standingHeight"].toDouble());
     QCOMPARE(a["unit"].toString(), QString("cm"));
+}
+
+void TestCli::fbxUnitIsTheFilesNotAGuess()
+{
+    // A rig 800 units tall: no human height in any unit, so BVH reads "unit unknown". Written as FBX it
+    // says its unit (UnitScaleFactor 1: centimetres, Assimp's default for a clip of unknown unit), and
+    // info takes it from the file: 8 m, not "unknown" (issue 13).
+    const QString bvh = output("giant.bvh");
+    {
+        QFile f(bvh);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+                "Xrotation Yrotation\n JOINT LeftLeg\n {\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+                "  End Site\n  {\n   OFFSET 0 -400 0\n  }\n }\n JOINT RightLeg\n {\n  OFFSET 0 0 0\n  CHANNELS 3 "
+                "Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -400 0\n  }\n }\n JOINT Spine\n {\n"
+                "  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 400 0\n  }\n"
+                " }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n0 400 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+                "1 400 0 0 0 0 0 0 0 0 0 0 0 0 0\n");
+    }
+    const QJsonObject fromBvh = infoJson(bvh);
+    QCOMPARE(fromBvh["standingHeight"].toDouble(), 800.0); // leg 400 + spine 400
+    QCOMPARE(fromBvh["unit"].toString(), QString("unknown"));
+    const QString fbx = output("giant.fbx");
+    const Run c = motionstyle({ "convert", bvh, fbx });
+    QVERIFY2(c.exitCode == 0, c.err.constData());
+    const QJsonObject info = infoJson(fbx);
+    QCOMPARE(info["unit"].toString(), QString("cm"));
+    QCOMPARE(info["unitFrom"].toString(), QString("file"));
+    QCOMPARE(info["metresPerUnit"].toDouble(), 0.01);
+    QVERIFY(std::abs(info["standingHeightMetres"].toDouble() - 8.0) < 1e-3);
+    const Run text = motionstyle({ "info", fbx });
+    QVERIFY2(text.out.contains("= 8.00 m (unit declared by the file)"), text.out.constData());
 }
 
 QTEST_GUILESS_MAIN(TestCli)

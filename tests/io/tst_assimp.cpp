@@ -10,6 +10,7 @@
 #include "io/assimp_io.h"
 #include "io/assimp_scene.h"
 #include "io/bvh.h"
+#include "io/file_io.h"
 #include "io/kinematics.h"
 #include "test_utils.h"
 
@@ -363,6 +364,11 @@ private slots:
     void hangInsideAssimpIsStopped();
     void runawayAllocationInsideAssimpIsStopped();
     void damagedTransportIsRefused();
+    // units and angles
+    void fbxUnitScaleFactorIsRead();
+    void roundTripAnglesMatchTheSource_data();
+    void roundTripAnglesMatchTheSource();
+    void foreignFbxGetsFbxRotationOrder();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -720,9 +726,10 @@ void TestAssimp::exportRoundTrip()
         QCOMPARE(b.joints[match[j]].isEndSite, a.joints[j].isEndSite);
         QCOMPARE(b.joints[match[j]].parent < 0 ? std::string() : b.joints[b.joints[match[j]].parent].name,
             a.joints[j].parent < 0 ? std::string() : exportedName(a, a.joints[j].parent));
-        const bool moves = a.joints[j].channels.size() == 6;
+        // The source's channels come back in its own order (the exporter records them in the file; the
+        // Bandai-like clip lists ZYX, CMU ZXY); before, every joint came back ZXY.
         if (!a.joints[j].isEndSite)
-            QCOMPARE(b.joints[match[j]].channels.size(), std::size_t(moves || a.joints[j].parent < 0 ? 6 : 3));
+            QVERIFY2(b.joints[match[j]].channels == a.joints[j].channels, a.joints[j].name.c_str());
         QVERIFY(ms::test::near(b.joints[match[j]].offset, a.joints[j].offset, 1e-4));
     }
 
@@ -1083,6 +1090,154 @@ void TestAssimp::damagedTransportIsRefused()
         if (scene) // whatever decoded must still make a consistent clip or a clear error
             (void)detail::clipFromScene(**scene, {}, "damaged.fbx", "FBX");
     }
+}
+
+void TestAssimp::fbxUnitScaleFactorIsRead()
+{
+    // FBX GlobalSettings UnitScaleFactor counts centimetres per unit. The samples: huesitos.fbx says 1 (cm).
+    const Clip huesitos = importOrFail(sample("FBX/huesitos.fbx"));
+    QCOMPARE(huesitos.declaredMetresPerUnit, 0.01);
+    QCOMPARE(int(clipUnit(huesitos, 1000.0).unit), int(LengthUnit::Centimetre)); // the file's, not a guess
+    QVERIFY(clipUnit(huesitos, 1000.0).declared);
+
+    // Our export writes the clip's unit: CMU 01_01 (CMU units, 1/0.45 inch) comes back declared as such.
+    auto cmu = readBvh(sample("BVH/01_01.bvh"));
+    QVERIFY(cmu);
+    const auto file = ms::test::outputDir("assimp") / "unit_cmu.fbx";
+    QVERIFY(exportWithAssimp(*cmu, file, "fbx"));
+    const Clip back = importOrFail(file);
+    QVERIFY2(std::abs(back.declaredMetresPerUnit - 0.0254 / 0.45) < 1e-6,
+        std::to_string(back.declaredMetresPerUnit).c_str());
+    QCOMPARE(int(clipUnit(back, skeletonHeight(back.skeleton)).unit), int(LengthUnit::CmuUnit));
+
+    // A file that says 100 (metres) is read as metres, whatever its height suggests.
+    std::string text = *readFileBytes(file);
+    const std::size_t at = text.find("P: \"UnitScaleFactor\", \"double\", \"Number\", \"\", ");
+    QVERIFY(at != std::string::npos);
+    const std::size_t end = text.find('\n', at);
+    text.replace(at, end - at, "P: \"UnitScaleFactor\", \"double\", \"Number\", \"\", 100");
+    const auto metres = ms::test::outputDir("assimp") / "unit_metres.fbx";
+    QVERIFY(writeFileAtomically(metres, text));
+    const Clip m = importOrFail(metres);
+    QCOMPARE(m.declaredMetresPerUnit, 1.0);
+    QCOMPARE(int(clipUnit(m, 30.0).unit), int(LengthUnit::Metre));
+    // BVH and glTF declare nothing: the unit is guessed from the height.
+    QCOMPARE(cmu->declaredMetresPerUnit, 0.0);
+    QVERIFY(!clipUnit(*cmu, 30.0).declared);
+}
+
+namespace {
+
+// A root that turns five times about Y (3 degrees a frame, YXZ channels) and a spine turned about 90
+// degrees about X, last in its ZYX order (well away from gimbal lock there; in ZXY, the order every
+// imported joint used to get, X is the middle axis and the spine sits at gimbal lock), 600 frames at 30 fps.
+Clip spinningClip()
+{
+    Clip clip;
+    Joint hips;
+    hips.name = "Hips";
+    hips.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Yrotation,
+        Channel::Xrotation, Channel::Zrotation };
+    Joint spine;
+    spine.name = "Spine";
+    spine.parent = 0;
+    spine.offset = { 0, 10, 0 };
+    spine.channels = { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
+    Joint head;
+    head.name = "Head";
+    head.parent = 1;
+    head.offset = { 0, 10, 0 };
+    head.isEndSite = true;
+    clip.skeleton.joints = { hips, spine, head };
+    clip.frameTime = 1.0 / 30.0;
+    const int frames = 600;
+    clip.resetTransforms(frames);
+    clip.sourceChannels.resize(frames, clip.skeleton.channelCount());
+    for (int f = 0; f < frames; ++f) {
+        const double t = f / 30.0;
+        const double row[] = { 0.5 * t, 90, 0, 3.0 * f, 10 * std::sin(t), 5 * std::cos(t), 20 * std::sin(2 * t),
+            10 * std::sin(1.3 * t), 90 + 5 * std::cos(t) };
+        for (int k = 0; k < clip.skeleton.channelCount(); ++k)
+            clip.sourceChannels(f, k) = row[k];
+        applyChannelRow(clip, f, row);
+    }
+    return clip;
+}
+
+} // namespace
+
+void TestAssimp::roundTripAnglesMatchTheSource_data()
+{
+    QTest::addColumn<QString>("clipName");
+    QTest::addColumn<QString>("formatId");
+    for (const char* clip : { "cmu", "spinning" })
+        for (const char* format : { "glb2", "gltf2", "fbx" })
+            QTest::addRow("%s %s", clip, format) << clip << format;
+}
+
+void TestAssimp::roundTripAnglesMatchTheSource()
+{
+    // A clip through a glTF or FBX round trip and back to BVH channels (what convert writes): the
+    // source's channel order, every rotation channel within +-360 degrees, and no frame-to-frame jump
+    // (a whole turn aside) larger than the source's own. Before: ZXY everywhere and angles unwrapped
+    // without bound (the spinning root reached 1,800 degrees; the issue saw 1,303 on real files).
+    QFETCH(QString, clipName);
+    QFETCH(QString, formatId);
+    Clip source;
+    if (clipName == "cmu") {
+        auto read = readBvh(sample("BVH/01_01.bvh"));
+        QVERIFY(read);
+        source = std::move(*read);
+    } else {
+        source = spinningClip();
+    }
+    const std::string extension = formatId == "glb2" ? ".glb" : formatId == "gltf2" ? ".gltf" : ".fbx";
+    const auto file = ms::test::outputDir("assimp") / ("angles_" + clipName.toStdString() + extension);
+    QVERIFY(exportWithAssimp(source, file, formatId.toStdString()));
+    const Clip back = importOrFail(file);
+    QCOMPARE(back.skeleton.size(), source.skeleton.size());
+    for (int j = 0; j < source.skeleton.size(); ++j)
+        QVERIFY2(back.skeleton.joints[j].channels == source.skeleton.joints[j].channels,
+            source.skeleton.joints[j].name.c_str());
+    const ChannelMatrix a = source.sourceChannels;
+    const ChannelMatrix b = channelMatrix(back);
+    QCOMPARE(b.rows(), a.rows());
+    QCOMPARE(b.cols(), a.cols());
+    double largest = 0, jumpA = 0, jumpB = 0;
+    int column = 0;
+    for (const Joint& joint : source.skeleton.joints) {
+        for (Channel c : joint.channels) {
+            if (!isPosition(c))
+                for (int f = 0; f < a.rows(); ++f) {
+                    largest = std::max(largest, std::abs(b(f, column)));
+                    if (f > 0) {
+                        jumpA = std::max(jumpA, std::abs(std::remainder(a(f, column) - a(f - 1, column), 360.0)));
+                        jumpB = std::max(jumpB, std::abs(std::remainder(b(f, column) - b(f - 1, column), 360.0)));
+                    }
+                }
+            ++column;
+        }
+    }
+    qInfo("largest angle %.1f degrees; largest step %.2f (source %.2f)", largest, jumpB, jumpA);
+    QVERIFY(largest <= 360.0 + 1e-9);
+    QVERIFY2(jumpB <= jumpA + 1.0, std::to_string(jumpB).c_str());
+}
+
+void TestAssimp::foreignFbxGetsFbxRotationOrder()
+{
+    // An FBX we did not write carries no recorded order: its joints get FBX's own default Euler order
+    // (XYZ, R = Rz * Ry * Rx, written in BVH as Zrotation Yrotation Xrotation), not BVH's ZXY.
+    const Clip clip = importOrFail(sample("FBX/huesitos.fbx"));
+    const std::vector<Channel> zyx { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
+    int checked = 0;
+    for (const Joint& joint : clip.skeleton.joints) {
+        if (joint.isEndSite)
+            continue;
+        QVERIFY(joint.channels.size() == 3 || joint.channels.size() == 6);
+        QVERIFY2(std::vector<Channel>(joint.channels.end() - 3, joint.channels.end()) == zyx, joint.name.c_str());
+        ++checked;
+    }
+    QVERIFY(checked > 0);
 }
 
 #include "tst_assimp.moc"
