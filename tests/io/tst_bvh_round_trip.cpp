@@ -125,12 +125,25 @@ void TestBvhRoundTrip::derivedChannelsKeepThePose()
     QVERIFY(back.ok());
     compareHierarchy(clip.skeleton, back->skeleton);
     QVERIFY(worstPositionError(clip, *back) < 1e-6);
-    // Continuity: no frame-to-frame jump of 180 degrees or more in any derived rotation channel.
+    // Continuity: no frame-to-frame jump of 180 degrees or more in any derived rotation channel, apart
+    // from the whole turn a channel steps back by at +-360 degrees (01_03 turns round: unbounded, its
+    // root would keep growing), and every rotation channel within +-360.
     const ChannelMatrix& c = back->sourceChannels;
-    double worstJump = 0;
-    for (Eigen::Index f = 1; f < c.rows(); ++f)
-        worstJump = std::max(worstJump, (c.row(f) - c.row(f - 1)).cwiseAbs().maxCoeff());
+    std::vector<bool> rotation;
+    for (const Joint& joint : back->skeleton.joints)
+        for (Channel ch : joint.channels)
+            rotation.push_back(!isPosition(ch));
+    double worstJump = 0, largest = 0;
+    for (Eigen::Index f = 0; f < c.rows(); ++f)
+        for (Eigen::Index k = 0; k < c.cols(); ++k) {
+            if (!rotation[std::size_t(k)])
+                continue;
+            largest = std::max(largest, std::abs(c(f, k)));
+            if (f > 0)
+                worstJump = std::max(worstJump, std::abs(std::remainder(c(f, k) - c(f - 1, k), 360.0)));
+        }
     QVERIFY2(worstJump < 180.0, qPrintable(QString("jump of %1 degrees").arg(worstJump)));
+    QVERIFY2(largest <= 360.0, qPrintable(QString("angle of %1 degrees").arg(largest)));
 }
 
 void TestBvhRoundTrip::fixedDecimalsStayWithinTolerance()
