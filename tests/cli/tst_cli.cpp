@@ -91,6 +91,7 @@ private slots:
     void failedFileWriteSaysWhy();
     void assimpAssertionIsAnErrorNotAnAbort();
     void fbxUnitIsTheFilesNotAGuess();
+    void infoLoadsNeitherLibTorchNorQt5();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
     void bandaiHeightIsTheSkeletons();
@@ -479,6 +480,24 @@ void TestCli::fbxUnitIsTheFilesNotAGuess()
     QVERIFY(std::abs(info["standingHeightMetres"].toDouble() - 8.0) < 1e-3);
     const Run text = motionstyle({ "info", fbx });
     QVERIFY2(text.out.contains("= 8.00 m (unit declared by the file)"), text.out.constData());
+}
+
+void TestCli::infoLoadsNeitherLibTorchNorQt5()
+{
+    // Every command paid ~0.75 s at start for 290 shared libraries, LibTorch and Qt 5 through it (issue
+    // 13). motionstyle itself (info, convert, --help) must not load them; the model commands run in
+    // motionstyle-model. The dynamic loader lists what it would load and exits (LD_TRACE_LOADED_OBJECTS).
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("LD_TRACE_LOADED_OBJECTS", "1");
+    p.setProcessEnvironment(env);
+    p.start(MS_CLI, { "--version" });
+    QVERIFY(p.waitForFinished(60000));
+    const QByteArray libs = p.readAllStandardOutput();
+    QVERIFY2(libs.contains("libassimp"), libs.constData()); // the listing is real
+    QVERIFY2(!libs.contains("libtorch"), libs.constData());
+    QVERIFY2(!libs.contains("libQt5"), libs.constData());
+    QVERIFY2(libs.count('\n') < 150, qPrintable(QString::number(libs.count('\n'))));
 }
 
 QTEST_GUILESS_MAIN(TestCli)

@@ -363,6 +363,7 @@ private slots:
     void crashInsideAssimpIsAnError();
     void hangInsideAssimpIsStopped();
     void runawayAllocationInsideAssimpIsStopped();
+    void outOfMemoryOffIsContained();
     void damagedTransportIsRefused();
     // units and angles
     void fbxUnitScaleFactorIsRead();
@@ -1065,6 +1066,24 @@ void TestAssimp::runawayAllocationInsideAssimpIsStopped()
     const auto scene = detail::decodeScene(*sent);
     QVERIFY(!scene);
     QCOMPARE(text(scene.error().message), QString("out of memory"));
+}
+
+void TestAssimp::outOfMemoryOffIsContained()
+{
+    // The OutOfMemory.off (309 bytes; 85 s and 15.9 GB in Assimp's OFF reader): readClip refuses
+    // .off unopened, but handed to Assimp anyway, the import is now held to its memory limit.
+    const auto start = std::chrono::steady_clock::now();
+    AssimpImportOptions options;
+    options.memoryLimitBytes = std::uint64_t(512) << 20;
+    const auto clip = importWithAssimp(sample("invalid/OutOfMemory.off"), options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY(!clip);
+    qInfo("%s (%.2f s)", display(clip.error()).c_str(), seconds);
+    QVERIFY2(contains(clip.error().message,
+                 "Assimp needed more than the 512 MiB of memory this program lets one import use"),
+        display(clip.error()).c_str());
+    QVERIFY(contains(display(clip.error()), "OutOfMemory.off"));
+    QVERIFY2(seconds < 20, std::to_string(seconds).c_str());
 }
 
 void TestAssimp::damagedTransportIsRefused()
