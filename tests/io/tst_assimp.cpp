@@ -364,6 +364,7 @@ private slots:
     void hangInsideAssimpIsStopped();
     void runawayAllocationInsideAssimpIsStopped();
     void outOfMemoryOffIsContained();
+    void slowColladaIsStopped();
     void damagedTransportIsRefused();
     // units and angles
     void fbxUnitScaleFactorIsRead();
@@ -1084,6 +1085,38 @@ void TestAssimp::outOfMemoryOffIsContained()
         display(clip.error()).c_str());
     QVERIFY(contains(display(clip.error()), "OutOfMemory.off"));
     QVERIFY2(seconds < 20, std::to_string(seconds).c_str());
+}
+
+void TestAssimp::slowColladaIsStopped()
+{
+    // box_nested_animation.dae (14 KB) with 8 bytes changed, found by the contained fuzz_assimp run:
+    // Assimp 5.2's Collada reader was still busy on it after 120 s (plain build). The import stops it at
+    // its CPU limit (60 s + 1 s per MB by default; 2 s here) with a message, and the caller goes on.
+    std::ifstream in(sample("Collada/box_nested_animation.dae"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::pair<std::size_t, char> patch[] = { { 3583, char(0xd0) }, { 8061, '2' }, { 8062, '3' }, { 8063, '5' },
+        { 8064, '6' }, { 8065, '6' }, { 8066, '0' }, { 8067, '8' } };
+    for (const auto& [offset, value] : patch) {
+        QVERIFY(offset < bytes.size());
+        bytes[offset] = value;
+    }
+    const auto file = ms::test::outputDir("assimp") / "slow_box_nested_animation.dae";
+    {
+        std::ofstream out(file, std::ios::binary);
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+    }
+    AssimpImportOptions options;
+    options.timeLimitSeconds = 2;
+    const auto start = std::chrono::steady_clock::now();
+    const auto clip = importWithAssimp(file, options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY(!clip);
+    qInfo("%s (%.2f s)", display(clip.error()).c_str(), seconds);
+    QVERIFY2(contains(clip.error().message, "Assimp used more than 2 s of CPU time on it and was stopped")
+            || contains(clip.error().message, "Assimp took longer than 5 s on it"),
+        display(clip.error()).c_str());
+    QVERIFY(seconds < 10);
+    QVERIFY(importWithAssimp(sample("Collada/box_nested_animation.dae"))); // the undamaged file still reads
 }
 
 void TestAssimp::damagedTransportIsRefused()
