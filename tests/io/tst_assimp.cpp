@@ -354,6 +354,7 @@ private slots:
     void longGltfKeepsItsFrameGrid_data();
     void longGltfKeepsItsFrameGrid();
     void aseIsSampledAtItsFrameRate();
+    void xFileIsSampledOnItsKeyGrid();
     void zeroQuaternionIsNamedAsSuch();
     void gltfKeyTimesMustIncrease();
     void importRefusesFilesOverTheSizeCap();
@@ -850,6 +851,17 @@ void TestAssimp::aseIsSampledAtItsFrameRate()
     const Clip clip = importOrFail(sample("ASE/MotionCaptureROM.ase"));
     QCOMPARE(clip.fps(), 30.0);
     QCOMPARE(clip.frameCount, 1356);
+}
+
+void TestAssimp::xFileIsSampledOnItsKeyGrid()
+{
+    // BCN_Epileptic.X declares "AnimTicksPerSecond fps { 4800; }" and keys every 160 ticks from 0 to
+    // 15,840 (grep the "N;4;" key lines): 30 fps, 3.3 s, 100 frames. Sampled at every one of Assimp's
+    // 4,800 ticks a second it was 15,841 frames.
+    const Clip clip = importOrFail(sample("X/BCN_Epileptic.X"));
+    QCOMPARE(clip.frameCount, 100);
+    QCOMPARE(clip.fps(), 30.0);
+    QVERIFY(std::abs(clip.duration() - 3.3) < 1e-9);
 }
 
 void TestAssimp::zeroQuaternionIsNamedAsSuch()
