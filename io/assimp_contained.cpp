@@ -251,6 +251,14 @@ std::uint64_t currentAddressSpace()
         ::dup2(devnull, STDOUT_FILENO);
     }
     ::dup2(err, STDERR_FILENO);
+    // Only the pipe to the caller stays open (as fd 3): the child must not hold other descriptors of the
+    // caller, such as the pipes of an import another thread started at the same moment, whose reader
+    // would otherwise wait for this child's end to see its own end of file.
+    if (out != 3) {
+        ::dup2(out, 3);
+        out = 3;
+    }
+    ::close_range(4, ~0u, 0);
 
     rlimit cpu {};
     cpu.rlim_cur = rlim_t(std::max(1.0, std::ceil(limits.seconds)));

@@ -33,6 +33,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -365,6 +366,7 @@ private slots:
     void hangInsideAssimpIsStopped();
     void runawayAllocationInsideAssimpIsStopped();
     void outOfMemoryOffIsContained();
+    void childHoldsNoDescriptorOfTheCaller();
     void slowColladaIsStopped();
     void damagedTransportIsRefused();
     // units and angles
@@ -1129,6 +1131,36 @@ void TestAssimp::slowColladaIsStopped()
         display(clip.error()).c_str());
     QVERIFY(seconds < 10);
     QVERIFY(importWithAssimp(sample("Collada/box_nested_animation.dae"))); // the undamaged file still reads
+}
+
+void TestAssimp::childHoldsNoDescriptorOfTheCaller()
+{
+    // The studio loads off the GUI thread. A child forked for one import must not hold the caller's
+    // other descriptors (files, sockets, the pipes of an import another thread started at the same
+    // moment, whose reader would then wait for this child's end): only stdin, stdout, stderr and its
+    // pipe to the caller (fd 3) stay open.
+    std::FILE* held = std::fopen(sample("FBX/huesitos.fbx").c_str(), "rb");
+    QVERIFY(held);
+    const auto listFds = [](Assimp::Importer&, std::string& why) -> const aiScene* {
+        for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd"))
+            why += entry.path().filename().string() + " ";
+        return nullptr;
+    };
+    const auto sent = detail::runContained(listFds, 0, shortLimits());
+    std::fclose(held);
+    QVERIFY(sent);
+    const auto scene = detail::decodeScene(*sent);
+    QVERIFY(!scene);
+    // The listing's own descriptor (the directory being read) is the one more.
+    std::set<int> fds;
+    std::istringstream words(scene.error().message);
+    for (int fd; words >> fd;)
+        fds.insert(fd);
+    qInfo("open in the child: %s", scene.error().message.c_str());
+    QVERIFY(fds.size() <= 5);
+    for (int fd : { 0, 1, 2, 3 })
+        QVERIFY(fds.count(fd));
+    QVERIFY(std::count_if(fds.begin(), fds.end(), [](int fd) { return fd > 3; }) <= 1);
 }
 
 void TestAssimp::damagedTransportIsRefused()
