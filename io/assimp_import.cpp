@@ -31,6 +31,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -465,6 +467,30 @@ std::optional<double> inferFrameRate(std::vector<double> times)
     return fps;
 }
 
+// The channel list our exporter records in a node's metadata (kChannelOrderKey); nullopt when absent or
+// not a valid BVH channel list (unknown name, a channel twice, more than six).
+std::optional<std::vector<Channel>> recordedChannels(const aiNode* node)
+{
+    aiString text;
+    if (!node || !node->mMetaData || !node->mMetaData->Get(detail::kChannelOrderKey, text))
+        return std::nullopt;
+    std::vector<Channel> out;
+    const std::string_view all(text.C_Str(), text.length);
+    for (std::size_t pos = 0; pos < all.size();) {
+        const std::size_t end = std::min(all.find(' ', pos), all.size());
+        if (end > pos) {
+            const std::optional<Channel> c = channelFromName(all.substr(pos, end - pos));
+            if (!c || std::find(out.begin(), out.end(), *c) != out.end() || out.size() == 6)
+                return std::nullopt;
+            out.push_back(*c);
+        }
+        pos = end + 1;
+    }
+    if (out.empty())
+        return std::nullopt;
+    return out;
+}
+
 // No synthetic BVH skeleton mesh (pitfall 20); pivot helpers kept so nodes and channels agree (C4);
 // bones without weights kept so that skinned rigs keep their static bones.
 void configureImporter(Assimp::Importer& importer)
@@ -472,6 +498,30 @@ void configureImporter(Assimp::Importer& importer)
     importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
     importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
+}
+
+// Assimp's read in a child process (assimp_contained.cpp), then the clip built here from what came back.
+Result<Clip> importContained(const std::function<const aiScene*(Assimp::Importer&, std::string&)>& read,
+    std::uint64_t bytes, const AssimpImportOptions& options, const std::filesystem::path& file)
+{
+    detail::ContainmentLimits limits = detail::defaultLimits(bytes);
+    if (options.timeLimitSeconds > 0)
+        limits.seconds = options.timeLimitSeconds;
+    if (options.memoryLimitBytes > 0)
+        limits.memoryBytes = options.memoryLimitBytes;
+    Result<std::string> sent = detail::runContained(read, options.animationIndex, limits);
+    if (!sent)
+        return makeError(sent.error().kind, sent.error().message, file);
+    Result<std::unique_ptr<aiScene>> scene = detail::decodeScene(*sent);
+    if (!scene) {
+        const std::string& why = scene.error().message;
+        return makeError(Error::Kind::Parse,
+            why == "out of memory" || why.find("bad_alloc") != std::string::npos ? "Assimp needed more than the "
+                    + std::to_string(limits.memoryBytes >> 20) + " MiB of memory this program lets one import use"
+                                                                                 : "Assimp cannot read it: " + why,
+            file);
+    }
+    return detail::clipFromScene(**scene, options, file, formatNameFor(file));
 }
 
 } // namespace
@@ -483,17 +533,15 @@ Result<Clip> importFromMemory(std::string_view bytes, const std::string& extensi
     const std::filesystem::path name = "memory." + extension;
     if (bytes.size() > kMaxAssimpFileBytes)
         return makeError(Error::Kind::Unsupported, "larger than the limit for Assimp", name);
-    Assimp::Importer importer;
-    configureImporter(importer);
-    const aiScene* scene = nullptr;
-    try {
-        scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, extension.c_str());
-    } catch (const std::exception& e) {
-        return makeError(Error::Kind::Parse, std::string("Assimp failed on it: ") + e.what(), name);
-    }
-    if (!scene)
-        return makeError(Error::Kind::Parse, std::string("Assimp cannot read it: ") + importer.GetErrorString(), name);
-    return clipFromScene(*scene, options, name, formatNameFor(name));
+    return importContained(
+        [&](Assimp::Importer& importer, std::string& why) -> const aiScene* {
+            configureImporter(importer);
+            const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, extension.c_str());
+            if (!scene)
+                why = importer.GetErrorString();
+            return scene;
+        },
+        bytes.size(), options, name);
 }
 
 Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& options, const std::filesystem::path& file,
@@ -641,6 +689,18 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     Clip clip;
     clip.sourcePath = file;
     clip.sourceFormat = formatName;
+    // FBX declares its unit (GlobalSettings UnitScaleFactor, in centimetres); Assimp leaves the lengths in
+    // file units (no GlobalScale step is run) and the factor in the scene's metadata.
+    if (formatName == "FBX" && scene.mMetaData) {
+        double factor = 0;
+        float factorF = 0;
+        if (!scene.mMetaData->Get("UnitScaleFactor", factor) && scene.mMetaData->Get("UnitScaleFactor", factorF))
+            factor = factorF;
+        if (std::isfinite(factor) && factor > 0 && factor < 1e7)
+            clip.declaredMetresPerUnit = factor * 0.01;
+        else if (factor != 0)
+            warnings.push_back("the file's UnitScaleFactor (" + numberText(factor) + ") was ignored");
+    }
     std::vector<int> jointOf(n, -1), nodeOf;
     std::vector<std::optional<Matrix4>> prefix;
     std::unordered_set<std::string> usedNames;
@@ -836,19 +896,32 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
                 clip.translation(f, j) = joint.offset;
             continue;
         }
-        // Six channels where the translation moves (so the BVH writer keeps it), three elsewhere.
+        // The channels our exporter recorded for the joint, when it wrote the file; otherwise six channels
+        // where the translation moves (so the BVH writer keeps it), three elsewhere, in the Euler order
+        // the format itself uses: FBX's default XYZ (Rz * Ry * Rx, a BVH "Zrotation Yrotation Xrotation";
+        // Assimp bakes a Model's own RotationOrder into the matrices and does not say which it was), the
+        // BVH convention ZXY for the formats that store quaternions or matrices.
         const double tolerance = 1e-5 * (1.0 + joint.offset.norm());
         bool moves = joint.parent < 0;
         for (int f = 0; f < frames && !moves; ++f)
             moves = (clip.translation(f, j) - joint.offset).cwiseAbs().maxCoeff() > tolerance;
-        if (moves) {
-            joint.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
-                Channel::Xrotation, Channel::Yrotation };
+        const std::optional<std::vector<Channel>> recorded = recordedChannels(nodes[nodeOf[j]].parts.back().node);
+        const bool fbx = formatName == "FBX";
+        const std::vector<Channel> rotation = fbx
+            ? std::vector<Channel> { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation }
+            : std::vector<Channel> { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+        if (recorded) {
+            joint.channels = *recorded;
+            moves = std::any_of(joint.channels.begin(), joint.channels.end(), isPosition);
         } else {
-            joint.channels = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+            joint.channels = rotation;
+            if (moves)
+                joint.channels.insert(
+                    joint.channels.begin(), { Channel::Xposition, Channel::Yposition, Channel::Zposition });
+        }
+        if (!moves)
             for (int f = 0; f < frames; ++f)
                 clip.translation(f, j) = joint.offset;
-        }
     }
 
     const std::string problem = clip.skeleton.validate();
@@ -883,22 +956,18 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
     if (effective.fps <= 0 && lowerExtension(file) == ".ase")
         effective.fps = aseFrameSpeed(file);
 
-    // One importer per call: a reused importer fails on every BVH file after the first (pitfall 24).
-    Assimp::Importer importer;
-    configureImporter(importer);
-    const aiScene* scene = nullptr;
-    try {
-        scene = importer.ReadFile(file.string(), 0); // no post-processing: only nodes and keys are used
-    } catch (const std::exception& e) {
-        return makeError(Error::Kind::Parse, std::string("Assimp failed on it: ") + e.what(), file);
-    }
-    if (!scene) {
-        std::string why = importer.GetErrorString();
-        if (why.empty())
-            why = "unknown error";
-        return makeError(Error::Kind::Parse, "Assimp cannot read it: " + why, file);
-    }
-    return detail::clipFromScene(*scene, effective, file, formatNameFor(file));
+    // One importer per call (a reused importer fails on every BVH file after the first, pitfall 24), in
+    // a child process of its own.
+    const std::string path = file.string();
+    return importContained(
+        [&](Assimp::Importer& importer, std::string& why) -> const aiScene* {
+            configureImporter(importer);
+            const aiScene* scene = importer.ReadFile(path, 0); // no post-processing: only nodes and keys
+            if (!scene)
+                why = importer.GetErrorString();
+            return scene;
+        },
+        ec ? 0 : size, effective, file);
 }
 
 } // namespace ms::io

@@ -3,6 +3,7 @@
 #include "io/bvh.h"
 #include "test_utils.h"
 
+#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -89,6 +90,8 @@ private slots:
     void convertWritesThroughSymlinksAndKeepsTheMode();
     void failedFileWriteSaysWhy();
     void assimpAssertionIsAnErrorNotAnAbort();
+    void fbxUnitIsTheFilesNotAGuess();
+    void infoLoadsNeitherLibTorchNorQt5();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
     void bandaiHeightIsTheSkeletons();
@@ -445,6 +448,56 @@ void TestCli::bandaiHeightIsTheSkeletons()
     QCOMPARE(a["heightFrom"].toString(), QString("skeleton"));
     QCOMPARE(a["standingHeight"].toDouble(), b["standingHeight"].toDouble());
     QCOMPARE(a["unit"].toString(), QString("cm"));
+}
+
+void TestCli::fbxUnitIsTheFilesNotAGuess()
+{
+    // A rig 800 units tall: no human height in any unit, so BVH reads "unit unknown". Written as FBX it
+    // says its unit (UnitScaleFactor 1: centimetres, Assimp's default for a clip of unknown unit), and
+    // info takes it from the file: 8 m, not "unknown" (issue 13).
+    const QString bvh = output("giant.bvh");
+    {
+        QFile f(bvh);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+                "Xrotation Yrotation\n JOINT LeftLeg\n {\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+                "  End Site\n  {\n   OFFSET 0 -400 0\n  }\n }\n JOINT RightLeg\n {\n  OFFSET 0 0 0\n  CHANNELS 3 "
+                "Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -400 0\n  }\n }\n JOINT Spine\n {\n"
+                "  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 400 0\n  }\n"
+                " }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n0 400 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+                "1 400 0 0 0 0 0 0 0 0 0 0 0 0 0\n");
+    }
+    const QJsonObject fromBvh = infoJson(bvh);
+    QCOMPARE(fromBvh["standingHeight"].toDouble(), 800.0); // leg 400 + spine 400
+    QCOMPARE(fromBvh["unit"].toString(), QString("unknown"));
+    const QString fbx = output("giant.fbx");
+    const Run c = motionstyle({ "convert", bvh, fbx });
+    QVERIFY2(c.exitCode == 0, c.err.constData());
+    const QJsonObject info = infoJson(fbx);
+    QCOMPARE(info["unit"].toString(), QString("cm"));
+    QCOMPARE(info["unitFrom"].toString(), QString("file"));
+    QCOMPARE(info["metresPerUnit"].toDouble(), 0.01);
+    QVERIFY(std::abs(info["standingHeightMetres"].toDouble() - 8.0) < 1e-3);
+    const Run text = motionstyle({ "info", fbx });
+    QVERIFY2(text.out.contains("= 8.00 m (unit declared by the file)"), text.out.constData());
+}
+
+void TestCli::infoLoadsNeitherLibTorchNorQt5()
+{
+    // Every command paid ~0.75 s at start for 290 shared libraries, LibTorch and Qt 5 through it (issue
+    // 13). motionstyle itself (info, convert, --help) must not load them; the model commands run in
+    // motionstyle-model. The dynamic loader lists what it would load and exits (LD_TRACE_LOADED_OBJECTS).
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("LD_TRACE_LOADED_OBJECTS", "1");
+    p.setProcessEnvironment(env);
+    p.start(MS_CLI, { "--version" });
+    QVERIFY(p.waitForFinished(60000));
+    const QByteArray libs = p.readAllStandardOutput();
+    QVERIFY2(libs.contains("libassimp"), libs.constData()); // the listing is real
+    QVERIFY2(!libs.contains("libtorch"), libs.constData());
+    QVERIFY2(!libs.contains("libQt5"), libs.constData());
+    QVERIFY2(libs.count('\n') < 150, qPrintable(QString::number(libs.count('\n'))));
 }
 
 QTEST_GUILESS_MAIN(TestCli)

@@ -10,24 +10,32 @@
 #include "io/assimp_io.h"
 #include "io/assimp_scene.h"
 #include "io/bvh.h"
+#include "io/file_io.h"
 #include "io/kinematics.h"
 #include "test_utils.h"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/scene.h>
 
 #include <QObject>
 #include <QTest>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace ms;
@@ -347,10 +355,25 @@ private slots:
     void longGltfKeepsItsFrameGrid_data();
     void longGltfKeepsItsFrameGrid();
     void aseIsSampledAtItsFrameRate();
+    void xFileIsSampledOnItsKeyGrid();
     void zeroQuaternionIsNamedAsSuch();
     void gltfKeyTimesMustIncrease();
     void importRefusesFilesOverTheSizeCap();
     void overflowingTransformsAreRefused();
+    // Assimp in a child process
+    void containedImportMatchesInProcessImport();
+    void crashInsideAssimpIsAnError();
+    void hangInsideAssimpIsStopped();
+    void runawayAllocationInsideAssimpIsStopped();
+    void outOfMemoryOffIsContained();
+    void childHoldsNoDescriptorOfTheCaller();
+    void slowColladaIsStopped();
+    void damagedTransportIsRefused();
+    // units and angles
+    void fbxUnitScaleFactorIsRead();
+    void roundTripAnglesMatchTheSource_data();
+    void roundTripAnglesMatchTheSource();
+    void foreignFbxGetsFbxRotationOrder();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -708,9 +731,10 @@ void TestAssimp::exportRoundTrip()
         QCOMPARE(b.joints[match[j]].isEndSite, a.joints[j].isEndSite);
         QCOMPARE(b.joints[match[j]].parent < 0 ? std::string() : b.joints[b.joints[match[j]].parent].name,
             a.joints[j].parent < 0 ? std::string() : exportedName(a, a.joints[j].parent));
-        const bool moves = a.joints[j].channels.size() == 6;
+        // The source's channels come back in its own order (the exporter records them in the file; the
+        // Bandai-like clip lists ZYX, CMU ZXY); before, every joint came back ZXY.
         if (!a.joints[j].isEndSite)
-            QCOMPARE(b.joints[match[j]].channels.size(), std::size_t(moves || a.joints[j].parent < 0 ? 6 : 3));
+            QVERIFY2(b.joints[match[j]].channels == a.joints[j].channels, a.joints[j].name.c_str());
         QVERIFY(ms::test::near(b.joints[match[j]].offset, a.joints[j].offset, 1e-4));
     }
 
@@ -831,6 +855,17 @@ void TestAssimp::aseIsSampledAtItsFrameRate()
     QCOMPARE(clip.frameCount, 1356);
 }
 
+void TestAssimp::xFileIsSampledOnItsKeyGrid()
+{
+    // BCN_Epileptic.X declares "AnimTicksPerSecond fps { 4800; }" and keys every 160 ticks from 0 to
+    // 15,840 (grep the "N;4;" key lines): 30 fps, 3.3 s, 100 frames. Sampled at every one of Assimp's
+    // 4,800 ticks a second it was 15,841 frames.
+    const Clip clip = importOrFail(sample("X/BCN_Epileptic.X"));
+    QCOMPARE(clip.frameCount, 100);
+    QCOMPARE(clip.fps(), 30.0);
+    QVERIFY(std::abs(clip.duration() - 3.3) < 1e-9);
+}
+
 void TestAssimp::zeroQuaternionIsNamedAsSuch()
 {
     auto scene = std::make_unique<aiScene>();
@@ -909,4 +944,396 @@ void TestAssimp::overflowingTransformsAreRefused()
 }
 
 QTEST_APPLESS_MAIN(TestAssimp)
+
+namespace {
+
+// The import as importWithAssimp configures it, in the test's own process (for comparison).
+const aiScene* readLikeTheProgram(Assimp::Importer& importer, const std::filesystem::path& file)
+{
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);
+    return importer.ReadFile(file.string(), 0);
+}
+
+detail::ContainmentLimits shortLimits()
+{
+    detail::ContainmentLimits limits;
+    limits.seconds = 1; // CPU; the wall clock gets 3 s
+    limits.memoryBytes = std::uint64_t(256) << 20;
+    return limits;
+}
+
+} // namespace
+
+void TestAssimp::containedImportMatchesInProcessImport()
+{
+    // What comes back from the child is every part of the scene the clip is built from: the clip is
+    // the same, value for value, as one built from Assimp's scene in this process.
+    for (const char* name : { "FBX/huesitos.fbx", "FBX/animation_with_skeleton.fbx",
+             "glTF2/simple_skin/simple_skin.gltf", "Collada/box_nested_animation.dae" }) {
+        Assimp::Importer importer;
+        const aiScene* direct = readLikeTheProgram(importer, sample(name));
+        QVERIFY2(direct, name);
+        const std::string format = std::string(name).rfind("FBX", 0) == 0 ? "FBX"
+            : std::string(name).rfind("glTF", 0) == 0                     ? "glTF"
+                                                                          : "Collada";
+        const auto expected = detail::clipFromScene(*direct, {}, sample(name), format);
+        const auto contained = importWithAssimp(sample(name));
+        QCOMPARE(bool(contained), bool(expected));
+        if (!expected) {
+            QCOMPARE(text(contained.error().message), text(expected.error().message));
+            continue;
+        }
+        const Clip& a = *contained;
+        const Clip& b = *expected;
+        QCOMPARE(a.skeleton.size(), b.skeleton.size());
+        QCOMPARE(a.frameCount, b.frameCount);
+        QCOMPARE(a.frameTime, b.frameTime);
+        QCOMPARE(a.warnings.size(), b.warnings.size());
+        for (int j = 0; j < a.skeleton.size(); ++j) {
+            QCOMPARE(text(a.skeleton.joints[j].name), text(b.skeleton.joints[j].name));
+            QCOMPARE(a.skeleton.joints[j].parent, b.skeleton.joints[j].parent);
+            QVERIFY(a.skeleton.joints[j].offset == b.skeleton.joints[j].offset);
+            QVERIFY(a.skeleton.joints[j].channels == b.skeleton.joints[j].channels);
+        }
+        for (std::size_t i = 0; i < a.translations.size(); ++i) {
+            QVERIFY(a.translations[i] == b.translations[i]);
+            QVERIFY(a.rotations[i].coeffs() == b.rotations[i].coeffs());
+        }
+    }
+}
+
+void TestAssimp::crashInsideAssimpIsAnError()
+{
+    // Fuzzing found double frees inside Debian's Assimp 5.2 (after its FBX reader fails): in the
+    // program's own process they ended it. A fault in the child is a message, and the caller goes on.
+    const auto doubleFree = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        char* volatile p = static_cast<char*>(std::malloc(64));
+        std::free(p);
+        std::free(p);
+        return nullptr;
+    };
+    const auto sent = detail::runContained(doubleFree, 0, shortLimits());
+    QVERIFY(!sent);
+    qInfo("%s", sent.error().message.c_str());
+    QVERIFY2(contains(sent.error().message, "Assimp crashed while reading it")
+            || contains(sent.error().message, "Assimp failed inside the library"),
+        sent.error().message.c_str());
+    QVERIFY2(contains(sent.error().message, "double"), sent.error().message.c_str()); // glibc's or ASan's report
+
+    const auto segfault = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::raise(SIGSEGV);
+        return nullptr;
+    };
+    const auto crashed = detail::runContained(segfault, 0, shortLimits());
+    QVERIFY(!crashed);
+    QVERIFY2(
+        contains(crashed.error().message, "Assimp crashed while reading it (SIGSEGV"), crashed.error().message.c_str());
+    // The caller is intact: the next import works.
+    QVERIFY(importWithAssimp(sample("FBX/huesitos.fbx")));
+}
+
+void TestAssimp::hangInsideAssimpIsStopped()
+{
+    // Assimp's Collada reader spent minutes on 14 KB inputs: busy, the CPU limit stops it; stuck (a
+    // lock, a sleep), the wall clock does.
+    const auto busy = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        volatile unsigned long n = 0;
+        for (;;)
+            n = n + 1;
+    };
+    const auto start = std::chrono::steady_clock::now();
+    const auto spun = detail::runContained(busy, 0, shortLimits());
+    QVERIFY(!spun);
+    QVERIFY2(
+        contains(spun.error().message, "Assimp used more than 1 s of CPU time on it"), spun.error().message.c_str());
+    const auto stuck = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::this_thread::sleep_for(std::chrono::seconds(60));
+        return nullptr;
+    };
+    const auto slept = detail::runContained(stuck, 0, shortLimits());
+    QVERIFY(!slept);
+    QVERIFY2(contains(slept.error().message, "Assimp took longer than 3 s on it"), slept.error().message.c_str());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY2(seconds < 15, std::to_string(seconds).c_str());
+}
+
+void TestAssimp::runawayAllocationInsideAssimpIsStopped()
+{
+    // A reader that trusts a count in the file (OFF: 309 bytes asked for 15.9 GB) runs into the
+    // memory limit; the caller's memory is untouched.
+    const auto greedy = [](Assimp::Importer&, std::string&) -> const aiScene* {
+        std::vector<std::unique_ptr<char[]>> blocks;
+        static volatile char sink = 0; // read back, so that the compiler cannot drop the allocations
+        for (;;) {
+            blocks.emplace_back(new char[std::size_t(64) << 20]);
+            std::memset(blocks.back().get(), 1, std::size_t(64) << 20);
+            sink = sink + blocks.back()[std::size_t(1) << 20];
+        }
+    };
+    // CPU time to spare: the child may first reuse heap the test process has freed (inside the limit,
+    // which is counted on top of the address space the process already has), copy-on-write faults and all.
+    detail::ContainmentLimits limits = shortLimits();
+    limits.seconds = 20;
+    const auto sent = detail::runContained(greedy, 0, limits);
+    QVERIFY2(sent, sent ? "" : sent.error().message.c_str()); // the child reported it
+    const auto scene = detail::decodeScene(*sent);
+    QVERIFY(!scene);
+    QCOMPARE(text(scene.error().message), QString("out of memory"));
+}
+
+void TestAssimp::outOfMemoryOffIsContained()
+{
+    // The issue's OutOfMemory.off (309 bytes; 85 s and 15.9 GB in Assimp's OFF reader): readClip refuses
+    // .off unopened, but handed to Assimp anyway, the import is now held to its memory limit.
+    const auto start = std::chrono::steady_clock::now();
+    AssimpImportOptions options;
+    options.memoryLimitBytes = std::uint64_t(512) << 20;
+    const auto clip = importWithAssimp(sample("invalid/OutOfMemory.off"), options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY(!clip);
+    qInfo("%s (%.2f s)", display(clip.error()).c_str(), seconds);
+    QVERIFY2(contains(clip.error().message,
+                 "Assimp needed more than the 512 MiB of memory this program lets one import use"),
+        display(clip.error()).c_str());
+    QVERIFY(contains(display(clip.error()), "OutOfMemory.off"));
+    QVERIFY2(seconds < 20, std::to_string(seconds).c_str());
+}
+
+void TestAssimp::slowColladaIsStopped()
+{
+    // box_nested_animation.dae (14 KB) with 8 bytes changed, found by the contained fuzz_assimp run:
+    // Assimp 5.2's Collada reader was still busy on it after 120 s (plain build). The import stops it at
+    // its CPU limit (60 s + 1 s per MB by default; 2 s here) with a message, and the caller goes on.
+    std::ifstream in(sample("Collada/box_nested_animation.dae"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::pair<std::size_t, char> patch[] = { { 3583, char(0xd0) }, { 8061, '2' }, { 8062, '3' }, { 8063, '5' },
+        { 8064, '6' }, { 8065, '6' }, { 8066, '0' }, { 8067, '8' } };
+    for (const auto& [offset, value] : patch) {
+        QVERIFY(offset < bytes.size());
+        bytes[offset] = value;
+    }
+    const auto file = ms::test::outputDir("assimp") / "slow_box_nested_animation.dae";
+    {
+        std::ofstream out(file, std::ios::binary);
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+    }
+    AssimpImportOptions options;
+    options.timeLimitSeconds = 2;
+    const auto start = std::chrono::steady_clock::now();
+    const auto clip = importWithAssimp(file, options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    QVERIFY(!clip);
+    qInfo("%s (%.2f s)", display(clip.error()).c_str(), seconds);
+    QVERIFY2(contains(clip.error().message, "Assimp used more than 2 s of CPU time on it and was stopped")
+            || contains(clip.error().message, "Assimp took longer than 5 s on it"),
+        display(clip.error()).c_str());
+    QVERIFY(seconds < 10);
+    QVERIFY(importWithAssimp(sample("Collada/box_nested_animation.dae"))); // the undamaged file still reads
+}
+
+void TestAssimp::childHoldsNoDescriptorOfTheCaller()
+{
+    // The studio loads off the GUI thread. A child forked for one import must not hold the caller's
+    // other descriptors (files, sockets, the pipes of an import another thread started at the same
+    // moment, whose reader would then wait for this child's end): only stdin, stdout, stderr and its
+    // pipe to the caller (fd 3) stay open.
+    std::FILE* held = std::fopen(sample("FBX/huesitos.fbx").c_str(), "rb");
+    QVERIFY(held);
+    const auto listFds = [](Assimp::Importer&, std::string& why) -> const aiScene* {
+        for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd"))
+            why += entry.path().filename().string() + " ";
+        return nullptr;
+    };
+    const auto sent = detail::runContained(listFds, 0, shortLimits());
+    std::fclose(held);
+    QVERIFY(sent);
+    const auto scene = detail::decodeScene(*sent);
+    QVERIFY(!scene);
+    // The listing's own descriptor (the directory being read) is the one more.
+    std::set<int> fds;
+    std::istringstream words(scene.error().message);
+    for (int fd; words >> fd;)
+        fds.insert(fd);
+    qInfo("open in the child: %s", scene.error().message.c_str());
+    QVERIFY(fds.size() <= 5);
+    for (int fd : { 0, 1, 2, 3 })
+        QVERIFY(fds.count(fd));
+    QVERIFY(std::count_if(fds.begin(), fds.end(), [](int fd) { return fd > 3; }) <= 1);
+}
+
+void TestAssimp::damagedTransportIsRefused()
+{
+    // The bytes from the child are decoded with every count checked: cut or altered, they give an
+    // error or a scene, never a crash or an allocation beyond what the bytes could hold.
+    const auto read = [](Assimp::Importer& importer, std::string&) {
+        return readLikeTheProgram(importer, sample("FBX/animation_with_skeleton.fbx"));
+    };
+    const auto sent = detail::runContained(read, 0, detail::defaultLimits(0));
+    QVERIFY(sent);
+    QVERIFY(detail::decodeScene(*sent));
+    const std::string& bytes = *sent;
+    for (std::size_t cut : { std::size_t(0), std::size_t(3), std::size_t(5), bytes.size() / 2, bytes.size() - 1 })
+        QVERIFY(!detail::decodeScene(bytes.substr(0, cut)));
+    QVERIFY(!detail::decodeScene(bytes + "x"));
+    std::mt19937 rng(13);
+    for (int i = 0; i < 300; ++i) {
+        std::string damaged = bytes;
+        for (int k = 0; k < 4; ++k)
+            damaged[rng() % damaged.size()] = char(rng() & 0xff);
+        const auto scene = detail::decodeScene(damaged);
+        if (scene) // whatever decoded must still make a consistent clip or a clear error
+            (void)detail::clipFromScene(**scene, {}, "damaged.fbx", "FBX");
+    }
+}
+
+void TestAssimp::fbxUnitScaleFactorIsRead()
+{
+    // FBX GlobalSettings UnitScaleFactor counts centimetres per unit. The samples: huesitos.fbx says 1 (cm).
+    const Clip huesitos = importOrFail(sample("FBX/huesitos.fbx"));
+    QCOMPARE(huesitos.declaredMetresPerUnit, 0.01);
+    QCOMPARE(int(clipUnit(huesitos, 1000.0).unit), int(LengthUnit::Centimetre)); // the file's, not a guess
+    QVERIFY(clipUnit(huesitos, 1000.0).declared);
+
+    // Our export writes the clip's unit: CMU 01_01 (CMU units, 1/0.45 inch) comes back declared as such.
+    auto cmu = readBvh(sample("BVH/01_01.bvh"));
+    QVERIFY(cmu);
+    const auto file = ms::test::outputDir("assimp") / "unit_cmu.fbx";
+    QVERIFY(exportWithAssimp(*cmu, file, "fbx"));
+    const Clip back = importOrFail(file);
+    QVERIFY2(std::abs(back.declaredMetresPerUnit - 0.0254 / 0.45) < 1e-6,
+        std::to_string(back.declaredMetresPerUnit).c_str());
+    QCOMPARE(int(clipUnit(back, skeletonHeight(back.skeleton)).unit), int(LengthUnit::CmuUnit));
+
+    // A file that says 100 (metres) is read as metres, whatever its height suggests.
+    std::string text = *readFileBytes(file);
+    const std::size_t at = text.find("P: \"UnitScaleFactor\", \"double\", \"Number\", \"\", ");
+    QVERIFY(at != std::string::npos);
+    const std::size_t end = text.find('\n', at);
+    text.replace(at, end - at, "P: \"UnitScaleFactor\", \"double\", \"Number\", \"\", 100");
+    const auto metres = ms::test::outputDir("assimp") / "unit_metres.fbx";
+    QVERIFY(writeFileAtomically(metres, text));
+    const Clip m = importOrFail(metres);
+    QCOMPARE(m.declaredMetresPerUnit, 1.0);
+    QCOMPARE(int(clipUnit(m, 30.0).unit), int(LengthUnit::Metre));
+    // BVH and glTF declare nothing: the unit is guessed from the height.
+    QCOMPARE(cmu->declaredMetresPerUnit, 0.0);
+    QVERIFY(!clipUnit(*cmu, 30.0).declared);
+}
+
+namespace {
+
+// A root that turns five times about Y (3 degrees a frame, YXZ channels) and a spine turned about 90
+// degrees about X, last in its ZYX order (well away from gimbal lock there; in ZXY, the order every
+// imported joint used to get, X is the middle axis and the spine sits at gimbal lock), 600 frames at 30 fps.
+Clip spinningClip()
+{
+    Clip clip;
+    Joint hips;
+    hips.name = "Hips";
+    hips.channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Yrotation,
+        Channel::Xrotation, Channel::Zrotation };
+    Joint spine;
+    spine.name = "Spine";
+    spine.parent = 0;
+    spine.offset = { 0, 10, 0 };
+    spine.channels = { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
+    Joint head;
+    head.name = "Head";
+    head.parent = 1;
+    head.offset = { 0, 10, 0 };
+    head.isEndSite = true;
+    clip.skeleton.joints = { hips, spine, head };
+    clip.frameTime = 1.0 / 30.0;
+    const int frames = 600;
+    clip.resetTransforms(frames);
+    clip.sourceChannels.resize(frames, clip.skeleton.channelCount());
+    for (int f = 0; f < frames; ++f) {
+        const double t = f / 30.0;
+        const double row[] = { 0.5 * t, 90, 0, 3.0 * f, 10 * std::sin(t), 5 * std::cos(t), 20 * std::sin(2 * t),
+            10 * std::sin(1.3 * t), 90 + 5 * std::cos(t) };
+        for (int k = 0; k < clip.skeleton.channelCount(); ++k)
+            clip.sourceChannels(f, k) = row[k];
+        applyChannelRow(clip, f, row);
+    }
+    return clip;
+}
+
+} // namespace
+
+void TestAssimp::roundTripAnglesMatchTheSource_data()
+{
+    QTest::addColumn<QString>("clipName");
+    QTest::addColumn<QString>("formatId");
+    for (const char* clip : { "cmu", "spinning" })
+        for (const char* format : { "glb2", "gltf2", "fbx" })
+            QTest::addRow("%s %s", clip, format) << clip << format;
+}
+
+void TestAssimp::roundTripAnglesMatchTheSource()
+{
+    // A clip through a glTF or FBX round trip and back to BVH channels (what convert writes): the
+    // source's channel order, every rotation channel within +-360 degrees, and no frame-to-frame jump
+    // (a whole turn aside) larger than the source's own. Before: ZXY everywhere and angles unwrapped
+    // without bound (the spinning root reached 1,800 degrees; the issue saw 1,303 on real files).
+    QFETCH(QString, clipName);
+    QFETCH(QString, formatId);
+    Clip source;
+    if (clipName == "cmu") {
+        auto read = readBvh(sample("BVH/01_01.bvh"));
+        QVERIFY(read);
+        source = std::move(*read);
+    } else {
+        source = spinningClip();
+    }
+    const std::string extension = formatId == "glb2" ? ".glb" : formatId == "gltf2" ? ".gltf" : ".fbx";
+    const auto file = ms::test::outputDir("assimp") / ("angles_" + clipName.toStdString() + extension);
+    QVERIFY(exportWithAssimp(source, file, formatId.toStdString()));
+    const Clip back = importOrFail(file);
+    QCOMPARE(back.skeleton.size(), source.skeleton.size());
+    for (int j = 0; j < source.skeleton.size(); ++j)
+        QVERIFY2(back.skeleton.joints[j].channels == source.skeleton.joints[j].channels,
+            source.skeleton.joints[j].name.c_str());
+    const ChannelMatrix a = source.sourceChannels;
+    const ChannelMatrix b = channelMatrix(back);
+    QCOMPARE(b.rows(), a.rows());
+    QCOMPARE(b.cols(), a.cols());
+    double largest = 0, jumpA = 0, jumpB = 0;
+    int column = 0;
+    for (const Joint& joint : source.skeleton.joints) {
+        for (Channel c : joint.channels) {
+            if (!isPosition(c))
+                for (int f = 0; f < a.rows(); ++f) {
+                    largest = std::max(largest, std::abs(b(f, column)));
+                    if (f > 0) {
+                        jumpA = std::max(jumpA, std::abs(std::remainder(a(f, column) - a(f - 1, column), 360.0)));
+                        jumpB = std::max(jumpB, std::abs(std::remainder(b(f, column) - b(f - 1, column), 360.0)));
+                    }
+                }
+            ++column;
+        }
+    }
+    qInfo("largest angle %.1f degrees; largest step %.2f (source %.2f)", largest, jumpB, jumpA);
+    QVERIFY(largest <= 360.0 + 1e-9);
+    QVERIFY2(jumpB <= jumpA + 1.0, std::to_string(jumpB).c_str());
+}
+
+void TestAssimp::foreignFbxGetsFbxRotationOrder()
+{
+    // An FBX we did not write carries no recorded order: its joints get FBX's own default Euler order
+    // (XYZ, R = Rz * Ry * Rx, written in BVH as Zrotation Yrotation Xrotation), not BVH's ZXY.
+    const Clip clip = importOrFail(sample("FBX/huesitos.fbx"));
+    const std::vector<Channel> zyx { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
+    int checked = 0;
+    for (const Joint& joint : clip.skeleton.joints) {
+        if (joint.isEndSite)
+            continue;
+        QVERIFY(joint.channels.size() == 3 || joint.channels.size() == 6);
+        QVERIFY2(std::vector<Channel>(joint.channels.end() - 3, joint.channels.end()) == zyx, joint.name.c_str());
+        ++checked;
+    }
+    QVERIFY(checked > 0);
+}
+
 #include "tst_assimp.moc"
