@@ -13,12 +13,15 @@ ms_add_qtest(NAME tst_metrics SOURCES tst_metrics.cpp LIBS ms_model LABELS unit)
 # loaded 2-core machine.
 ms_add_qtest(NAME tst_model_cli SOURCES tst_model_cli.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
 target_compile_definitions(tst_model_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>"
-                           MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
+                           MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models" MS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tst_model_cli motionstyle)
 if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_model_cli_data COMMAND tst_model_cli shippedModelsReproduceTheCard)
   set_tests_properties(tst_model_cli_data PROPERTIES LABELS data TIMEOUT 900
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
+  add_test(NAME tst_evaluate_data COMMAND tst_model_cli shippedEvaluationMatchesTheResults)
+  set_tests_properties(tst_evaluate_data PROPERTIES LABELS data TIMEOUT 1800
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=1800000")
   add_test(NAME tst_stylize_data COMMAND tst_model_cli shippedStylizersOnABandaiWalk)
   set_tests_properties(tst_stylize_data PROPERTIES LABELS data TIMEOUT 900
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")

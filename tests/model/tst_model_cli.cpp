@@ -12,6 +12,7 @@
 #include <QProcess>
 #include <QTest>
 
+#include <cmath>
 #include <fstream>
 
 namespace {
@@ -51,6 +52,7 @@ private slots:
     void trainResumeEvaluate();
     void shippedModelsReproduceTheCard();
     void shippedStylizersOnABandaiWalk();
+    void shippedEvaluationMatchesTheResults();
     void clipCommandsDoNotLoadTorch();
 };
 
@@ -378,6 +380,58 @@ void TestModelCli::shippedStylizersOnABandaiWalk()
     const Run styles = motionstyle({ "styles" });
     QCOMPARE(styles.code, 0);
     QVERIFY(styles.out.contains("elderly") && styles.out.contains("youthful"));
+}
+
+void TestModelCli::shippedEvaluationMatchesTheResults()
+{
+    // docs/results.csv holds the 30-repeat evaluation of the shipped models. Repeat r draws with its
+    // own seed, so a 2-repeat run scores the first two of those repeats again: every mean must lie
+    // within four standard errors of two repeats (the spread comes from the CSV's own interval) of
+    // the CSV's. A stale results file (models retrained, protocol changed) fails here.
+    if (qgetenv("MS_DATA_TESTS") != "1")
+        QSKIP("Bandai-Namco data test: run with MS_DATA_TESTS=1 (ctest -L data)");
+    const std::filesystem::path data = test::sharedData() / "bandai-namco";
+    QFile csv(q(std::filesystem::path(MS_SOURCE_DIR) / "docs" / "results.csv"));
+    QVERIFY2(csv.open(QIODevice::ReadOnly | QIODevice::Text), "docs/results.csv is missing");
+    const QStringList header = QString::fromUtf8(csv.readLine()).trimmed().split(',');
+    QMap<QString, QStringList> expected; // "domain|row" -> cells
+    while (!csv.atEnd()) {
+        const QString line = QString::fromUtf8(csv.readLine()).trimmed();
+        const int mid = line.indexOf("\",\"");
+        QVERIFY(line.startsWith('"') && mid > 0);
+        const int end = line.indexOf('"', mid + 3);
+        expected[line.mid(1, mid - 1) + "|" + line.mid(mid + 3, end - mid - 3)] = line.mid(end + 2).split(',');
+    }
+    QVERIFY(expected.size() >= 10);
+    const Run r = motionstyle(
+        { "evaluate", "stylizer", "--data", q(data / "dataset-1"), q(data / "dataset-2"), "--repeats", "2", "--json" },
+        1800000);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QJsonArray rows = QJsonDocument::fromJson(r.out.toUtf8()).object()["rows"].toArray();
+    QCOMPARE(rows.size(), expected.size());
+    int compared = 0;
+    for (const auto& v : rows) {
+        const QJsonObject row = v.toObject();
+        const QString id = row["domain"].toString() + "|" + row["name"].toString();
+        QVERIFY2(expected.contains(id), qPrintable(id + " is not in docs/results.csv"));
+        const QStringList cells = expected[id];
+        for (int k = 2; k + 1 < header.size(); k += 2) {
+            const QString key = header[k];
+            const int at = k - 2;
+            QCOMPARE(row[key].isNull(), cells[at].isEmpty());
+            if (row[key].isNull())
+                continue;
+            const double mean30 = cells[at].toDouble(), ci30 = cells[at + 1].toDouble();
+            const double sigma = ci30 * std::sqrt(30.0) / 1.96; // the spread of one repeat
+            const double tolerance = 4 * sigma / std::sqrt(2.0) + 1e-3 * (1 + std::abs(mean30));
+            const double mean2 = row[key].toObject()["mean"].toDouble();
+            QVERIFY2(std::abs(mean2 - mean30) <= tolerance,
+                qPrintable(id + " " + key + ": " + QString::number(mean2) + " now, " + QString::number(mean30)
+                    + " in docs/results.csv"));
+            ++compared;
+        }
+    }
+    QVERIFY(compared > 50);
 }
 
 void TestModelCli::clipCommandsDoNotLoadTorch()
