@@ -294,7 +294,9 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
         *f.target = int(d);
     }
     o.seed = static_cast<unsigned long long>(seed);
-    std::vector<std::string> data = dataFolders(args);
+    // Every --data value and every positional (argv[0], "stylizer", is already dropped).
+    std::vector<std::string> data = args.values("--data");
+    data.insert(data.end(), args.positionals().begin(), args.positionals().end());
     if (data.empty())
         data = defaultDataFolders();
     if (data.empty())

@@ -232,22 +232,25 @@ void TestModelCli::trainResumeEvaluate()
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.out.contains("without the latent space"), qPrintable(r.out));
     // Two actions in a second manifest of the same clips, so that a content classifier can be trained.
+    // It has the first one's name (the source name the stylizers record), in a folder of its own.
+    const std::filesystem::path actions = dir / "labelled" / "manifest.csv";
     {
-        std::ofstream actions(dir / "actions.csv");
-        actions << "file,content,style\n";
+        std::filesystem::create_directories(actions.parent_path());
+        std::ofstream out(actions);
+        out << "file,content,style\n";
         for (int i = 0; i < 24; ++i)
-            actions << "clips/gen_" << i << ".bvh," << (i % 3 ? "walk" : "run") << "," << (i % 2 ? "happy" : "sad")
-                    << "\n";
+            out << "../clips/gen_" << i << ".bvh," << (i % 3 ? "walk" : "run") << "," << (i % 2 ? "happy" : "sad")
+                << "\n";
     }
     for (const char* target : { "style", "content" }) {
         r = motionstyle(QStringList { "train", "classifier", "--target", target, "--out",
                             q(models / (std::string("classifier-") + target + ".msm")), "--steps", "10" }
-            + classifierCommon.mid(2) + QStringList { "--data", q(dir / "actions.csv") });
+            + classifierCommon.mid(2) + QStringList { "--data", q(actions) });
         QVERIFY2(r.code == 0, qPrintable(r.err));
     }
-    r = motionstyle({ "evaluate", "stylizer", "--models", q(models), "--data", q(dir / "actions.csv"), "--all-splits",
-                        "--repeats", "2", "--max-contents", "6", "--threads", "1", "--json", "--out",
-                        q(dir / "results.md"), "--csv", q(dir / "results.csv") },
+    r = motionstyle({ "evaluate", "stylizer", "--models", q(models), "--data", q(actions), "--all-splits", "--repeats",
+                        "2", "--max-contents", "6", "--threads", "1", "--json", "--out", q(dir / "results.md"), "--csv",
+                        q(dir / "results.csv") },
         600000);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.err.contains("repeat 2/2") && r.err.contains("left"), qPrintable(r.err));
