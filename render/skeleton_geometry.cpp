@@ -34,11 +34,13 @@ SkeletonGeometry::SkeletonGeometry(std::shared_ptr<const io::Clip> clip)
     if (c.frameCount <= 0 || J == 0)
         return;
 
-    // Unit from the standing height; an unrecognised height is normalised to a human's.
+    // The unit the file declares (an FBX UnitScaleFactor), else one guessed from the standing height;
+    // an unrecognised height without a declared unit is normalised to a human's.
     const double height = io::standingHeight(c);
-    m_scale.unit = io::guessUnit(height);
-    m_scale.metresPerUnit = io::metresPerUnit(m_scale.unit);
-    if (m_scale.unit == io::LengthUnit::Unknown && height > 1e-9)
+    const io::ClipUnit unit = io::clipUnit(c, height);
+    m_scale.unit = unit.unit;
+    m_scale.metresPerUnit = unit.metresPerUnit;
+    if (!unit.declared && m_scale.unit == io::LengthUnit::Unknown && height > 1e-9)
         m_scale.metresPerUnit = kNormalisedHeight / height;
     const double s = m_scale.metresPerUnit;
     m_scale.standingHeight = height * s;

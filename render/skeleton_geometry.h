@@ -19,7 +19,7 @@ inline constexpr double kNormalisedHeight = 1.75;
 
 // How a clip is placed in the scene.
 struct DisplayScale {
-    io::LengthUnit unit = io::LengthUnit::Unknown; // guessed from the frame-0 standing height
+    io::LengthUnit unit = io::LengthUnit::Unknown; // declared by the file, else guessed from the height
     double metresPerUnit = 1.0; // includes the normalisation to 1.75 m for Unknown
     double floorOffset = 0.0; // metres added to y (only for clips far off the floor)
     double standingHeight = 0.0; // frame 0, metres

@@ -9,8 +9,10 @@
 // missing limb pass. Every image must also not be blank (enough pixels far from the background).
 
 #include "gui/gui_test_main.h"
+#include "io/bvh.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
+#include "render/skeleton_geometry.h"
 #include "test_utils.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
@@ -86,6 +88,7 @@ private slots:
     void singleClip();
     void inPlace();
     void grid4();
+    void declaredUnitWinsOverTheGuess();
 
 private:
     // Renders `view` and compares it with baseline `name`.png.
@@ -218,6 +221,23 @@ int main(int argc, char** argv)
     TestRender test;
     QTEST_SET_MAIN_SOURCE_PATH
     return QTest::qExec(&test, argc, argv);
+}
+
+void TestRender::declaredUnitWinsOverTheGuess()
+{
+    // 01_01 is in CMU units by its height; a file that declares centimetres (an FBX UnitScaleFactor)
+    // is drawn in centimetres, unnormalised, whatever its height.
+    ms::Result<ms::io::Clip> clip = ms::io::readBvh(m_bvh / "01_01.bvh");
+    QVERIFY(clip.ok());
+    const ms::render::SkeletonGeometry guessed(std::make_shared<ms::io::Clip>(*clip));
+    QCOMPARE(int(guessed.scale().unit), int(ms::io::LengthUnit::CmuUnit));
+    ms::io::Clip declared = *clip;
+    declared.declaredMetresPerUnit = 0.01;
+    const ms::render::SkeletonGeometry g(std::make_shared<ms::io::Clip>(declared));
+    QCOMPARE(int(g.scale().unit), int(ms::io::LengthUnit::Centimetre));
+    QCOMPARE(g.scale().metresPerUnit, 0.01);
+    QVERIFY(std::abs(g.scale().standingHeight - guessed.scale().standingHeight / guessed.scale().metresPerUnit * 0.01)
+        < 1e-9);
 }
 
 #include "tst_render.moc"
