@@ -138,18 +138,6 @@ void closeRepeat(const RepeatTally& t, RowValues& out)
         out.values["diversity"].push_back(t.diversity / t.diversityCount);
 }
 
-std::string formatSeconds(double s)
-{
-    char buf[32];
-    if (s < 0)
-        return "?";
-    if (s >= 3600)
-        std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
-    else
-        std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
-    return buf;
-}
-
 std::vector<std::string> splitBar(const std::string& s)
 {
     std::vector<std::string> out;
@@ -381,13 +369,15 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                     std::vector<float> rows;
                     int count;
                     double skating;
+                    bool hasTarget; // a prior draw has no target style
                 };
                 std::vector<Output> outputs;
-                auto addOutput = [&](int row, std::vector<float> rows, int count, const io::Clip& clip) -> Status {
+                auto addOutput = [&](int row, std::vector<float> rows, int count, const io::Clip& clip,
+                                     bool hasTarget = true) -> Status {
                     Result<double> fs = footSkating(clip);
                     if (!fs)
                         return fs.error();
-                    outputs.push_back({ row, std::move(rows), count, *fs });
+                    outputs.push_back({ row, std::move(rows), count, *fs, hasTarget });
                     return Ok {};
                 };
                 const int contentRows = int(cf->rows.rows());
@@ -405,22 +395,24 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                         src = StyleSource::fromLabel(target);
                     StylizeOptions so;
                     so.seed = seed;
+                    so.keepRaw = true;
                     Result<std::vector<StylizedClip>> out = s.model->stylize(content, src, so);
                     if (!out)
                         return makeError(Error::Kind::Model,
                             s.name + " failed on " + source.entry->name + ": " + toDisplayString(out.error()));
                     StylizedClip& r = out->front();
+                    const bool hasTarget = s.kind != StyleSource::Kind::Prior;
                     Result<PoseFeatures> cleaned = computeFeatures(r.clip);
                     if (!cleaned)
                         return cleaned.error();
                     if (Status st = addOutput(rowIndex.at(s.name),
                             std::vector<float>(cleaned->rows.data(), cleaned->rows.data() + cleaned->rows.size()),
-                            int(cleaned->rows.rows()), r.clip);
+                            int(cleaned->rows.rows()), r.clip, hasTarget);
                         !st)
                         return st.error();
                     if (s.uncleanedRow)
-                        if (Status st = addOutput(
-                                rowIndex.at(s.name + ", no clean-up"), std::move(r.features), r.featureRows, r.raw);
+                        if (Status st = addOutput(rowIndex.at(s.name + ", no clean-up"), std::move(r.features),
+                                r.featureRows, r.raw, hasTarget);
                             !st)
                             return st.error();
                     if (s.diverse && measureDiversity) {
@@ -476,8 +468,7 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                 for (Eigen::Index i = 0; i < n; ++i) {
                     const Output& out = outputs[std::size_t(i)];
                     RepeatTally& t = tally[std::size_t(out.row)];
-                    const bool prior = rowNames[std::size_t(out.row)].find("prior-based") != std::string::npos;
-                    if (!prior) { // a prior draw has no target style
+                    if (out.hasTarget) {
                         t.stylePredicted.push_back(sc->predicted[std::size_t(i)]);
                         t.styleTarget.push_back(targetLabel);
                         t.styleOut.push_back(sc->embeddings.row(i).transpose());
@@ -535,7 +526,7 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
             const double done = elapsed();
             const double left = done / finished * (o.repeats - finished);
             log("repeat " + std::to_string(finished) + "/" + std::to_string(o.repeats) + " done, elapsed "
-                + formatSeconds(done) + ", about " + formatSeconds(left) + " left");
+                + formatDuration(done) + ", about " + formatDuration(left) + " left");
         }
     };
     {

@@ -78,6 +78,8 @@ struct TrainReport {
 };
 
 using LogFn = std::function<void(const std::string&)>;
+// "1h05m" / "3m07s" for progress lines; "?" when unknown.
+std::string formatDuration(double seconds);
 Result<TrainReport> train(const TrainingSet& data, const TrainOptions& options, const LogFn& log);
 
 // Inference with a trained model file. All inputs and outputs are raw feature rows (x 260), the

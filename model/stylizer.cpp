@@ -534,10 +534,12 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(
             StylizedClip r;
             r.clip = featuresToClip(pf);
             r.clip.sourceFormat = "stylized";
-            r.features.assign(pf.rows.data(), pf.rows.data() + pf.rows.size());
-            r.featureRows = rows;
-            r.raw = r.clip;
-            addEndSites(r.raw, content.skeleton);
+            if (o.keepRaw) {
+                r.features.assign(pf.rows.data(), pf.rows.data() + pf.rows.size());
+                r.featureRows = rows;
+                r.raw = r.clip;
+                addEndSites(r.raw, content.skeleton);
+            }
             if (o.cleanup) {
                 std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
                 for (int f = 0; f <= rows; ++f)

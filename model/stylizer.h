@@ -135,14 +135,17 @@ struct StylizeOptions {
     // Supervised model: the content's own style label (for strength < 1). Default: "normal" when
     // the model knows it, else its first label.
     std::string contentLabel;
+    // Also return the generated features and the clip before the clean-up (StylizedClip::features,
+    // ::raw): the evaluation scores both; stylizing for a user does not need the copies.
+    bool keepRaw = false;
 };
 
 struct StylizedClip {
     io::Clip clip; // the content's frame count and frame rate, on the model skeleton
     unsigned long long seed = 0;
     std::string style; // "label elderly", "prior", "reference walk_happy_01", ...
-    // The generated pose features (rows x kFeatureDim, 30 fps, the regressor's root velocity) and the
-    // clip they make before the foot clean-up (at 30 fps): for evaluation, which scores both.
+    // With StylizeOptions::keepRaw: the generated pose features (rows x kFeatureDim, 30 fps, the
+    // regressor's root velocity) and the clip they make before the foot clean-up (at 30 fps).
     std::vector<float> features;
     int featureRows = 0;
     io::Clip raw;

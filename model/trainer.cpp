@@ -368,19 +368,6 @@ torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b)
     return torch::smooth_l1_loss(a, b);
 }
 
-std::string formatDuration(double s)
-{
-    if (!(s >= 0) || s > 1e7)
-        return "?";
-    const int t = int(s + 0.5);
-    char buf[32];
-    if (t >= 3600)
-        std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
-    else
-        std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
-    return buf;
-}
-
 std::string joinInts(const std::vector<int>& v)
 {
     std::string s;
@@ -407,5 +394,18 @@ AutocastScope::~AutocastScope()
 }
 
 } // namespace detail
+
+std::string formatDuration(double s)
+{
+    if (!(s >= 0) || s > 1e7)
+        return "?";
+    const int t = int(s + 0.5);
+    char buf[32];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
+    return buf;
+}
 
 } // namespace ms::model

@@ -24,8 +24,6 @@ torch::Tensor makeBatch(const std::vector<NormClip>& clips, const std::vector<st
 // SmoothL1 (Huber, beta 1) with mean reduction: the "L1" of every loss in this project.
 torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b);
 
-// "1h05m" / "3m07s" for progress lines; "?" when unknown.
-std::string formatDuration(double seconds);
 std::string joinInts(const std::vector<int>& v);
 
 } // namespace ms::model::detail
