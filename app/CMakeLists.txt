@@ -7,7 +7,7 @@ add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp)
 target_link_libraries(motionstyle PRIVATE ms_cli ms_io ms_warnings)
 
 add_executable(motionstyle-model motionstyle_model_main.cpp cli_train.cpp cli_evaluate.cpp
-  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_bench.cpp)
+  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_retarget.cpp cli_bench.cpp)
 target_link_libraries(motionstyle-model PRIVATE ms_cli ms_io ms_model ms_warnings)
 add_dependencies(motionstyle motionstyle-model) # building motionstyle gives every command
 

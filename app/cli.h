@@ -16,6 +16,7 @@ int runEvaluate(const std::vector<std::string>& args);
 int runEvaluateStylizer(const std::vector<std::string>& args); // argv[0] == "stylizer"
 int runStylize(const std::vector<std::string>& args);
 int runStyles(const std::vector<std::string>& args);
+int runRetarget(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
 
 // Prints "motionstyle: error: <message>" on stderr and returns `code`.

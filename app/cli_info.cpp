@@ -4,6 +4,7 @@
 #include "json_writer.h"
 
 #include "io/clip_file.h"
+#include "io/joint_map.h"
 #include "io/kinematics.h"
 
 #include <cerrno>
@@ -21,7 +22,9 @@ constexpr const char* kHelp
       "\n"
       "Describes a motion clip (BVH, FBX, glTF, Collada): format, joints and their names, roots,\n"
       "channel orders, frame count, fps, duration, height and the guessed length unit. The height is\n"
-      "the skeleton's (leg plus spine-to-head length), the same for every clip of one rig.\n"
+      "the skeleton's (leg plus spine-to-head length), the same for every clip of one rig. The body map\n"
+      "says which joints play the hips, legs, spine, head and arms (what retargeting and the stylizer\n"
+      "use), or which body parts could not be found.\n"
       "\n"
       "  --json   print one JSON object instead of text\n";
 
@@ -87,6 +90,8 @@ int runInfo(const std::vector<std::string>& argv)
         ++layouts[std::to_string(j.channels.size())];
     }
 
+    const Result<io::JointMap> bodyMap = io::detectJointMap(sk);
+
     if (args.has("--json")) {
         JsonWriter w;
         w.beginObject();
@@ -121,6 +126,23 @@ int runInfo(const std::vector<std::string>& argv)
         w.key("unitFrom").value(clipUnit.declared ? "file" : "height");
         w.key("metresPerUnit").value(unitKnown ? clipUnit.metresPerUnit : -1.0);
         w.key("standingHeightMetres").value(unitKnown ? height * clipUnit.metresPerUnit : -1.0);
+        w.key("bodyMap");
+        if (bodyMap) {
+            w.beginObject();
+            w.key("scheme").value(bodyMap->scheme);
+            for (int s = 0; s < io::kBodySlotCount; ++s) {
+                const int j = bodyMap->joints[std::size_t(s)];
+                w.key(std::string(io::toString(io::BodySlot(s))));
+                if (j >= 0)
+                    w.value(sk.joints[std::size_t(j)].name);
+                else
+                    w.null();
+            }
+            w.endObject();
+        } else {
+            w.null();
+            w.key("bodyMapError").value(bodyMap.error().message);
+        }
         w.key("warnings").beginArray();
         for (const std::string& warning : clip.warnings)
             w.value(warning);
@@ -160,6 +182,14 @@ int runInfo(const std::vector<std::string>& argv)
     for (const std::string& n : names)
         std::printf(" %s", n.c_str());
     std::printf("\n");
+    if (bodyMap)
+        std::printf("body map:   %s, %d of %d body slots (hips %s, left hand %s)\n",
+            (bodyMap->scheme == "geometry" ? std::string("by rest-pose geometry") : bodyMap->scheme + " names").c_str(),
+            bodyMap->mappedCount(), io::kBodySlotCount,
+            sk.joints[std::size_t((*bodyMap)[io::BodySlot::Hips])].name.c_str(),
+            sk.joints[std::size_t((*bodyMap)[io::BodySlot::LeftHand])].name.c_str());
+    else
+        std::printf("body map:   none: %s\n", bodyMap.error().message.c_str());
     for (const std::string& warning : clip.warnings)
         std::printf("warning:    %s\n", warning.c_str());
     return finishOutput();

@@ -4,6 +4,7 @@
 #include "json_writer.h"
 
 #include "model/dataset.h"
+#include "model/model_rig.h"
 #include "model/stylizer.h"
 
 #include "io/clip_file.h"
@@ -19,9 +20,10 @@ namespace {
 constexpr const char* kHelp
     = "usage: motionstyle stylize CONTENT (--reference REF... | --label NAME | --prior) -o OUTDIR [options]\n"
       "\n"
-      "Restyles the CONTENT clip and writes one BVH per sample to OUTDIR, named\n"
-      "CONTENT_STYLE_sSEED.bvh. The result keeps the content's length, timing, path and turns; its pose,\n"
-      "pace and character come from the style source:\n"
+      "Restyles the CONTENT clip and writes one file per sample to OUTDIR, named CONTENT_STYLE_sSEED,\n"
+      "on the content's own skeleton (joint names, hierarchy, offsets, channel orders, frame rate) and\n"
+      "in its format (BVH, glTF, GLB, FBX; BVH for the others). The result keeps the content's length,\n"
+      "timing, path and turns; its pose, pace and character come from the style source:\n"
       "\n"
       "  --reference REF   the style of a clip; repeat it or name a folder for the mean style of several\n"
       "                    clips (samples then spread as those clips differ). Sample 1 is the mean style\n"
@@ -41,13 +43,18 @@ constexpr const char* kHelp
       "                    Bandai-Namco style label beside it)\n"
       "  --models DIR      the folder of ae.msm, gmr.msm and the stylizers (default: the shipped models)\n"
       "  --no-cleanup      keep the raw output (no foot locking)\n"
+      "  --map FILE        the content's joint map (JSON, see 'motionstyle retarget --save-map')\n"
+      "  --model-skeleton  write the results on the model's 21-joint skeleton at the content's rate\n"
+      "  --format F        bvh, gltf, glb or fbx instead of the content's format\n"
       "  --force           overwrite existing output files\n"
       "  --threads N       LibTorch threads (default 2)\n"
       "  --json            print one JSON object listing the files\n"
       "\n"
-      "The content and references must use the Bandai-Namco skeleton (the model's); other skeletons are\n"
-      "refused until retargeting is supported. The bundled weights are for non-commercial use only\n"
-      "(CC BY-NC 4.0, from the Bandai-Namco Research Motion Datasets).\n";
+      "Content and references may use any humanoid skeleton that 'motionstyle info' can map onto the\n"
+      "body slots: they are retargeted onto the model's Bandai-Namco skeleton, and the results back onto\n"
+      "the content's. Joints the model does not have (fingers, extra spine joints, props) keep the\n"
+      "content's own animation. The bundled weights are for non-commercial use only (CC BY-NC 4.0,\n"
+      "from the Bandai-Namco Research Motion Datasets).\n";
 
 constexpr const char* kStylesHelp
     = "usage: motionstyle styles [--models DIR] [--json]\n"
@@ -79,6 +86,15 @@ std::string slug(std::string s)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
             c = '-';
     return s;
+}
+
+// The content's own extension when writeClip writes it, else .bvh.
+std::string outputExtension(const std::filesystem::path& content)
+{
+    std::string ext = content.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::vector<std::string> writable = io::writableExtensions();
+    return std::find(writable.begin(), writable.end(), ext) != writable.end() ? ext : ".bvh";
 }
 
 std::vector<std::filesystem::path> clipFilesOf(const std::filesystem::path& p)
@@ -128,7 +144,10 @@ Result<LoadedSource> loadSource(const std::string& kind, const std::vector<std::
             Result<io::Clip> c = io::readClip(f);
             if (!c)
                 return c.error();
-            clips.push_back(std::move(*c));
+            Result<model::ModelInput> onModel = model::toModelSkeleton(*c);
+            if (!onModel)
+                return makeError(onModel.error().kind, onModel.error().message, f);
+            clips.push_back(std::move(onModel->clip));
             Result<model::ClipEntry> e = model::describeClip(f);
             labels.push_back(e ? e->style : std::string());
         }
@@ -148,9 +167,9 @@ int runStylize(const std::vector<std::string>& rawArgs)
     for (std::string& a : argv)
         if (a == "-o")
             a = "--out";
-    const Arguments args(argv, { "--help", "--prior", "--no-cleanup", "--force", "--json" },
+    const Arguments args(argv, { "--help", "--prior", "--no-cleanup", "--force", "--json", "--model-skeleton" },
         { "--reference", "--label", "--samples", "--seed", "--strength", "--model", "--models", "--out", "--threads",
-            "--towards", "--mix" });
+            "--towards", "--mix", "--map", "--format" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -209,6 +228,13 @@ int runStylize(const std::vector<std::string>& rawArgs)
     Result<io::Clip> content = io::readClip(contentPath);
     if (!content)
         return fail(toDisplayString(content.error()));
+    Result<io::JointMap> contentMap = args.has("--map") ? io::loadJointMap(args.value("--map"), content->skeleton)
+                                                        : io::detectJointMap(content->skeleton);
+    if (!contentMap)
+        return fail(contentPath + ": " + toDisplayString(contentMap.error()));
+    Result<model::ModelInput> input = model::toModelSkeleton(*content, &*contentMap);
+    if (!input)
+        return fail(contentPath + ": " + input.error().message);
     Result<model::ClipEntry> contentEntry = model::describeClip(contentPath);
     if (contentEntry && !contentEntry->style.empty())
         o.contentLabel = contentEntry->style;
@@ -233,26 +259,40 @@ int runStylize(const std::vector<std::string>& rawArgs)
     if (o.strength < 1)
         name += "-w" + std::to_string(int(std::lround(100 * o.strength)));
 
+    // The content's format where we write it, else BVH; the model skeleton only in BVH.
+    const bool modelSkeleton = args.has("--model-skeleton");
+    std::string extension = modelSkeleton ? ".bvh" : outputExtension(contentPath);
+    if (args.has("--format")) {
+        extension = "." + args.value("--format");
+        const std::vector<std::string> writable = io::writableExtensions();
+        if (std::find(writable.begin(), writable.end(), extension) == writable.end())
+            return fail("--format takes bvh, gltf, glb or fbx", kUsage);
+    }
+
     // Names first, so that nothing is computed when a file would be overwritten.
     const std::string stem = slug(std::filesystem::path(contentPath).stem().string());
     std::vector<std::filesystem::path> outputs;
     for (int i = 0; i < o.samples; ++i) {
         outputs.push_back(std::filesystem::path(outDir)
-            / (stem + "_" + name + "_s" + std::to_string(o.seed + std::uint64_t(i)) + ".bvh"));
+            / (stem + "_" + name + "_s" + std::to_string(o.seed + std::uint64_t(i)) + extension));
         if (!args.has("--force") && std::filesystem::exists(outputs.back()))
             return fail(outputs.back().string() + " exists; pass --force to overwrite it");
     }
 
-    Result<std::vector<model::StylizedClip>> results = stylizer->stylize(*content, style->source, o);
+    Result<std::vector<model::StylizedClip>> results = stylizer->stylize(input->clip, style->source, o);
     if (!results)
         return fail(contentPath + ": " + results.error().message);
     std::error_code ec;
     std::filesystem::create_directories(outDir, ec);
     if (ec)
         return fail(outDir + ": cannot create the folder: " + ec.message());
-    for (std::size_t i = 0; i < results->size(); ++i)
-        if (Status st = io::writeClip((*results)[i].clip, outputs[i]); !st)
+    for (std::size_t i = 0; i < results->size(); ++i) {
+        io::Clip& result = (*results)[i].clip;
+        if (!modelSkeleton)
+            result = model::toInputSkeleton(*input, result);
+        if (Status st = io::writeClip(result, outputs[i]); !st)
             return fail(toDisplayString(st.error()));
+    }
 
     if (args.has("--json")) {
         JsonWriter w;
@@ -261,6 +301,8 @@ int runStylize(const std::vector<std::string>& rawArgs)
         w.key("style").value((*results)[0].style);
         w.key("model").value(stylizer->supervised() ? "supervised" : "unsupervised");
         w.key("frames").value(content->frameCount);
+        w.key("fps").value(content->fps());
+        w.key("skeleton").value(modelSkeleton ? std::string("model") : input->mapping);
         w.key("files").beginArray();
         for (const auto& p : outputs)
             w.value(p.string());

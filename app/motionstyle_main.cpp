@@ -29,6 +29,7 @@ constexpr Command kCommands[] = {
     { "convert", "convert a clip between BVH, FBX and glTF, optionally resampled or mirrored", runConvert },
     { "stylize", "restyle a clip from a reference clip, a style label or the style prior", nullptr },
     { "styles", "list the style labels of the shipped stylizer", nullptr },
+    { "retarget", "move a clip onto another humanoid skeleton (or the model's), with a joint map", nullptr },
     { "train", "train the autoencoder (AE/VAE), the global motion regressor or the stylizer", nullptr },
     { "evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", nullptr },
     { "bench", "time the stylizer pipeline and report its peak memory", nullptr },

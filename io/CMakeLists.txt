@@ -13,6 +13,9 @@ add_library(ms_io STATIC
   assimp_import.cpp
   assimp_contained.cpp
   assimp_export.cpp
+  json.cpp
+  joint_map.cpp
+  retarget.cpp
 )
 target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings assimp::assimp)

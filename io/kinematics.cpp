@@ -67,17 +67,22 @@ Result<Clip> resampleWithinLimits(const Clip& clip, double fps)
 
 Clip resample(const Clip& clip, double fps)
 {
+    return resampleToFrames(clip, fps, clip.frameCount == 0 ? 0 : int(resampledFrameCount(clip, fps)));
+}
+
+Clip resampleToFrames(const Clip& clip, double fps, int frames)
+{
     Clip out;
     out.skeleton = clip.skeleton;
     out.sourcePath = clip.sourcePath;
     out.sourceFormat = clip.sourceFormat;
+    out.declaredMetresPerUnit = clip.declaredMetresPerUnit;
     out.warnings = clip.warnings;
     out.frameTime = 1.0 / fps;
-    if (clip.frameCount == 0) {
+    if (clip.frameCount == 0 || frames <= 0) {
         out.resetTransforms(0);
         return out;
     }
-    const int frames = int(resampledFrameCount(clip, fps));
     out.resetTransforms(frames);
     const int J = clip.skeleton.size();
     for (int f = 0; f < frames; ++f) {

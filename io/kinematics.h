@@ -25,6 +25,10 @@ GlobalPose forwardKinematics(const Clip& clip, int frame);
 // new frames up to 5% of a frame, which a rounded Frame Time (0.0333333) needs.
 Clip resample(const Clip& clip, double fps);
 
+// The clip sampled at `fps` for exactly `frames` frames from its start, holding its last pose past its
+// end: a round trip through another rate comes back with the frame count it started with.
+Clip resampleToFrames(const Clip& clip, double fps, int frames);
+
 // How many frames resample(clip, fps) makes, as a double (it may be far beyond int), without
 // allocating anything.
 double resampledFrameCount(const Clip& clip, double fps);

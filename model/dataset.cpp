@@ -3,6 +3,7 @@
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/file_io.h"
+#include "io/json.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,156 +28,6 @@ std::uint64_t fnv1a(std::string_view s, std::uint64_t h = 1469598103934665603ull
     }
     return h;
 }
-
-// --- a minimal JSON reader: enough for label files and manifests ---------------------------------
-struct JsonValue {
-    enum class Type { Null, Bool, Number, String, Array, Object } type = Type::Null;
-    double number = 0;
-    std::string text;
-    std::vector<JsonValue> items;
-    std::vector<std::pair<std::string, JsonValue>> members;
-    const JsonValue* find(const std::string& key) const
-    {
-        for (const auto& [k, v] : members)
-            if (k == key)
-                return &v;
-        return nullptr;
-    }
-};
-
-class JsonParser
-{
-public:
-    explicit JsonParser(std::string_view s)
-        : m_s(s)
-    { }
-    bool parse(JsonValue& out)
-    {
-        if (!value(out))
-            return false;
-        skip();
-        return m_i == m_s.size();
-    }
-
-private:
-    void skip()
-    {
-        while (m_i < m_s.size() && std::isspace(static_cast<unsigned char>(m_s[m_i])))
-            ++m_i;
-    }
-    bool string(std::string& out)
-    {
-        if (m_s[m_i] != '"')
-            return false;
-        ++m_i;
-        while (m_i < m_s.size() && m_s[m_i] != '"') {
-            if (m_s[m_i] == '\\' && m_i + 1 < m_s.size()) {
-                ++m_i;
-                const char c = m_s[m_i];
-                out += c == 'n' ? '\n' : c == 't' ? '\t' : c;
-            } else {
-                out += m_s[m_i];
-            }
-            ++m_i;
-        }
-        if (m_i >= m_s.size())
-            return false;
-        ++m_i;
-        return true;
-    }
-    bool value(JsonValue& out)
-    {
-        skip();
-        if (m_i >= m_s.size())
-            return false;
-        const char c = m_s[m_i];
-        if (c == '{') {
-            out.type = JsonValue::Type::Object;
-            ++m_i;
-            skip();
-            if (m_i < m_s.size() && m_s[m_i] == '}') {
-                ++m_i;
-                return true;
-            }
-            while (true) {
-                skip();
-                std::string key;
-                if (m_i >= m_s.size() || !string(key))
-                    return false;
-                skip();
-                if (m_i >= m_s.size() || m_s[m_i] != ':')
-                    return false;
-                ++m_i;
-                JsonValue v;
-                if (!value(v))
-                    return false;
-                out.members.emplace_back(std::move(key), std::move(v));
-                skip();
-                if (m_i < m_s.size() && m_s[m_i] == ',') {
-                    ++m_i;
-                    continue;
-                }
-                if (m_i < m_s.size() && m_s[m_i] == '}') {
-                    ++m_i;
-                    return true;
-                }
-                return false;
-            }
-        }
-        if (c == '[') {
-            out.type = JsonValue::Type::Array;
-            ++m_i;
-            skip();
-            if (m_i < m_s.size() && m_s[m_i] == ']') {
-                ++m_i;
-                return true;
-            }
-            while (true) {
-                JsonValue v;
-                if (!value(v))
-                    return false;
-                out.items.push_back(std::move(v));
-                skip();
-                if (m_i < m_s.size() && m_s[m_i] == ',') {
-                    ++m_i;
-                    continue;
-                }
-                if (m_i < m_s.size() && m_s[m_i] == ']') {
-                    ++m_i;
-                    return true;
-                }
-                return false;
-            }
-        }
-        if (c == '"') {
-            out.type = JsonValue::Type::String;
-            return string(out.text);
-        }
-        if (m_s.substr(m_i, 4) == "true" || m_s.substr(m_i, 5) == "false") {
-            out.type = JsonValue::Type::Bool;
-            out.number = m_s[m_i] == 't' ? 1 : 0;
-            m_i += m_s[m_i] == 't' ? 4 : 5;
-            return true;
-        }
-        if (m_s.substr(m_i, 4) == "null") {
-            m_i += 4;
-            return true;
-        }
-        std::size_t end = m_i;
-        while (end < m_s.size() && std::strchr("+-0123456789.eE", m_s[end]) && m_s[end] != '\0')
-            ++end;
-        if (end == m_i)
-            return false;
-        out.type = JsonValue::Type::Number;
-        std::istringstream in(std::string(m_s.substr(m_i, end - m_i)));
-        in.imbue(std::locale::classic());
-        in >> out.number;
-        m_i = end;
-        return !in.fail();
-    }
-    std::string_view m_s;
-    std::size_t m_i = 0;
-};
 
 std::string trim(std::string s)
 {
@@ -234,14 +85,19 @@ Status readLabels(const std::vector<std::string>& contents, const std::vector<st
     if (!fs::exists(label))
         return Ok {};
     Result<std::string> text = io::readFileBytes(label);
-    JsonValue v;
-    if (!text || !JsonParser(*text).parse(v) || v.type != JsonValue::Type::Object)
-        return makeError(Error::Kind::Parse, "the label file is not a JSON object", label);
+    if (!text)
+        return text.error();
+    Result<io::JsonValue> parsed = io::parseJson(*text, label);
+    if (!parsed)
+        return parsed.error();
+    const io::JsonValue& v = *parsed;
+    if (v.type != io::JsonValue::Type::Object)
+        return makeError(Error::Kind::Parse, "the label file is not a JSON object", label, v.line);
     auto name = [&](const char* key, const std::vector<std::string>& names) -> std::string {
-        const JsonValue* x = v.find(key);
+        const io::JsonValue* x = v.find(key);
         if (!x)
             return {};
-        if (x->type == JsonValue::Type::String)
+        if (x->type == io::JsonValue::Type::String)
             return x->text;
         const int i = int(x->number);
         return (i >= 0 && i < int(names.size())) ? names[std::size_t(i)] : std::to_string(i);
@@ -298,16 +154,18 @@ Status scanManifest(const fs::path& file, std::vector<ClipEntry>& out)
         out.push_back(std::move(e));
     };
     if (file.extension() == ".json") {
-        JsonValue v;
-        if (!JsonParser(*text).parse(v) || v.type != JsonValue::Type::Array)
-            return makeError(
-                Error::Kind::Parse, "a JSON manifest must be an array of {\"file\", \"content\", \"style\"}", file);
-        for (const JsonValue& item : v.items) {
-            const JsonValue* f = item.find("file");
-            if (!f || f->type != JsonValue::Type::String)
-                return makeError(Error::Kind::Parse, "a manifest entry has no \"file\" string", file);
-            const JsonValue* c = item.find("content");
-            const JsonValue* s = item.find("style");
+        Result<io::JsonValue> parsed = io::parseJson(*text, file);
+        if (!parsed)
+            return parsed.error();
+        if (parsed->type != io::JsonValue::Type::Array)
+            return makeError(Error::Kind::Parse,
+                "a JSON manifest must be an array of {\"file\", \"content\", \"style\"}", file, parsed->line);
+        for (const io::JsonValue& item : parsed->items) {
+            const io::JsonValue* f = item.find("file");
+            if (!f || f->type != io::JsonValue::Type::String)
+                return makeError(Error::Kind::Parse, "a manifest entry has no \"file\" string", file, item.line);
+            const io::JsonValue* c = item.find("content");
+            const io::JsonValue* s = item.find("style");
             add(f->text, c ? c->text : std::string(), s ? s->text : std::string());
         }
         return Ok {};

@@ -319,6 +319,23 @@ void sixDFromMatrix(const Eigen::Matrix3d& m, float* six)
     }
 }
 
+io::Skeleton toIoSkeleton(const ModelSkeleton& skeleton)
+{
+    io::Skeleton out;
+    for (int j = 0; j < kJoints; ++j) {
+        io::Joint joint;
+        joint.name = skeleton.names[std::size_t(j)];
+        joint.parent = skeleton.parents[std::size_t(j)];
+        joint.offset = skeleton.offsets[std::size_t(j)];
+        if (j == 0)
+            joint.channels = { io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition };
+        joint.channels.insert(
+            joint.channels.end(), { io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation });
+        out.joints.push_back(joint);
+    }
+    return out;
+}
+
 io::Clip featuresToClip(const PoseFeatures& features)
 {
     using L = FeatureLayout;
@@ -332,17 +349,7 @@ io::Clip featuresToClip(const PoseFeatures& features)
     io::Clip clip;
     clip.frameTime = 1.0 / kModelFps;
     clip.sourceFormat = "features";
-    for (int j = 0; j < kJoints; ++j) {
-        io::Joint joint;
-        joint.name = features.skeleton.names[std::size_t(j)];
-        joint.parent = features.skeleton.parents[std::size_t(j)];
-        joint.offset = features.skeleton.offsets[std::size_t(j)];
-        if (j == 0)
-            joint.channels = { io::Channel::Xposition, io::Channel::Yposition, io::Channel::Zposition };
-        joint.channels.insert(
-            joint.channels.end(), { io::Channel::Zrotation, io::Channel::Xrotation, io::Channel::Yrotation });
-        clip.skeleton.joints.push_back(joint);
-    }
+    clip.skeleton = toIoSkeleton(features.skeleton);
     const int F = pos.frames;
     clip.resetTransforms(F);
     const Eigen::Quaterniond place = rotY(-features.placement.startYaw);

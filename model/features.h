@@ -111,6 +111,10 @@ void recoverRoot(const float* rows, int rowCount, std::vector<Eigen::Vector3d>& 
 // Moves a track from the feature frame back to the source file's frame.
 void applyPlacement(JointTrack& track, const Placement& placement);
 
+// The model skeleton as a clip skeleton: the slots in order, the root with position and every joint
+// with ZXY rotation channels (the Bandai-Namco order), no end sites.
+io::Skeleton toIoSkeleton(const ModelSkeleton& skeleton);
+
 // A clip on the model skeleton (21 joints + end sites none) from features: local rotations from the
 // 6D global rotations, root translation from the recovered trajectory, placement applied.
 io::Clip featuresToClip(const PoseFeatures& features);

@@ -1,0 +1,38 @@
+#pragma once
+// The model skeleton as a retargeting rig, and the way of any humanoid clip onto it and back: the
+// stylizer reads and writes the 21-joint Bandai-Namco body, users bring CMU, Mixamo or their own rigs.
+
+#include "io/clip.h"
+#include "io/error.h"
+#include "io/joint_map.h"
+#include "io/retarget.h"
+
+#include <optional>
+
+namespace ms::model {
+
+// The model skeleton (bandaiSkeleton(), slot order) with a standing frame of the training data as its
+// reference pose: its zero pose is a straight line, and the standing frame gives each bone the roll
+// the model was trained with.
+io::RetargetRig modelRig();
+
+// A user's clip brought onto the model skeleton, with what it takes to bring results back.
+struct ModelInput {
+    io::Clip clip; // on the model skeleton's joint names, the input's frame rate and frame count
+    io::Clip original; // the input as read
+    io::Retargeter retargeter; // input rig -> model rig
+    bool retargeted = false; // false when the input already used the model's joint names
+    std::string mapping; // "Bandai-Namco (the model's skeleton)", "CMU, 21 of 21 slots", ...
+};
+
+// Detects the input's joint map unless `map` is given; the error of an unmappable skeleton names
+// the missing body slots.
+Result<ModelInput> toModelSkeleton(const io::Clip& clip, const io::JointMap* map = nullptr);
+
+// A clip on the model skeleton (a stylized result of `input`) on the input's own skeleton: its joint
+// names, hierarchy, offsets, channel orders and frame rate. Joints the model does not have (fingers,
+// extra spine joints, props) keep the input's animation; the result has the input's frame count
+// when it has the input's rate.
+io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel);
+
+} // namespace ms::model
