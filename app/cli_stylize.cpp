@@ -289,7 +289,7 @@ int runStylize(const std::vector<std::string>& rawArgs)
     for (std::size_t i = 0; i < results->size(); ++i) {
         io::Clip& result = (*results)[i].clip;
         if (!modelSkeleton)
-            result = model::toInputSkeleton(*input, result);
+            result = model::toInputSkeleton(*input, result, o.cleanup);
         if (Status st = io::writeClip(result, outputs[i]); !st)
             return fail(toDisplayString(st.error()));
     }

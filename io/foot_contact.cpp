@@ -77,4 +77,30 @@ FootContacts footContacts(const Clip& clip, double cmPerUnit, const FootContactR
     return out;
 }
 
+double footSkating(const Clip& clip, double cmPerUnit, const FootContactRule& rule)
+{
+    const FootContacts contacts = footContacts(clip, cmPerUnit, rule);
+    double sum = 0;
+    long long count = 0;
+    GlobalPose here, next;
+    for (int f = 0; f + 1 < clip.frameCount; ++f) {
+        bool any = false;
+        for (const FootTrack& t : contacts.feet)
+            any = any || t.contact[std::size_t(f)];
+        if (!any)
+            continue;
+        forwardKinematics(clip, f, here);
+        forwardKinematics(clip, f + 1, next);
+        for (const FootTrack& t : contacts.feet) {
+            if (!t.contact[std::size_t(f)])
+                continue;
+            const Eigen::Vector3d d
+                = (next.positions[std::size_t(t.joint)] - here.positions[std::size_t(t.joint)]) * cmPerUnit;
+            sum += std::hypot(d.x(), d.z()) / clip.frameTime;
+            ++count;
+        }
+    }
+    return count ? sum / double(count) : 0.0;
+}
+
 } // namespace ms::io

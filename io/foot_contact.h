@@ -61,4 +61,8 @@ std::vector<FootTrack> findFeet(const Skeleton& skeleton);
 // lowest joint over the clip; the speed at the last frame is that of the frame before it.
 FootContacts footContacts(const Clip& clip, double cmPerUnit, const FootContactRule& rule = {});
 
+// How far planted feet slide: the mean horizontal speed (cm/s) of the foot joints over the frames
+// where the rule says they touch the floor; 0 when they never do.
+double footSkating(const Clip& clip, double cmPerUnit, const FootContactRule& rule = {});
+
 } // namespace ms::io

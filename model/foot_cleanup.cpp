@@ -2,6 +2,7 @@
 
 #include "model/foot_cleanup.h"
 
+#include "io/foot_contact.h"
 #include "io/kinematics.h"
 
 #include <algorithm>
@@ -14,9 +15,6 @@ namespace {
 constexpr int kMinRun = 3; // contact runs shorter than this are dropped, gaps shorter are filled
 constexpr int kBlend = 5; // frames to blend a lock in and out
 constexpr double kContactProbability = 0.5;
-
-// Leg chains in model-skeleton slots: hip (upper leg), knee, ankle.
-constexpr std::array<std::array<int, 3>, 2> kLegs { { { 1, 2, 3 }, { 5, 6, 7 } } };
 
 void debounce(std::vector<bool>& on)
 {
@@ -86,10 +84,32 @@ FootContacts plantedFeet(
     return out;
 }
 
-void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
+FootContacts plantedByRule(const io::Clip& clip, double cmPerUnit)
+{
+    FootContacts out;
+    out.planted.assign(std::size_t(std::max(0, clip.frameCount)), { false, false });
+    const io::FootContacts rule = io::footContacts(clip, cmPerUnit);
+    for (int foot = 0; foot < 2; ++foot) {
+        std::vector<bool> on(out.planted.size(), false);
+        for (const io::FootTrack& t : rule.feet)
+            if (t.kind == io::FootJoint::Ankle && (t.side == io::NameSide::Left) == (foot == 0))
+                for (std::size_t f = 0; f < on.size(); ++f)
+                    on[f] = on[f] || t.contact[f];
+        debounce(on);
+        for (std::size_t f = 0; f < on.size(); ++f)
+            out.planted[f][std::size_t(foot)] = on[f];
+    }
+    return out;
+}
+
+void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
 {
     const int F = clip.frameCount;
-    if (clip.skeleton.size() < kJoints || int(contacts.planted.size()) != F || F < 2)
+    for (const auto& leg : legs)
+        for (int j : leg)
+            if (j < 0 || j >= clip.skeleton.size())
+                return;
+    if (int(contacts.planted.size()) != F || F < 2)
         return;
     std::vector<io::GlobalPose> poses(static_cast<std::size_t>(F));
     for (int f = 0; f < F; ++f)
@@ -97,7 +117,9 @@ void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
 
     for (int foot = 0; foot < 2; ++foot) {
         // The toe follows the foot: the ankle keeps its world orientation below.
-        const auto [hip, knee, ankle] = kLegs[std::size_t(foot)];
+        const auto [hip, knee, ankle] = legs[std::size_t(foot)];
+        const int kneeParent = clip.skeleton.joints[std::size_t(knee)].parent;
+        const int ankleParent = clip.skeleton.joints[std::size_t(ankle)].parent;
         // Lock targets and blend weights per frame.
         std::vector<Eigen::Vector3d> target(static_cast<std::size_t>(F));
         std::vector<double> weight(std::size_t(F), 0.0);
@@ -157,9 +179,14 @@ void cleanUpFeet(io::Clip& clip, const FootContacts& contacts)
             const Eigen::Quaterniond hipG = (swing * g.rotations[std::size_t(hip)]).normalized();
             const Eigen::Quaterniond kneeG = (swing * kneeTurn * g.rotations[std::size_t(knee)]).normalized();
             const Eigen::Quaterniond ankleG = g.rotations[std::size_t(ankle)]; // the sole keeps its orientation
+            // The knee's and the ankle's parents (the hip and the knee, or twist bones below them) turned
+            // with the hip's swing and the knee's turn.
+            const Eigen::Quaterniond kneeParentG = (swing * g.rotations[std::size_t(kneeParent)]).normalized();
+            const Eigen::Quaterniond ankleParentG
+                = (swing * kneeTurn * g.rotations[std::size_t(ankleParent)]).normalized();
             clip.rotation(f, hip) = (parentG.conjugate() * hipG).normalized();
-            clip.rotation(f, knee) = (hipG.conjugate() * kneeG).normalized();
-            clip.rotation(f, ankle) = (kneeG.conjugate() * ankleG).normalized();
+            clip.rotation(f, knee) = (kneeParentG.conjugate() * kneeG).normalized();
+            clip.rotation(f, ankle) = (ankleParentG.conjugate() * ankleG).normalized();
         }
     }
 }

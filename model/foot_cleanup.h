@@ -27,8 +27,18 @@ struct FootContacts {
 FootContacts plantedFeet(
     const io::Clip& clip, const std::vector<std::array<float, 4>>& predicted, const ContactThresholds& thresholds = {});
 
-// Locks planted feet in place (in place on `clip`, a clip on the model skeleton).
-void cleanUpFeet(io::Clip& clip, const FootContacts& contacts);
+// Contacts of a clip at any frame rate, by the position rule alone (io/foot_contact.h, the ankles
+// found by name), with the same short-run filter: for clips that are not at the model's 30 fps.
+FootContacts plantedByRule(const io::Clip& clip, double cmPerUnit);
+
+// The hip (upper leg), knee and ankle joint of each leg, left then right. Joints between them (twist
+// bones) are carried along.
+using LegChains = std::array<std::array<int, 3>, 2>;
+inline constexpr LegChains kModelLegs { { { 1, 2, 3 }, { 5, 6, 7 } } }; // the model skeleton's slots
+
+// Locks planted feet in place, in place on `clip`: a clip on the model skeleton, or on any rig whose
+// legs are given (a stylized result brought back onto the user's skeleton).
+void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
 
 // Mean horizontal speed (cm/s) of the ankle and toe joints over the frames where the features'
 // contact rule says they touch the ground; 0 when they never do. `clip` on the model skeleton

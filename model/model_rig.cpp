@@ -1,6 +1,7 @@
 #include "model/model_rig.h"
 
 #include "model/features.h"
+#include "model/foot_cleanup.h"
 
 #include "io/kinematics.h"
 
@@ -95,7 +96,7 @@ Result<ModelInput> toModelSkeleton(const io::Clip& clip, const io::JointMap* map
     return in;
 }
 
-io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel)
+io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel, bool lockFeet)
 {
     const io::Clip& original = input.original;
     // Back at the input's rate, frame for frame with the original, so that its own animation of the
@@ -107,6 +108,14 @@ io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel)
     if (sameRate.frameCount > original.frameCount)
         base = io::resampleToFrames(original, original.fps(), sameRate.frameCount); // holds its last pose
     io::Clip out = input.retargeter.backward(sameRate, &base);
+    if (lockFeet && input.retargeted) {
+        const io::JointMap& map = input.retargeter.from().map;
+        const LegChains legs {
+            { { map[io::BodySlot::LeftUpperLeg], map[io::BodySlot::LeftLowerLeg], map[io::BodySlot::LeftFoot] },
+                { map[io::BodySlot::RightUpperLeg], map[io::BodySlot::RightLowerLeg], map[io::BodySlot::RightFoot] } }
+        };
+        cleanUpFeet(out, plantedByRule(sameRate, 1.0), legs); // the model skeleton is in cm
+    }
     out.sourceFormat = original.sourceFormat;
     out.declaredMetresPerUnit = original.declaredMetresPerUnit;
     return out;

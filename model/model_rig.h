@@ -32,7 +32,8 @@ Result<ModelInput> toModelSkeleton(const io::Clip& clip, const io::JointMap* map
 // A clip on the model skeleton (a stylized result of `input`) on the input's own skeleton: its joint
 // names, hierarchy, offsets, channel orders and frame rate. Joints the model does not have (fingers,
 // extra spine joints, props) keep the input's animation; the result has the input's frame count
-// when it has the input's rate.
-io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel);
+// when it has the input's rate. With `lockFeet`, the feet planted in `onModel` are locked on the
+// input's skeleton too (its legs have other proportions, so the same rotations would slide them).
+io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel, bool lockFeet = false);
 
 } // namespace ms::model

@@ -5,3 +5,11 @@ target_link_libraries(bench_bvh PRIVATE ms_io assimp::assimp ms_warnings)
 target_compile_definitions(bench_bvh PRIVATE
   MS_BENCH_DEFAULT_DATA="${MS_SHARED_DATA}/bandai-namco/dataset-2")
 set_target_properties(bench_bvh PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF) # no Qt in here
+
+# bench_retarget: round-trip errors, foot skating and speed of retargeting on real clips
+# (docs/benchmarks.md). Links the model library for the model skeleton's rig only.
+add_executable(bench_retarget bench_retarget.cpp)
+target_link_libraries(bench_retarget PRIVATE ms_model ms_io ms_warnings)
+target_compile_definitions(bench_retarget PRIVATE
+  MS_BENCH_DEFAULT_DATA="${MS_SHARED_DATA}/bandai-namco/dataset-2")
+set_target_properties(bench_retarget PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
