@@ -31,10 +31,21 @@ Result<Clip> parseBvh(
 struct BvhWriteOptions {
     // Digits after the decimal point; -1 writes the shortest text that reads back to the same double.
     int decimals = -1;
+    // For a clip without its source channels only: give every joint 3 rotation channels, or 6 with
+    // Xposition Yposition Zposition first when it has any position channel (see formatBvh). Off keeps
+    // each joint's own layout, whatever its channel count.
+    bool threeOrSixChannels = true;
 };
 
-// BVH text for any clip: channels as read when the clip still has them (exact round trip), else
-// derived from its transforms in each joint's own channel layout. LF line ends, tab indentation.
+// BVH text for any clip. A clip that still has its channels as read is written with them, channel for
+// channel (exact round trip, whatever its layout: 0 to 6 channels a joint). A clip without them
+// (edited, resampled, stylized, imported from FBX/glTF) gets channels derived from its transforms,
+// and by default every joint then has 3 rotation channels, or 6 when it has position channels: Blender
+// 3.4's BVH importer fails on a joint with 0, 1 or 2 rotation channels or a repeated axis (it reads
+// all three and looks their order up among the six permutations), so what we make for other tools is
+// written so that they read it. A joint's own rotation order is kept when it has one; missing axes
+// follow its own, in X, Y, Z order (ZXY, BVH's usual order, for a joint without rotation channels).
+// The pose is the same either way. LF line ends, tab indentation.
 std::string formatBvh(const Clip& clip, const BvhWriteOptions& options = {});
 
 // Writes formatBvh() to a file (through a temporary file renamed into place, so a failed write

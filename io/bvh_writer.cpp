@@ -3,6 +3,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 namespace ms::io {
 
@@ -92,10 +94,64 @@ void writeJoint(Writer& w, const Skeleton& sk, const std::vector<std::vector<int
     w.text("}\n");
 }
 
+// Joint channels as formatBvh's threeOrSixChannels asks; unchanged when already 3 or 6 of them with
+// three distinct rotation axes (and, for 6, the three position axes).
+std::vector<Channel> threeOrSix(const Joint& joint)
+{
+    bool rotation[3] = { false, false, false }, position = false, repeated = false;
+    std::vector<Channel> rotations;
+    int positions = 0;
+    for (Channel c : joint.channels) {
+        if (isPosition(c)) {
+            position = true;
+            ++positions;
+            continue;
+        }
+        bool& seen = rotation[int(axisOf(c))];
+        repeated = repeated || seen;
+        if (!seen)
+            rotations.push_back(c);
+        seen = true;
+    }
+    if (!repeated && rotations.size() == 3 && (positions == 0 || (positions == 3 && joint.channels.size() == 6)))
+        return joint.channels;
+    if (rotations.empty())
+        rotations = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+    for (int a = 0; a < 3 && rotations.size() < 3; ++a)
+        if (!rotation[a])
+            rotations.push_back(Channel(int(Channel::Xrotation) + a));
+    std::vector<Channel> out;
+    if (position)
+        out = { Channel::Xposition, Channel::Yposition, Channel::Zposition };
+    out.insert(out.end(), rotations.begin(), rotations.end());
+    return out;
+}
+
 } // namespace
 
-std::string formatBvh(const Clip& clip, const BvhWriteOptions& options)
+std::string formatBvh(const Clip& original, const BvhWriteOptions& options)
 {
+    const bool exact = original.sourceChannels.rows() == original.frameCount
+        && original.sourceChannels.cols() == original.skeleton.channelCount();
+    std::optional<Clip> relaid;
+    if (!exact && options.threeOrSixChannels) {
+        Skeleton layout = original.skeleton;
+        bool changed = false;
+        for (Joint& joint : layout.joints) {
+            if (joint.isEndSite)
+                continue;
+            std::vector<Channel> channels = threeOrSix(joint);
+            changed = changed || channels != joint.channels;
+            joint.channels = std::move(channels);
+        }
+        if (changed) {
+            // Same transforms, new layout: the channels below are derived in it.
+            relaid = original;
+            relaid->skeleton = std::move(layout);
+            relaid->sourceChannels.resize(0, 0);
+        }
+    }
+    const Clip& clip = relaid ? *relaid : original;
     const Skeleton& sk = clip.skeleton;
     std::vector<std::vector<int>> children(sk.joints.size());
     for (int j = 0; j < sk.size(); ++j)

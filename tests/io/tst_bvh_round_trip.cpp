@@ -61,6 +61,7 @@ private slots:
     void derivedChannelsKeepThePose();
     void fixedDecimalsStayWithinTolerance();
     void resampledClipWritesAndReads();
+    void derivedClipsGetThreeOrSixChannels();
 };
 
 void TestBvhRoundTrip::writeRefusesAnInvalidSkeleton()
@@ -175,4 +176,49 @@ void TestBvhRoundTrip::resampledClipWritesAndReads()
 }
 
 QTEST_APPLESS_MAIN(TestBvhRoundTrip)
+void TestBvhRoundTrip::derivedClipsGetThreeOrSixChannels()
+{
+    // Joints with 0, 1, 2 or 4 channels: read as they are, written back exactly while
+    // the clip has its source channels; once derived (edited, stylized), every joint gets 3 rotation
+    // channels, or 6 with positions, which Blender 3.4's BVH importer needs, with the same pose.
+    const std::string text = "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 4 Xposition Yposition Zposition "
+                             "Yrotation\n\tJOINT Spine\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 2 Xrotation Zrotation\n"
+                             "\t\tJOINT Neck\n\t\t{\n\t\t\tOFFSET 0 30 0\n\t\t\tCHANNELS 0\n\t\t\tJOINT Head\n\t\t\t{\n"
+                             "\t\t\t\tOFFSET 0 10 0\n\t\t\t\tCHANNELS 1 Yrotation\n"
+                             "\t\t\t\tEnd Site\n\t\t\t\t{\n\t\t\t\t\tOFFSET 0 5 0\n\t\t\t\t}\n\t\t\t}\n\t\t}\n\t}\n"
+                             "\tJOINT Arm\n\t{\n\t\tOFFSET 10 20 0\n\t\tCHANNELS 2 Yposition Zrotation\n"
+                             "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 20 0 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 2\n"
+                             "Frame Time: 0.0333333\n1 90 2 30 10 20 15 5 40\n2 91 3 35 12 25 20 8 45\n";
+    const auto read = parseBvh(text, "odd.bvh");
+    QVERIFY2(read, read ? "" : ms::toDisplayString(read.error()).c_str());
+    QCOMPARE(formatBvh(*read), text); // source channels: exact, layout and all
+
+    Clip derived = *read;
+    derived.sourceChannels.resize(0, 0);
+    const auto back = parseBvh(formatBvh(derived), "derived.bvh");
+    QVERIFY(back);
+    using C = Channel;
+    const std::vector<std::vector<Channel>> expected = {
+        { C::Xposition, C::Yposition, C::Zposition, C::Yrotation, C::Xrotation, C::Zrotation }, // Hips: Y, then X Z
+        { C::Xrotation, C::Zrotation, C::Yrotation }, // Spine: its own two, then Y
+        { C::Zrotation, C::Xrotation, C::Yrotation }, // Neck: none, so ZXY
+        { C::Yrotation, C::Xrotation, C::Zrotation }, // Head: Y, then X Z
+        {}, // end site
+        { C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation }, // Arm
+        {},
+    };
+    QCOMPARE(back->skeleton.size(), int(expected.size()));
+    for (int j = 0; j < back->skeleton.size(); ++j)
+        QVERIFY2(back->skeleton.joints[j].channels == expected[std::size_t(j)], back->skeleton.joints[j].name.c_str());
+    QVERIFY(worstPositionError(derived, *back) < 1e-9); // the same pose
+
+    // The option off keeps each joint's layout.
+    BvhWriteOptions keep;
+    keep.threeOrSixChannels = false;
+    const auto kept = parseBvh(formatBvh(derived, keep), "kept.bvh");
+    QVERIFY(kept);
+    for (int j = 0; j < kept->skeleton.size(); ++j)
+        QVERIFY(kept->skeleton.joints[j].channels == read->skeleton.joints[j].channels);
+}
+
 #include "tst_bvh_round_trip.moc"
