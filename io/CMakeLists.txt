@@ -1,4 +1,4 @@
-# ms_io: the clip model, rotation maths, BVH reader/writer and Assimp import/export. No Qt.
+# ms_io: the clip model, rotation maths, BVH reader/writer and Assimp import/export, binary FBX export. No Qt.
 add_library(ms_io STATIC
   error.cpp
   rotation.cpp
@@ -13,6 +13,8 @@ add_library(ms_io STATIC
   assimp_import.cpp
   assimp_contained.cpp
   assimp_export.cpp
+  export_common.cpp
+  fbx_writer.cpp
 )
 target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings assimp::assimp)

@@ -1,16 +1,20 @@
 // Skeletal animation export through Assimp 5.2: a hand-built aiScene with one node per joint (end sites
 // included, without channels) under a root node, and one aiAnimation with a key per frame for every
-// joint's position and rotation. Only glTF 2 keeps such an animation exactly in Assimp 5.2.
+// joint's position and rotation, and for glTF a skin over the joints. Only glTF 2 keeps such an
+// animation exactly in Assimp 5.2; binary FBX is ours (io/fbx_writer.h), ASCII FBX stays here.
 
 #include "io/assimp_io.h"
 #include "io/assimp_scene.h"
+#include "io/export_common.h"
 #include "io/file_io.h"
 #include "io/kinematics.h"
 #include "io/rotation.h"
 
 #include <assimp/Exporter.hpp>
+#include <assimp/material.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -27,8 +31,6 @@ namespace ms::io {
 
 namespace {
 
-constexpr std::size_t kMaxNameLength = 1000; // aiString holds at most 1023 bytes and drops longer names
-
 aiQuaternion toAi(const Eigen::Quaterniond& q)
 {
     const auto wxyz = quatToWxyz(q.normalized());
@@ -40,36 +42,99 @@ aiVector3D toAi(const Eigen::Vector3d& v)
     return { ai_real(v.x()), ai_real(v.y()), ai_real(v.z()) };
 }
 
-// Node names must be unique and non-empty: channels find their node by name.
-std::vector<std::string> nodeNames(const Skeleton& sk, std::string& rootName)
-{
-    std::unordered_set<std::string> used;
-    std::vector<std::string> names(sk.joints.size());
-    const auto claim = [&](std::string name) {
-        if (name.size() > kMaxNameLength)
-            name.resize(kMaxNameLength);
-        std::string unique = name;
-        for (int i = 2; !used.insert(unique).second; ++i)
-            unique = name + "_" + std::to_string(i);
-        return unique;
-    };
-    for (int j = 0; j < sk.size(); ++j) {
-        const Joint& joint = sk.joints[j];
-        std::string name = joint.name;
-        // Unnamed BVH end sites get Assimp's own BVH name for them, so an import shows the same tree.
-        if (name.empty())
-            name
-                = joint.isEndSite && joint.parent >= 0 ? "EndSite_" + names[joint.parent] : "joint" + std::to_string(j);
-        names[j] = claim(name);
-    }
-    rootName = claim("RootNode");
-    return names;
-}
-
 struct ExportTarget {
     std::string assimpId;
     bool keyTimesInSeconds = false; // FBX/Collada exporters ignore mTicksPerSecond (C2)
+    bool skin = false; // a helper mesh skinned to the joints (glTF)
 };
+
+aiMatrix4x4 toAi(const Eigen::Matrix4d& m)
+{
+    aiMatrix4x4 out;
+    for (unsigned r = 0; r < 4; ++r)
+        for (unsigned c = 0; c < 4; ++c)
+            out[r][c] = ai_real(m(r, c));
+    return out;
+}
+
+// glTF: a skin is what makes other tools (Blender) build an armature from the joints; without one
+// they are plain nodes (empties). Assimp's glTF 2 exporter writes a skin for a mesh with bones, and no
+// skin without a mesh, so the scene gets a tiny helper mesh: one small triangle by each joint with
+// channels, weighted fully to it, on a node of its own under the scene root. Our importer leaves it
+// out of the skeleton (a node holding a mesh is not a joint; the bones are joints anyway). End sites
+// are not in the skin: they stay leaf nodes, so they import as end sites (Blender: empties on the
+// bones' tips). We keep Assimp's exporter rather than writing glTF ourselves because it is exact
+// (tested) and already carries the channel-order extras.
+void addSkin(aiScene& scene, const Clip& clip, const std::vector<std::string>& names, const std::string& meshName)
+{
+    const Skeleton& sk = clip.skeleton;
+    const int J = sk.size();
+    // Bind pose = the nodes' rest transforms (offset, frame 0's rotation), as buildScene sets them.
+    std::vector<Eigen::Matrix4d> world(static_cast<std::size_t>(J), Eigen::Matrix4d::Identity());
+    for (int j = 0; j < J; ++j) {
+        Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
+        local.topLeftCorner<3, 3>() = clip.rotation(0, j).normalized().toRotationMatrix();
+        local.topRightCorner<3, 1>() = sk.joints[j].offset;
+        const int p = sk.joints[j].parent;
+        world[j] = p >= 0 ? world[p] * local : local;
+    }
+    std::vector<int> joints;
+    for (int j = 0; j < J; ++j)
+        if (!sk.joints[j].isEndSite)
+            joints.push_back(j);
+    const double height = skeletonHeight(sk);
+    const double size = 0.01 * (height > 0 ? height : 1.0);
+
+    auto* mesh = new aiMesh();
+    scene.mMeshes = new aiMesh* [1] { mesh };
+    scene.mNumMeshes = 1;
+    mesh->mName = aiString(meshName);
+    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    mesh->mMaterialIndex = 0;
+    const unsigned n = unsigned(joints.size());
+    mesh->mNumVertices = 3 * n;
+    mesh->mVertices = new aiVector3D[3 * n];
+    mesh->mNumFaces = n;
+    mesh->mFaces = new aiFace[n];
+    mesh->mNumBones = n;
+    mesh->mBones = new aiBone*[n];
+    for (unsigned b = 0; b < n; ++b) {
+        const int j = joints[b];
+        // The exporter joins identical vertices (bone weights aside), which would take a joint out of the
+        // skin where joints coincide (CMU's Hips and LHipJoint): each triangle gets a size of its own.
+        const double s = size * (1.0 + 1e-3 * b);
+        const Eigen::Vector3d corners[3] = { { s, 0, 0 }, { 0, s, 0 }, { 0, 0, s } };
+        for (unsigned c = 0; c < 3; ++c)
+            mesh->mVertices[3 * b + c] = toAi(Eigen::Vector3d((world[j] * corners[c].homogeneous()).head<3>()));
+        aiFace& face = mesh->mFaces[b];
+        face.mNumIndices = 3;
+        face.mIndices = new unsigned[3] { 3 * b, 3 * b + 1, 3 * b + 2 };
+        auto* bone = new aiBone();
+        mesh->mBones[b] = bone;
+        bone->mName = aiString(names[j]);
+        bone->mOffsetMatrix = toAi(Eigen::Matrix4d(world[j].inverse()));
+        bone->mNumWeights = 3;
+        bone->mWeights = new aiVertexWeight[3] { { 3 * b, 1.0f }, { 3 * b + 1, 1.0f }, { 3 * b + 2, 1.0f } };
+    }
+    auto* material = new aiMaterial();
+    const aiString materialName(meshName);
+    material->AddProperty(&materialName, AI_MATKEY_NAME);
+    scene.mMaterials = new aiMaterial* [1] { material };
+    scene.mNumMaterials = 1;
+
+    auto* node = new aiNode(meshName);
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1] { 0 };
+    aiNode* root = scene.mRootNode;
+    auto** children = new aiNode*[root->mNumChildren + 1];
+    for (unsigned i = 0; i < root->mNumChildren; ++i)
+        children[i] = root->mChildren[i];
+    children[root->mNumChildren] = node;
+    delete[] root->mChildren;
+    root->mChildren = children;
+    ++root->mNumChildren;
+    node->mParent = root;
+}
 
 std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target)
 {
@@ -77,16 +142,15 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     const int J = sk.size();
     const int F = clip.frameCount;
     std::string rootName;
-    const std::vector<std::string> names = nodeNames(sk, rootName);
+    const std::vector<std::string> names = detail::exportNodeNames(sk, rootName);
 
-    // No meshes and no materials: 5.2's gltf2, glb2 and fbxa exporters accept that (tried; an unused
-    // default material would only end up in the files).
+    // No meshes and no materials for fbxa (5.2's exporter accepts that); glTF gets the skin's helper
+    // mesh and its material (addSkin).
     auto scene = std::make_unique<aiScene>();
     if (target.keyTimesInSeconds) {
         // FBX says what its unit is (UnitScaleFactor, centimetres per unit); the clip's is declared by its
         // source or guessed from its height. Unknown: Assimp's default (1, centimetres) stays.
-        const double skeletal = skeletonHeight(sk);
-        const ClipUnit unit = clipUnit(clip, skeletal > 0 ? skeletal : standingHeight(clip));
+        const ClipUnit unit = detail::exportUnit(clip);
         if (unit.declared || unit.unit != LengthUnit::Unknown) {
             scene->mMetaData = aiMetadata::Alloc(1);
             scene->mMetaData->Set(0, "UnitScaleFactor", unit.metresPerUnit * 100.0);
@@ -118,6 +182,12 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     }
     for (auto& node : owned)
         node.release(); // now owned by their parents
+    if (target.skin) {
+        std::string meshName = "MotionStyleSkin";
+        for (int i = 2; std::find(names.begin(), names.end(), meshName) != names.end() || meshName == rootName; ++i)
+            meshName = "MotionStyleSkin_" + std::to_string(i);
+        addSkin(*scene, clip, names, meshName);
+    }
 
     // One channel per joint with channels (end sites stay static nodes, so they import as end sites).
     const double fps = clip.fps();
@@ -125,7 +195,7 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
     scene->mAnimations = new aiAnimation* [1] { anim };
     scene->mNumAnimations = 1;
     const std::string animName = clip.sourcePath.empty() ? "motion" : clip.sourcePath.stem().string();
-    anim->mName = aiString(animName.substr(0, kMaxNameLength));
+    anim->mName = aiString(animName.substr(0, 1000));
     anim->mTicksPerSecond = target.keyTimesInSeconds ? 1.0 : fps;
     // FBX: the exporter writes the stack's LocalStop as whole seconds (int(mDuration) / int(tps)), which
     // makes Assimp's importer drop every key after it; fixFbxTiming() writes the exact value afterwards.
@@ -158,15 +228,6 @@ std::unique_ptr<aiScene> buildScene(const Clip& clip, const ExportTarget& target
         ch->mScalingKeys = new aiVectorKey[1] { aiVectorKey(0.0, aiVector3D(1, 1, 1)) };
     }
     return scene;
-}
-
-// A joint's channel list as BVH writes it ("Zrotation Xrotation Yrotation"), empty for an end site.
-std::string channelList(const Joint& joint)
-{
-    std::string out;
-    for (Channel c : joint.channels)
-        out += (out.empty() ? "" : " ") + std::string(toString(c));
-    return out;
 }
 
 // Assimp 5.2's exporters drop node metadata, so the channel order of each joint (kChannelOrderKey) is
@@ -312,11 +373,11 @@ std::string addGlbChannelOrders(const std::string& glb, const std::map<std::stri
 Status addChannelOrders(const std::filesystem::path& file, const std::string& assimpId, const Clip& clip)
 {
     std::string rootName;
-    const std::vector<std::string> names = nodeNames(clip.skeleton, rootName);
+    const std::vector<std::string> names = detail::exportNodeNames(clip.skeleton, rootName);
     std::map<std::string, std::string> orders;
     for (int j = 0; j < clip.skeleton.size(); ++j)
         if (!clip.skeleton.joints[j].isEndSite)
-            orders[names[j]] = channelList(clip.skeleton.joints[j]);
+            orders[names[j]] = detail::channelList(clip.skeleton.joints[j]);
     Result<std::string> bytes = readFileBytes(file);
     if (!bytes)
         return bytes.error();
@@ -397,30 +458,6 @@ Status fixFbxTiming(const std::filesystem::path& file, double fps, int frames)
     return writeFileAtomically(file, out);
 }
 
-std::string checkClip(const Clip& clip)
-{
-    const Skeleton& sk = clip.skeleton;
-    if (sk.size() == 0)
-        return "the clip has no joints";
-    if (clip.frameCount < 1)
-        return "the clip has no frames";
-    if (!(clip.frameTime > 0) || !std::isfinite(clip.frameTime))
-        return "the clip has no valid frame time";
-    const std::size_t n = std::size_t(clip.frameCount) * std::size_t(sk.size());
-    if (clip.translations.size() != n || clip.rotations.size() != n)
-        return "the clip's transforms do not match its frame and joint counts";
-    if (std::string problem = sk.validate(); !problem.empty())
-        return problem;
-    for (const Joint& joint : sk.joints)
-        if (!joint.offset.allFinite())
-            return "joint '" + joint.name + "' has a non-finite offset";
-    for (std::size_t i = 0; i < n; ++i)
-        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite()
-            || clip.rotations[i].norm() < 1e-12)
-            return "frame " + std::to_string(i / std::size_t(sk.size())) + " holds a non-finite transform";
-    return {};
-}
-
 void removeAll(const std::filesystem::path& dir)
 {
     std::error_code ec;
@@ -434,6 +471,7 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
     ExportTarget target;
     if (formatId == "gltf2" || formatId == "glb2") {
         target.assimpId = formatId;
+        target.skin = true;
     } else if (formatId == "fbx" || formatId == "fbxa") {
         // Binary FBX from Assimp 5.2 does not read back (C2); ASCII does, with key times in seconds.
         target.assimpId = "fbxa";
@@ -442,7 +480,7 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
         return makeError(
             Error::Kind::Unsupported, "cannot export as '" + formatId + "': the formats are gltf2, glb2 and fbx", file);
     }
-    if (std::string problem = checkClip(clip); !problem.empty())
+    if (std::string problem = detail::exportProblem(clip); !problem.empty())
         return makeError(Error::Kind::Model, "cannot export: " + problem, file);
 
     std::error_code ec;

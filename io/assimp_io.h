@@ -33,7 +33,9 @@ inline constexpr std::uintmax_t kMaxAssimpFileBytes = std::uintmax_t(1) << 30;
 Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImportOptions& options = {});
 
 // Exports a clip as an animated node hierarchy with Assimp. formatId is an Assimp exporter id:
-// "gltf2", "glb2" (exact) or "fbx" (written as ASCII FBX, the only FBX that Assimp reads back).
+// "gltf2", "glb2" (exact, with a skin over the joints so that other tools see an armature) or
+// "fbx"/"fbxa" (ASCII FBX, which Assimp reads back but Blender refuses; writeClip writes .fbx as
+// binary FBX with io/fbx_writer.h instead).
 Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, const std::string& formatId);
 
 } // namespace ms::io

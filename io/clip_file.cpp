@@ -2,6 +2,7 @@
 
 #include "io/assimp_io.h"
 #include "io/bvh.h"
+#include "io/fbx_writer.h"
 
 #include <algorithm>
 #include <cctype>
@@ -78,7 +79,7 @@ Status writeClip(const Clip& clip, const std::filesystem::path& file)
     case ClipFormat::Bvh: return writeBvh(clip, file);
     case ClipFormat::Gltf: return exportWithAssimp(clip, file, "gltf2");
     case ClipFormat::Glb: return exportWithAssimp(clip, file, "glb2");
-    case ClipFormat::Fbx: return exportWithAssimp(clip, file, "fbx");
+    case ClipFormat::Fbx: return writeFbx(clip, file);
     case ClipFormat::Collada:
     case ClipFormat::Other: break;
     }

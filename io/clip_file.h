@@ -23,7 +23,8 @@ Result<Clip> readClip(const std::filesystem::path& file);
 // The extensions readClip accepts (lower case): .bvh, then those handed to Assimp.
 std::vector<std::string> readableExtensions();
 
-// Writes BVH with our writer, glTF/GLB/FBX through Assimp's exporters. Other formats are refused
+// Writes BVH with our writer, glTF/GLB through Assimp's exporter (with a skin), FBX as binary FBX
+// with our writer (io/fbx_writer.h). Other formats are refused
 // with a message listing the ones that carry skeletal animation.
 Status writeClip(const Clip& clip, const std::filesystem::path& file);
 

@@ -10,6 +10,8 @@
 #include "io/assimp_io.h"
 #include "io/assimp_scene.h"
 #include "io/bvh.h"
+#include "io/clip_file.h"
+#include "io/fbx_writer.h"
 #include "io/file_io.h"
 #include "io/kinematics.h"
 #include "test_utils.h"
@@ -374,6 +376,8 @@ private slots:
     void roundTripAnglesMatchTheSource_data();
     void roundTripAnglesMatchTheSource();
     void foreignFbxGetsFbxRotationOrder();
+    void gltfExportHasASkin();
+    void binaryFbxHasLimbNodesAndItsUnit();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -698,8 +702,22 @@ void TestAssimp::exportRoundTrip_data()
         QTest::addRow("%s gltf2", clip) << clip << "gltf2" << QString("%1.gltf").arg(clip);
         QTest::addRow("%s glb2", clip) << clip << "glb2" << QString("%1.glb").arg(clip);
         QTest::addRow("%s fbx", clip) << clip << "fbx" << QString("%1.fbx").arg(clip);
+        QTest::addRow("%s binary fbx", clip) << clip << "fbx-binary" << QString("%1-binary.fbx").arg(clip);
     }
 }
+
+namespace {
+
+// "fbx-binary" is our own binary FBX writer (io/fbx_writer.h, what writeClip writes for .fbx); the other
+// ids are Assimp's exporters.
+Status exportAs(const Clip& clip, const std::filesystem::path& file, const QString& formatId)
+{
+    if (formatId == "fbx-binary")
+        return writeFbx(clip, file);
+    return exportWithAssimp(clip, file, formatId.toStdString());
+}
+
+} // namespace
 
 void TestAssimp::exportRoundTrip()
 {
@@ -715,7 +733,7 @@ void TestAssimp::exportRoundTrip()
         original = bandaiLikeClip();
     }
     const auto file = ms::test::outputDir("assimp") / fileName.toStdString();
-    const Status st = exportWithAssimp(original, file, formatId.toStdString());
+    const Status st = exportAs(original, file, formatId);
     QVERIFY2(st, st ? "" : display(st.error()).c_str());
     const Clip back = importOrFail(file);
 
@@ -747,11 +765,12 @@ void TestAssimp::exportRoundTrip()
     QVERIFY(std::abs(back.duration() - original.duration()) < original.frameTime);
 
     // World positions at every frame. Measured worst errors (file units, CMU ~ 20 units tall, Bandai-like
-    // in cm): glTF/GLB 1.2e-4 (CMU) and 5e-5 (Bandai-like), float storage only. FBX 1.2e-3 (CMU, at a few
-    // frames; mean 4e-6) and 2.3e-4: Assimp's FBX writer stores rotations as Euler angles decomposed per
-    // key, and its reader merges the curves' key times, so a few keys are interpolated across an Euler
-    // wrap over a tiny time step.
-    const double tolerance = formatId == "fbx" ? 5e-3 : 1e-3;
+    // in cm): glTF/GLB 1.2e-4 (CMU) and 5e-5 (Bandai-like), float storage only. ASCII FBX 1.2e-3 (CMU, at a
+    // few frames; mean 4e-6) and 2.3e-4: Assimp's FBX writer stores rotations as Euler angles decomposed
+    // per key, and its reader merges the curves' key times, so a few keys are interpolated across an
+    // Euler wrap over a tiny time step. Binary FBX (ours: the joints' own Euler channels as float curves,
+    // every curve keyed at every frame): 6.3e-6 (CMU) and 2.5e-5 (Bandai-like).
+    const double tolerance = formatId == "fbx" ? 5e-3 : formatId == "fbx-binary" ? 1e-4 : 1e-3;
     double worst = 0;
     int worstFrame = 0;
     GlobalPose pa, pb;
@@ -1267,7 +1286,7 @@ void TestAssimp::roundTripAnglesMatchTheSource_data()
     QTest::addColumn<QString>("clipName");
     QTest::addColumn<QString>("formatId");
     for (const char* clip : { "cmu", "spinning" })
-        for (const char* format : { "glb2", "gltf2", "fbx" })
+        for (const char* format : { "glb2", "gltf2", "fbx", "fbx-binary" })
             QTest::addRow("%s %s", clip, format) << clip << format;
 }
 
@@ -1288,8 +1307,9 @@ void TestAssimp::roundTripAnglesMatchTheSource()
         source = spinningClip();
     }
     const std::string extension = formatId == "glb2" ? ".glb" : formatId == "gltf2" ? ".gltf" : ".fbx";
-    const auto file = ms::test::outputDir("assimp") / ("angles_" + clipName.toStdString() + extension);
-    QVERIFY(exportWithAssimp(source, file, formatId.toStdString()));
+    const auto file = ms::test::outputDir("assimp")
+        / ("angles_" + clipName.toStdString() + "_" + formatId.toStdString() + extension);
+    QVERIFY(exportAs(source, file, formatId));
     const Clip back = importOrFail(file);
     QCOMPARE(back.skeleton.size(), source.skeleton.size());
     for (int j = 0; j < source.skeleton.size(); ++j)
@@ -1334,6 +1354,69 @@ void TestAssimp::foreignFbxGetsFbxRotationOrder()
         ++checked;
     }
     QVERIFY(checked > 0);
+}
+
+void TestAssimp::gltfExportHasASkin()
+{
+    // A skin over every joint with channels (not the end sites), on a helper mesh of one triangle per joint:
+    // what makes Blender build an armature. Our importer leaves the mesh out (exportRoundTrip: same joints).
+    auto cmu = readBvh(sample("BVH/01_01.bvh"));
+    QVERIFY(cmu);
+    const auto file = ms::test::outputDir("assimp") / "skin.gltf";
+    QVERIFY(exportWithAssimp(*cmu, file, "gltf2"));
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(file.string(), 0);
+    QVERIFY2(scene, importer.GetErrorString());
+    QCOMPARE(scene->mNumMeshes, 1u);
+    QCOMPARE(int(scene->mMeshes[0]->mNumBones), cmu->skeleton.jointCountWithoutEndSites());
+    QCOMPARE(int(scene->mMeshes[0]->mNumVertices), 3 * cmu->skeleton.jointCountWithoutEndSites());
+    for (unsigned b = 0; b < scene->mMeshes[0]->mNumBones; ++b)
+        QCOMPARE(scene->mMeshes[0]->mBones[b]->mNumWeights, 3u); // no joint lost to joined vertices
+    const std::string json = *readFileBytes(file);
+    QVERIFY(contains(json, "\"skins\""));
+    const Clip back = importOrFail(file);
+    QCOMPARE(back.skeleton.size(), cmu->skeleton.size());
+    QCOMPARE(back.skeleton.find("MotionStyleSkin"), -1);
+}
+
+void TestAssimp::binaryFbxHasLimbNodesAndItsUnit()
+{
+    // writeClip writes .fbx as binary FBX 7.4 (ours); Assimp reads every joint back as a node, end sites
+    // included, under the scene root, and the clip's unit (CMU units) from UnitScaleFactor.
+    auto cmu = readBvh(sample("BVH/01_01.bvh"));
+    QVERIFY(cmu);
+    const auto file = ms::test::outputDir("assimp") / "binary_cmu.fbx";
+    const Status written = writeClip(*cmu, file);
+    QVERIFY2(written, written ? "" : display(written.error()).c_str());
+    const std::string bytes = *readFileBytes(file);
+    QCOMPARE(bytes.substr(0, 23), std::string("Kaydara FBX Binary  \0\x1a\0", 23));
+    std::uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 23, 4);
+    QCOMPARE(version, 7400u);
+    for (const char* tag : { "LimbNode", "AnimationStack", "AnimationLayer", "AnimationCurveNode", "Lcl Rotation",
+             "RotationOrder", "KeyTime", "UnitScaleFactor", "UpAxis" })
+        QVERIFY2(contains(bytes, tag), tag);
+    const Clip back = importOrFail(file);
+    QCOMPARE(back.sourceFormat, std::string("FBX"));
+    QCOMPARE(back.skeleton.size(), cmu->skeleton.size());
+    QCOMPARE(back.frameCount, cmu->frameCount);
+    QVERIFY2(std::abs(back.declaredMetresPerUnit - 0.0254 / 0.45) < 1e-6,
+        std::to_string(back.declaredMetresPerUnit).c_str());
+    // A clip without a unit to go by (no legs, no declared unit) says centimetres, FBX's default.
+    Clip bare = bandaiLikeClip();
+    bare.declaredMetresPerUnit = 0;
+    for (Joint& j : bare.skeleton.joints)
+        j.name = "j" + std::to_string(&j - bare.skeleton.joints.data());
+    const auto unitless = ms::test::outputDir("assimp") / "binary_unitless.fbx";
+    QVERIFY(writeFbx(bare, unitless));
+    QCOMPARE(importOrFail(unitless).declaredMetresPerUnit, 0.01);
+    // An empty clip is refused with a message, and nothing is written.
+    const auto empty = ms::test::outputDir("assimp") / "binary_empty.fbx";
+    std::filesystem::remove(empty);
+    const Status refused = writeFbx(Clip {}, empty);
+    QVERIFY(!refused);
+    QVERIFY2(contains(display(refused.error()), "no joints"), display(refused.error()).c_str());
+    QVERIFY(!std::filesystem::exists(empty));
 }
 
 #include "tst_assimp.moc"
