@@ -1,5 +1,6 @@
 # Qt Test suites. Labels: unit (no display, no shared data), gui (needs an X server: run ctest under
-# xvfb-run), data (reads ../shared/data; registered only where that folder exists).
+# xvfb-run), data (reads ../shared/data; registered only where that folder exists), interop (runs
+# Blender headless on our exports; skips itself where blender is not installed).
 
 set(MS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Bandai-Namco data for the 'data' tests")
 set(MS_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian's assimp-testmodels")
@@ -58,6 +59,9 @@ if(MS_BUILD_STUDIO)
   add_subdirectory(gui)
 endif()
 ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp LABELS unit)
+# Blender (Debian's blender package) imports our BVH/glTF/FBX exports; skipped where it is absent.
+ms_add_qtest(NAME tst_blender_interop SOURCES io/tst_blender_interop.cpp LIBS ms_io LABELS interop)
+target_compile_definitions(tst_blender_interop PRIVATE MS_TESTS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # --- model ----------------------------------------------------------------------------------------
 add_subdirectory(model)
