@@ -208,7 +208,7 @@ std::string formatFbx(const Clip& clip)
     std::vector<std::int64_t> keyTimes(static_cast<std::size_t>(F));
     for (int f = 0; f < F; ++f)
         keyTimes[f] = std::llround(double(f) / fps * double(kTicksPerSecond));
-    const std::int64_t stop = keyTimes.back();
+    const std::int64_t stop = keyTimes.empty() ? 0 : keyTimes.back();
     const ClipUnit unit = detail::exportUnit(clip);
     const double centimetresPerUnit = unit.declared || unit.unit != LengthUnit::Unknown ? unit.metresPerUnit * 100 : 1;
 

@@ -11,7 +11,8 @@
 // it has position channels, a Lcl Translation one, each with one AnimationCurve per axis keyed at
 // every frame (KeyTime in FBX ticks, 46,186,158,000 per second). GlobalSettings says Y up, the clip's
 // unit (UnitScaleFactor, centimetres per unit: declared by its source or guessed from its height; 1
-// when unknown), its frame rate (TimeMode, CustomFrameRate) and time span. Each Model also records
+// when unknown), its frame rate (TimeMode, CustomFrameRate; a rate within 1e-5 of a standard one, such
+// as BVH's six-digit 0.0083333 s, is written as that one, 120) and time span. Each Model also records
 // its joint's BVH channel list (a KString property, kChannelOrderKey in io/assimp_scene.h), which our
 // importer reads back.
 //
