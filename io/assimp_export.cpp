@@ -82,6 +82,8 @@ void addSkin(aiScene& scene, const Clip& clip, const std::vector<std::string>& n
     for (int j = 0; j < J; ++j)
         if (!sk.joints[j].isEndSite)
             joints.push_back(j);
+    if (joints.empty())
+        return; // only end sites: nothing to skin
     const double height = skeletonHeight(sk);
     const double size = 0.01 * (height > 0 ? height : 1.0);
 

@@ -133,7 +133,7 @@ void TestBlenderInterop::initTestCase()
 {
     const QString blender = QStandardPaths::findExecutable("blender");
     if (blender.isEmpty())
-        QSKIP("blender is not installed (apt-get install --no-install-recommends blender): no Blender interop check");
+        QSKIP("blender is not on PATH (.ci/install-deps installs it): no Blender interop check");
     const QString script = QStringLiteral(MS_TESTS_SOURCE "/io/blender_import.py");
     QVERIFY2(QFile::exists(script), qPrintable(script));
 
