@@ -238,7 +238,7 @@ std::string formatFbx(const Clip& clip)
             stamp.add(field).i32(value);
         header.add("Creator").str("MotionStyle");
     }
-    // The FileId and CreationTime pair Blender writes (FBX readers of Autodesk's SDK check the two agree).
+    // The fixed FileId and CreationTime pair Blender's writer puts in every file (the two go together).
     root.add("FileId").raw(std::string_view("\x28\xb3\x2a\xeb\xb6\x24\xcc\xc2\xbf\xc8\xb0\x2a\xa9\x2b\xfc\xf1", 16));
     root.add("CreationTime").str("1970-01-01 10:00:00:000");
     root.add("Creator").str("MotionStyle");
