@@ -1,4 +1,5 @@
-# ms_io: the clip model, rotation maths, BVH reader/writer and Assimp import/export. No Qt.
+# ms_io: the clip model, rotation maths, BVH reader/writer, Assimp import/export, binary FBX export,
+# joint maps and retargeting. No Qt.
 add_library(ms_io STATIC
   error.cpp
   rotation.cpp
@@ -13,6 +14,8 @@ add_library(ms_io STATIC
   assimp_import.cpp
   assimp_contained.cpp
   assimp_export.cpp
+  export_common.cpp
+  fbx_writer.cpp
   json.cpp
   joint_map.cpp
   retarget.cpp
