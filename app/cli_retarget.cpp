@@ -23,7 +23,8 @@ constexpr const char* kHelp
       "Both skeletons are mapped onto the body slots (hips, legs, spine, neck, head, clavicles, arms) by\n"
       "their joint names (CMU, Mixamo, Bandai-Namco, 100STYLE, Rokoko, Unreal, Rigify, Biped, SMPL and\n"
       "Left/Right, L/R, _l/_r, .L/.R variants), else by the rest pose's geometry. Each skeleton's rest\n"
-      "pose is its reference (T-pose, A-pose ...) unless it is not a human pose, then its first frame;\n"
+      "pose is its reference (T-pose, A-pose ...) unless it is not a human pose: then its first frame,\n"
+      "or for a skeleton with the model's joint names (Bandai-Namco) the model's standing pose;\n"
       "the two are aligned bone by bone, so bone directions and twists carry over, and the root moves\n"
       "by the ratio of leg lengths (which also converts units).\n"
       "\n"
@@ -102,7 +103,7 @@ int runRetarget(const std::vector<std::string>& rawArgs)
         if (out.empty())
             return kOk;
     }
-    Result<io::RetargetRig> from = io::makeRig(*in, *inMap, referenceFrame);
+    Result<io::RetargetRig> from = model::clipRig(*in, *inMap, referenceFrame);
     if (!from)
         return fail(inPath + ": " + from.error().message);
 
@@ -117,7 +118,7 @@ int runRetarget(const std::vector<std::string>& rawArgs)
         Result<io::JointMap> toMap = mapOf(t->skeleton, args.value("--to-map"));
         if (!toMap)
             return fail(toPath + ": " + toDisplayString(toMap.error()));
-        Result<io::RetargetRig> rig = io::makeRig(*t, *toMap);
+        Result<io::RetargetRig> rig = model::clipRig(*t, *toMap);
         if (!rig)
             return fail(toPath + ": " + rig.error().message);
         to = std::move(*rig);

@@ -63,6 +63,36 @@ io::RetargetRig modelRig()
     return rig;
 }
 
+Result<io::RetargetRig> clipRig(const io::Clip& clip, const io::JointMap& map, int referenceFrame)
+{
+    Result<io::RetargetRig> rig = io::makeRig(clip, map, referenceFrame);
+    if (!rig || referenceFrame >= 0 || !matchSkeleton(clip.skeleton))
+        return rig;
+    // The model's reference, joint by joint through this skeleton's own hierarchy (extra joints such
+    // as joint_Root keep their zero rotation).
+    const io::RetargetRig model = modelRig();
+    std::vector<Eigen::Quaterniond> modelWorld(static_cast<std::size_t>(kJoints));
+    for (int j = 0; j < kJoints; ++j) {
+        const int p = model.skeleton.joints[std::size_t(j)].parent;
+        modelWorld[std::size_t(j)] = (p >= 0 ? modelWorld[std::size_t(p)] : Eigen::Quaterniond::Identity())
+            * model.referenceRotations[std::size_t(j)];
+    }
+    const io::Skeleton& sk = clip.skeleton;
+    std::vector<Eigen::Quaterniond> world(std::size_t(sk.size()), Eigen::Quaterniond::Identity());
+    rig->referenceRotations.assign(std::size_t(sk.size()), Eigen::Quaterniond::Identity());
+    rig->referenceTranslations.clear();
+    for (int j = 0; j < sk.size(); ++j) {
+        const int p = sk.joints[std::size_t(j)].parent;
+        const Eigen::Quaterniond parentWorld = p >= 0 ? world[std::size_t(p)] : Eigen::Quaterniond::Identity();
+        const int slot = model.skeleton.find(sk.joints[std::size_t(j)].name);
+        world[std::size_t(j)] = slot >= 0 ? modelWorld[std::size_t(slot)] : parentWorld;
+        rig->referenceRotations[std::size_t(j)] = (parentWorld.conjugate() * world[std::size_t(j)]).normalized();
+        rig->referenceTranslations.push_back(sk.joints[std::size_t(j)].offset);
+    }
+    rig->reference = model.reference;
+    return rig;
+}
+
 Result<ModelInput> toModelSkeleton(const io::Clip& clip, const io::JointMap* map)
 {
     Result<io::JointMap> detected = map ? Result<io::JointMap>(*map) : io::detectJointMap(clip.skeleton);

@@ -16,6 +16,12 @@ namespace ms::model {
 // the model was trained with.
 io::RetargetRig modelRig();
 
+// The retargeting rig of a clip (io::makeRig), except that a skeleton with the model's joint names
+// (a Bandai-Namco file, a clip written on the model skeleton) takes the model's standing pose as its
+// reference instead of its first frame: every such file then shares one reference, so a clip
+// retargeted onto the model skeleton and back comes back to where it was.
+Result<io::RetargetRig> clipRig(const io::Clip& clip, const io::JointMap& map, int referenceFrame = -1);
+
 // A user's clip brought onto the model skeleton, with what it takes to bring results back.
 struct ModelInput {
     io::Clip clip; // on the model skeleton's joint names, the input's frame rate and frame count

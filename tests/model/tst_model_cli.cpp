@@ -5,6 +5,9 @@
 #include "../test_utils.h"
 #include "generated_clip.h"
 #include "io/bvh.h"
+#include "io/clip_file.h"
+#include "io/joint_map.h"
+#include "io/kinematics.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -14,6 +17,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 
 namespace {
 
@@ -54,6 +58,8 @@ private slots:
     void shippedStylizersOnABandaiWalk();
     void shippedEvaluationMatchesTheResults();
     void clipCommandsDoNotLoadTorch();
+    void shippedStylizerOnACmuClip();
+    void retargetRoundTripAndMaps();
 };
 
 void TestModelCli::usageErrors_data()
@@ -450,6 +456,154 @@ void TestModelCli::clipCommandsDoNotLoadTorch()
     const Run help = motionstyle({ "stylize", "--help" });
     QCOMPARE(help.code, 0);
     QVERIFY(help.out.contains("--reference"));
+}
+
+namespace {
+
+const std::filesystem::path kCmuClip = "/usr/share/assimp/models/BVH/01_01.bvh"; // Debian's assimp-testmodels
+
+// The same skeleton: joint names, parents, offsets and channel lists.
+void compareSkeletons(const ms::io::Skeleton& a, const ms::io::Skeleton& b)
+{
+    QCOMPARE(a.size(), b.size());
+    for (int j = 0; j < a.size(); ++j) {
+        QCOMPARE(a.joints[std::size_t(j)].name, b.joints[std::size_t(j)].name);
+        QCOMPARE(a.joints[std::size_t(j)].parent, b.joints[std::size_t(j)].parent);
+        QVERIFY((a.joints[std::size_t(j)].offset - b.joints[std::size_t(j)].offset).norm() < 1e-5);
+        QVERIFY(a.joints[std::size_t(j)].channels == b.joints[std::size_t(j)].channels);
+    }
+}
+
+// Largest distance between the same joint of two clips over their common frames.
+double maxJointDistance(const ms::io::Clip& a, const ms::io::Clip& b)
+{
+    double worst = 0;
+    ms::io::GlobalPose pa, pb;
+    for (int f = 0; f < std::min(a.frameCount, b.frameCount); ++f) {
+        ms::io::forwardKinematics(a, f, pa);
+        ms::io::forwardKinematics(b, f, pb);
+        for (std::size_t j = 0; j < pa.positions.size(); ++j)
+            worst = std::max(worst, (pa.positions[j] - pb.positions[j]).norm());
+    }
+    return worst;
+}
+
+} // namespace
+
+void TestModelCli::shippedStylizerOnACmuClip()
+{
+    // A CMU clip (31 joints, 120 fps, CMU units) is retargeted onto the model, stylized and written
+    // back on its own skeleton; its FBX version comes back as FBX.
+    if (!std::filesystem::exists(kCmuClip))
+        QSKIP("needs Debian's assimp-testmodels (/usr/share/assimp/models)");
+    const std::filesystem::path dir = test::outputDir("tst_model_cli") / "cmu";
+    std::filesystem::remove_all(dir);
+    ms::Result<ms::io::Clip> content = ms::io::readClip(kCmuClip);
+    QVERIFY(content);
+    Run r = motionstyle(
+        { "stylize", q(kCmuClip), "--label", "elderly", "--samples", "2", "-o", q(dir / "out"), "--json" }, 300000);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QJsonArray files = QJsonDocument::fromJson(r.out.toUtf8()).object()["files"].toArray();
+    QCOMPARE(files.size(), 2);
+    std::vector<ms::io::Clip> results;
+    for (const auto& f : files) {
+        QVERIFY2(f.toString().endsWith(".bvh"), qPrintable(f.toString()));
+        const Run info = motionstyle({ "info", f.toString(), "--json" });
+        QVERIFY2(info.code == 0, qPrintable(info.err));
+        const QJsonObject o = QJsonDocument::fromJson(info.out.toUtf8()).object();
+        QCOMPARE(o["joints"].toInt(), 31);
+        QCOMPARE(o["frames"].toInt(), content->frameCount);
+        QVERIFY(std::abs(o["fps"].toDouble() - 120.0) < 0.01);
+        ms::Result<ms::io::Clip> clip = ms::io::readClip(f.toString().toStdString());
+        QVERIFY(clip);
+        compareSkeletons(clip->skeleton, content->skeleton);
+        QCOMPARE(clip->frameCount, content->frameCount);
+        QVERIFY(std::abs(clip->frameTime - content->frameTime) < 1e-9);
+        results.push_back(std::move(*clip));
+    }
+    // Restyled: the poses moved away from the content's, and the two samples differ. Heights are
+    // about 30 units (1.7 m): a few centimetres is a fraction of a unit.
+    QVERIFY2(maxJointDistance(results[0], *content) > 1.0, "the result is the content");
+    QVERIFY2(maxJointDistance(results[0], results[1]) > 0.5, "the two samples are the same");
+
+    // The FBX version of the same clip: results in FBX on the FBX's skeleton.
+    Run c = motionstyle({ "convert", q(kCmuClip), q(dir / "01_01.fbx") });
+    QVERIFY2(c.code == 0, qPrintable(c.err));
+    r = motionstyle({ "stylize", q(dir / "01_01.fbx"), "--prior", "-o", q(dir / "fbx"), "--json" }, 300000);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QString fbx = QJsonDocument::fromJson(r.out.toUtf8()).object()["files"].toArray()[0].toString();
+    QVERIFY2(fbx.endsWith(".fbx"), qPrintable(fbx));
+    ms::Result<ms::io::Clip> fromFbx = ms::io::readClip(dir / "01_01.fbx");
+    ms::Result<ms::io::Clip> stylizedFbx = ms::io::readClip(fbx.toStdString());
+    QVERIFY(fromFbx && stylizedFbx);
+    QCOMPARE(stylizedFbx->skeleton.size(), fromFbx->skeleton.size());
+    QCOMPARE(stylizedFbx->frameCount, fromFbx->frameCount);
+
+    // A skeleton that is no human body is refused, naming what is missing.
+    const std::filesystem::path bones = "/usr/share/assimp/models/FBX/huesitos.fbx";
+    r = motionstyle({ "stylize", q(bones), "--prior", "-o", q(dir / "bad") });
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("LeftHand") && r.err.contains("Hips"), qPrintable(r.err));
+}
+
+void TestModelCli::retargetRoundTripAndMaps()
+{
+    if (!std::filesystem::exists(kCmuClip))
+        QSKIP("needs Debian's assimp-testmodels (/usr/share/assimp/models)");
+    const std::filesystem::path dir = test::outputDir("tst_model_cli") / "retarget";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    // A Bandai-Namco clip -> the CMU skeleton -> back onto its own, two separate runs through files:
+    // both runs pair the same two reference poses (the CMU rest pose, the model's standing pose), so
+    // the body joints come back where they were.
+    const std::filesystem::path bandai = dir / "bandai.bvh";
+    QVERIFY(io::writeBvh(generatedClip(120, 0.02, true, 3), bandai));
+    Run r = motionstyle({ "retarget", q(bandai), "--to", q(kCmuClip), "-o", q(dir / "on_cmu.bvh") });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    ms::Result<ms::io::Clip> onCmu = ms::io::readClip(dir / "on_cmu.bvh");
+    QVERIFY(onCmu);
+    QCOMPARE(onCmu->skeleton.jointCountWithoutEndSites(), 31);
+    r = motionstyle({ "retarget", q(dir / "on_cmu.bvh"), "--to", q(bandai), "-o", q(dir / "back.bvh") });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    ms::Result<ms::io::Clip> original = ms::io::readClip(bandai);
+    ms::Result<ms::io::Clip> back = ms::io::readClip(dir / "back.bvh");
+    QVERIFY(original && back);
+    compareSkeletons(back->skeleton, original->skeleton);
+    QCOMPARE(back->frameCount, original->frameCount);
+    ms::Result<ms::io::JointMap> map = ms::io::detectJointMap(original->skeleton);
+    QVERIFY(map);
+    double worst = 0;
+    ms::io::GlobalPose a, b;
+    for (int f = 0; f < original->frameCount; ++f) {
+        ms::io::forwardKinematics(*original, f, a);
+        ms::io::forwardKinematics(*back, f, b);
+        for (int j : map->joints)
+            worst = std::max(worst, (a.positions[std::size_t(j)] - b.positions[std::size_t(j)]).norm());
+    }
+    QVERIFY2(worst < 1e-3, qPrintable(QString::number(worst))); // cm: under 10 um (BVH text rounding)
+    // Onto the model skeleton: its 21 joints.
+    r = motionstyle({ "retarget", q(kCmuClip), "--to", "model", "-o", q(dir / "on_model.bvh") });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    ms::Result<ms::io::Clip> onModel = ms::io::readClip(dir / "on_model.bvh");
+    QVERIFY(onModel);
+    QCOMPARE(onModel->skeleton.jointCountWithoutEndSites(), 21);
+    QVERIFY(onModel->skeleton.find("UpperArm_L") >= 0);
+
+    // --save-map writes the detected map; an edited copy swaps the hands and --map uses it.
+    r = motionstyle({ "retarget", q(kCmuClip), "--save-map", q(dir / "map.json") });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    std::ifstream in(dir / "map.json");
+    std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    QVERIFY2(json.find("\"LeftHand\": \"LeftHand\"") != std::string::npos, json.c_str());
+    const std::string broken
+        = std::regex_replace(json, std::regex("\"LeftHand\": \"LeftHand\""), "\"LeftHand\": \"Nope\"");
+    std::ofstream(dir / "broken.json") << broken;
+    r = motionstyle(
+        { "retarget", q(kCmuClip), "--to", "model", "--map", q(dir / "broken.json"), "-o", q(dir / "x.bvh") });
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("broken.json:") && r.err.contains("'Nope'"), qPrintable(r.err));
+    r = motionstyle({ "retarget", q(kCmuClip), "--to", "model", "--map", q(dir / "map.json"), "-o", q(dir / "y.bvh") });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
 }
 
 QTEST_GUILESS_MAIN(TestModelCli)
