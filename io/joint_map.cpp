@@ -286,6 +286,28 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
     }
     map[BodySlot::Head] = shallowest(named(NameClass::Head, NameSide::None), tree);
     map[BodySlot::Neck] = shallowest(named(NameClass::Neck, NameSide::None), tree);
+    // Rigify's metarig names no neck or head: its spine bones are numbered, spine.004 (and .005) being
+    // the neck and spine.006 the head. Without this the chain had no top and a Rigify skeleton fell
+    // through to the geometry. Only when nothing else is named neck or head.
+    if (map[BodySlot::Head] < 0 && map[BodySlot::Neck] < 0) {
+        int neck = -1, head = -1;
+        for (int j = 0; j < sk.size(); ++j) {
+            std::string name = sk.joints[std::size_t(j)].name;
+            if (const std::size_t cut = name.find_last_of(":|"); cut != std::string::npos)
+                name = name.substr(cut + 1);
+            for (std::string_view prefix : { "DEF-", "ORG-" })
+                if (name.rfind(prefix, 0) == 0)
+                    name.erase(0, prefix.size());
+            if (name == "spine.004")
+                neck = j;
+            else if (name == "spine.006")
+                head = j;
+        }
+        if (neck >= 0 && head >= 0 && tree.isAncestor(neck, head)) {
+            map[BodySlot::Neck] = neck;
+            map[BodySlot::Head] = head;
+        }
+    }
 
     // The spine chain: the joints between the hips and the neck (or head), by name when they are named
     // (Rigify's neck is "spine.004"), else all of them; the chest is where the arms branch off.
@@ -626,7 +648,14 @@ Result<JointMap> detectJointMap(const Skeleton& skeleton)
     if (namesVerdict.empty())
         return byNames;
     const JointMap byGeometry = mapByGeometry(skeleton, tree);
-    if (checkJointMap(byGeometry, skeleton).empty())
+    // The geometry only where it agrees with every slot the names did find: a CMU skeleton without
+    // hands otherwise came out with the clavicle as the upper arm and the forearm as the hand (the
+    // longest bone pair of a chain that ends at the forearm).
+    bool agrees = true;
+    for (int s = 0; s < kBodySlotCount; ++s)
+        if (byNames.joints[std::size_t(s)] >= 0 && byGeometry.joints[std::size_t(s)] != byNames.joints[std::size_t(s)])
+            agrees = false;
+    if (agrees && checkJointMap(byGeometry, skeleton).empty())
         return byGeometry;
     // The names' verdict is the more useful one: it says which slots a mapping file must name.
     return makeError(Error::Kind::Unsupported,

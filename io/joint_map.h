@@ -68,7 +68,8 @@ struct JointMap {
 };
 
 // The mapping of a skeleton, by names first and by rest-pose geometry where names leave required
-// slots open. An Unsupported error names the slots it could not find.
+// slots open (only when the geometry agrees with every slot the names found). An Unsupported error
+// names the slots it could not find.
 Result<JointMap> detectJointMap(const Skeleton& skeleton);
 
 // Empty when `map` is usable for `skeleton` (all required slots, each joint a real joint below the
