@@ -6,9 +6,11 @@
 
 #include <QTest>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace ms::test {
 
@@ -160,7 +162,8 @@ inline io::Skeleton mixamoSkeleton(const std::string& p)
 }
 
 // A smooth synthetic motion on `skeleton`: every joint (end sites aside) turns about its own axis by
-// a few sines, the root moves forward with a bob; `rest` (per joint, may be empty) is the local
+// a few sines, the joints with position channels (the root) move forward by `rootStep` a frame with a
+// bob; `rest` (per joint, may be empty) is the local
 // rotation the motion is applied to.
 inline io::Clip animate(const io::Skeleton& skeleton, int frames, double frameTime, double rootStep,
     const std::vector<Eigen::Quaterniond>& rest = {}, double amplitude = 0.5)
@@ -180,7 +183,8 @@ inline io::Clip animate(const io::Skeleton& skeleton, int frames, double frameTi
             const double angle = amplitude * (std::sin(2.1 * t + 0.7 * j) + 0.4 * std::sin(5.3 * t + 1.3 * j));
             const Eigen::Quaterniond base = rest.empty() ? Eigen::Quaterniond::Identity() : rest[std::size_t(j)];
             clip.rotation(f, j) = (base * Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis))).normalized();
-            if (skeleton.joints[std::size_t(j)].parent < 0)
+            const auto& channels = skeleton.joints[std::size_t(j)].channels;
+            if (std::find(channels.begin(), channels.end(), io::Channel::Xposition) != channels.end())
                 clip.translation(f, j) = skeleton.joints[std::size_t(j)].offset
                     + Eigen::Vector3d(
                         0.3 * rootStep * std::sin(1.3 * t), rootStep * 0.2 * std::sin(4.0 * t), rootStep * f);
