@@ -118,11 +118,14 @@ private:
         skip();
         if (m_i >= m_s.size())
             return fail("expected a value");
-        if (depth > kMaxDepth)
-            return fail("values are nested more than 64 deep");
         out.line = lineHere();
         const char c = m_s[m_i];
         if (c == '{' || c == '[') {
+            // Counted on the arrays and objects themselves: the 65th one is refused whatever it holds
+            // (the check on every value let 65 levels of empty arrays through and refused 65 levels
+            // of arrays only at the number inside).
+            if (depth >= kMaxDepth)
+                return fail("values are nested more than 64 deep");
             const bool object = c == '{';
             const char close = object ? '}' : ']';
             out.type = object ? JsonValue::Type::Object : JsonValue::Type::Array;
