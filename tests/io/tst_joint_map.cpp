@@ -9,6 +9,7 @@
 
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -22,6 +23,7 @@ namespace {
 // Hips, LeftUpperLeg, LeftLowerLeg, LeftFoot, LeftToes, RightUpperLeg, RightLowerLeg, RightFoot,
 // RightToes, Spine, Chest, Neck, Head, LeftShoulder, LeftUpperArm, LeftLowerArm, LeftHand,
 // RightShoulder, RightUpperArm, RightLowerArm, RightHand.
+// "(none)" for a slot the rig does not have.
 using Expected = std::array<std::string, kBodySlotCount>;
 
 struct Case {
@@ -44,6 +46,31 @@ Case cmu()
             "RightToeBase", "LowerBack", "Spine1", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
             "RightShoulder", "RightArm", "RightForeArm", "RightHand" },
         "CMU" };
+}
+
+// The 21-joint CMU subset of the style-transfer papers (Aberman's rest.bvh): the ten zero-length
+// joints gone, so no clavicles; Neck1 is the neck and the arms hang off Spine1.
+Case cmu21()
+{
+    SkeletonBuilder b;
+    b.add("Hips", "", { 0, 17.0, 0 });
+    b.pair("%UpLeg", "Hips", { 1.36, -1.79, 0.84 });
+    b.pair("%Leg", "%UpLeg", { 2.45, -6.73, 0 });
+    b.pair("%Foot", "%Leg", { 2.56, -7.04, 0 });
+    b.pair("%ToeBase", "%Foot", { 0.16, -0.43, 2.32 });
+    b.add("Spine", "Hips", { 0.03, 2.04, -0.19 });
+    b.add("Spine1", "Spine", { 0.06, 2.05, -0.04 });
+    b.add("Neck1", "Spine1", { -0.05, 1.75, 0.17 });
+    b.add("Head", "Neck1", { 0.10, 1.76, -0.12 });
+    b.pair("%Arm", "Spine1", { 3.36, 1.2, -0.31 });
+    b.pair("%ForeArm", "%Arm", { 4.98, 0, 0 });
+    b.pair("%Hand", "%ForeArm", { 3.48, 0, 0 });
+    b.pair("^Fingers", "%Hand", { 0.72, 0, 0 });
+    return { b.skeleton(),
+        { "Hips", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "RightUpLeg", "RightLeg", "RightFoot",
+            "RightToeBase", "Spine", "Spine1", "Neck1", "Head", "(none)", "LeftArm", "LeftForeArm", "LeftHand",
+            "(none)", "RightArm", "RightForeArm", "RightHand" },
+        "names" };
 }
 
 Case mixamo(const std::string& p)
@@ -352,6 +379,26 @@ Case renamed(Case c)
     return c;
 }
 
+// The same character mirrored (x -> -x): the joints built as the left side are now on the right.
+Case mirrored(Case c)
+{
+    for (Joint& j : c.skeleton.joints)
+        j.offset.x() = -j.offset.x();
+    const Expected e = c.expected;
+    for (int s = 0; s < kBodySlotCount; ++s)
+        c.expected[std::size_t(s)] = e[std::size_t(mirrorSlot(BodySlot(s)))];
+    return c;
+}
+
+// The same character turned to face +X instead of +Z: its sides stay its own.
+Case turned(Case c)
+{
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+    for (Joint& j : c.skeleton.joints)
+        j.offset = q * j.offset;
+    return c;
+}
+
 Case makeCase(const QString& name)
 {
     if (name == "CMU")
@@ -395,6 +442,25 @@ Case makeCase(const QString& name)
         return renamed(unreal());
     if (name == "joint0..N, SMPL proportions")
         return renamed(smpl(false));
+    if (name == "joint0..N, mirrored")
+        return mirrored(renamed(mixamo("")));
+    if (name == "joint0..N, facing +X")
+        return turned(renamed(mixamo("")));
+    if (name == "joint0..N, A-pose mirrored and facing +X")
+        return turned(mirrored(renamed(unreal())));
+    if (name == "CMU-21")
+        return cmu21();
+    if (name == "Mixamo with unnamed hands") {
+        // The names leave the hands open; the geometry agrees with every slot they found, so it is used.
+        Case c = mixamo("");
+        for (Joint& j : c.skeleton.joints)
+            if (j.name == "LeftHand" || j.name == "RightHand")
+                j.name = j.name == "LeftHand" ? "boneA" : "boneB";
+        c.expected[std::size_t(BodySlot::LeftHand)] = "boneA";
+        c.expected[std::size_t(BodySlot::RightHand)] = "boneB";
+        c.scheme = "geometry";
+        return c;
+    }
     qFatal("no case %s", qPrintable(name));
 }
 
@@ -481,7 +547,8 @@ void TestJointMap::detectsEveryScheme_data()
     for (const char* name : { "CMU", "Mixamo mixamorig:", "Mixamo mixamorig1:", "Mixamo without prefix", "Bandai-Namco",
              "100STYLE", "Rokoko", "LAFAN1", "Unreal", "Rigify", "Rigify DEF- bones", "3ds Max Biped", "SMPL",
              "SMPL-X names", "joint0..N, T-pose with fingers", "joint0..N, A-pose with twist and ik bones",
-             "joint0..N, SMPL proportions" })
+             "joint0..N, SMPL proportions", "joint0..N, mirrored", "joint0..N, facing +X",
+             "joint0..N, A-pose mirrored and facing +X", "CMU-21", "Mixamo with unnamed hands" })
         QTest::newRow(name) << QString(name);
 }
 
@@ -495,7 +562,8 @@ void TestJointMap::detectsEveryScheme()
     const QString wrong = mismatches(*map, c.skeleton, c.expected);
     QVERIFY2(wrong.isEmpty(), qPrintable(wrong));
     QCOMPARE(QString::fromStdString(map->scheme), QString::fromStdString(c.scheme));
-    QCOMPARE(map->mappedCount(), kBodySlotCount);
+    QCOMPARE(map->mappedCount(),
+        int(std::count_if(c.expected.begin(), c.expected.end(), [](const std::string& e) { return e != "(none)"; })));
     QCOMPARE(QString::fromStdString(checkJointMap(*map, c.skeleton)), QString());
 }
 
