@@ -343,7 +343,7 @@ void TestRetarget::forwardThenBackwardGivesTheClipBack()
 
 void TestRetarget::bonesPointLikeTheSourceOnAnAPoseRig()
 {
-    // A T-pose CMU clip whose joints without a slot (LHipJoint, LowerBack's Spine, Neck1, fingers)
+    // A T-pose CMU clip whose joints without a slot (LHipJoint, Spine between LowerBack and Spine1, Neck1, fingers)
     // hold their rest pose: they carry nothing to the target, so their own turning could not show in
     // its bones.
     Clip source = cmuClip();
