@@ -31,9 +31,14 @@ Result<LibraryClip> loadClip(const QString& path)
         return read.error();
     if (read->frameCount <= 0)
         return makeError(Error::Kind::Unsupported, "the file has no animation frames", read->sourcePath);
+    return libraryClip(std::move(read).value(), path);
+}
+
+LibraryClip libraryClip(io::Clip clip, const QString& path)
+{
     LibraryClip out;
     out.path = path;
-    out.clip = std::make_shared<const io::Clip>(std::move(read).value());
+    out.clip = std::make_shared<const io::Clip>(std::move(clip));
     auto geometry = std::make_shared<const render::SkeletonGeometry>(out.clip);
     out.analysis = std::make_shared<const render::ClipAnalysis>(render::analyseClip(*geometry));
     out.unitName = unitNameOf(geometry->scale());

@@ -17,6 +17,8 @@ namespace ms::document {
 // Reads any supported clip file (io::readClip) and analyses it. Runs on any thread. The error's
 // display string names file:line:col.
 Result<LibraryClip> loadClip(const QString& path);
+// A clip already in memory (a stylized result) as the library holds it: geometry, unit, analysis.
+LibraryClip libraryClip(io::Clip clip, const QString& path);
 
 // "31 joints, 2752 frames at 120 fps, CMU units" for lists and status messages.
 QString clipSummary(const io::Clip& clip, const QString& unitName);

@@ -1,0 +1,91 @@
+#pragma once
+// Restyling in the studio, off the GUI thread: one worker thread (LibTorch on 1 thread, so a busy UI
+// does not stall it) loads the shipped stylizers once, lazily, and runs the newest request; a request
+// made while another runs supersedes it (a generation counter: stale results are discarded, queued
+// ones never start). The work is what `motionstyle stylize` does (app/cli_stylize.cpp): content and
+// references onto the model skeleton (model::toModelSkeleton), the results back onto the content's
+// own (model::toInputSkeleton, feet locked with the clean-up), so one seed gives the CLI's result.
+// Qt Core only: testable without a display.
+
+#include "io/error.h"
+#include "widgets/document/clip_library.h"
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include <memory>
+#include <vector>
+
+namespace ms::document {
+
+struct StylizeRequest {
+    enum class Source { Reference, Label, Prior };
+    QString contentPath; // also names the results (CONTENT_STYLE_sSEED)
+    std::shared_ptr<const io::Clip> content; // read from contentPath when null
+    Source source = Source::Label;
+    QStringList references; // clip files or folders (Reference)
+    QString label; // Label: one of the supervised model's labels
+    int samples = 1; // 1 to 9 in the studio
+    unsigned long long seed = 1; // sample i uses seed + i
+    double strength = 1.0;
+    bool cleanup = true;
+};
+
+struct StylizeResult {
+    LibraryClip clip; // on the content's own skeleton; clip.path is the display name
+    QString style; // "label elderly", "prior", "reference walk_happy_01"
+    unsigned long long seed = 0;
+    QString fileStem; // CONTENT_STYLE_sSEED, as `motionstyle stylize` names it (no extension)
+    QString extension; // the content's format when writable, else ".bvh"
+};
+
+// The display name of a result: "01_01 · label elderly · seed 2".
+QString resultName(const QString& contentPath, const QString& style, unsigned long long seed);
+
+class StylizeRunner : public QObject
+{
+    Q_OBJECT
+
+public:
+    explicit StylizeRunner(QObject* parent = nullptr);
+    ~StylizeRunner() override; // waits for the running job to end
+
+    // Queues `request` and returns its generation; a queued request that has not started is dropped.
+    int request(const StylizeRequest& request);
+    // Discards whatever is queued or running (its results will not be reported).
+    void cancel();
+    // Loads the supervised model in the background so that labelsReady() arrives early.
+    void preload();
+    int generation() const { return m_generation; }
+    bool busy() const { return m_busy; }
+    // Labels of the supervised model (empty until labelsReady()).
+    QStringList labels() const { return m_labels; }
+    // Blocks until the newest request is finished or failed (or `ms` passes); runs the event loop.
+    bool waitForIdle(int ms = 600000);
+
+    // Everything one job does, synchronously, on the calling thread (the command line's headless
+    // screenshot and tests). `threads`: LibTorch threads for the models it loads.
+    static Result<std::vector<StylizeResult>> runNow(const StylizeRequest& request, int threads = 1);
+
+signals:
+    void busyChanged(bool busy);
+    // The worker began `generation` (posted from the worker: it may be superseded by the time it
+    // arrives, and is then never finished()).
+    void jobStarted(int generation);
+    void finished(int generation, const std::vector<ms::document::StylizeResult>& results, double seconds);
+    void failed(int generation, const QString& message);
+    void labelsReady(const QStringList& labels);
+
+private:
+    struct Worker;
+    void deliver(int generation, Result<std::vector<StylizeResult>> results, double seconds);
+
+    std::unique_ptr<Worker> m_worker;
+    int m_generation = 0;
+    int m_done = 0; // newest generation finished or failed
+    bool m_busy = false;
+    QStringList m_labels;
+};
+
+} // namespace ms::document
