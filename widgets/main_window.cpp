@@ -6,6 +6,7 @@
 #include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
 #include "widgets/shortcuts_dialog.h"
+#include "widgets/style_panel.h"
 #include "widgets/timeline.h"
 
 #include <QAction>
@@ -30,6 +31,10 @@
 #include <QStatusBar>
 #include <QUrl>
 #include <QVBoxLayout>
+
+#include "io/clip_file.h"
+
+#include <filesystem>
 
 namespace ms::widgets {
 
@@ -108,7 +113,44 @@ MainWindow::MainWindow(QWidget* parent)
     addDockWidget(Qt::LeftDockWidgetArea, propertiesDock);
     resizeDocks({ dock, propertiesDock }, { 220, 220 }, Qt::Horizontal);
 
-    buildMenus(dock, propertiesDock);
+    // Style: content and reference slots, source, samples, seed, strength, clean-up.
+    auto* styleDock = new QDockWidget(tr("Style"), this);
+    styleDock->setObjectName(QStringLiteral("styleDock"));
+    m_stylePanel = new StylePanel(styleDock);
+    styleDock->setWidget(m_stylePanel);
+    addDockWidget(Qt::RightDockWidgetArea, styleDock);
+    m_runner = new document::StylizeRunner(this);
+    connect(m_stylePanel, &StylePanel::changed, this, &MainWindow::restyle);
+    connect(m_stylePanel, &StylePanel::contentDropped, this, [this](const QStringList& files, int row) {
+        if (row >= 0) {
+            setContentRow(row);
+        } else if (!files.isEmpty()) {
+            m_contentBatch = m_nextBatch;
+            openFiles(files.mid(0, 1), false, 0);
+        }
+    });
+    connect(m_stylePanel->referenceSlot(), &ClipSlot::dropped, this, [this](const QStringList& files, int row) {
+        if (row >= 0 && row < m_doc.library().count())
+            m_stylePanel->setReferences({ m_doc.library().at(row).path });
+        else if (!files.isEmpty())
+            m_stylePanel->setReferences(files);
+    });
+    connect(m_runner, &document::StylizeRunner::busyChanged, m_stylePanel, &StylePanel::setBusy);
+    connect(m_runner, &document::StylizeRunner::labelsReady, this, [this](const QStringList& labels) {
+        m_stylePanel->setLabels(labels);
+        if (!m_wantedLabel.isEmpty() && !m_stylePanel->setLabel(m_wantedLabel))
+            m_messageBar->showMessage(
+                tr("The model has no style label '%1'").arg(m_wantedLabel), MessageBar::Kind::Error);
+        m_wantedLabel.clear();
+    });
+    connect(m_runner, &document::StylizeRunner::finished, this, &MainWindow::onStylized);
+    connect(m_runner, &document::StylizeRunner::failed, this, [this](int, const QString& message) {
+        m_stylePanel->setStatus(tr("Stylizing failed: %1").arg(message));
+        m_messageBar->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
+    });
+    m_runner->preload(); // the labels, off the GUI thread
+
+    buildMenus(dock, propertiesDock, styleDock);
 
     m_cellLabel = new QLabel(this);
     m_progress = new QProgressBar(this);
@@ -149,7 +191,7 @@ MainWindow::MainWindow(QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
-void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
+void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDockWidget* style)
 {
     document::Clock& clock = m_doc.clock();
     document::ViewOptions& options = m_doc.options();
@@ -171,6 +213,8 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
             removeClip(m_clipList->currentRow());
     });
     remove->setObjectName(QStringLiteral("removeClipAction"));
+    QAction* exportResults = file->addAction(tr("&Export Results..."), this, &MainWindow::onExportTriggered);
+    exportResults->setObjectName(QStringLiteral("exportResultsAction"));
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
@@ -200,6 +244,7 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
     view->addSeparator();
     view->addAction(library->toggleViewAction());
     view->addAction(properties->toggleViewAction());
+    view->addAction(style->toggleViewAction());
 
     // Playback. Space is a window shortcut, so it works whichever widget has the focus (the library
     // too); the arrows stay with widgets that use them (the library's rows) and reach the timeline
@@ -246,6 +291,33 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties)
     rebuildRecentMenu();
 }
 
+void MainWindow::startStyling(const StyleStart& options)
+{
+    if (!options.content.isEmpty()) {
+        const QSignalBlocker block(m_stylePanel);
+        if (options.samples > 0)
+            m_stylePanel->setSamples(options.samples);
+        if (options.seed >= 0)
+            m_stylePanel->setSeed(options.seed);
+        if (options.strength >= 0)
+            m_stylePanel->setStrength(options.strength);
+        m_stylePanel->setCleanup(options.cleanup);
+        if (!options.references.isEmpty()) {
+            m_stylePanel->setReferences(options.references);
+        } else if (options.prior) {
+            m_stylePanel->setSource(StylePanel::Source::Prior);
+        } else if (!options.label.isEmpty()) {
+            m_stylePanel->setSource(StylePanel::Source::Label);
+            if (!m_stylePanel->setLabel(options.label))
+                m_wantedLabel = options.label;
+        }
+    }
+    if (!options.content.isEmpty()) {
+        m_contentBatch = m_nextBatch;
+        openFiles({ options.content }, false, 0);
+    }
+}
+
 void MainWindow::start(const StartOptions& options)
 {
     if (options.grid > 0)
@@ -273,6 +345,14 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
 {
     m_lastError.clear();
     const int row = m_doc.library().add(clip);
+    if (batch == m_contentBatch) {
+        m_contentBatch = -1;
+        m_clipList->setCurrentRow(row);
+        addRecentFile(clip.path);
+        m_messageBar->hide();
+        setContentRow(row);
+        return;
+    }
     if (cell < 0)
         cell = m_view->activeCell();
     m_doc.library().show(row, cell);
@@ -333,6 +413,160 @@ bool MainWindow::removeClip(int row)
     m_doc.library().remove(row);
     statusBar()->showMessage(tr("Removed %1 from the library").arg(name));
     return true;
+}
+
+bool MainWindow::setContentRow(int row)
+{
+    if (row < 0 || row >= m_doc.library().count())
+        return false;
+    const std::shared_ptr<const io::Clip> clip = m_doc.library().at(row).clip; // rows move below
+    if (clip != m_contentClip) {
+        m_runner->cancel();
+        removeResults();
+    }
+    const int contentRow = m_doc.library().rowOf(clip.get());
+    m_contentClip = m_doc.library().at(contentRow).clip;
+    m_contentPath = m_doc.library().at(contentRow).path;
+    m_stylePanel->setContentName(QFileInfo(m_contentPath).fileName());
+    showStyleLayout();
+    restyle();
+    return true;
+}
+
+void MainWindow::restyle()
+{
+    if (!m_contentClip) {
+        m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
+        return;
+    }
+    document::StylizeRequest r;
+    r.contentPath = m_contentPath;
+    r.content = m_contentClip;
+    switch (m_stylePanel->source()) {
+    case StylePanel::Source::Reference:
+        r.source = document::StylizeRequest::Source::Reference;
+        r.references = m_stylePanel->references();
+        if (r.references.isEmpty()) {
+            m_runner->cancel();
+            m_stylePanel->setStatus(tr("Drop reference clips or a folder on the reference slot."));
+            return;
+        }
+        break;
+    case StylePanel::Source::Label:
+        r.source = document::StylizeRequest::Source::Label;
+        r.label = m_stylePanel->label();
+        if (r.label.isEmpty()) {
+            m_stylePanel->setStatus(tr("Loading the style labels..."));
+            return; // labelsReady fills the list and comes back here
+        }
+        break;
+    case StylePanel::Source::Prior: r.source = document::StylizeRequest::Source::Prior; break;
+    }
+    r.samples = m_stylePanel->samples();
+    r.seed = static_cast<unsigned long long>(m_stylePanel->seed());
+    r.strength = m_stylePanel->strength();
+    r.cleanup = m_stylePanel->cleanup();
+    m_restyleTimer.start();
+    m_runner->request(r);
+    m_stylePanel->setStatus(tr("Restyling..."));
+}
+
+void MainWindow::onStylized(int, const std::vector<document::StylizeResult>& results, double seconds)
+{
+    removeResults();
+    m_results = results;
+    for (const document::StylizeResult& r : m_results) {
+        m_doc.library().add(r.clip);
+        m_resultClips.push_back(r.clip.clip.get());
+    }
+    showStyleLayout();
+    m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
+    const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(results.size()))
+                             .arg(m_lastRestyleSeconds, 0, 'f', 2)
+                             .arg(seconds, 0, 'f', 2);
+    m_stylePanel->setStatus(text);
+    statusBar()->showMessage(text);
+}
+
+void MainWindow::removeResults()
+{
+    for (const io::Clip* clip : m_resultClips) {
+        const int row = m_doc.library().rowOf(clip);
+        if (row >= 0)
+            m_doc.library().remove(row);
+    }
+    m_resultClips.clear();
+    m_results.clear();
+}
+
+// The content in viewport 1 and the results in the next ones, the grid grown to fit (at most 9).
+void MainWindow::showStyleLayout()
+{
+    document::ClipLibrary& library = m_doc.library();
+    const int contentRow = library.rowOf(m_contentClip.get());
+    if (contentRow < 0)
+        return;
+    const int cells = std::min(document::ClipLibrary::kMaxCells, 1 + int(m_resultClips.size()));
+    if (!m_resultClips.empty())
+        setGridSize(cells);
+    for (int c = 0; c < document::ClipLibrary::kMaxCells; ++c)
+        library.clearCell(c);
+    library.show(contentRow, 0);
+    for (std::size_t i = 0; i + 1 < std::size_t(cells); ++i)
+        library.show(library.rowOf(m_resultClips[i]), int(i) + 1);
+}
+
+bool MainWindow::exportResults(const QString& dir)
+{
+    if (m_results.empty())
+        return false;
+    std::vector<std::filesystem::path> paths;
+    QStringList existing;
+    const std::filesystem::path folder(QFile::encodeName(dir).toStdString());
+    for (const document::StylizeResult& r : m_results) {
+        paths.push_back(folder / QFile::encodeName(r.fileStem + r.extension).toStdString());
+        if (std::filesystem::exists(paths.back()))
+            existing << QString::fromStdString(paths.back().filename().string());
+    }
+    if (!existing.isEmpty()) {
+        QMessageBox box(QMessageBox::Question, tr("Export Results"),
+            tr("%n file(s) already exist in %1:\n%2\nOverwrite them?", nullptr, int(existing.size()))
+                .arg(dir, existing.join(QLatin1Char('\n'))),
+            QMessageBox::Yes | QMessageBox::Cancel, this);
+        box.setObjectName(QStringLiteral("overwriteResultsQuestion"));
+        box.setDefaultButton(QMessageBox::Cancel);
+        if (box.exec() != QMessageBox::Yes)
+            return false;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    for (std::size_t i = 0; i < m_results.size(); ++i) {
+        io::Clip clip = *m_results[i].clip.clip;
+        clip.sourcePath = m_contentClip ? m_contentClip->sourcePath : std::filesystem::path();
+        if (Status st = io::writeClip(clip, paths[i]); !st) { // through a temporary: atomic
+            const QString message = document::printable(toDisplayString(st.error()));
+            m_messageBar->showMessage(tr("Export failed: %1").arg(message), MessageBar::Kind::Error);
+            statusBar()->showMessage(tr("Export failed: %1").arg(message));
+            return false;
+        }
+    }
+    statusBar()->showMessage(tr("Exported %n result(s) to %1", nullptr, int(paths.size())).arg(dir));
+    return true;
+}
+
+void MainWindow::onExportTriggered()
+{
+    if (m_results.empty()) {
+        statusBar()->showMessage(tr("No results to export: drop a content clip on the style panel first."));
+        return;
+    }
+    QSettings settings;
+    const QString dir = QFileDialog::getExistingDirectory(
+        this, tr("Export Results To"), settings.value(QStringLiteral("lastExportDir")).toString());
+    if (dir.isEmpty())
+        return;
+    settings.setValue(QStringLiteral("lastExportDir"), dir);
+    exportResults(dir);
 }
 
 QStringList MainWindow::recentFiles() const

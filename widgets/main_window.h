@@ -6,10 +6,13 @@
 // GUI thread, with a busy bar for big ones.
 
 #include "widgets/document/document.h"
+#include "widgets/document/stylize_job.h"
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QStringList>
 
+#include <memory>
 #include <vector>
 
 class QAction;
@@ -31,6 +34,7 @@ namespace ms::widgets {
 
 class LibraryPanel;
 class MessageBar;
+class StylePanel;
 class Timeline;
 
 class MainWindow : public QMainWindow
@@ -46,6 +50,17 @@ public:
         int grid = 0; // viewports; 0: as saved
         int frame = 0; // timeline frame once the clips are in
     };
+    // The style panel's start from the command line: the content clip restyles right away.
+    struct StyleStart {
+        QString content;
+        QStringList references;
+        QString label;
+        bool prior = false;
+        int samples = 0; // 0: as the panel has it
+        int seed = -1;
+        double strength = -1;
+        bool cleanup = true;
+    };
 
     explicit MainWindow(QWidget* parent = nullptr);
     ~MainWindow() override;
@@ -53,6 +68,7 @@ public:
     // Applies the command line: the grid first, then the clips (spread over the viewports when there
     // are several), then the frame once they are loaded.
     void start(const StartOptions& options);
+    void startStyling(const StyleStart& options);
 
     document::Document& document() { return m_doc; }
     render::SceneView* sceneView() const { return m_view; }
@@ -77,6 +93,20 @@ public:
 
     void setGridSize(int cells) { m_doc.options().setGridSize(cells); }
 
+    // --- Stylizing (the style dock) -------------------------------------------------------------
+    StylePanel* stylePanel() const { return m_stylePanel; }
+    document::StylizeRunner* stylizeRunner() const { return m_runner; }
+    // Makes library row `row` the content: shown in viewport 1, restyled with the panel's settings.
+    bool setContentRow(int row);
+    // The content's file ("" without content) and the results shown beside it.
+    QString contentPath() const { return m_contentPath; }
+    const std::vector<document::StylizeResult>& results() const { return m_results; }
+    // Seconds from the last change to its results shown (the grid laid out); 0 before any.
+    double lastRestyleSeconds() const { return m_lastRestyleSeconds; }
+    // Writes the results into `dir` as CONTENT_STYLE_sSEED in the content's format (else BVH) on the
+    // content's skeleton, asking before overwriting; false when cancelled or a write failed.
+    bool exportResults(const QString& dir);
+
     static constexpr int kMaxRecentFiles = 10;
     QStringList recentFiles() const;
 
@@ -89,7 +119,12 @@ protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
-    void buildMenus(QDockWidget* library, QDockWidget* properties);
+    void buildMenus(QDockWidget* library, QDockWidget* properties, QDockWidget* style);
+    void restyle();
+    void onStylized(int generation, const std::vector<document::StylizeResult>& results, double seconds);
+    void showStyleLayout();
+    void removeResults();
+    void onExportTriggered();
     void onLoaded(const document::LibraryClip& clip, int cell, int batch);
     void onLoadFailed(const QString& path, const QString& message, int batch);
     void onOpenTriggered();
@@ -133,6 +168,17 @@ private:
     int m_nextBatch = 0;
     int m_errorBatch = -1; // batch whose error the message bar shows
     QString m_lastError;
+    // Stylizing.
+    StylePanel* m_stylePanel = nullptr;
+    document::StylizeRunner* m_runner = nullptr;
+    std::shared_ptr<const io::Clip> m_contentClip;
+    QString m_contentPath;
+    std::vector<document::StylizeResult> m_results;
+    std::vector<const io::Clip*> m_resultClips; // the results' clips in the library
+    int m_contentBatch = -1; // the load batch of a file dropped on the content slot
+    QString m_wantedLabel; // from the command line, until the labels arrive
+    QElapsedTimer m_restyleTimer;
+    double m_lastRestyleSeconds = 0;
 };
 
 } // namespace ms::widgets

@@ -16,3 +16,10 @@ set_tests_properties(tst_studio_ui PROPERTIES SKIP_RETURN_CODE 77)
 ms_add_qtest(NAME tst_render SOURCES tst_render.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
 target_compile_definitions(tst_render PRIVATE MS_BASELINE_DIR="${PROJECT_SOURCE_DIR}/tests/baselines")
 set_tests_properties(tst_render PROPERTIES SKIP_RETURN_CODE 77)
+
+# The style dock with the shipped models, against `motionstyle stylize` run as a process.
+ms_add_qtest(NAME tst_studio_stylize SOURCES tst_studio_stylize.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_studio_stylize PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_studio_stylize motionstyle)
+set_tests_properties(tst_studio_stylize PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,289 @@
+// The style dock under Xvfb, in a real window with the shipped models: a content clip dropped on the
+// content slot restyles right away off the GUI thread, and the results equal what `motionstyle
+// stylize` writes for the same file, seed and options; a new seed supersedes the running job; the GUI
+// thread keeps ticking meanwhile; export writes the CLI's names and asks before overwriting.
+
+#include "gui/gui_test_main.h"
+#include "io/bvh.h"
+#include "io/clip_file.h"
+#include "io/kinematics.h"
+#include "model/synthetic_clip.h"
+#include "render/scene_view.h"
+#include "test_utils.h"
+#include "widgets/document/stylize_job.h"
+#include "widgets/main_window.h"
+#include "widgets/style_panel.h"
+
+#include <QAbstractButton>
+#include <QApplication>
+#include <QDir>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QElapsedTimer>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProcess>
+#include <QTest>
+#include <QTimer>
+#include <QUrl>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool dropOn(QWidget& target, const QString& file)
+{
+    QMimeData mime;
+    mime.setUrls({ QUrl::fromLocalFile(file) });
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(&target, &enter);
+    if (!enter.isAccepted())
+        return false;
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(&target, &drop);
+    return drop.isAccepted();
+}
+
+// The largest joint position difference over all frames, divided by b's standing height.
+double relativeError(const ms::io::Clip& a, const ms::io::Clip& b)
+{
+    if (a.frameCount != b.frameCount || a.skeleton.joints.size() != b.skeleton.joints.size())
+        return 1e9;
+    double worst = 0;
+    for (int f = 0; f < a.frameCount; ++f) {
+        const ms::io::GlobalPose pa = ms::io::forwardKinematics(a, f), pb = ms::io::forwardKinematics(b, f);
+        for (std::size_t j = 0; j < pa.positions.size(); ++j)
+            worst = std::max(worst, (pa.positions[j] - pb.positions[j]).norm());
+    }
+    return worst / ms::io::standingHeight(b);
+}
+
+// `motionstyle stylize CONTENT --label elderly --samples N --seed S -o DIR`: the files it wrote.
+QStringList runCli(const QString& content, int samples, int seed, const QString& dir)
+{
+    QProcess p;
+    p.start(MS_CLI,
+        { "stylize", content, "--label", "elderly", "--samples", QString::number(samples), "--seed",
+            QString::number(seed), "-o", dir, "--force" });
+    if (!p.waitForFinished(300000) || p.exitCode() != 0) {
+        qWarning("%s", p.readAllStandardError().constData());
+        return {};
+    }
+    QStringList files = QDir(dir).entryList({ "*.bvh" }, QDir::Files, QDir::Name);
+    for (QString& f : files)
+        f = dir + "/" + f;
+    return files;
+}
+
+} // namespace
+
+class TestStudioStylize : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void cleanupTestCase();
+    void droppedContentMatchesTheCommandLine();
+    void newSeedSupersedesTheRunningJob();
+    void exportWritesTheCommandLinesFiles();
+    void tenSecondClipTiming();
+
+private:
+    ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
+    ms::document::StylizeRunner* runner() const { return m_window->stylizeRunner(); }
+    bool waitForResults(int samples, unsigned long long seed)
+    {
+        return QTest::qWaitFor(
+            [&] {
+                const auto& r = m_window->results();
+                return !runner()->busy() && int(r.size()) == samples && r.front().seed == seed;
+            },
+            600000);
+    }
+    void compareWithCli(const QStringList& cliFiles)
+    {
+        const auto& results = m_window->results();
+        QCOMPARE(int(results.size()), int(cliFiles.size()));
+        for (std::size_t i = 0; i < results.size(); ++i) {
+            QCOMPARE(QFileInfo(cliFiles[int(i)]).fileName(), results[i].fileStem + results[i].extension);
+            auto cli = ms::io::readClip(cliFiles[int(i)].toStdString());
+            QVERIFY(cli.ok());
+            const double e = relativeError(*results[i].clip.clip, *cli);
+            QVERIFY2(e <= 1e-4, qPrintable(QStringLiteral("sample %1: %2 of the height").arg(i).arg(e)));
+        }
+    }
+
+    fs::path m_dir;
+    QString m_content, m_long;
+    QStringList m_cli5, m_cli7;
+    std::unique_ptr<ms::widgets::MainWindow> m_window;
+};
+
+void TestStudioStylize::initTestCase()
+{
+    m_dir = ms::test::outputDir("studio_stylize");
+    fs::remove_all(m_dir / "cli5");
+    fs::remove_all(m_dir / "cli7");
+    fs::remove_all(m_dir / "export");
+    m_content = QString::fromStdString((m_dir / "generated_walk.bvh").string());
+    m_long = QString::fromStdString((m_dir / "generated_walk_10s.bvh").string());
+    QVERIFY(ms::io::writeBvh(ms::model::syntheticBandaiClip(90), m_content.toStdString()).ok());
+    QVERIFY(ms::io::writeBvh(ms::model::syntheticBandaiClip(300, 0.01, false, 11), m_long.toStdString()).ok());
+    m_cli5 = runCli(m_content, 2, 5, QString::fromStdString((m_dir / "cli5").string()));
+    m_cli7 = runCli(m_content, 2, 7, QString::fromStdString((m_dir / "cli7").string()));
+    QCOMPARE(m_cli5.size(), 2);
+    QCOMPARE(m_cli7.size(), 2);
+
+    m_window = std::make_unique<ms::widgets::MainWindow>();
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    // The labels arrive from the worker thread once the supervised model is loaded.
+    QVERIFY(QTest::qWaitFor([&] { return runner()->labels().contains("elderly"); }, 300000));
+}
+
+void TestStudioStylize::cleanupTestCase()
+{
+    m_window.reset();
+}
+
+void TestStudioStylize::droppedContentMatchesTheCommandLine()
+{
+    QVERIFY(panel()->setLabel("elderly"));
+    panel()->setSamples(2);
+    panel()->setSeed(5);
+    QVERIFY(dropOn(*panel()->contentSlot(), m_content));
+    QVERIFY(panel()->isBusy() || m_window->pendingLoads() > 0 || runner()->busy());
+    QVERIFY(waitForResults(2, 5));
+    QVERIFY(!panel()->isBusy());
+    QCOMPARE(m_window->contentPath(), m_content);
+    compareWithCli(m_cli5);
+    // The grid: the content in viewport 1, the samples beside it, each named by style and seed.
+    QCOMPARE(m_window->sceneView()->gridSize(), 3);
+    QCOMPARE(m_window->sceneView()->cellClipCount(0), 1);
+    QCOMPARE(m_window->sceneView()->cellClipCount(1), 1);
+    QCOMPARE(m_window->sceneView()->cellClipCount(2), 1);
+    QCOMPARE(m_window->results()[1].clip.path, QString::fromUtf8("generated_walk \u00b7 label elderly \u00b7 seed 6"));
+    QCOMPARE(m_window->results()[0].clip.clip->sourcePath.filename().string(),
+        std::string("generated_walk \u00b7 label elderly \u00b7 seed 5"));
+}
+
+void TestStudioStylize::newSeedSupersedesTheRunningJob()
+{
+    QVERIFY(!m_window->results().empty());
+    int finished = 0;
+    unsigned long long finishedSeed = 0;
+    const auto c1 = connect(runner(), &ms::document::StylizeRunner::finished, this,
+        [&](int, const std::vector<ms::document::StylizeResult>& r, double) {
+            ++finished;
+            finishedSeed = r.front().seed;
+        });
+    // Seed 7 arrives once the seed-6 job has started on the worker: whether it is still running or
+    // has just finished, its results must never be shown.
+    panel()->setSeed(6);
+    const int six = runner()->generation();
+    bool sixStarted = false;
+    const auto c2 = connect(runner(), &ms::document::StylizeRunner::jobStarted, this, [&](int generation) {
+        if (generation == six) {
+            sixStarted = true;
+            panel()->setSeed(7);
+        }
+    });
+    QVERIFY(runner()->busy());
+    QVERIFY(panel()->isBusy());
+    QVERIFY(waitForResults(2, 7));
+    disconnect(c1);
+    disconnect(c2);
+    QVERIFY(sixStarted);
+    QCOMPARE(finished, 1); // seed 6 was superseded: never shown
+    QCOMPARE(finishedSeed, 7ULL);
+    compareWithCli(m_cli7);
+}
+
+void TestStudioStylize::exportWritesTheCommandLinesFiles()
+{
+    QVERIFY(waitForResults(2, 7));
+    const QString dir = QString::fromStdString((m_dir / "export").string());
+    QVERIFY(m_window->exportResults(dir));
+    QStringList written = QDir(dir).entryList({ "*.bvh" }, QDir::Files, QDir::Name);
+    QStringList cliNames;
+    for (const QString& f : m_cli7)
+        cliNames << QFileInfo(f).fileName();
+    QCOMPARE(written, cliNames);
+    for (int i = 0; i < written.size(); ++i) {
+        auto exported = ms::io::readClip((dir + "/" + written[i]).toStdString());
+        auto cli = ms::io::readClip(m_cli7[i].toStdString());
+        QVERIFY(exported.ok() && cli.ok());
+        QCOMPARE(exported->skeleton.joints.size(), cli->skeleton.joints.size());
+        QVERIFY(relativeError(*exported, *cli) <= 1e-4);
+    }
+    // Again: the files exist, so it asks; Cancel writes nothing, Yes overwrites.
+    const auto answer = [](QMessageBox::StandardButton button) {
+        QTimer::singleShot(0, [button] {
+            for (QWidget* w : QApplication::topLevelWidgets())
+                if (auto* box = qobject_cast<QMessageBox*>(w); box && box->objectName() == "overwriteResultsQuestion")
+                    box->button(button)->click();
+        });
+    };
+    const auto before = fs::last_write_time(m_dir / "export" / written[0].toStdString());
+    answer(QMessageBox::Cancel);
+    QVERIFY(!m_window->exportResults(dir));
+    QVERIFY(fs::last_write_time(m_dir / "export" / written[0].toStdString()) == before);
+    answer(QMessageBox::Yes);
+    QVERIFY(m_window->exportResults(dir));
+}
+
+void TestStudioStylize::tenSecondClipTiming()
+{
+    panel()->setSamples(4);
+    QVERIFY(dropOn(*panel()->contentSlot(), m_long));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->contentPath() == m_long; }, 60000));
+    QVERIFY(waitForResults(4, 7));
+    QCOMPARE(m_window->results().front().clip.clip->frameCount, 300);
+    QCOMPARE(m_window->sceneView()->gridSize(), 5);
+    // The GUI thread keeps ticking while the jobs run.
+    QTimer ticker;
+    QElapsedTimer sinceTick;
+    qint64 worstGap = 0;
+    int ticksWhileBusy = 0;
+    connect(&ticker, &QTimer::timeout, this, [&] {
+        if (runner()->busy()) {
+            worstGap = std::max(worstGap, sinceTick.elapsed());
+            ++ticksWhileBusy;
+        }
+        sinceTick.restart();
+    });
+    sinceTick.start();
+    ticker.start(10);
+    for (int seed : { 20, 30, 40 }) {
+        // Let the grid repaint first (Mesa draws 5 viewports in about 0.2 s on the GUI thread): the
+        // ticks below measure the event loop while only the job runs.
+        QTest::qWait(500);
+        panel()->setSeed(seed);
+        QVERIFY(waitForResults(4, (unsigned long long)seed));
+        qInfo("10 s clip, 4 samples, label elderly: seed change to results shown in %.2f s",
+            m_window->lastRestyleSeconds());
+    }
+    ticker.stop();
+    qInfo("GUI thread while restyling: %d ticks of 10 ms, longest gap %lld ms", ticksWhileBusy, worstGap);
+    QVERIFY(ticksWhileBusy >= 5);
+    QVERIFY2(worstGap < 150, qPrintable(QString::number(worstGap)));
+}
+
+int main(int argc, char** argv)
+{
+    if (!ms::test::prepareGuiTest("studio_stylize"))
+        return ms::test::kNoDisplay;
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("MotionStyleTest"));
+    QApplication::setApplicationName(QStringLiteral("tst_studio_stylize"));
+    TestStudioStylize test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_studio_stylize.moc"

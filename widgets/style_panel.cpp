@@ -1,0 +1,306 @@
+#include "widgets/style_panel.h"
+
+#include "widgets/document/clip_library.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSlider>
+#include <QSpinBox>
+#include <QUrl>
+#include <QVBoxLayout>
+
+namespace ms::widgets {
+
+namespace {
+
+const QString kMime = QString::fromLatin1(document::ClipLibrary::kMimeType);
+
+QStringList localFiles(const QMimeData* mime)
+{
+    QStringList out;
+    if (mime && mime->hasUrls())
+        for (const QUrl& url : mime->urls())
+            if (url.isLocalFile())
+                out << url.toLocalFile();
+    return out;
+}
+
+} // namespace
+
+ClipSlot::ClipSlot(const QString& placeholder, bool multiple, QWidget* parent)
+    : QFrame(parent)
+    , m_placeholder(placeholder)
+    , m_multiple(multiple)
+{
+    setAcceptDrops(true);
+    setFrameShape(QFrame::StyledPanel);
+    setFrameShadow(QFrame::Sunken);
+    setMinimumHeight(44);
+    auto* layout = new QVBoxLayout(this);
+    m_label = new QLabel(placeholder, this);
+    m_label->setWordWrap(true);
+    m_label->setAlignment(Qt::AlignCenter);
+    layout->addWidget(m_label);
+}
+
+void ClipSlot::setText(const QString& text)
+{
+    m_label->setText(text.isEmpty() ? m_placeholder : text);
+}
+
+QString ClipSlot::text() const
+{
+    return m_label->text();
+}
+
+bool ClipSlot::accepts(const QMimeData* mime) const
+{
+    return mime && (mime->hasFormat(kMime) || !localFiles(mime).isEmpty());
+}
+
+void ClipSlot::dragEnterEvent(QDragEnterEvent* event)
+{
+    if (accepts(event->mimeData())) {
+        event->setDropAction(Qt::CopyAction);
+        event->accept();
+    }
+}
+
+void ClipSlot::dragMoveEvent(QDragMoveEvent* event)
+{
+    if (accepts(event->mimeData())) {
+        event->setDropAction(Qt::CopyAction);
+        event->accept();
+    }
+}
+
+void ClipSlot::dropEvent(QDropEvent* event)
+{
+    const QMimeData* mime = event->mimeData();
+    if (!accepts(mime))
+        return;
+    event->setDropAction(Qt::CopyAction);
+    event->accept();
+    if (mime->hasFormat(kMime)) {
+        bool ok = false;
+        const int row = mime->data(kMime).toInt(&ok);
+        if (ok) {
+            emit dropped({}, row);
+            return;
+        }
+    }
+    QStringList files = localFiles(mime);
+    if (!m_multiple && files.size() > 1)
+        files = files.mid(0, 1);
+    emit dropped(files, -1);
+}
+
+StylePanel::StylePanel(QWidget* parent)
+    : QWidget(parent)
+{
+    setObjectName(QStringLiteral("stylePanel"));
+    auto* form = new QFormLayout(this);
+    m_content = new ClipSlot(tr("Drop a content clip here"), false, this);
+    m_content->setObjectName(QStringLiteral("contentSlot"));
+    m_reference = new ClipSlot(tr("Drop reference clips or a folder here"), true, this);
+    m_reference->setObjectName(QStringLiteral("referenceSlot"));
+    m_source = new QComboBox(this);
+    m_source->setObjectName(QStringLiteral("styleSource"));
+    m_source->addItems({ tr("Reference clip(s)"), tr("Style label"), tr("Prior (random style)") });
+    m_source->setCurrentIndex(int(Source::Label));
+    m_label = new QComboBox(this);
+    m_label->setObjectName(QStringLiteral("styleLabel"));
+    m_label->setPlaceholderText(tr("loading the model..."));
+    m_samples = new QSpinBox(this);
+    m_samples->setObjectName(QStringLiteral("styleSamples"));
+    m_samples->setRange(1, 9);
+    m_samples->setValue(4);
+    m_seed = new QSpinBox(this);
+    m_seed->setObjectName(QStringLiteral("styleSeed"));
+    m_seed->setRange(0, 1000000);
+    m_seed->setValue(1);
+    auto* strengthRow = new QWidget(this);
+    auto* strengthLayout = new QHBoxLayout(strengthRow);
+    strengthLayout->setContentsMargins(0, 0, 0, 0);
+    m_strength = new QSlider(Qt::Horizontal, strengthRow);
+    m_strength->setObjectName(QStringLiteral("styleStrength"));
+    m_strength->setRange(0, 100);
+    m_strength->setValue(100);
+    m_strength->setToolTip(tr("0 keeps the content's own style, 1 applies the target fully"));
+    m_strengthValue = new QLabel(QStringLiteral("1.00"), strengthRow);
+    strengthLayout->addWidget(m_strength, 1);
+    strengthLayout->addWidget(m_strengthValue);
+    m_cleanup = new QCheckBox(tr("Lock feet in contact"), this);
+    m_cleanup->setObjectName(QStringLiteral("styleCleanup"));
+    m_cleanup->setChecked(true);
+    m_busy = new QProgressBar(this);
+    m_busy->setObjectName(QStringLiteral("styleBusy"));
+    m_busy->setRange(0, 0);
+    m_busy->setMaximumHeight(10);
+    m_busy->setTextVisible(false);
+    m_busy->hide();
+    m_status = new QLabel(this);
+    m_status->setObjectName(QStringLiteral("styleStatus"));
+    m_status->setWordWrap(true);
+
+    form->addRow(tr("Content:"), m_content);
+    form->addRow(tr("Style from:"), m_source);
+    form->addRow(tr("Reference:"), m_reference);
+    form->addRow(tr("Label:"), m_label);
+    form->addRow(tr("Samples:"), m_samples);
+    form->addRow(tr("Seed:"), m_seed);
+    form->addRow(tr("Strength:"), strengthRow);
+    form->addRow(QString(), m_cleanup);
+    form->addRow(m_busy);
+    form->addRow(m_status);
+
+    connect(m_content, &ClipSlot::dropped, this, &StylePanel::contentDropped);
+    connect(m_source, &QComboBox::currentIndexChanged, this, [this] {
+        updateEnabled();
+        emit changed();
+    });
+    connect(m_label, &QComboBox::currentIndexChanged, this, [this] {
+        if (source() == Source::Label)
+            emit changed();
+    });
+    connect(m_samples, &QSpinBox::valueChanged, this, &StylePanel::changed);
+    connect(m_seed, &QSpinBox::valueChanged, this, &StylePanel::changed);
+    connect(m_strength, &QSlider::valueChanged, this, [this](int v) {
+        m_strengthValue->setText(QString::number(v / 100.0, 'f', 2));
+        emit changed();
+    });
+    connect(m_cleanup, &QCheckBox::toggled, this, &StylePanel::changed);
+    updateEnabled();
+}
+
+void StylePanel::setReferences(const QStringList& files)
+{
+    m_references = files;
+    QStringList names;
+    for (const QString& f : files)
+        names << (QFileInfo(f).isDir() ? tr("%1 (folder)").arg(QFileInfo(f).fileName()) : QFileInfo(f).fileName());
+    m_reference->setText(names.join(QStringLiteral(", ")));
+    if (source() != Source::Reference)
+        setSource(Source::Reference); // emits changed()
+    else
+        emit changed();
+}
+
+void StylePanel::setContentName(const QString& name)
+{
+    m_content->setText(name);
+}
+
+StylePanel::Source StylePanel::source() const
+{
+    return Source(m_source->currentIndex());
+}
+
+void StylePanel::setSource(Source source)
+{
+    m_source->setCurrentIndex(int(source));
+}
+
+void StylePanel::setLabels(const QStringList& labels)
+{
+    const QString keep = m_label->currentText();
+    {
+        const QSignalBlocker block(m_label);
+        m_label->clear();
+        m_label->addItems(labels);
+        const int i = labels.indexOf(keep);
+        m_label->setCurrentIndex(i >= 0 ? i : labels.isEmpty() ? -1 : 0);
+    }
+    if (source() == Source::Label)
+        emit changed();
+}
+
+QString StylePanel::label() const
+{
+    return m_label->currentText();
+}
+
+bool StylePanel::setLabel(const QString& label)
+{
+    const int i = m_label->findText(label);
+    if (i < 0)
+        return false;
+    m_label->setCurrentIndex(i);
+    return true;
+}
+
+int StylePanel::samples() const
+{
+    return m_samples->value();
+}
+
+void StylePanel::setSamples(int n)
+{
+    m_samples->setValue(n);
+}
+
+int StylePanel::seed() const
+{
+    return m_seed->value();
+}
+
+void StylePanel::setSeed(int seed)
+{
+    m_seed->setValue(seed);
+}
+
+double StylePanel::strength() const
+{
+    return m_strength->value() / 100.0;
+}
+
+void StylePanel::setStrength(double w)
+{
+    m_strength->setValue(qRound(w * 100));
+}
+
+bool StylePanel::cleanup() const
+{
+    return m_cleanup->isChecked();
+}
+
+void StylePanel::setCleanup(bool on)
+{
+    m_cleanup->setChecked(on);
+}
+
+void StylePanel::setBusy(bool busy)
+{
+    m_busy->setVisible(busy);
+}
+
+bool StylePanel::isBusy() const
+{
+    return !m_busy->isHidden();
+}
+
+void StylePanel::setStatus(const QString& text)
+{
+    m_status->setText(text);
+}
+
+QString StylePanel::status() const
+{
+    return m_status->text();
+}
+
+void StylePanel::updateEnabled()
+{
+    m_reference->setEnabled(true); // a drop there always works: it switches to the reference
+    m_label->setEnabled(source() == Source::Label);
+}
+
+} // namespace ms::widgets
