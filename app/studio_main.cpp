@@ -1,17 +1,20 @@
 // motionstyle-studio: the Qt 6 + VTK authoring app. Also a headless renderer for checks and docs:
 //   motionstyle-studio walk.bvh --screenshot walk.png --frame 100 --size 1280x720
 //   motionstyle-studio a.bvh b.bvh c.bvh d.bvh --grid 4 --screenshot grid.png
+//   motionstyle-studio --content walk.bvh --label elderly --samples 4 --screenshot styles.png
 
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
+#include "widgets/document/stylize_job.h"
 #include "widgets/main_window.h"
 
 #include <QApplication>
 #include <QImage>
 #include <QSurfaceFormat>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,8 +28,21 @@ namespace {
 
 constexpr const char* kUsage
     = "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
+      "       motionstyle-studio --content CLIP (--reference REF... | --label NAME | --prior) [--samples N]\n"
+      "                          [--seed S] [--strength W] [--no-cleanup] [--screenshot OUT.png] [--frame N]\n"
       "\n"
       "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio.\n"
+      "\n"
+      "With --content, the style panel restyles CLIP as 'motionstyle stylize' does (same seed, same\n"
+      "result) and shows it in viewport 1 with its samples in the next viewports:\n"
+      "  --content CLIP        the content clip (any mappable humanoid skeleton)\n"
+      "  --reference REF       a reference clip or folder of clips (repeat for several)\n"
+      "  --label NAME          a style label of the supervised model ('motionstyle styles' lists them)\n"
+      "  --prior               a random style from the unsupervised model's prior\n"
+      "  --samples N           1 to 8 samples beside the content (default 4)\n"
+      "  --seed S              sample i uses seed S + i (default 1)\n"
+      "  --strength W          0 keeps the content's style, 1 (default) applies the target fully\n"
+      "  --no-cleanup          no foot locking\n"
       "\n"
       "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
       "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
@@ -46,6 +62,16 @@ struct Options {
     int width = 1280;
     int height = 720;
     bool help = false;
+    // The style panel.
+    std::string content;
+    std::vector<std::string> references;
+    std::string label;
+    bool prior = false;
+    int samples = 4;
+    int seed = 1;
+    double strength = 1.0;
+    bool cleanup = true;
+    bool samplesGiven = false, seedGiven = false, strengthGiven = false;
 };
 
 void fail(const std::string& message)
@@ -110,12 +136,58 @@ bool parseOptions(int argc, char** argv, Options& o)
                 fail("--size expects WxH between 16x16 and 8192x8192, got '" + s + "'");
                 return false;
             }
+        } else if (a == "--content" || a == "--reference" || a == "--label") {
+            const char* v = value(a.c_str());
+            if (!v)
+                return false;
+            if (a == "--content")
+                o.content = v;
+            else if (a == "--reference")
+                o.references.push_back(v);
+            else
+                o.label = v;
+        } else if (a == "--prior") {
+            o.prior = true;
+        } else if (a == "--no-cleanup") {
+            o.cleanup = false;
+        } else if (a == "--samples" || a == "--seed") {
+            const char* v = value(a.c_str());
+            if (!v)
+                return false;
+            int& out = a == "--samples" ? o.samples : o.seed;
+            if (!parseInt(v, out) || (a == "--samples" && (out < 1 || out > 8))) {
+                fail(a == "--samples"
+                        ? "--samples expects 1 to 8 (the grid has 9 viewports), got '" + std::string(v) + "'"
+                        : "--seed expects an integer >= 0, got '" + std::string(v) + "'");
+                return false;
+            }
+            (a == "--samples" ? o.samplesGiven : o.seedGiven) = true;
+        } else if (a == "--strength") {
+            const char* v = value("--strength");
+            if (!v)
+                return false;
+            char* end = nullptr;
+            o.strength = std::strtod(v, &end);
+            if (!v[0] || *end || !(o.strength >= 0 && o.strength <= 1)) {
+                fail("--strength expects a number from 0 to 1, got '" + std::string(v) + "'");
+                return false;
+            }
+            o.strengthGiven = true;
         } else if (a.size() > 1 && a[0] == '-' && a != "-") {
             fail("unknown option '" + a + "'");
             return false;
         } else {
             o.clips.push_back(a);
         }
+    }
+    const int sources = int(!o.references.empty()) + int(!o.label.empty()) + int(o.prior);
+    if (!o.content.empty() && sources != 1) {
+        fail("--content needs exactly one style source: --reference REF, --label NAME or --prior");
+        return false;
+    }
+    if (o.content.empty() && (sources > 0 || o.samplesGiven || o.seedGiven || o.strengthGiven || !o.cleanup)) {
+        fail("the style options need --content CLIP");
+        return false;
     }
     return true;
 }
@@ -152,7 +224,7 @@ private:
 // at its own frame), with the frame stamp and the axis and scale markers.
 int takeScreenshot(const Options& o)
 {
-    const int grid = o.grid > 0 ? o.grid : 1;
+    int grid = o.grid > 0 ? o.grid : 1;
     ms::document::Document doc;
     doc.options().setGridSize(grid);
     for (std::size_t i = 0; i < o.clips.size(); ++i) {
@@ -163,8 +235,41 @@ int takeScreenshot(const Options& o)
         }
         doc.library().show(doc.library().add(std::move(clip).value()), int(i) % grid);
     }
+    if (!o.content.empty()) {
+        // The content in viewport 1, its samples after it, as the style panel shows them.
+        ms::document::StylizeRequest r;
+        r.contentPath = QString::fromLocal8Bit(o.content.c_str());
+        auto content = ms::document::loadClip(r.contentPath);
+        if (!content) {
+            fail(ms::document::printable(ms::toDisplayString(content.error())).toStdString());
+            return 1;
+        }
+        r.content = content->clip;
+        r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
+            : o.prior                    ? ms::document::StylizeRequest::Source::Prior
+                                         : ms::document::StylizeRequest::Source::Label;
+        for (const std::string& ref : o.references)
+            r.references << QString::fromLocal8Bit(ref.c_str());
+        r.label = QString::fromStdString(o.label);
+        r.samples = o.samples;
+        r.seed = static_cast<unsigned long long>(o.seed);
+        r.strength = o.strength;
+        r.cleanup = o.cleanup;
+        auto results = ms::document::StylizeRunner::runNow(r);
+        if (!results) {
+            fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
+            return 1;
+        }
+        doc.library().clearCell(0);
+        grid = std::min(9, 1 + int(results->size()));
+        doc.options().setGridSize(grid);
+        doc.library().show(doc.library().add(std::move(content).value()), 0);
+        for (std::size_t i = 0; i + 1 < std::size_t(grid); ++i)
+            doc.library().show(doc.library().add((*results)[i].clip), int(i) + 1);
+    }
     ms::document::Clock& clock = doc.clock();
-    if (!o.clips.empty() && o.frame >= clock.frameCount())
+    const bool anyClip = !o.clips.empty() || !o.content.empty();
+    if (anyClip && o.frame >= clock.frameCount())
         std::fprintf(stderr, "motionstyle-studio: warning: frame %d is past the end (%d frames); showing the last\n",
             o.frame, clock.frameCount());
     clock.seekFrame(o.frame);
@@ -184,7 +289,7 @@ int takeScreenshot(const Options& o)
         }
     }
     view.setClipFrames(frames);
-    if (!o.clips.empty())
+    if (anyClip)
         view.setStamp(QStringLiteral("frame %1 / %2   %3 s")
                           .arg(clock.frame())
                           .arg(clock.frameCount() - 1)
@@ -242,9 +347,23 @@ int main(int argc, char** argv)
         start.clips << QString::fromLocal8Bit(c.c_str());
     start.grid = options.grid;
     start.frame = options.frame;
+    ms::widgets::MainWindow::StyleStart style;
+    style.content = QString::fromLocal8Bit(options.content.c_str());
+    for (const std::string& r : options.references)
+        style.references << QString::fromLocal8Bit(r.c_str());
+    style.label = QString::fromStdString(options.label);
+    style.prior = options.prior;
+    style.cleanup = options.cleanup;
+    if (options.samplesGiven)
+        style.samples = options.samples;
+    if (options.seedGiven)
+        style.seed = options.seed;
+    if (options.strengthGiven)
+        style.strength = options.strength;
     QObject::connect(window.findChild<ms::document::ClipLoader*>(), &ms::document::ClipLoader::failed,
         [](const QString&, const QString& message) { fail(message.toStdString()); });
     window.start(start);
+    window.startStyling(style);
     window.show();
     return app.exec();
 }
