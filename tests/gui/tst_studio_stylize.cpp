@@ -92,6 +92,7 @@ private slots:
     void newSeedSupersedesTheRunningJob();
     void exportWritesTheCommandLinesFiles();
     void tenSecondClipTiming();
+    void referenceDraggedFromTheLibrary();
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
@@ -272,6 +273,47 @@ void TestStudioStylize::tenSecondClipTiming()
     qInfo("GUI thread while restyling: %d ticks of 10 ms, longest gap %lld ms", ticksWhileBusy, worstGap);
     QVERIFY(ticksWhileBusy >= 5);
     QVERIFY2(worstGap < 150, qPrintable(QString::number(worstGap)));
+}
+
+void TestStudioStylize::referenceDraggedFromTheLibrary()
+{
+    const QString reference = QString::fromStdString((m_dir / "generated_reference.bvh").string());
+    QVERIFY(ms::io::writeBvh(ms::model::syntheticBandaiClip(64, 0.02, false, 3), reference.toStdString()).ok());
+    const int before = m_window->clipCount();
+    m_window->openFile(reference);
+    QVERIFY(QTest::qWaitFor([&] { return m_window->clipCount() == before + 1; }, 60000));
+    const int row = before; // appended
+    QCOMPARE(m_window->document().library().at(row).path, reference);
+    // What dragging the row from the library dock sends.
+    QMimeData mime;
+    mime.setData(QString::fromLatin1(ms::document::ClipLibrary::kMimeType), QByteArray::number(row));
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(panel()->referenceSlot(), &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(panel()->referenceSlot(), &drop);
+    QCOMPARE(panel()->source(), ms::widgets::StylePanel::Source::Reference);
+    QCOMPARE(panel()->references(), QStringList { reference });
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            return !runner()->busy() && !m_window->results().empty()
+                && m_window->results().front().style.startsWith("reference");
+        },
+        600000));
+    const auto& results = m_window->results();
+    QCOMPARE(int(results.size()), panel()->samples());
+    QCOMPARE(results.front().fileStem, QString("generated_walk_10s_ref-generated_reference_s40"));
+    // The same as the command line's work on the same request.
+    ms::document::StylizeRequest r;
+    r.contentPath = m_long;
+    r.source = ms::document::StylizeRequest::Source::Reference;
+    r.references = { reference };
+    r.samples = panel()->samples();
+    r.seed = 40;
+    auto now = ms::document::StylizeRunner::runNow(r);
+    QVERIFY(now.ok());
+    for (std::size_t i = 0; i < results.size(); ++i)
+        QVERIFY(relativeError(*results[i].clip.clip, *(*now)[i].clip.clip) <= 1e-6);
 }
 
 int main(int argc, char** argv)
