@@ -148,7 +148,6 @@ MainWindow::MainWindow(QWidget* parent)
         m_stylePanel->setStatus(tr("Stylizing failed: %1").arg(message));
         m_messageBar->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
     });
-    m_runner->preload(); // the labels, off the GUI thread
 
     buildMenus(dock, propertiesDock, styleDock);
 
@@ -457,6 +456,10 @@ void MainWindow::restyle()
         r.label = m_stylePanel->label();
         if (r.label.isEmpty()) {
             m_stylePanel->setStatus(tr("Loading the style labels..."));
+            if (!m_preloaded) {
+                m_preloaded = true;
+                m_runner->preload();
+            }
             return; // labelsReady fills the list and comes back here
         }
         break;
@@ -786,6 +789,15 @@ void MainWindow::keyPressEvent(QKeyEvent* event)
         return;
     }
     QMainWindow::keyPressEvent(event);
+}
+
+void MainWindow::showEvent(QShowEvent* event)
+{
+    if (!m_preloaded) {
+        m_preloaded = true;
+        m_runner->preload(); // the style labels, off the GUI thread
+    }
+    QMainWindow::showEvent(event);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event)

@@ -116,6 +116,8 @@ protected:
     void dropEvent(QDropEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void closeEvent(QCloseEvent* event) override;
+    // The first show starts loading the supervised stylizer (its labels fill the style dock).
+    void showEvent(QShowEvent* event) override;
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
@@ -179,6 +181,7 @@ private:
     QString m_wantedLabel; // from the command line, until the labels arrive
     QElapsedTimer m_restyleTimer;
     double m_lastRestyleSeconds = 0;
+    bool m_preloaded = false;
 };
 
 } // namespace ms::widgets
