@@ -93,6 +93,7 @@ private slots:
     void exportWritesTheCommandLinesFiles();
     void tenSecondClipTiming();
     void referenceDraggedFromTheLibrary();
+    void commandLineStartRestyles();
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
@@ -314,6 +315,31 @@ void TestStudioStylize::referenceDraggedFromTheLibrary()
     QVERIFY(now.ok());
     for (std::size_t i = 0; i < results.size(); ++i)
         QVERIFY(relativeError(*results[i].clip.clip, *(*now)[i].clip.clip) <= 1e-6);
+}
+
+// What `motionstyle-studio --content CLIP --label elderly --samples 2 --seed 5` does in a window.
+void TestStudioStylize::commandLineStartRestyles()
+{
+    ms::widgets::MainWindow window;
+    ms::widgets::MainWindow::StyleStart start;
+    start.content = m_content;
+    start.label = "elderly";
+    start.samples = 2;
+    start.seed = 5;
+    window.startStyling(start);
+    window.show();
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            const auto& r = window.results();
+            return !window.stylizeRunner()->busy() && r.size() == 2 && r.front().seed == 5;
+        },
+        600000));
+    QCOMPARE(window.stylePanel()->label(), QString("elderly"));
+    for (int i = 0; i < 2; ++i) {
+        auto cli = ms::io::readClip(m_cli5[i].toStdString());
+        QVERIFY(cli.ok());
+        QVERIFY(relativeError(*window.results()[std::size_t(i)].clip.clip, *cli) <= 1e-4);
+    }
 }
 
 int main(int argc, char** argv)
