@@ -8,6 +8,8 @@ if(MS_HAVE_SHARED_DATA)
 endif()
 ms_add_qtest(NAME tst_networks SOURCES tst_networks.cpp LIBS ms_model LABELS unit)
 ms_add_qtest(NAME tst_metrics SOURCES tst_metrics.cpp LIBS ms_model LABELS unit)
+# t-SNE of the style map (Eigen only) and trustworthiness.
+ms_add_qtest(NAME tst_tsne SOURCES tst_tsne.cpp LIBS ms_model LABELS unit)
 # A user's skeleton onto the model's and back (model_rig), on generated CMU and Bandai-Namco clips.
 ms_add_qtest(NAME tst_model_rig SOURCES tst_model_rig.cpp LIBS ms_model LABELS unit)
 # train/evaluate through the motionstyle executable.
