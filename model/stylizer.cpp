@@ -353,6 +353,30 @@ long long Stylizer::parameterCount() const
     return m_impl->nets->parameterCount() + m_impl->ae->parameterCount() + m_impl->gmr->parameterCount();
 }
 
+Result<std::vector<float>> Stylizer::styleCode(const io::Clip& clip, const std::string& label) const
+{
+    const Impl& im = *m_impl;
+    int index = 0;
+    if (im.nets->supervised()) {
+        index = im.labelIndex(label);
+        if (index < 0)
+            return makeError(Error::Kind::Usage,
+                "the supervised stylizer needs the clip's style label (one of: " + im.labelList() + "); "
+                    + (label.empty() ? "it has none" : "'" + label + "' is not one")
+                    + ". The unsupervised stylizer takes any clip");
+    }
+    try {
+        c10::InferenceMode guard;
+        Result<Impl::Prepared> p = im.prepare(clip, kMinReferenceFrames, "style reference");
+        if (!p)
+            return p.error();
+        const torch::Tensor mu = im.styleOf(p->z, index).mu[0].to(torch::kFloat32).contiguous();
+        return std::vector<float>(mu.data_ptr<float>(), mu.data_ptr<float>() + mu.numel());
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("style encoding failed: ") + e.what());
+    }
+}
+
 Result<std::vector<StylizedClip>> Stylizer::stylize(
     const io::Clip& content, const StyleSource& style, const StylizeOptions& o, StylizeTimings* timings) const
 {

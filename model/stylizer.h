@@ -180,6 +180,11 @@ public:
     Result<std::vector<StylizedClip>> stylize(const io::Clip& content, const StyleSource& style,
         const StylizeOptions& options, StylizeTimings* timings = nullptr) const;
 
+    // The style code of `clip` as a style reference is encoded (the style encoder's mean over the
+    // whole clip, StylizerSizes::style values): the clip on the model skeleton, at least
+    // kMinReferenceFrames frames. The supervised model also needs the clip's style label.
+    Result<std::vector<float>> styleCode(const io::Clip& clip, const std::string& label = {}) const;
+
     // Runs everything in bfloat16 where the CPU supports it (faster; outputs differ from fp32 by
     // well under a millimetre on the shipped models: measured by `motionstyle bench`).
     void setBf16(bool on);
