@@ -6,9 +6,11 @@ target_link_libraries(ms_cli PRIVATE ms_warnings)
 add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp)
 target_link_libraries(motionstyle PRIVATE ms_cli ms_io ms_warnings)
 
+# The style map's PNG is written with zlib, not Qt: LibTorch brings Qt 5 into this process.
+find_package(ZLIB REQUIRED)
 add_executable(motionstyle-model motionstyle_model_main.cpp cli_train.cpp cli_evaluate.cpp
-  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_retarget.cpp cli_bench.cpp)
-target_link_libraries(motionstyle-model PRIVATE ms_cli ms_io ms_model ms_warnings)
+  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_retarget.cpp cli_bench.cpp cli_map.cpp png_canvas.cpp)
+target_link_libraries(motionstyle-model PRIVATE ms_cli ms_io ms_model ms_warnings ZLIB::ZLIB)
 add_dependencies(motionstyle motionstyle-model) # building motionstyle gives every command
 
 # The Qt 6 + VTK studio (VTK arrives through ms_render, privately).

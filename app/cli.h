@@ -18,6 +18,7 @@ int runStylize(const std::vector<std::string>& args);
 int runStyles(const std::vector<std::string>& args);
 int runRetarget(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
+int runMap(const std::vector<std::string>& args);
 
 // Prints "motionstyle: error: <message>" on stderr and returns `code`.
 int fail(const std::string& message, int code = kFailed);

@@ -33,6 +33,7 @@ constexpr Command kCommands[] = {
     { "train", "train the autoencoder (AE/VAE), the global motion regressor or the stylizer", nullptr },
     { "evaluate", "measure a trained autoencoder and regressor: MPJPE and root error in mm", nullptr },
     { "bench", "time the stylizer pipeline and report its peak memory", nullptr },
+    { "map", "a t-SNE map of the styles of a library of clips, as CSV and PNG", nullptr },
 };
 
 void printUsage(std::FILE* out)

@@ -1,4 +1,4 @@
-// motionstyle-model: the model commands of motionstyle (train, evaluate, stylize, styles, retarget, bench),
+// motionstyle-model: the model commands of motionstyle (train, evaluate, stylize, styles, retarget, bench, map),
 // started by motionstyle with the same arguments. A program of its own so that the clip commands
 // never pay LibTorch's start-up.
 
@@ -14,8 +14,9 @@ int main(int argc, char** argv)
         const char* name;
         int (*run)(const std::vector<std::string>&);
     };
-    static constexpr Command kCommands[] = { { "stylize", runStylize }, { "styles", runStyles },
-        { "retarget", runRetarget }, { "train", runTrain }, { "evaluate", runEvaluate }, { "bench", runBench } };
+    static constexpr Command kCommands[]
+        = { { "stylize", runStylize }, { "styles", runStyles }, { "retarget", runRetarget }, { "train", runTrain },
+              { "evaluate", runEvaluate }, { "bench", runBench }, { "map", runMap } };
     if (argc < 2)
         return fail("motionstyle-model is started by motionstyle: 'motionstyle --help' lists the commands", kUsage);
     const std::string name = argv[1];

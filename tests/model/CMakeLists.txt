@@ -19,6 +19,8 @@ ms_add_qtest(NAME tst_model_cli SOURCES tst_model_cli.cpp LIBS ms_model LABELS u
 target_compile_definitions(tst_model_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>"
                            MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models" MS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tst_model_cli motionstyle)
+find_package(ZLIB REQUIRED) # the style map's PNG, checked chunk by chunk
+target_link_libraries(tst_model_cli PRIVATE ZLIB::ZLIB)
 if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_model_cli_data COMMAND tst_model_cli shippedModelsReproduceTheCard)
   set_tests_properties(tst_model_cli_data PROPERTIES LABELS data TIMEOUT 900

@@ -9,6 +9,7 @@
 #include "io/joint_map.h"
 #include "io/kinematics.h"
 
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -18,6 +19,8 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
+
+#include <zlib.h>
 
 namespace {
 
@@ -60,6 +63,7 @@ private slots:
     void clipCommandsDoNotLoadTorch();
     void shippedStylizerOnACmuClip();
     void retargetRoundTripAndMaps();
+    void styleMapOfALibrary();
 };
 
 void TestModelCli::usageErrors_data()
@@ -604,6 +608,128 @@ void TestModelCli::retargetRoundTripAndMaps()
     QVERIFY2(r.err.contains("broken.json:") && r.err.contains("'Nope'"), qPrintable(r.err));
     r = motionstyle({ "retarget", q(kCmuClip), "--to", "model", "--map", q(dir / "map.json"), "-o", q(dir / "y.bvh") });
     QVERIFY2(r.code == 0, qPrintable(r.err));
+}
+
+void TestModelCli::styleMapOfALibrary()
+{
+    const std::filesystem::path dir = test::outputDir("tst_model_cli") / "map";
+    std::filesystem::remove_all(dir);
+    // A Bandai-Namco layout: clips with X.json labels and a cfg folder above them, one subfolder deep.
+    std::filesystem::create_directories(dir / "lib" / "cfg");
+    std::filesystem::create_directories(dir / "lib" / "data" / "more");
+    std::ofstream(dir / "lib" / "cfg" / "content_label.txt") << "dataset-9_walk\n";
+    std::ofstream(dir / "lib" / "cfg" / "style_label.txt") << "dataset-9_happy\ndataset-9_sad\n";
+    for (int i = 0; i < 8; ++i) {
+        const std::filesystem::path folder = dir / "lib" / "data" / (i < 5 ? "" : "more");
+        const std::string name = "gen_" + std::to_string(i);
+        QVERIFY(
+            io::writeBvh(generatedClip(64 + 8 * i, 0.01 * (i % 4), i % 2 == 0, unsigned(i)), folder / (name + ".bvh")));
+        std::ofstream(folder / (name + ".json")) << "{\"content\": 0, \"style\": " << i % 2 << "}";
+    }
+    // Two clips that cannot be mapped: not BVH, and too short for a style code. A text file is no clip.
+    std::ofstream(dir / "lib" / "data" / "broken.bvh") << "HIERARCHY\nnonsense\n";
+    QVERIFY(io::writeBvh(generatedClip(12, 0.0, false, 1), dir / "lib" / "data" / "short.bvh"));
+    std::ofstream(dir / "lib" / "data" / "notes.txt") << "not a clip\n";
+    QStringList inputs { q(dir / "lib") };
+    int expected = 8;
+    if (std::filesystem::exists(kCmuClip)) { // another skeleton, retargeted onto the model's
+        inputs << q(kCmuClip);
+        ++expected;
+    }
+
+    const QStringList outputs { "-o", q(dir / "map.csv"), "--png", q(dir / "map.png"), "--codes-out",
+        q(dir / "codes.csv"), "--threads", "1" };
+    Run r = motionstyle(QStringList { "map" } + inputs + outputs + QStringList { "--json", "--labels" });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(
+        r.err.contains("skipped") && r.err.contains("broken.bvh") && r.err.contains("short.bvh"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("style codes") && r.err.contains("optimisation"), qPrintable(r.err));
+    const QJsonObject summary = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(summary["clips"].toInt(), expected);
+    QCOMPARE(summary["skipped"].toInt(), 2);
+    QCOMPARE(summary["dimensions"].toInt(), 512);
+    QCOMPARE(summary["method"].toString(), QString("exact"));
+    QVERIFY(summary["kl"].toDouble() >= 0);
+
+    std::ifstream csv(dir / "map.csv");
+    std::string line;
+    QVERIFY(std::getline(csv, line));
+    QCOMPARE(QString::fromStdString(line), QString("file,name,label,x,y"));
+    int rows = 0, happy = 0, sad = 0, unlabelled = 0;
+    while (std::getline(csv, line)) {
+        const QStringList f = QString::fromStdString(line).split(',');
+        QCOMPARE(f.size(), 5);
+        QVERIFY(QFileInfo(f[0]).fileName().startsWith(f[1]));
+        happy += f[2] == "happy";
+        sad += f[2] == "sad";
+        unlabelled += f[2].isEmpty();
+        bool okX = false, okY = false;
+        QVERIFY(std::isfinite(f[3].toDouble(&okX)) && std::isfinite(f[4].toDouble(&okY)));
+        QVERIFY(okX && okY);
+        ++rows;
+    }
+    QCOMPARE(rows, expected);
+    QCOMPARE(happy, 4);
+    QCOMPARE(sad, 4);
+    QCOMPARE(unlabelled, expected - 8);
+
+    std::ifstream codes(dir / "codes.csv");
+    QVERIFY(std::getline(codes, line));
+    QCOMPARE(QString::fromStdString(line).split(',').size(), 3 + 512);
+
+    std::ifstream png(dir / "map.png", std::ios::binary);
+    std::string head(24, '\0');
+    png.read(head.data(), 24);
+    QVERIFY(png);
+    QCOMPARE(head.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    QCOMPARE(head.substr(12, 4), std::string("IHDR"));
+    auto be32 = [&](int at) {
+        return (unsigned(static_cast<unsigned char>(head[std::size_t(at)])) << 24)
+            | (unsigned(static_cast<unsigned char>(head[std::size_t(at) + 1])) << 16)
+            | (unsigned(static_cast<unsigned char>(head[std::size_t(at) + 2])) << 8)
+            | unsigned(static_cast<unsigned char>(head[std::size_t(at) + 3]));
+    };
+    QCOMPARE(be32(16), 1100u); // width, height: the plot and its legend
+    QCOMPARE(be32(20), 824u);
+    // Every chunk's CRC is right and the image data inflates to 824 filtered rows of 1100 RGB pixels,
+    // white in the corner and with both labels' colours somewhere.
+    std::ifstream whole(dir / "map.png", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+    std::string idat;
+    for (std::size_t at = 8; at + 12 <= bytes.size();) {
+        const std::uint32_t len = (std::uint32_t(std::uint8_t(bytes[at])) << 24)
+            | (std::uint32_t(std::uint8_t(bytes[at + 1])) << 16) | (std::uint32_t(std::uint8_t(bytes[at + 2])) << 8)
+            | std::uint32_t(std::uint8_t(bytes[at + 3]));
+        QVERIFY(at + 12 + len <= bytes.size());
+        const std::string body = bytes.substr(at + 4, 4 + len);
+        const std::string crc = bytes.substr(at + 8 + len, 4);
+        const uLong want = crc32(0L, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size()));
+        QCOMPARE(crc, std::string({ char(want >> 24), char(want >> 16), char(want >> 8), char(want) }));
+        if (body.compare(0, 4, "IDAT") == 0)
+            idat += body.substr(4);
+        at += 12 + len;
+    }
+    uLongf rawSize = 824 * (1100 * 3 + 1);
+    std::string raw(rawSize + 1, '\0');
+    QCOMPARE(uncompress(reinterpret_cast<Bytef*>(raw.data()), &rawSize, reinterpret_cast<const Bytef*>(idat.data()),
+                 uLong(idat.size())),
+        Z_OK);
+    QCOMPARE(rawSize, uLongf(824 * (1100 * 3 + 1)));
+    QCOMPARE(raw.substr(0, 4), std::string("\0\xff\xff\xff", 4)); // filter byte, then a white pixel
+    QVERIFY(raw.find("\x1f\x77\xb4") != std::string::npos); // the first label's blue
+    QVERIFY(raw.find("\xff\x7f\x0e") != std::string::npos); // the second's orange (the legend)
+
+    // Outputs are not overwritten without --force; usage errors exit 2.
+    r = motionstyle(QStringList { "map" } + inputs + outputs);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("--force"), qPrintable(r.err));
+    r = motionstyle({ "map", q(dir / "lib") });
+    QCOMPARE(r.code, 2);
+    r = motionstyle({ "map", q(dir / "lib"), "-o", q(dir / "x.csv"), "--init", "spiral" });
+    QCOMPARE(r.code, 2);
+    r = motionstyle({ "map", q(dir / "nowhere"), "-o", q(dir / "x.csv") });
+    QCOMPARE(r.code, 1);
+    QVERIFY(!std::filesystem::exists(dir / "x.csv"));
 }
 
 QTEST_GUILESS_MAIN(TestModelCli)
