@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -25,7 +26,7 @@ namespace ms::cli {
 namespace {
 
 constexpr const char* kHelp
-    = "usage: motionstyle map DIR... -o MAP.csv [--png MAP.png] [options]\n"
+    = "usage: motionstyle map (DIR... | --codes CODES.csv) -o MAP.csv [--png MAP.png] [options]\n"
       "\n"
       "Places every clip (BVH, FBX, glTF, GLB) of the folders, searched recursively, on a 2D map of\n"
       "styles: each clip's style code (the style encoder's mean, as 'stylize --reference' encodes a\n"
@@ -40,6 +41,7 @@ constexpr const char* kHelp
       "  --png FILE          also a scatter plot, coloured by label, with a legend\n"
       "  --labels            write each clip's name beside its point in the PNG (small libraries)\n"
       "  --codes-out FILE    also the style codes as CSV: file,name,label,c0,c1,...\n"
+      "  --codes FILE        map the codes of such a CSV instead of encoding clips (no DIR then)\n"
       "  --perplexity P      t-SNE perplexity (default 30; lowered to fit small libraries)\n"
       "  --exact             exact t-SNE gradients (default: exact up to 1000 clips, Barnes-Hut above)\n"
       "  --barnes-hut        Barnes-Hut whatever the size (theta 0.5, 3P nearest neighbours)\n"
@@ -117,6 +119,60 @@ struct MapClip {
     std::string name, label;
     std::vector<float> code;
 };
+
+// Splits one CSV line (RFC 4180 quoting; no line breaks inside fields).
+std::vector<std::string> csvSplit(const std::string& line)
+{
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+            out.back() += line[++i];
+        else if (c == '"')
+            quoted = !quoted;
+        else if (c == ',' && !quoted)
+            out.emplace_back();
+        else if (c != '\r')
+            out.back() += c;
+    }
+    return out;
+}
+
+// A --codes-out file back: file,name,label,c0,...
+Result<std::vector<MapClip>> readCodes(const std::filesystem::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        return makeError(Error::Kind::Io, "cannot open the codes file", file);
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> header = csvSplit(line);
+    if (header.size() < 4 || header[0] != "file" || header[1] != "name" || header[2] != "label" || header[3] != "c0")
+        return makeError(Error::Kind::Parse, "expected the header file,name,label,c0,... of --codes-out", file, 1);
+    std::vector<MapClip> clips;
+    for (int row = 2; std::getline(in, line); ++row) {
+        if (line.empty() || line == "\r")
+            continue;
+        const std::vector<std::string> f = csvSplit(line);
+        if (f.size() != header.size())
+            return makeError(Error::Kind::Parse,
+                "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(header.size()), file, row);
+        MapClip m;
+        m.file = f[0];
+        m.name = f[1];
+        m.label = f[2];
+        for (std::size_t j = 3; j < f.size(); ++j) {
+            char* end = nullptr;
+            const float v = std::strtof(f[j].c_str(), &end);
+            if (end == f[j].c_str() || *end != '\0' || !std::isfinite(v))
+                return makeError(Error::Kind::Parse, "'" + f[j] + "' is not a number", file, row);
+            m.code.push_back(v);
+        }
+        clips.push_back(std::move(m));
+    }
+    return clips;
+}
 
 // Writes `text` to a temporary file beside `file`, then renames it over `file`.
 Status writeText(const std::filesystem::path& file, const std::string& text)
@@ -198,7 +254,7 @@ int runMap(const std::vector<std::string>& rawArgs)
         if (a == "-o")
             a = "--out";
     const Arguments args(argv, { "--help", "--labels", "--exact", "--barnes-hut", "--force", "--json" },
-        { "--out", "--png", "--codes-out", "--perplexity", "--iterations", "--init", "--seed", "--models",
+        { "--out", "--png", "--codes-out", "--codes", "--perplexity", "--iterations", "--init", "--seed", "--models",
             "--threads" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
@@ -206,8 +262,8 @@ int runMap(const std::vector<std::string>& rawArgs)
     }
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle map --help')", kUsage);
-    if (args.positionals().empty())
-        return fail("map needs at least one folder of clips (see 'motionstyle map --help')", kUsage);
+    if (args.positionals().empty() == args.value("--codes").empty())
+        return fail("map needs folders of clips or --codes FILE, not both (see 'motionstyle map --help')", kUsage);
     const std::string out = args.value("--out");
     if (out.empty())
         return fail("map needs -o MAP.csv", kUsage);
@@ -244,56 +300,70 @@ int runMap(const std::vector<std::string>& rawArgs)
             return fail(f + ": exists (use --force to overwrite)");
     }
 
-    Result<std::vector<std::filesystem::path>> files = clipFiles(args.positionals());
-    if (!files)
-        return fail(toDisplayString(files.error()));
-    if (files->empty())
-        return fail("the folders hold no BVH, FBX or glTF clips");
-
-    const std::filesystem::path modelsDir = args.value("--models", model::modelDirectory().string());
-    Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, threads, modelsDir);
-    if (!stylizer)
-        return fail(toDisplayString(stylizer.error()));
-
-    // Style codes, one clip at a time; a bad clip is skipped, never the end of the run.
-    const auto t0 = std::chrono::steady_clock::now();
+    const std::string codesIn = args.value("--codes");
     std::vector<MapClip> clips;
     std::vector<std::string> skipped; // "file: reason"
-    auto skip = [&](Error e, const std::filesystem::path& f) {
-        if (e.file.empty())
-            e.file = f;
-        skipped.push_back(toDisplayString(e));
-    };
-    for (const std::filesystem::path& f : *files) {
-        Result<io::Clip> clip = io::readClip(f);
-        if (!clip) {
-            skip(clip.error(), f);
-            continue;
+    std::size_t total = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!codesIn.empty()) {
+        Result<std::vector<MapClip>> read = readCodes(codesIn);
+        if (!read)
+            return fail(toDisplayString(read.error()));
+        clips = std::move(*read);
+        total = clips.size();
+    } else {
+        Result<std::vector<std::filesystem::path>> files = clipFiles(args.positionals());
+        if (!files)
+            return fail(toDisplayString(files.error()));
+        if (files->empty())
+            return fail("the folders hold no BVH, FBX or glTF clips");
+        total = files->size();
+
+        const std::filesystem::path modelsDir = args.value("--models", model::modelDirectory().string());
+        Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, threads, modelsDir);
+        if (!stylizer)
+            return fail(toDisplayString(stylizer.error()));
+
+        // Style codes, one clip at a time; a bad clip is skipped, never the end of the run.
+        auto skip = [&](Error e, const std::filesystem::path& f) {
+            if (e.file.empty())
+                e.file = f;
+            skipped.push_back(toDisplayString(e));
+        };
+        for (std::size_t i = 0; i < files->size(); ++i) {
+            const std::filesystem::path& f = (*files)[i];
+            if (i > 0 && i % 500 == 0)
+                std::fprintf(stderr, "map: style codes of %zu of %zu clips\n", i, files->size());
+            Result<io::Clip> clip = io::readClip(f);
+            if (!clip) {
+                skip(clip.error(), f);
+                continue;
+            }
+            Result<model::ModelInput> onModel = model::toModelSkeleton(*clip);
+            if (!onModel) {
+                skip(onModel.error(), f);
+                continue;
+            }
+            Result<std::vector<float>> code = stylizer->styleCode(onModel->clip);
+            if (!code) {
+                skip(code.error(), f);
+                continue;
+            }
+            MapClip m;
+            m.file = f;
+            m.name = f.stem().string();
+            Result<model::ClipEntry> e = model::describeClip(f);
+            m.label = e ? e->style : std::string();
+            m.code = std::move(*code);
+            clips.push_back(std::move(m));
         }
-        Result<model::ModelInput> onModel = model::toModelSkeleton(*clip);
-        if (!onModel) {
-            skip(onModel.error(), f);
-            continue;
-        }
-        Result<std::vector<float>> code = stylizer->styleCode(onModel->clip);
-        if (!code) {
-            skip(code.error(), f);
-            continue;
-        }
-        MapClip m;
-        m.file = f;
-        m.name = f.stem().string();
-        Result<model::ClipEntry> e = model::describeClip(f);
-        m.label = e ? e->style : std::string();
-        m.code = std::move(*code);
-        clips.push_back(std::move(m));
     }
     const double codeSeconds = secondsSince(t0);
     for (const std::string& why : skipped)
         std::fprintf(stderr, "map: skipped %s\n", why.c_str());
     if (clips.size() < 2)
         return fail("the map needs at least 2 clips with a style code; " + std::to_string(clips.size()) + " of "
-            + std::to_string(files->size()) + " had one");
+            + std::to_string(total) + " had one");
 
     const int n = int(clips.size()), d = int(clips.front().code.size());
     Eigen::MatrixXf codes(n, d);

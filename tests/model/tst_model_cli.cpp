@@ -719,6 +719,22 @@ void TestModelCli::styleMapOfALibrary()
     QVERIFY(raw.find("\x1f\x77\xb4") != std::string::npos); // the first label's blue
     QVERIFY(raw.find("\xff\x7f\x0e") != std::string::npos); // the second's orange (the legend)
 
+    // The exported codes map again without the clips, to the same points (codes are written with
+    // 9 significant digits, exact for float, and the t-SNE is deterministic).
+    r = motionstyle({ "map", "--codes", q(dir / "codes.csv"), "-o", q(dir / "again.csv"), "--threads", "2" });
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    auto slurp = [](const std::filesystem::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    QCOMPARE(slurp(dir / "again.csv"), slurp(dir / "map.csv"));
+    std::ofstream(dir / "bad_codes.csv") << "file,name,label,c0\na.bvh,a,,0.5\nb.bvh,b,,x\n";
+    r = motionstyle({ "map", "--codes", q(dir / "bad_codes.csv"), "-o", q(dir / "x.csv") });
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("bad_codes.csv:3") && r.err.contains("'x' is not a number"), qPrintable(r.err));
+    r = motionstyle({ "map", q(dir / "lib"), "--codes", q(dir / "codes.csv"), "-o", q(dir / "x.csv") });
+    QCOMPARE(r.code, 2);
+
     // Outputs are not overwritten without --force; usage errors exit 2.
     r = motionstyle(QStringList { "map" } + inputs + outputs);
     QCOMPARE(r.code, 1);
