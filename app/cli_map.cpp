@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -394,7 +395,9 @@ int runMap(const std::vector<std::string>& rawArgs)
             return fail(toDisplayString(st.error()));
     }
 
+    const std::clock_t cpu0 = std::clock(); // process CPU time, all threads
     Result<model::TsneResult> map = model::tsne(codes, o);
+    const double tsneCpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     if (!map)
         return fail(toDisplayString(map.error()));
 
@@ -416,9 +419,10 @@ int runMap(const std::vector<std::string>& rawArgs)
 
     std::fprintf(stderr,
         "map: %d clips (%zu skipped), %d-D style codes; t-SNE %s, perplexity %.4g, %d iterations, KL %.4f\n"
-        "map: time: style codes %.2f s, neighbours and affinities %.2f s, optimisation %.2f s (t-SNE %.2f s)\n",
+        "map: time: style codes %.2f s, neighbours and affinities %.2f s, optimisation %.2f s (t-SNE %.2f s, CPU "
+        "%.2f s)\n",
         n, skipped.size(), d, map->exact ? "exact" : "Barnes-Hut", o.perplexity, map->iterations, map->kl, codeSeconds,
-        map->affinitySeconds, map->optimiseSeconds, map->affinitySeconds + map->optimiseSeconds);
+        map->affinitySeconds, map->optimiseSeconds, map->affinitySeconds + map->optimiseSeconds, tsneCpu);
     if (args.has("--json")) {
         JsonWriter j;
         j.beginObject();
@@ -433,6 +437,7 @@ int runMap(const std::vector<std::string>& rawArgs)
         j.key("affinity_seconds").value(map->affinitySeconds);
         j.key("optimise_seconds").value(map->optimiseSeconds);
         j.key("tsne_seconds").value(map->affinitySeconds + map->optimiseSeconds);
+        j.key("tsne_cpu_seconds").value(tsneCpu);
         j.endObject();
         std::printf("%s\n", j.str().c_str());
     }

@@ -44,6 +44,7 @@ def main():
     from sklearn import __version__ as sk_version
     from sklearn.manifold import TSNE, trustworthiness
 
+    load0 = os.getloadavg()
     ours = {}
     if a.codes and a.map:  # score an earlier run only
         codes_csv, map_csv = a.codes, a.map
@@ -74,26 +75,28 @@ def main():
         sys.exit("the map and the codes list different clips")
     y_ours = np.array([[float(r[3]), float(r[4])] for r in map_rows])
 
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     tsne = TSNE(n_components=2, perplexity=30.0, early_exaggeration=12.0, learning_rate="auto", n_iter=1000,
                 init="pca", method="barnes_hut", angle=0.5, random_state=0)
     y_sk = tsne.fit_transform(x)
-    sk_seconds = time.perf_counter() - t
+    sk_seconds, sk_cpu = time.perf_counter() - t, time.process_time() - cpu
 
     t_ours = trustworthiness(x, y_ours, n_neighbors=a.k)
     t_sk = trustworthiness(x, y_sk, n_neighbors=a.k)
     n, d = x.shape
     load = os.getloadavg()
+    print(f"load average at the start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
     print(f"codes: N = {n}, D = {d}; load average at the end {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
-    print(f"| t-SNE | seconds | KL divergence | trustworthiness (k = {a.k}) |")
-    print("|---|---:|---:|---:|")
+    print(f"| t-SNE | seconds (wall) | CPU seconds | KL divergence | trustworthiness (k = {a.k}) |")
+    print("|---|---:|---:|---:|---:|")
     if ours:
         print(f"| ours (motionstyle map, {a.threads} threads) | {ours['tsne_seconds']:.2f} "
               f"(neighbours {ours['affinity_seconds']:.2f} + optimisation {ours['optimise_seconds']:.2f}) "
-              f"| {ours['kl']:.4f} | {t_ours:.4f} |")
+              f"| {ours['tsne_cpu_seconds']:.2f} | {ours['kl']:.4f} | {t_ours:.4f} |")
     else:
-        print(f"| ours (earlier run) | - | - | {t_ours:.4f} |")
-    print(f"| scikit-learn {sk_version} TSNE barnes_hut | {sk_seconds:.2f} | {tsne.kl_divergence_:.4f} | {t_sk:.4f} |")
+        print(f"| ours (earlier run) | - | - | - | {t_ours:.4f} |")
+    print(f"| scikit-learn {sk_version} TSNE barnes_hut | {sk_seconds:.2f} | {sk_cpu:.2f} | {tsne.kl_divergence_:.4f} "
+          f"| {t_sk:.4f} |")
     if ours:
         print(f"scikit-learn / ours time: {sk_seconds / ours['tsne_seconds']:.2f}x; style codes took "
               f"{ours['code_seconds']:.1f} s (reading them, with --codes; not part of either t-SNE time)")
