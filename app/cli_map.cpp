@@ -50,7 +50,7 @@ constexpr const char* kHelp
       "  --init pca|random   starting layout (default pca: the first two principal components)\n"
       "  --seed S            the random starting layout's seed (default 0; with --init random)\n"
       "  --models DIR        the folder of ae.msm, gmr.msm and the stylizers (default: the shipped models)\n"
-      "  --threads N         LibTorch and t-SNE threads (default 2)\n"
+      "  --threads N         t-SNE threads (default 2; the style codes use one LibTorch thread)\n"
       "  --force             overwrite existing output files\n"
       "  --json              print a JSON summary (counts, timings, KL divergence) on stdout\n"
       "\n"
@@ -320,8 +320,10 @@ int runMap(const std::vector<std::string>& rawArgs)
             return fail("the folders hold no BVH, FBX or glTF clips");
         total = files->size();
 
+        // One LibTorch thread: a clip's tensors are small, and two OpenMP threads made the codes of 200
+        // clips 5x slower on the shared 2-core machine (14.6 s against 2.7 s).
         const std::filesystem::path modelsDir = args.value("--models", model::modelDirectory().string());
-        Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, threads, modelsDir);
+        Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, 1, modelsDir);
         if (!stylizer)
             return fail(toDisplayString(stylizer.error()));
 
