@@ -98,8 +98,9 @@ def main():
     print(f"| scikit-learn {sk_version} TSNE barnes_hut | {sk_seconds:.2f} | {sk_cpu:.2f} | {tsne.kl_divergence_:.4f} "
           f"| {t_sk:.4f} |")
     if ours:
+        how = "reading them from --codes" if a.codes else "encoding the clips"
         print(f"scikit-learn / ours time: {sk_seconds / ours['tsne_seconds']:.2f}x; style codes took "
-              f"{ours['code_seconds']:.1f} s (reading them, with --codes; not part of either t-SNE time)")
+              f"{ours['code_seconds']:.1f} s ({how}; not part of either t-SNE time)")
 
 
 if __name__ == "__main__":
