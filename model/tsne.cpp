@@ -359,6 +359,8 @@ Eigen::MatrixX2d initialPoints(const Eigen::MatrixXd& x, const TsneOptions& o)
     return y;
 }
 
+Result<TsneResult> run(const Eigen::MatrixXf& data, const TsneOptions& o, bool exact);
+
 } // namespace
 
 Result<TsneResult> tsne(const Eigen::MatrixXf& data, const TsneOptions& o)
@@ -376,9 +378,26 @@ Result<TsneResult> tsne(const Eigen::MatrixXf& data, const TsneOptions& o)
         || !(o.learningRate >= 0) || o.progressEvery < 1)
         return makeError(Error::Kind::Usage, "bad t-SNE options");
 
-    const Eigen::MatrixXd x = data.cast<double>();
     const bool exact
         = o.method == TsneOptions::Method::Exact || (o.method == TsneOptions::Method::Auto && n <= o.exactMaxPoints);
+    // The exact method holds four N x N matrices of doubles (2 GB at N = 8,000).
+    if (exact && n > kMaxExactPoints)
+        return makeError(Error::Kind::Usage,
+            "exact t-SNE of " + std::to_string(n) + " points would need " + std::to_string((32LL * n * n) >> 20)
+                + " MB; use Barnes-Hut (at most " + std::to_string(kMaxExactPoints) + " points exact)");
+    try {
+        return run(data, o, exact);
+    } catch (const std::bad_alloc&) {
+        return makeError(Error::Kind::Usage, "not enough memory for t-SNE of " + std::to_string(n) + " points");
+    }
+}
+
+namespace {
+
+Result<TsneResult> run(const Eigen::MatrixXf& data, const TsneOptions& o, bool exact)
+{
+    const int n = int(data.rows());
+    const Eigen::MatrixXd x = data.cast<double>();
     const int threads = std::max(1, o.threads);
     TsneResult r;
     r.exact = exact;
@@ -496,6 +515,8 @@ Result<TsneResult> tsne(const Eigen::MatrixXf& data, const TsneOptions& o)
     r.optimiseSeconds = secondsSince(t);
     return r;
 }
+
+} // namespace
 
 Result<double> trustworthiness(const Eigen::MatrixXf& data, const Eigen::MatrixXd& embedded, int k)
 {

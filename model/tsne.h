@@ -17,6 +17,9 @@
 
 namespace ms::model {
 
+// The largest set the exact method takes (its memory grows as N^2).
+inline constexpr int kMaxExactPoints = 8000;
+
 struct TsneOptions {
     double perplexity = 30;
     int iterations = 1000;
@@ -48,7 +51,7 @@ struct TsneResult {
 };
 
 // Rows of `data` are the points. Errors: fewer than 2 points, a perplexity that is not below N, a
-// non-finite value, bad options.
+// non-finite value, bad options, the exact method on more than kMaxExactPoints points, no memory.
 Result<TsneResult> tsne(const Eigen::MatrixXf& data, const TsneOptions& options = {});
 
 // Trustworthiness T(k) (Venna and Kaski 2001) of `embedded` (rows: the same points as `data`):

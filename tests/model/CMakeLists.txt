@@ -28,6 +28,9 @@ if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_evaluate_data COMMAND tst_model_cli shippedEvaluationMatchesTheResults)
   set_tests_properties(tst_evaluate_data PROPERTIES LABELS data TIMEOUT 1800
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=1800000")
+  add_test(NAME tst_map_data COMMAND tst_model_cli styleMapOfDataset2)
+  set_tests_properties(tst_map_data PROPERTIES LABELS data TIMEOUT 900
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
   add_test(NAME tst_stylize_data COMMAND tst_model_cli shippedStylizersOnABandaiWalk)
   set_tests_properties(tst_stylize_data PROPERTIES LABELS data TIMEOUT 900
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")

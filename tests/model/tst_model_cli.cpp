@@ -64,6 +64,7 @@ private slots:
     void shippedStylizerOnACmuClip();
     void retargetRoundTripAndMaps();
     void styleMapOfALibrary();
+    void styleMapOfDataset2();
 };
 
 void TestModelCli::usageErrors_data()
@@ -746,6 +747,56 @@ void TestModelCli::styleMapOfALibrary()
     r = motionstyle({ "map", q(dir / "nowhere"), "-o", q(dir / "x.csv") });
     QCOMPARE(r.code, 1);
     QVERIFY(!std::filesystem::exists(dir / "x.csv"));
+}
+
+// MS_DATA_TESTS=1 (tst_map_data): the map of all of dataset-2 (about 30 s on the shared machine).
+void TestModelCli::styleMapOfDataset2()
+{
+    if (qgetenv("MS_DATA_TESTS") != "1")
+        QSKIP("Bandai-Namco data test: run with MS_DATA_TESTS=1 (ctest -L data)");
+    const std::filesystem::path data = test::sharedData() / "bandai-namco" / "dataset-2";
+    if (!std::filesystem::exists(data))
+        QSKIP("needs the Bandai-Namco data in ../shared/data");
+    const std::filesystem::path dir = test::outputDir("tst_model_cli") / "map-data";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const Run r = motionstyle({ "map", q(data), "-o", q(dir / "map.csv"), "--json" }, 900000);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QJsonObject summary = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    // 2,902 files; 2 are shorter than a style reference's 32 frames.
+    QCOMPARE(summary["clips"].toInt(), 2900);
+    QCOMPARE(summary["skipped"].toInt(), 2);
+    QCOMPARE(summary["method"].toString(), QString("barnes-hut"));
+    qInfo("t-SNE of dataset-2: %.2f s (target 10 s), KL %.4f", summary["tsne_seconds"].toDouble(),
+        summary["kl"].toDouble());
+    QVERIFY(summary["kl"].toDouble() > 0 && summary["kl"].toDouble() < 0.5);
+    // The styles lie apart: each clip's nearest neighbour on the map has its style label (measured
+    // 99.9 % of the 10 nearest).
+    std::ifstream csv(dir / "map.csv");
+    std::string line;
+    std::getline(csv, line);
+    std::vector<std::pair<double, double>> points;
+    std::vector<QString> labels;
+    while (std::getline(csv, line)) {
+        const QStringList f = QString::fromStdString(line).split(',');
+        labels.push_back(f[2]);
+        points.push_back({ f[3].toDouble(), f[4].toDouble() });
+    }
+    QCOMPARE(int(points.size()), 2900);
+    int same = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        double best = 1e300;
+        std::size_t nearest = i;
+        for (std::size_t j = 0; j < points.size(); ++j) {
+            const double dx = points[i].first - points[j].first, dy = points[i].second - points[j].second;
+            if (j != i && dx * dx + dy * dy < best) {
+                best = dx * dx + dy * dy;
+                nearest = j;
+            }
+        }
+        same += labels[nearest] == labels[i];
+    }
+    QVERIFY2(same >= 2900 * 0.98, qPrintable(QString::number(same)));
 }
 
 QTEST_GUILESS_MAIN(TestModelCli)

@@ -186,6 +186,12 @@ void TestTsne::badInput()
     nan(3, 2) = std::numeric_limits<float>::quiet_NaN();
     o.perplexity = 5;
     QVERIFY(!tsne(nan, o));
+    // The exact method's N^2 matrices are refused past kMaxExactPoints, before anything is allocated.
+    TsneOptions exact;
+    exact.method = TsneOptions::Method::Exact;
+    const Result<TsneResult> big = tsne(Eigen::MatrixXf::Random(kMaxExactPoints + 1, 2), exact);
+    QVERIFY(!big);
+    QVERIFY2(big.error().message.find("Barnes-Hut") != std::string::npos, big.error().message.c_str());
     // Coinciding points (a library with duplicate clips) give finite maps with both methods.
     Eigen::MatrixXf same = blobs(120, 4, 2, 1);
     same.bottomRows(60) = same.topRows(60);
