@@ -8,6 +8,8 @@ if(MS_HAVE_SHARED_DATA)
 endif()
 ms_add_qtest(NAME tst_networks SOURCES tst_networks.cpp LIBS ms_model LABELS unit)
 ms_add_qtest(NAME tst_metrics SOURCES tst_metrics.cpp LIBS ms_model LABELS unit)
+# t-SNE of the style map (Eigen only) and trustworthiness.
+ms_add_qtest(NAME tst_tsne SOURCES tst_tsne.cpp LIBS ms_model LABELS unit)
 # A user's skeleton onto the model's and back (model_rig), on generated CMU and Bandai-Namco clips.
 ms_add_qtest(NAME tst_model_rig SOURCES tst_model_rig.cpp LIBS ms_model LABELS unit)
 # train/evaluate through the motionstyle executable.
@@ -17,6 +19,8 @@ ms_add_qtest(NAME tst_model_cli SOURCES tst_model_cli.cpp LIBS ms_model LABELS u
 target_compile_definitions(tst_model_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>"
                            MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models" MS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tst_model_cli motionstyle)
+find_package(ZLIB REQUIRED) # the style map's PNG, checked chunk by chunk
+target_link_libraries(tst_model_cli PRIVATE ZLIB::ZLIB)
 if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_model_cli_data COMMAND tst_model_cli shippedModelsReproduceTheCard)
   set_tests_properties(tst_model_cli_data PROPERTIES LABELS data TIMEOUT 900
@@ -24,6 +28,9 @@ if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_evaluate_data COMMAND tst_model_cli shippedEvaluationMatchesTheResults)
   set_tests_properties(tst_evaluate_data PROPERTIES LABELS data TIMEOUT 1800
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=1800000")
+  add_test(NAME tst_map_data COMMAND tst_model_cli styleMapOfDataset2)
+  set_tests_properties(tst_map_data PROPERTIES LABELS data TIMEOUT 900
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
   add_test(NAME tst_stylize_data COMMAND tst_model_cli shippedStylizersOnABandaiWalk)
   set_tests_properties(tst_stylize_data PROPERTIES LABELS data TIMEOUT 900
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
