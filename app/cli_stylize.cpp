@@ -5,6 +5,7 @@
 
 #include "model/dataset.h"
 #include "model/model_rig.h"
+#include "model/style_sources.h"
 #include "model/stylizer.h"
 
 #include "io/clip_file.h"
@@ -79,84 +80,15 @@ bool parseUnit(const std::string& s, double& out)
     return parsePositive(s, out) && out <= 1;
 }
 
-// A readable, file-name-safe token.
-std::string slug(std::string s)
-{
-    for (char& c : s)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
-            c = '-';
-    return s;
-}
-
-// The content's own extension when writeClip writes it, else .bvh.
-std::string outputExtension(const std::filesystem::path& content)
-{
-    std::string ext = content.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    const std::vector<std::string> writable = io::writableExtensions();
-    return std::find(writable.begin(), writable.end(), ext) != writable.end() ? ext : ".bvh";
-}
-
-std::vector<std::filesystem::path> clipFilesOf(const std::filesystem::path& p)
-{
-    std::vector<std::filesystem::path> out;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(p, ec)) {
-        out.push_back(p);
-        return out;
-    }
-    for (const auto& e : std::filesystem::directory_iterator(p, ec)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        if (e.is_regular_file() && (ext == ".bvh" || ext == ".fbx" || ext == ".gltf" || ext == ".glb"))
-            out.push_back(e.path());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-struct LoadedSource {
-    model::StyleSource source;
-    std::string name; // for file names
-};
-
 // "label:NAME", "prior", or clip files / folders.
-Result<LoadedSource> loadSource(const std::string& kind, const std::vector<std::string>& refs, const std::string& label)
+Result<model::NamedStyleSource> loadSource(
+    const std::string& kind, const std::vector<std::string>& refs, const std::string& label)
 {
-    LoadedSource s;
-    if (kind == "label") {
-        s.source = model::StyleSource::fromLabel(label);
-        s.name = "label-" + slug(label);
-        return s;
-    }
-    if (kind == "prior") {
-        s.source = model::StyleSource::prior();
-        s.name = "prior";
-        return s;
-    }
-    std::vector<io::Clip> clips;
-    std::vector<std::string> labels;
-    for (const std::string& r : refs) {
-        const std::vector<std::filesystem::path> files = clipFilesOf(r);
-        if (files.empty())
-            return makeError(Error::Kind::Usage, "the folder holds no BVH, FBX or glTF clips", r);
-        for (const auto& f : files) {
-            Result<io::Clip> c = io::readClip(f);
-            if (!c)
-                return c.error();
-            Result<model::ModelInput> onModel = model::toModelSkeleton(*c);
-            if (!onModel)
-                return makeError(onModel.error().kind, onModel.error().message, f);
-            clips.push_back(std::move(onModel->clip));
-            Result<model::ClipEntry> e = model::describeClip(f);
-            labels.push_back(e ? e->style : std::string());
-        }
-    }
-    const std::filesystem::path first(refs.front());
-    s.name = (clips.size() == 1 ? "ref-" : "refs-")
-        + slug(first.filename().empty() ? first.parent_path().filename().string() : first.stem().string());
-    s.source = model::StyleSource::fromReferences(std::move(clips), std::move(labels));
-    return s;
+    if (kind == "label")
+        return model::labelSource(label);
+    if (kind == "prior")
+        return model::priorSource();
+    return model::referenceSource(std::vector<std::filesystem::path>(refs.begin(), refs.end()));
 }
 
 } // namespace
@@ -235,22 +167,17 @@ int runStylize(const std::vector<std::string>& rawArgs)
     Result<model::ModelInput> input = model::toModelSkeleton(*content, &*contentMap);
     if (!input)
         return fail(contentPath + ": " + input.error().message);
-    Result<model::ClipEntry> contentEntry = model::describeClip(contentPath);
-    if (contentEntry && !contentEntry->style.empty())
-        o.contentLabel = contentEntry->style;
-    if (o.contentLabel.size() && stylizer->supervised()
-        && std::find(stylizer->labels().begin(), stylizer->labels().end(), o.contentLabel) == stylizer->labels().end())
-        o.contentLabel.clear(); // a label of another data set: fall back to the model's default
+    o.contentLabel = model::contentLabelFor(contentPath, *stylizer);
 
-    Result<LoadedSource> style = loadSource(kind, refs, args.value("--label"));
+    Result<model::NamedStyleSource> style = loadSource(kind, refs, args.value("--label"));
     if (!style)
         return fail(toDisplayString(style.error()));
     std::string name = style->name;
     if (args.has("--towards")) {
         const std::string t = args.value("--towards");
-        Result<LoadedSource> towards = t == "prior" ? loadSource("prior", {}, {})
-            : t.rfind("label:", 0) == 0             ? loadSource("label", {}, t.substr(6))
-                                                    : loadSource("reference", { t }, {});
+        Result<model::NamedStyleSource> towards = t == "prior" ? loadSource("prior", {}, {})
+            : t.rfind("label:", 0) == 0                        ? loadSource("label", {}, t.substr(6))
+                                                               : loadSource("reference", { t }, {});
         if (!towards)
             return fail(toDisplayString(towards.error()));
         o.towards = std::move(towards->source);
@@ -261,7 +188,7 @@ int runStylize(const std::vector<std::string>& rawArgs)
 
     // The content's format where we write it, else BVH; the model skeleton only in BVH.
     const bool modelSkeleton = args.has("--model-skeleton");
-    std::string extension = modelSkeleton ? ".bvh" : outputExtension(contentPath);
+    std::string extension = modelSkeleton ? ".bvh" : model::resultExtension(contentPath);
     if (args.has("--format")) {
         extension = "." + args.value("--format");
         const std::vector<std::string> writable = io::writableExtensions();
@@ -270,11 +197,10 @@ int runStylize(const std::vector<std::string>& rawArgs)
     }
 
     // Names first, so that nothing is computed when a file would be overwritten.
-    const std::string stem = slug(std::filesystem::path(contentPath).stem().string());
     std::vector<std::filesystem::path> outputs;
     for (int i = 0; i < o.samples; ++i) {
         outputs.push_back(std::filesystem::path(outDir)
-            / (stem + "_" + name + "_s" + std::to_string(o.seed + std::uint64_t(i)) + extension));
+            / (model::resultStem(contentPath, name, o.seed + std::uint64_t(i)) + extension));
         if (!args.has("--force") && std::filesystem::exists(outputs.back()))
             return fail(outputs.back().string() + " exists; pass --force to overwrite it");
     }

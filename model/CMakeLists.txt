@@ -5,6 +5,7 @@ find_package(Torch REQUIRED)
 add_library(ms_model STATIC
   features.cpp
   model_rig.cpp
+  style_sources.cpp
   dataset.cpp
   model_file.cpp
   networks.cpp

@@ -3,6 +3,7 @@
 #include "io/clip_file.h"
 #include "model/dataset.h"
 #include "model/model_rig.h"
+#include "model/style_sources.h"
 #include "model/stylizer.h"
 #include "widgets/document/clip_loader.h"
 
@@ -30,45 +31,6 @@ namespace {
 std::filesystem::path toPath(const QString& s)
 {
     return std::filesystem::path(QFile::encodeName(s).toStdString());
-}
-
-// As app/cli_stylize.cpp names files: a readable, file-name-safe token.
-std::string slug(std::string s)
-{
-    for (char& c : s)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
-            c = '-';
-    return s;
-}
-
-std::string lower(std::string s)
-{
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return s;
-}
-
-std::string outputExtension(const std::filesystem::path& content)
-{
-    const std::string ext = lower(content.extension().string());
-    const std::vector<std::string> writable = io::writableExtensions();
-    return std::find(writable.begin(), writable.end(), ext) != writable.end() ? ext : ".bvh";
-}
-
-std::vector<std::filesystem::path> clipFilesOf(const std::filesystem::path& p)
-{
-    std::vector<std::filesystem::path> out;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(p, ec)) {
-        out.push_back(p);
-        return out;
-    }
-    for (const auto& e : std::filesystem::directory_iterator(p, ec)) {
-        const std::string ext = lower(e.path().extension().string());
-        if (e.is_regular_file() && (ext == ".bvh" || ext == ".fbx" || ext == ".gltf" || ext == ".glb"))
-            out.push_back(e.path());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
 }
 
 // The models, loaded once each, on the thread that first needs them.
@@ -131,39 +93,27 @@ Result<std::vector<StylizeResult>> runJob(
     model::StyleSource source;
     std::string name;
     if (r.source == Kind::Label) {
-        source = model::StyleSource::fromLabel(r.label.toStdString());
-        name = "label-" + slug(r.label.toStdString());
+        model::NamedStyleSource s = model::labelSource(r.label.toStdString());
+        source = std::move(s.source);
+        name = s.name;
     } else if (r.source == Kind::Prior) {
-        source = model::StyleSource::prior();
-        name = "prior";
+        model::NamedStyleSource s = model::priorSource();
+        source = std::move(s.source);
+        name = s.name;
     } else {
         if (r.references.isEmpty())
             return makeError(Error::Kind::Usage, "drop a reference clip on the reference slot");
         if (!cache.referenceSource || cache.references != r.references) {
-            std::vector<io::Clip> clips;
-            std::vector<std::string> labels;
-            for (const QString& ref : r.references) {
-                const std::vector<std::filesystem::path> files = clipFilesOf(toPath(ref));
-                if (files.empty())
-                    return makeError(Error::Kind::Usage, "the folder holds no BVH, FBX or glTF clips", toPath(ref));
-                for (const auto& f : files) {
-                    Result<io::Clip> c = io::readClip(f);
-                    if (!c)
-                        return c.error();
-                    Result<model::ModelInput> onModel = model::toModelSkeleton(*c);
-                    if (!onModel)
-                        return makeError(onModel.error().kind, onModel.error().message, f);
-                    clips.push_back(std::move(onModel->clip));
-                    Result<model::ClipEntry> e = model::describeClip(f);
-                    labels.push_back(e ? e->style : std::string());
-                }
-                if (superseded())
-                    return std::vector<StylizeResult> {};
-            }
-            const std::filesystem::path first = toPath(r.references.front());
-            cache.referenceName = (clips.size() == 1 ? "ref-" : "refs-")
-                + slug(first.filename().empty() ? first.parent_path().filename().string() : first.stem().string());
-            cache.referenceSource = model::StyleSource::fromReferences(std::move(clips), std::move(labels));
+            std::vector<std::filesystem::path> files;
+            for (const QString& ref : r.references)
+                files.push_back(toPath(ref));
+            Result<model::NamedStyleSource> read = model::referenceSource(files, superseded);
+            if (!read && read.error().kind == Error::Kind::Cancelled)
+                return std::vector<StylizeResult> {};
+            if (!read)
+                return read.error();
+            cache.referenceName = read->name;
+            cache.referenceSource = std::move(read->source);
             cache.references = r.references;
         }
         source = *cache.referenceSource;
@@ -183,21 +133,14 @@ Result<std::vector<StylizeResult>> runJob(
     o.strength = std::clamp(r.strength, 0.0, 1.0);
     o.cleanup = r.cleanup;
     const std::filesystem::path contentFile = toPath(r.contentPath);
-    Result<model::ClipEntry> entry = model::describeClip(contentFile);
-    if (entry && !entry->style.empty())
-        o.contentLabel = entry->style;
-    const std::vector<std::string>& labels = (*stylizer)->labels();
-    if (!o.contentLabel.empty() && (*stylizer)->supervised()
-        && std::find(labels.begin(), labels.end(), o.contentLabel) == labels.end())
-        o.contentLabel.clear();
+    o.contentLabel = model::contentLabelFor(contentFile, **stylizer);
     if (o.strength < 1)
         name += "-w" + std::to_string(int(std::lround(100 * o.strength)));
 
     Result<std::vector<model::StylizedClip>> results = (*stylizer)->stylize(input.clip, source, o);
     if (!results)
         return makeError(results.error().kind, results.error().message, contentFile);
-    const std::string stem = slug(contentFile.stem().string());
-    const QString extension = QString::fromStdString(outputExtension(contentFile));
+    const QString extension = QString::fromStdString(model::resultExtension(contentFile));
     std::vector<StylizeResult> out;
     for (model::StylizedClip& s : *results) {
         if (superseded())
@@ -205,7 +148,7 @@ Result<std::vector<StylizeResult>> runJob(
         StylizeResult res;
         res.style = QString::fromStdString(s.style);
         res.seed = s.seed;
-        res.fileStem = QString::fromStdString(stem + "_" + name + "_s" + std::to_string(s.seed));
+        res.fileStem = QString::fromStdString(model::resultStem(contentFile, name, s.seed));
         res.extension = extension;
         io::Clip onContent = model::toInputSkeleton(input, s.clip, o.cleanup);
         const QString display = resultName(r.contentPath, res.style, s.seed);
