@@ -131,13 +131,16 @@ io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel, bool 
     const io::Clip& original = input.original;
     // Back at the input's rate, frame for frame with the original, so that its own animation of the
     // joints the model lacks is taken unchanged.
-    io::Clip sameRate = std::abs(onModel.frameTime - original.frameTime) > 1e-9
-        ? io::resampleToFrames(onModel, original.fps(), int(std::lround(onModel.duration() / original.frameTime)) + 1)
-        : onModel;
-    io::Clip base = original;
+    io::Clip resampled;
+    if (std::abs(onModel.frameTime - original.frameTime) > 1e-9)
+        resampled = io::resampleToFrames(
+            onModel, original.fps(), int(std::lround(onModel.duration() / original.frameTime)) + 1);
+    const io::Clip& sameRate = resampled.frameCount > 0 ? resampled : onModel;
+    // The original itself, unless the result is longer: then held at its last pose (no copy otherwise).
+    io::Clip longer;
     if (sameRate.frameCount > original.frameCount)
-        base = io::resampleToFrames(original, original.fps(), sameRate.frameCount); // holds its last pose
-    io::Clip out = input.retargeter.backward(sameRate, &base);
+        longer = io::resampleToFrames(original, original.fps(), sameRate.frameCount);
+    io::Clip out = input.retargeter.backward(sameRate, longer.frameCount > 0 ? &longer : &original);
     if (lockFeet && input.retargeted) {
         const io::JointMap& map = input.retargeter.from().map;
         const LegChains legs {
