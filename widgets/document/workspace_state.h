@@ -1,0 +1,74 @@
+#pragma once
+// What the user has set up for stylizing, as plain values: the content, the style source and its
+// parameters, the samples' seeds, the favourites kept across restyles and the body-part mix. The
+// studio's style dock and grid are views of it; undo/redo, the project file and the autosave store
+// and restore it whole. Qt Core only.
+
+#include <QString>
+#include <QStringList>
+
+#include <vector>
+
+namespace ms::document {
+
+// One style source with its parameters: what `motionstyle stylize` takes for one run.
+struct StyleSettings {
+    enum class Source { Reference, Label, Prior };
+    Source source = Source::Label;
+    QStringList references; // clip files or folders (Reference)
+    QString label; // Label: one of the supervised model's labels
+    int samples = 4; // 1 to 9
+    unsigned long long seed = 1; // sample i uses seed + i unless re-rolled (WorkspaceState::seeds)
+    double strength = 1.0; // 0: the content's own style, 1: the target's
+    bool cleanup = true;
+    // Interpolation between the source and a second one of the same kind: a second reference set,
+    // or (Prior) a second prior draw with its own seed. towardsWeight 0: only the first.
+    bool interpolate = false;
+    QStringList towardsReferences;
+    unsigned long long towardsSeed = 2;
+    double towardsWeight = 0.5;
+
+    bool operator==(const StyleSettings&) const = default;
+};
+
+// Where one half of a body-part mix comes from: the content, a current sample, or a favourite.
+struct ResultRef {
+    enum class Kind { Content, Sample, Favourite };
+    Kind kind = Kind::Content;
+    int index = 0; // sample or favourite index
+
+    bool operator==(const ResultRef&) const = default;
+};
+
+// A result kept while the style changes: the settings and the seed that made it.
+struct Favourite {
+    StyleSettings style;
+    unsigned long long seed = 1;
+    bool sampleAll = false; // reference styles: drawn from the spread, not the mean (re-rolled)
+
+    bool operator==(const Favourite&) const = default;
+};
+
+// Upper body from one result, lower body (and the root) from another, blended along the spine.
+struct BodyMix {
+    bool enabled = false;
+    ResultRef upper { ResultRef::Kind::Sample, 0 };
+    ResultRef lower { ResultRef::Kind::Content, 0 };
+
+    bool operator==(const BodyMix&) const = default;
+};
+
+struct WorkspaceState {
+    QString content; // the content clip's file ("" without content)
+    StyleSettings style;
+    // The current samples' seeds, style.samples of them: style.seed + i unless re-rolled. A
+    // re-rolled sample of a reference style draws from the spread (sampleAll).
+    std::vector<unsigned long long> seeds;
+    std::vector<bool> sampleAll;
+    std::vector<Favourite> favourites;
+    BodyMix mix;
+
+    bool operator==(const WorkspaceState&) const = default;
+};
+
+} // namespace ms::document
