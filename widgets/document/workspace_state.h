@@ -22,9 +22,11 @@ struct StyleSettings {
     double strength = 1.0; // 0: the content's own style, 1: the target's
     bool cleanup = true;
     // Interpolation between the source and a second one of the same kind: a second reference set,
-    // or (Prior) a second prior draw with its own seed. towardsWeight 0: only the first.
+    // a second label, or (Prior) a second prior draw with its own seed. towardsWeight 0: only the
+    // first.
     bool interpolate = false;
     QStringList towardsReferences;
+    QString towardsLabel;
     unsigned long long towardsSeed = 2;
     double towardsWeight = 0.5;
 
