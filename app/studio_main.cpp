@@ -3,11 +3,13 @@
 //   motionstyle-studio a.bvh b.bvh c.bvh d.bvh --grid 4 --screenshot grid.png
 //   motionstyle-studio --content walk.bvh --label elderly --samples 4 --screenshot styles.png
 
+#include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
 #include "widgets/document/stylize_job.h"
+#include "widgets/document/workspace_state.h"
 #include "widgets/main_window.h"
 
 #include <QApplication>
@@ -39,7 +41,7 @@ constexpr const char* kUsage
       "  --reference REF       a reference clip or folder of clips (repeat for several)\n"
       "  --label NAME          a style label of the supervised model ('motionstyle styles' lists them)\n"
       "  --prior               a random style from the unsupervised model's prior\n"
-      "  --samples N           1 to 8 samples beside the content (default 4)\n"
+      "  --samples N           1 to 9 samples beside the content (default 4)\n"
       "  --seed S              sample i uses seed S + i (default 1)\n"
       "  --strength W          0 keeps the content's style, 1 (default) applies the target fully\n"
       "  --no-cleanup          no foot locking\n"
@@ -47,7 +49,7 @@ constexpr const char* kUsage
       "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
       "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
       "                        highest-rate clip, other clips show their frame nearest that time)\n"
-      "  --grid N              N viewports (1 to 9); clips go to viewports 1, 2, ... in order. Wins\n"
+      "  --grid N              N viewports (1 to 12); clips go to viewports 1, 2, ... in order. Wins\n"
       "                        over the grid saved by the last session\n"
       "  --size WxH            screenshot size in pixels (default 1280x720)\n"
       "  -h, --help            show this help\n"
@@ -120,8 +122,8 @@ bool parseOptions(int argc, char** argv, Options& o)
             const char* v = value("--grid");
             if (!v)
                 return false;
-            if (!parseInt(v, o.grid) || o.grid < 1 || o.grid > 9) {
-                fail("--grid expects 1 to 9 viewports, got '" + std::string(v) + "'");
+            if (!parseInt(v, o.grid) || o.grid < 1 || o.grid > ms::render::kMaxCells) {
+                fail("--grid expects 1 to 12 viewports, got '" + std::string(v) + "'");
                 return false;
             }
         } else if (a == "--size") {
@@ -155,10 +157,10 @@ bool parseOptions(int argc, char** argv, Options& o)
             if (!v)
                 return false;
             int& out = a == "--samples" ? o.samples : o.seed;
-            if (!parseInt(v, out) || (a == "--samples" && (out < 1 || out > 8))) {
-                fail(a == "--samples"
-                        ? "--samples expects 1 to 8 (the grid has 9 viewports), got '" + std::string(v) + "'"
-                        : "--seed expects an integer >= 0, got '" + std::string(v) + "'");
+            if (!parseInt(v, out) || (a == "--samples" && (out < 1 || out > ms::document::kMaxSamples))) {
+                fail(a == "--samples" ? "--samples expects 1 to " + std::to_string(ms::document::kMaxSamples)
+                            + ", got '" + std::string(v) + "'"
+                                      : "--seed expects an integer >= 0, got '" + std::string(v) + "'");
                 return false;
             }
             (a == "--samples" ? o.samplesGiven : o.seedGiven) = true;

@@ -6,8 +6,8 @@ namespace ms::render {
 
 QSize gridShape(int cells)
 {
-    static constexpr int kCols[10] = { 1, 1, 2, 3, 2, 3, 3, 3, 3, 3 };
-    cells = std::clamp(cells, 1, 9);
+    static constexpr int kCols[kMaxCells + 1] = { 1, 1, 2, 3, 2, 3, 3, 3, 3, 3, 4, 4, 4 };
+    cells = std::clamp(cells, 1, kMaxCells);
     const int cols = kCols[cells];
     return QSize(cols, (cells + cols - 1) / cols);
 }
@@ -31,7 +31,7 @@ QRect placeRect(QSize size, int cells, int cell)
 
 QRect cellRect(QSize size, int cells, int cell)
 {
-    cells = std::clamp(cells, 1, 9);
+    cells = std::clamp(cells, 1, kMaxCells);
     if (cell < 0 || cell >= cells)
         return {};
     return placeRect(size, cells, cell);
@@ -39,7 +39,7 @@ QRect cellRect(QSize size, int cells, int cell)
 
 int cellAt(QSize size, int cells, QPoint pos)
 {
-    cells = std::clamp(cells, 1, 9);
+    cells = std::clamp(cells, 1, kMaxCells);
     for (int i = 0; i < cells; ++i)
         if (cellRect(size, cells, i).contains(pos))
             return i;
@@ -49,7 +49,7 @@ int cellAt(QSize size, int cells, QPoint pos)
 std::vector<QRect> gapRects(QSize size, int cells)
 {
     std::vector<QRect> out;
-    cells = std::clamp(cells, 1, 9);
+    cells = std::clamp(cells, 1, kMaxCells);
     if (cells < 2)
         return out;
     const QSize shape = gridShape(cells);

@@ -13,7 +13,10 @@ namespace ms::render {
 // Pixels between neighbouring viewports.
 inline constexpr int kCellGap = 2;
 
-// Columns x rows for 1..9 viewports: 1x1, 2x1, 3x1, 2x2, 3x2, 3x2, 3x3, 3x3, 3x3.
+// The most viewports a grid has: a content clip beside nine samples, a mix and a favourite.
+inline constexpr int kMaxCells = 12;
+
+// Columns x rows for 1..12 viewports: 1x1, 2x1, 3x1, 2x2, 3x2, 3x2, 3x3, 3x3, 3x3, then 4x3.
 QSize gridShape(int cells);
 
 // Rectangle of viewport `cell` (0 = top left, row by row) in a view of `size`, top-left origin; the

@@ -1,6 +1,6 @@
 #pragma once
 // The 3D viewport: a QOpenGLWidget that hosts VTK's render window and shows clips as skeletons on a
-// floor. It holds a grid of 1 to 9 cells (one vtkRenderer each, all in the one render window: a single
+// floor. It holds a grid of 1 to 12 cells (one vtkRenderer each, all in the one render window: a single
 // GL context and one blit per frame), each with its own clips. It renders and moves cameras; which
 // clips are shown where, and which frame each shows, are the document's (widgets/document), so this
 // view is told, never asked. No VTK in this header; widgets/ uses only this API.
@@ -11,6 +11,7 @@
 // right = zoom). F or Home frames all.
 
 #include "io/clip.h"
+#include "render/grid_layout.h"
 #include "render/motion_analysis.h"
 #include "render/skeleton_geometry.h"
 
@@ -39,8 +40,8 @@ public:
     // QSurfaceFormat::setDefaultFormat() before the QApplication is constructed.
     static QSurfaceFormat surfaceFormat();
 
-    static constexpr int kMaxCells = 9;
-    // 1..9 cells laid out by gridShape() (render/grid_layout.h). The clips of cells that go away are
+    static constexpr int kMaxCells = render::kMaxCells;
+    // 1..kMaxCells cells laid out by gridShape() (render/grid_layout.h). The clips of cells that go away are
     // removed from the view (the document keeps them); every camera is framed again.
     void setGridSize(int cells);
     int gridSize() const;

@@ -226,7 +226,8 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDock
     for (int n = 1; n <= document::ViewOptions::kMaxCells; ++n) {
         QAction* a = grid->addAction(tr("%1 viewport(s)").arg(n), this, [this, n] { setGridSize(n); });
         a->setCheckable(true);
-        a->setShortcut(QKeySequence(Qt::CTRL | Qt::Key(Qt::Key_0 + n)));
+        if (n <= 9)
+            a->setShortcut(QKeySequence(Qt::CTRL | Qt::Key(Qt::Key_0 + n)));
         gridGroup->addAction(a);
         m_gridActions.push_back(a);
     }

@@ -1,5 +1,5 @@
 #pragma once
-// The studio's main window, a view of the document (widgets/document): a grid of 1 to 9 viewports
+// The studio's main window, a view of the document (widgets/document): a grid of 1 to 12 viewports
 // (one SceneView) over a timeline, a clip library dock (drag a clip onto a viewport) and a clip
 // properties dock, menus with recent files, settings kept between runs (QSettings), drag and drop of
 // clip files from a file manager, errors in a non-modal bar and the status bar. Files load off the

@@ -1,6 +1,7 @@
 #include "widgets/style_panel.h"
 
 #include "widgets/document/clip_library.h"
+#include "widgets/document/workspace_state.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -121,7 +122,7 @@ StylePanel::StylePanel(QWidget* parent)
     m_label->setPlaceholderText(tr("loading the model..."));
     m_samples = new QSpinBox(this);
     m_samples->setObjectName(QStringLiteral("styleSamples"));
-    m_samples->setRange(1, 9);
+    m_samples->setRange(1, document::kMaxSamples);
     m_samples->setValue(4);
     m_seed = new QSpinBox(this);
     m_seed->setObjectName(QStringLiteral("styleSeed"));

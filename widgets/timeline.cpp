@@ -207,7 +207,7 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     m_grid = new QSpinBox(this);
     m_grid->setObjectName(QStringLiteral("gridBox"));
     m_grid->setRange(1, document::ViewOptions::kMaxCells);
-    m_grid->setToolTip(tr("Number of viewports (1 to 9)"));
+    m_grid->setToolTip(tr("Number of viewports (1 to %1)").arg(document::ViewOptions::kMaxCells));
     noFocus(m_grid);
     gridLabel->setBuddy(m_grid);
 

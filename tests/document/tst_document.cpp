@@ -187,8 +187,8 @@ void TestDocument::shrinkingTheGridKeepsAssignments()
     d.options().setGridSize(4);
     QCOMPARE(d.visibleRows(), (std::vector<int> { 0, 1, 2, 3 }));
     QCOMPARE(d.hiddenShowings(), 0);
-    d.options().setGridSize(12);
-    QCOMPARE(d.options().gridSize(), 9);
+    d.options().setGridSize(20);
+    QCOMPARE(d.options().gridSize(), 12);
 }
 
 void TestDocument::removingARowRenumbers()
@@ -267,6 +267,9 @@ void TestDocument::gridLayoutTilesTheView()
     QCOMPARE(gridShape(4), QSize(2, 2));
     QCOMPARE(gridShape(5), QSize(3, 2));
     QCOMPARE(gridShape(7), QSize(3, 3));
+    QCOMPARE(gridShape(9), QSize(3, 3));
+    QCOMPARE(gridShape(10), QSize(4, 3));
+    QCOMPARE(gridShape(12), QSize(4, 3));
     const QSize size(900, 600);
     QCOMPARE(cellRect(size, 1, 0), QRect(0, 0, 900, 600));
     QCOMPARE(cellRect(size, 1, 1), QRect());

@@ -3,6 +3,7 @@
 // foot contacts and the viewports it is shown in. Qt Core only (views add icons and fonts).
 
 #include "io/clip.h"
+#include "render/grid_layout.h"
 #include "render/motion_analysis.h"
 #include "render/skeleton_geometry.h"
 
@@ -30,7 +31,7 @@ class ClipLibrary : public QAbstractListModel
     Q_OBJECT
 
 public:
-    static constexpr int kMaxCells = 9;
+    static constexpr int kMaxCells = render::kMaxCells;
     // MIME type of a dragged row: the row number as text.
     static constexpr const char* kMimeType = "application/x-motionstyle-clip";
 

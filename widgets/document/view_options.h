@@ -1,6 +1,8 @@
 #pragma once
 // How the studio shows its clips: grid size, cameras and overlays. Qt Core only.
 
+#include "render/grid_layout.h"
+
 #include <QObject>
 
 namespace ms::document {
@@ -10,13 +12,13 @@ class ViewOptions : public QObject
     Q_OBJECT
 
 public:
-    static constexpr int kMaxCells = 9;
+    static constexpr int kMaxCells = render::kMaxCells;
 
     explicit ViewOptions(QObject* parent = nullptr)
         : QObject(parent)
     { }
 
-    // 1 to 9 viewports. Shrinking hides the viewports that go away; their clips come back on growing.
+    // 1 to kMaxCells viewports. Shrinking hides the viewports that go away; their clips come back on growing.
     void setGridSize(int cells);
     int gridSize() const { return m_grid; }
     // All viewports look through one camera.

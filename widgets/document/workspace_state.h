@@ -7,9 +7,14 @@
 #include <QString>
 #include <QStringList>
 
+#include <tuple>
 #include <vector>
 
 namespace ms::document {
+
+// Samples of one style in the studio: with the content, a mix and a favourite they fill the largest
+// grid (render::kMaxCells).
+inline constexpr int kMaxSamples = 9;
 
 // One style source with its parameters: what `motionstyle stylize` takes for one run.
 struct StyleSettings {
@@ -17,7 +22,7 @@ struct StyleSettings {
     Source source = Source::Label;
     QStringList references; // clip files or folders (Reference)
     QString label; // Label: one of the supervised model's labels
-    int samples = 4; // 1 to 9
+    int samples = 4; // 1 to kMaxSamples
     unsigned long long seed = 1; // sample i uses seed + i unless re-rolled (WorkspaceState::seeds)
     double strength = 1.0; // 0: the content's own style, 1: the target's
     bool cleanup = true;
@@ -30,7 +35,13 @@ struct StyleSettings {
     unsigned long long towardsSeed = 2;
     double towardsWeight = 0.5;
 
-    bool operator==(const StyleSettings&) const = default;
+    auto tied() const
+    {
+        return std::tie(source, references, label, samples, seed, strength, cleanup, interpolate, towardsReferences,
+            towardsLabel, towardsSeed, towardsWeight);
+    }
+    bool operator==(const StyleSettings& o) const { return tied() == o.tied(); }
+    bool operator!=(const StyleSettings& o) const { return !(*this == o); }
 };
 
 // Where one half of a body-part mix comes from: the content, a current sample, or a favourite.
@@ -39,7 +50,8 @@ struct ResultRef {
     Kind kind = Kind::Content;
     int index = 0; // sample or favourite index
 
-    bool operator==(const ResultRef&) const = default;
+    bool operator==(const ResultRef& o) const { return kind == o.kind && index == o.index; }
+    bool operator!=(const ResultRef& o) const { return !(*this == o); }
 };
 
 // A result kept while the style changes: the settings and the seed that made it.
@@ -48,7 +60,8 @@ struct Favourite {
     unsigned long long seed = 1;
     bool sampleAll = false; // reference styles: drawn from the spread, not the mean (re-rolled)
 
-    bool operator==(const Favourite&) const = default;
+    bool operator==(const Favourite& o) const { return style == o.style && seed == o.seed && sampleAll == o.sampleAll; }
+    bool operator!=(const Favourite& o) const { return !(*this == o); }
 };
 
 // Upper body from one result, lower body (and the root) from another, blended along the spine.
@@ -57,7 +70,8 @@ struct BodyMix {
     ResultRef upper { ResultRef::Kind::Sample, 0 };
     ResultRef lower { ResultRef::Kind::Content, 0 };
 
-    bool operator==(const BodyMix&) const = default;
+    bool operator==(const BodyMix& o) const { return enabled == o.enabled && upper == o.upper && lower == o.lower; }
+    bool operator!=(const BodyMix& o) const { return !(*this == o); }
 };
 
 struct WorkspaceState {
@@ -70,7 +84,12 @@ struct WorkspaceState {
     std::vector<Favourite> favourites;
     BodyMix mix;
 
-    bool operator==(const WorkspaceState&) const = default;
+    bool operator==(const WorkspaceState& o) const
+    {
+        return content == o.content && style == o.style && seeds == o.seeds && sampleAll == o.sampleAll
+            && favourites == o.favourites && mix == o.mix;
+    }
+    bool operator!=(const WorkspaceState& o) const { return !(*this == o); }
 };
 
 } // namespace ms::document
