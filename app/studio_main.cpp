@@ -263,7 +263,7 @@ int takeScreenshot(const Options& o)
             return 1;
         }
         doc.library().clearCell(0);
-        grid = std::min(9, 1 + int(results->size()));
+        grid = std::min(ms::render::kMaxCells, 1 + int(results->size()));
         doc.options().setGridSize(grid);
         doc.library().show(doc.library().add(std::move(content).value()), 0);
         for (std::size_t i = 0; i + 1 < std::size_t(grid); ++i)
