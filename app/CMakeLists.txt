@@ -1,7 +1,7 @@
 # The command line: motionstyle (clip commands, no LibTorch) and motionstyle-model (the model
-# commands, which motionstyle starts in its place), sharing the argument scanner and JSON writer.
-add_library(ms_cli STATIC cli_common.cpp json_writer.cpp)
-target_link_libraries(ms_cli PRIVATE ms_warnings)
+# commands, which motionstyle starts in its place), sharing the argument scanner and io's JSON writer.
+add_library(ms_cli STATIC cli_common.cpp)
+target_link_libraries(ms_cli PUBLIC ms_io PRIVATE ms_warnings) # ms_io: the JSON writer
 
 add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp)
 target_link_libraries(motionstyle PRIVATE ms_cli ms_io ms_warnings)

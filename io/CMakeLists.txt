@@ -1,5 +1,5 @@
 # ms_io: the clip model, rotation maths, BVH reader/writer, Assimp import/export, binary FBX export,
-# joint maps and retargeting. No Qt.
+# joint maps and retargeting, JSON reading and writing. No Qt.
 add_library(ms_io STATIC
   error.cpp
   rotation.cpp
@@ -17,6 +17,7 @@ add_library(ms_io STATIC
   export_common.cpp
   fbx_writer.cpp
   json.cpp
+  json_writer.cpp
   joint_map.cpp
   retarget.cpp
 )

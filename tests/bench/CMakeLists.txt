@@ -1,6 +1,6 @@
 # bench_bvh: BVH reading throughput (ours from files, ours in memory, Assimp 5.2, from_chars ceiling).
 # A plain executable, not a ctest test: run it by hand, see docs/benchmarks.md.
-add_executable(bench_bvh bench_bvh.cpp ${PROJECT_SOURCE_DIR}/app/json_writer.cpp) # the CLI's JSON escaping
+add_executable(bench_bvh bench_bvh.cpp)
 target_link_libraries(bench_bvh PRIVATE ms_io assimp::assimp ms_warnings)
 target_compile_definitions(bench_bvh PRIVATE
   MS_BENCH_DEFAULT_DATA="${MS_SHARED_DATA}/bandai-namco/dataset-2")

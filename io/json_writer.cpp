@@ -1,10 +1,10 @@
-#include "json_writer.h"
+#include "io/json_writer.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
-namespace ms::cli {
+namespace ms::io {
 
 namespace {
 
@@ -91,6 +91,14 @@ std::string jsonEscape(std::string_view s)
     return out;
 }
 
+void JsonWriter::newline(std::size_t depth)
+{
+    if (m_indent <= 0)
+        return;
+    m_out += '\n';
+    m_out.append(depth * std::size_t(m_indent), ' ');
+}
+
 void JsonWriter::separate()
 {
     if (m_afterKey) {
@@ -101,7 +109,18 @@ void JsonWriter::separate()
         if (!m_first.back())
             m_out += ',';
         m_first.back() = false;
+        newline(m_first.size());
     }
+}
+
+// An empty container closes on its line: "[]".
+void JsonWriter::close(char bracket)
+{
+    const bool empty = m_first.back();
+    m_first.pop_back();
+    if (!empty)
+        newline(m_first.size());
+    m_out += bracket;
 }
 
 JsonWriter& JsonWriter::beginObject()
@@ -114,8 +133,7 @@ JsonWriter& JsonWriter::beginObject()
 
 JsonWriter& JsonWriter::endObject()
 {
-    m_out += '}';
-    m_first.pop_back();
+    close('}');
     return *this;
 }
 
@@ -129,8 +147,7 @@ JsonWriter& JsonWriter::beginArray()
 
 JsonWriter& JsonWriter::endArray()
 {
-    m_out += ']';
-    m_first.pop_back();
+    close(']');
     return *this;
 }
 
@@ -138,7 +155,7 @@ JsonWriter& JsonWriter::key(std::string_view k)
 {
     separate();
     m_out += jsonEscape(k);
-    m_out += ':';
+    m_out += m_indent > 0 ? ": " : ":";
     m_afterKey = true;
     return *this;
 }
@@ -170,6 +187,13 @@ JsonWriter& JsonWriter::value(int v)
     return *this;
 }
 
+JsonWriter& JsonWriter::value(unsigned long long v)
+{
+    separate();
+    m_out += std::to_string(v);
+    return *this;
+}
+
 JsonWriter& JsonWriter::value(bool v)
 {
     separate();
@@ -184,4 +208,4 @@ JsonWriter& JsonWriter::null()
     return *this;
 }
 
-} // namespace ms::cli
+} // namespace ms::io
