@@ -130,6 +130,7 @@ Result<std::vector<StylizeResult>> runJob(
     model::StylizeOptions o;
     o.samples = std::clamp(r.samples, 1, 64);
     o.seed = r.seed;
+    o.sampleAll = r.sampleAll;
     o.strength = std::clamp(r.strength, 0.0, 1.0);
     o.cleanup = r.cleanup;
     const std::filesystem::path contentFile = toPath(r.contentPath);

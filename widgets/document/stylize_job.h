@@ -28,6 +28,7 @@ struct StylizeRequest {
     QString label; // Label: one of the supervised model's labels
     int samples = 1; // 1 to 9 in the studio
     unsigned long long seed = 1; // sample i uses seed + i
+    bool sampleAll = false; // Reference: sample 0 draws from the spread too (not the mean)
     double strength = 1.0;
     bool cleanup = true;
 };
