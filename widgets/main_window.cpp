@@ -3,8 +3,11 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
+#include "widgets/document/workspace.h"
+#include "widgets/document/workspace_stylizer.h"
 #include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
+#include "widgets/results_panel.h"
 #include "widgets/shortcuts_dialog.h"
 #include "widgets/style_panel.h"
 #include "widgets/timeline.h"
@@ -13,6 +16,8 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QContextMenuEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -22,13 +27,16 @@
 #include <QKeyEvent>
 #include <QKeySequence>
 #include <QLabel>
+#include <QLocale>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QMouseEvent>
 #include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QUrl>
 #include <QVBoxLayout>
 
@@ -120,7 +128,12 @@ MainWindow::MainWindow(QWidget* parent)
     styleDock->setWidget(m_stylePanel);
     addDockWidget(Qt::RightDockWidgetArea, styleDock);
     m_runner = new document::StylizeRunner(this);
-    connect(m_stylePanel, &StylePanel::changed, this, &MainWindow::restyle);
+    m_workspace = new document::Workspace(this);
+    m_workspace->setAutosaveEnabled(true);
+    m_stylizer = new document::WorkspaceStylizer(m_runner, this);
+    connect(m_stylePanel, &StylePanel::changed, this, &MainWindow::onPanelEdited);
+    connect(m_workspace, &document::Workspace::changed, this, &MainWindow::applyWorkspace);
+    connect(m_workspace, &document::Workspace::historyChanged, this, &MainWindow::updateTitle);
     connect(m_stylePanel, &StylePanel::contentDropped, this, [this](const QStringList& files, int row) {
         if (row >= 0) {
             setContentRow(row);
@@ -135,21 +148,44 @@ MainWindow::MainWindow(QWidget* parent)
         else if (!files.isEmpty())
             m_stylePanel->setReferences(files);
     });
-    connect(m_runner, &document::StylizeRunner::busyChanged, m_stylePanel, &StylePanel::setBusy);
+    connect(m_stylizer, &document::WorkspaceStylizer::busyChanged, m_stylePanel, &StylePanel::setBusy);
     connect(m_runner, &document::StylizeRunner::labelsReady, this, [this](const QStringList& labels) {
-        m_stylePanel->setLabels(labels);
-        if (!m_wantedLabel.isEmpty() && !m_stylePanel->setLabel(m_wantedLabel))
-            m_messageBar->showMessage(
-                tr("The model has no style label '%1'").arg(m_wantedLabel), MessageBar::Kind::Error);
-        m_wantedLabel.clear();
+        {
+            const QSignalBlocker block(m_stylePanel);
+            m_stylePanel->setLabels(labels);
+        }
+        document::WorkspaceState s = m_workspace->state();
+        if (s.style.label.isEmpty() && !labels.isEmpty()) {
+            s.style.label = labels.front(); // what the dock shows first: not a user's change
+            m_workspace->amend(s); // applies and restyles
+            return;
+        }
+        // A known label restyled already (the job loads the model itself): only the dock follows.
+        if (!s.style.label.isEmpty()) {
+            const QSignalBlocker block(m_stylePanel);
+            if (!m_stylePanel->setLabel(s.style.label))
+                m_messageBar->showMessage(
+                    tr("The model has no style label '%1'").arg(s.style.label), MessageBar::Kind::Error);
+        }
     });
-    connect(m_runner, &document::StylizeRunner::finished, this, &MainWindow::onStylized);
+    connect(m_stylizer, &document::WorkspaceStylizer::finished, this, &MainWindow::onStylized);
     connect(m_runner, &document::StylizeRunner::failed, this, [this](int, const QString& message) {
         m_stylePanel->setStatus(tr("Stylizing failed: %1").arg(message));
         m_messageBar->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
     });
 
+    // Results: the samples and favourites, each with its actions.
+    auto* resultsDock = new QDockWidget(tr("Results"), this);
+    resultsDock->setObjectName(QStringLiteral("resultsDock"));
+    m_resultsPanel = new ResultsPanel(resultsDock);
+    resultsDock->setWidget(m_resultsPanel);
+    addDockWidget(Qt::RightDockWidgetArea, resultsDock);
+    connect(m_resultsPanel, &ResultsPanel::favouriteToggled, this, &MainWindow::toggleFavourite);
+    connect(m_resultsPanel, &ResultsPanel::rerollRequested, this, &MainWindow::rerollSample);
+    connect(m_resultsPanel, &ResultsPanel::useAsContentRequested, this, &MainWindow::useAsContent);
+
     buildMenus(dock, propertiesDock, styleDock);
+    buildWorkspaceMenus(resultsDock);
 
     m_cellLabel = new QLabel(this);
     m_progress = new QProgressBar(this);
@@ -186,6 +222,7 @@ MainWindow::MainWindow(QWidget* parent)
     applyOptions();
     showFrames();
     showActiveCell();
+    updateTitle();
 }
 
 MainWindow::~MainWindow() = default;
@@ -293,36 +330,46 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDock
 
 void MainWindow::startStyling(const StyleStart& options)
 {
-    if (!options.content.isEmpty()) {
-        const QSignalBlocker block(m_stylePanel);
-        if (options.samples > 0)
-            m_stylePanel->setSamples(options.samples);
-        if (options.seed >= 0)
-            m_stylePanel->setSeed(options.seed);
-        if (options.strength >= 0)
-            m_stylePanel->setStrength(options.strength);
-        m_stylePanel->setCleanup(options.cleanup);
-        if (!options.references.isEmpty()) {
-            m_stylePanel->setReferences(options.references);
-        } else if (options.prior) {
-            m_stylePanel->setSource(StylePanel::Source::Prior);
-        } else if (!options.label.isEmpty()) {
-            m_stylePanel->setSource(StylePanel::Source::Label);
-            if (!m_stylePanel->setLabel(options.label))
-                m_wantedLabel = options.label;
-        }
+    if (options.content.isEmpty())
+        return;
+    // A new workspace from the command line (nothing to undo before it).
+    document::WorkspaceState s = m_workspace->state();
+    document::StyleSettings& style = s.style;
+    if (options.samples > 0)
+        style.samples = options.samples;
+    if (options.seed >= 0)
+        style.seed = static_cast<unsigned long long>(options.seed);
+    if (options.strength >= 0)
+        style.strength = options.strength;
+    style.cleanup = options.cleanup;
+    if (!options.references.isEmpty()) {
+        style.source = document::StyleSettings::Source::Reference;
+        style.references.clear();
+        for (const QString& r : options.references)
+            style.references << QFileInfo(r).absoluteFilePath();
+    } else if (options.prior) {
+        style.source = document::StyleSettings::Source::Prior;
+    } else if (!options.label.isEmpty()) {
+        style.source = document::StyleSettings::Source::Label;
+        style.label = options.label;
     }
-    if (!options.content.isEmpty()) {
-        m_contentBatch = m_nextBatch;
-        openFiles({ options.content }, false, 0);
-    }
+    s.content = QFileInfo(options.content).absoluteFilePath();
+    document::resetSeeds(s);
+    m_offerRestore = false;
+    m_workspace->reset(s);
 }
 
 void MainWindow::start(const StartOptions& options)
 {
     if (options.grid > 0)
         setGridSize(options.grid);
-    openFiles(options.clips, /*distribute=*/m_doc.options().gridSize() > 1);
+    QStringList clips = options.clips;
+    for (int i = clips.size() - 1; i >= 0; --i)
+        if (QFileInfo(clips[i]).suffix() == QLatin1String(document::kProjectSuffix)) {
+            m_offerRestore = false; // the project asked for wins over an autosave
+            openProject(clips.takeAt(i));
+        }
+    openFiles(clips, /*distribute=*/m_doc.options().gridSize() > 1);
     if (options.frame > 0 && !options.clips.isEmpty())
         connect(
             m_loader, &document::ClipLoader::idle, this,
@@ -350,7 +397,14 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
         m_clipList->setCurrentRow(row);
         addRecentFile(clip.path);
         m_messageBar->hide();
-        setContentRow(row);
+        const QString path = QFileInfo(clip.path).absoluteFilePath();
+        if (path == m_loadingContent) { // the workspace's content, read
+            m_loadingContent.clear();
+            ensureContent();
+            restyle();
+        } else { // a file dropped on the content slot: the user's change
+            setContentRow(row);
+        }
         return;
     }
     if (cell < 0)
@@ -374,6 +428,11 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
 void MainWindow::onLoadFailed(const QString& path, const QString& message, int batch)
 {
     m_lastError = message;
+    if (batch == m_contentBatch) {
+        m_contentBatch = -1;
+        m_loadingContent.clear();
+        m_stylePanel->setStatus(tr("The content clip could not be read."));
+    }
     const QString text = tr("Could not open %1: %2").arg(QFileInfo(path).fileName(), message);
     statusBar()->showMessage(text);
     if (m_errorBatch != batch || !m_messageBar->isVisible()) {
@@ -419,43 +478,87 @@ bool MainWindow::setContentRow(int row)
 {
     if (row < 0 || row >= m_doc.library().count())
         return false;
+    document::WorkspaceState s = m_workspace->state();
+    const QString path = QFileInfo(m_doc.library().at(row).path).absoluteFilePath();
+    if (s.content == path) { // the same file: this row's clip, restyled
+        attachContent(row);
+        restyle();
+        return true;
+    }
+    s.content = path;
+    m_workspace->edit(s); // applyWorkspace() shows it
+    return true;
+}
+
+// The content the workspace names: shown when it is in the library, else read (once).
+void MainWindow::ensureContent()
+{
+    const QString want = m_workspace->state().content;
+    if (want.isEmpty()) {
+        if (m_contentClip) {
+            m_stylizer->cancel();
+            removeResults();
+            m_contentClip.reset();
+            m_contentPath.clear();
+            m_stylePanel->setContentName(QString());
+            showResultsList();
+        }
+        return;
+    }
+    if (want == m_contentPath && m_contentClip)
+        return;
+    for (int row = 0; row < m_doc.library().count(); ++row)
+        if (QFileInfo(m_doc.library().at(row).path).absoluteFilePath() == want) {
+            attachContent(row);
+            return;
+        }
+    if (m_loadingContent == want)
+        return;
+    m_loadingContent = want;
+    m_contentBatch = m_nextBatch;
+    openFiles({ want }, false, 0);
+    m_stylePanel->setStatus(tr("Reading %1...").arg(QFileInfo(want).fileName()));
+}
+
+void MainWindow::attachContent(int row)
+{
     const std::shared_ptr<const io::Clip> clip = m_doc.library().at(row).clip; // rows move below
     if (clip != m_contentClip) {
-        m_runner->cancel();
+        m_stylizer->cancel();
         removeResults();
+        showResultsList();
     }
     const int contentRow = m_doc.library().rowOf(clip.get());
     m_contentClip = m_doc.library().at(contentRow).clip;
-    m_contentPath = m_doc.library().at(contentRow).path;
+    m_contentPath = QFileInfo(m_doc.library().at(contentRow).path).absoluteFilePath();
     m_stylePanel->setContentName(QFileInfo(m_contentPath).fileName());
     showStyleLayout();
-    restyle();
-    return true;
 }
 
 void MainWindow::restyle()
 {
-    if (!m_contentClip) {
-        m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
+    const document::WorkspaceState& s = m_workspace->state();
+    if (s.content.isEmpty() || !m_contentClip || m_contentPath != s.content) {
+        if (m_loadingContent.isEmpty())
+            m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
         return;
     }
-    document::StylizeRequest r;
-    r.contentPath = m_contentPath;
-    r.content = m_contentClip;
-    switch (m_stylePanel->source()) {
-    case StylePanel::Source::Reference:
-        r.source = document::StylizeRequest::Source::Reference;
-        r.references = m_stylePanel->references();
-        if (r.references.isEmpty()) {
-            m_runner->cancel();
+    switch (s.style.source) {
+    case document::StyleSettings::Source::Reference:
+        if (s.style.references.isEmpty()) {
+            m_stylizer->cancel();
             m_stylePanel->setStatus(tr("Drop reference clips or a folder on the reference slot."));
             return;
         }
         break;
-    case StylePanel::Source::Label:
-        r.source = document::StylizeRequest::Source::Label;
-        r.label = m_stylePanel->label();
-        if (r.label.isEmpty()) {
+    case document::StyleSettings::Source::Label:
+        if (s.style.label.isEmpty()) {
+            if (!m_runner->labels().isEmpty()) { // a state from before the labels came (undone to)
+                document::WorkspaceState filled = s;
+                filled.style.label = m_runner->labels().front();
+                m_workspace->amend(filled); // comes back here
+                return;
+            }
             m_stylePanel->setStatus(tr("Loading the style labels..."));
             if (!m_preloaded) {
                 m_preloaded = true;
@@ -464,28 +567,33 @@ void MainWindow::restyle()
             return; // labelsReady fills the list and comes back here
         }
         break;
-    case StylePanel::Source::Prior: r.source = document::StylizeRequest::Source::Prior; break;
+    case document::StyleSettings::Source::Prior: break;
     }
-    r.samples = m_stylePanel->samples();
-    r.seed = static_cast<unsigned long long>(m_stylePanel->seed());
-    r.strength = m_stylePanel->strength();
-    r.cleanup = m_stylePanel->cleanup();
     m_restyleTimer.start();
-    m_runner->request(r);
-    m_stylePanel->setStatus(tr("Restyling..."));
+    m_stylizer->run(s, m_contentPath, m_contentClip); // may finish at once: everything kept
+    if (m_stylizer->busy())
+        m_stylePanel->setStatus(tr("Restyling..."));
 }
 
-void MainWindow::onStylized(int, const std::vector<document::StylizeResult>& results, double seconds)
+bool MainWindow::restyling() const
+{
+    return m_stylizer->busy() || m_runner->busy() || !m_loadingContent.isEmpty();
+}
+
+void MainWindow::onStylized(const document::WorkspaceResults& results, double seconds)
 {
     removeResults();
-    m_results = results;
-    for (const document::StylizeResult& r : m_results) {
-        m_doc.library().add(r.clip);
-        m_resultClips.push_back(r.clip.clip.get());
-    }
+    m_results = results.samples;
+    m_favouriteResults = results.favourites;
+    for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
+        for (const document::StylizeResult& r : *list) {
+            m_doc.library().add(r.clip);
+            m_resultClips.push_back(r.clip.clip.get());
+        }
     showStyleLayout();
+    showResultsList();
     m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
-    const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(results.size()))
+    const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(m_results.size()))
                              .arg(m_lastRestyleSeconds, 0, 'f', 2)
                              .arg(seconds, 0, 'f', 2);
     m_stylePanel->setStatus(text);
@@ -501,6 +609,7 @@ void MainWindow::removeResults()
     }
     m_resultClips.clear();
     m_results.clear();
+    m_favouriteResults.clear();
 }
 
 // The content in viewport 1 and the results in the next ones, the grid grown to fit (at most 9).
@@ -571,6 +680,317 @@ void MainWindow::onExportTriggered()
         return;
     settings.setValue(QStringLiteral("lastExportDir"), dir);
     exportResults(dir);
+}
+
+// --- The workspace -------------------------------------------------------------------------------
+
+void MainWindow::buildWorkspaceMenus(QDockWidget* results)
+{
+    // File: the project actions after Open Recent; Edit (undo, redo) between File and View.
+    QMenu* file = menuBar()->actions().at(0)->menu();
+    QAction* before = m_recentMenu->menuAction();
+    const QList<QAction*> fileActions = file->actions();
+    const int recentAt = int(fileActions.indexOf(before));
+    if (recentAt >= 0 && recentAt + 1 < fileActions.size())
+        before = fileActions.at(recentAt + 1);
+    QAction* openProject = new QAction(tr("Open &Project..."), this);
+    openProject->setObjectName(QStringLiteral("openProjectAction"));
+    openProject->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+    connect(openProject, &QAction::triggered, this, &MainWindow::onOpenProjectTriggered);
+    QAction* save = new QAction(tr("&Save Project"), this);
+    save->setObjectName(QStringLiteral("saveProjectAction"));
+    save->setShortcut(QKeySequence::Save);
+    connect(save, &QAction::triggered, this, [this] { onSaveProjectTriggered(false); });
+    QAction* saveAs = new QAction(tr("Save Project &As..."), this);
+    saveAs->setObjectName(QStringLiteral("saveProjectAsAction"));
+    saveAs->setShortcut(QKeySequence::SaveAs);
+    connect(saveAs, &QAction::triggered, this, [this] { onSaveProjectTriggered(true); });
+    file->insertSeparator(before);
+    file->insertActions(before, { openProject, save, saveAs });
+    file->insertSeparator(before);
+
+    auto* edit = new QMenu(tr("&Edit"), this);
+    m_undoAction = edit->addAction(tr("&Undo"), this, &MainWindow::undo);
+    m_undoAction->setObjectName(QStringLiteral("undoAction"));
+    m_undoAction->setShortcut(QKeySequence::Undo);
+    m_redoAction = edit->addAction(tr("&Redo"), this, &MainWindow::redo);
+    m_redoAction->setObjectName(QStringLiteral("redoAction"));
+    m_redoAction->setShortcut(QKeySequence::Redo);
+    const QList<QAction*> menus = menuBar()->actions();
+    menuBar()->insertMenu(menus.size() > 1 ? menus.at(1) : nullptr, edit);
+    if (menus.size() > 1)
+        menus.at(1)->menu()->addAction(results->toggleViewAction()); // View
+}
+
+void MainWindow::undo()
+{
+    m_workspace->undo();
+}
+
+void MainWindow::redo()
+{
+    m_workspace->redo();
+}
+
+// What the dock shows now, as the workspace's next state; the key names the one parameter changed so
+// that a drag or typed digits make one undo step.
+void MainWindow::onPanelEdited()
+{
+    if (m_applying)
+        return;
+    using Source = document::StyleSettings::Source;
+    document::WorkspaceState s = m_workspace->state();
+    document::StyleSettings& st = s.style;
+    QStringList keys;
+    const Source source = m_stylePanel->source() == StylePanel::Source::Reference ? Source::Reference
+        : m_stylePanel->source() == StylePanel::Source::Prior                     ? Source::Prior
+                                                                                  : Source::Label;
+    if (st.source != source) {
+        st.source = source;
+        keys << QStringLiteral("style.source");
+    }
+    if (st.references != m_stylePanel->references()) {
+        st.references = m_stylePanel->references();
+        keys << QStringLiteral("style.references");
+    }
+    if (!m_stylePanel->label().isEmpty() && st.label != m_stylePanel->label()) {
+        st.label = m_stylePanel->label();
+        keys << QStringLiteral("style.label");
+    }
+    const bool reseed = st.samples != m_stylePanel->samples() || st.seed != (unsigned long long)m_stylePanel->seed();
+    if (st.samples != m_stylePanel->samples()) {
+        st.samples = m_stylePanel->samples();
+        keys << QStringLiteral("style.samples");
+    }
+    if (st.seed != (unsigned long long)m_stylePanel->seed()) {
+        st.seed = (unsigned long long)m_stylePanel->seed();
+        keys << QStringLiteral("style.seed");
+    }
+    if (qRound(st.strength * 100) != qRound(m_stylePanel->strength() * 100)) { // the slider's steps
+        st.strength = m_stylePanel->strength();
+        keys << QStringLiteral("style.strength");
+    }
+    if (st.cleanup != m_stylePanel->cleanup()) {
+        st.cleanup = m_stylePanel->cleanup();
+        keys << QStringLiteral("style.cleanup");
+    }
+    if (reseed)
+        document::resetSeeds(s); // a new seed or count: every sample from seed + i again
+    m_workspace->edit(s, keys.size() == 1 ? keys.front() : QString());
+}
+
+// The workspace's state into the dock (its signals blocked), then the content and the results.
+void MainWindow::applyWorkspace()
+{
+    const document::WorkspaceState& s = m_workspace->state();
+    {
+        m_applying = true;
+        const QSignalBlocker block(m_stylePanel);
+        m_stylePanel->setReferences(s.style.references); // switches to the reference: the source follows
+        m_stylePanel->setSource(s.style.source == document::StyleSettings::Source::Reference
+                ? StylePanel::Source::Reference
+                : s.style.source == document::StyleSettings::Source::Prior ? StylePanel::Source::Prior
+                                                                           : StylePanel::Source::Label);
+        if (!s.style.label.isEmpty())
+            m_stylePanel->setLabel(s.style.label); // false until the labels arrive: labelsReady sets it
+        m_stylePanel->setSamples(s.style.samples);
+        m_stylePanel->setSeed(int(std::min<unsigned long long>(s.style.seed, 1000000)));
+        m_stylePanel->setStrength(s.style.strength);
+        m_stylePanel->setCleanup(s.style.cleanup);
+        m_applying = false;
+    }
+    ensureContent();
+    restyle();
+    showResultsList();
+}
+
+void MainWindow::updateTitle()
+{
+    setWindowTitle(tr("%1[*] - MotionStyle Studio").arg(m_workspace->projectName()));
+    setWindowModified(m_workspace->isModified());
+    if (m_undoAction) {
+        m_undoAction->setEnabled(m_workspace->canUndo());
+        m_redoAction->setEnabled(m_workspace->canRedo());
+    }
+}
+
+void MainWindow::showResultsList()
+{
+    const document::WorkspaceState& s = m_workspace->state();
+    std::vector<ResultsPanel::Row> samples, favourites;
+    for (std::size_t i = 0; i < m_results.size(); ++i)
+        samples.push_back({ m_results[i].clip.path,
+            i < s.seeds.size() && document::favouriteIndex(s, document::favouriteOf(s, int(i))) >= 0 });
+    for (const document::StylizeResult& r : m_favouriteResults)
+        favourites.push_back({ r.clip.path, true });
+    m_resultsPanel->setResults(samples, favourites);
+}
+
+void MainWindow::toggleFavourite(document::ResultRef result)
+{
+    const document::WorkspaceState& s = m_workspace->state();
+    if (result.kind == document::ResultRef::Kind::Sample && result.index >= 0 && result.index < int(s.seeds.size()))
+        m_workspace->edit(document::withFavouriteToggled(s, result.index));
+    else if (result.kind == document::ResultRef::Kind::Favourite)
+        m_workspace->edit(document::withoutFavourite(s, result.index));
+}
+
+void MainWindow::rerollSample(int sample)
+{
+    const document::WorkspaceState& s = m_workspace->state();
+    if (sample >= 0 && sample < int(s.seeds.size()))
+        m_workspace->edit(document::rerolled(s, sample));
+}
+
+bool MainWindow::useAsContent(document::ResultRef result)
+{
+    const std::vector<document::StylizeResult>* list = result.kind == document::ResultRef::Kind::Sample ? &m_results
+        : result.kind == document::ResultRef::Kind::Favourite ? &m_favouriteResults
+                                                              : nullptr;
+    if (!list || result.index < 0 || result.index >= int(list->size()))
+        return false;
+    const document::StylizeResult& r = (*list)[std::size_t(result.index)];
+    // A file of its own (not overwriting an earlier one), so that the project can reopen it.
+    const QString folder = m_workspace->clipsFolder();
+    QDir().mkpath(folder);
+    QString path = folder + QLatin1Char('/') + r.fileStem + r.extension;
+    for (int n = 2; QFileInfo::exists(path); ++n)
+        path = folder + QLatin1Char('/') + r.fileStem + QStringLiteral("_%1").arg(n) + r.extension;
+    io::Clip clip = *r.clip.clip;
+    clip.sourcePath = m_contentClip ? m_contentClip->sourcePath : std::filesystem::path();
+    if (Status st = io::writeClip(clip, std::filesystem::path(QFile::encodeName(path).toStdString())); !st) {
+        const QString message = document::printable(toDisplayString(st.error()));
+        m_messageBar->showMessage(tr("Could not keep the result: %1").arg(message), MessageBar::Kind::Error);
+        return false;
+    }
+    document::WorkspaceState s = m_workspace->state();
+    s.content = QFileInfo(path).absoluteFilePath();
+    m_workspace->edit(s);
+    statusBar()->showMessage(tr("%1 is the content now").arg(r.clip.path));
+    return true;
+}
+
+bool MainWindow::saveProject(const QString& path)
+{
+    if (Status st = m_workspace->saveProject(path); !st) {
+        const QString message = document::printable(toDisplayString(st.error()));
+        m_messageBar->showMessage(tr("Could not save the project: %1").arg(message), MessageBar::Kind::Error);
+        statusBar()->showMessage(tr("Could not save the project: %1").arg(message));
+        return false;
+    }
+    statusBar()->showMessage(tr("Saved %1").arg(m_workspace->projectPath()));
+    return true;
+}
+
+bool MainWindow::openProject(const QString& path)
+{
+    if (Status st = m_workspace->openProject(path); !st) {
+        m_lastError = document::printable(toDisplayString(st.error()));
+        m_messageBar->showMessage(tr("Could not open the project: %1").arg(m_lastError), MessageBar::Kind::Error);
+        statusBar()->showMessage(tr("Could not open the project: %1").arg(m_lastError));
+        return false;
+    }
+    m_lastError.clear();
+    statusBar()->showMessage(tr("Opened %1").arg(m_workspace->projectPath()));
+    return true;
+}
+
+void MainWindow::onSaveProjectTriggered(bool saveAs)
+{
+    QString path = m_workspace->projectPath();
+    if (saveAs || path.isEmpty()) {
+        QSettings settings;
+        path = QFileDialog::getSaveFileName(this, tr("Save Project"),
+            settings.value(QStringLiteral("lastProjectDir")).toString(),
+            tr("MotionStyle projects (*.%1)").arg(QLatin1String(document::kProjectSuffix)));
+        if (path.isEmpty())
+            return;
+        if (QFileInfo(path).suffix().isEmpty())
+            path += QLatin1Char('.') + QLatin1String(document::kProjectSuffix);
+        settings.setValue(QStringLiteral("lastProjectDir"), QFileInfo(path).absolutePath());
+    }
+    saveProject(path);
+}
+
+void MainWindow::onOpenProjectTriggered()
+{
+    if (!maybeKeepChanges())
+        return;
+    QSettings settings;
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open Project"),
+        settings.value(QStringLiteral("lastProjectDir")).toString(),
+        tr("MotionStyle projects (*.%1);;All files (*)").arg(QLatin1String(document::kProjectSuffix)));
+    if (path.isEmpty())
+        return;
+    settings.setValue(QStringLiteral("lastProjectDir"), QFileInfo(path).absolutePath());
+    openProject(path);
+}
+
+bool MainWindow::maybeKeepChanges()
+{
+    if (!m_workspace->isModified() || m_workspace->state().content.isEmpty())
+        return true;
+    QMessageBox box(QMessageBox::Question, tr("Unsaved Changes"),
+        tr("Save the changes to %1?").arg(m_workspace->projectName()),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+    box.setObjectName(QStringLiteral("unsavedChangesQuestion"));
+    box.setDefaultButton(QMessageBox::Save);
+    switch (box.exec()) {
+    case QMessageBox::Save: onSaveProjectTriggered(false); return !m_workspace->isModified();
+    case QMessageBox::Discard: return true;
+    default: return false;
+    }
+}
+
+void MainWindow::offerAutosaveRestore()
+{
+    const std::vector<document::Workspace::Leftover> leftovers = document::Workspace::leftoverAutosaves();
+    if (leftovers.empty())
+        return;
+    const document::Workspace::Leftover& newest = leftovers.front();
+    Result<document::ProjectFile> read = document::readProject(newest.path);
+    const QString project = read && !read->project.isEmpty() ? QFileInfo(read->project).fileName() : tr("Untitled");
+    QMessageBox box(QMessageBox::Question, tr("Restore Workspace"),
+        tr("MotionStyle Studio did not close cleanly. Restore the workspace (%1) autosaved at %2?")
+            .arg(project, QLocale().toString(newest.saved, QLocale::ShortFormat)),
+        QMessageBox::Yes | QMessageBox::Discard, this);
+    box.setObjectName(QStringLiteral("restoreAutosaveQuestion"));
+    box.setDefaultButton(QMessageBox::Yes);
+    if (box.exec() != QMessageBox::Yes) {
+        document::Workspace::removeLeftovers();
+        return;
+    }
+    if (Status st = m_workspace->restoreAutosave(newest.path); !st) {
+        const QString message = document::printable(toDisplayString(st.error()));
+        m_messageBar->showMessage(tr("Could not restore the autosave: %1").arg(message), MessageBar::Kind::Error);
+        return;
+    }
+    statusBar()->showMessage(tr("Restored the autosaved workspace"));
+}
+
+void MainWindow::showResultMenu(int cell, const QPoint& globalPos)
+{
+    const int index = cell - 1; // viewport 1 holds the content
+    const int samples = int(m_results.size());
+    if (index < 0 || index >= samples + int(m_favouriteResults.size()))
+        return;
+    const document::ResultRef ref = index < samples
+        ? document::ResultRef { document::ResultRef::Kind::Sample, index }
+        : document::ResultRef { document::ResultRef::Kind::Favourite, index - samples };
+    QMenu menu(this);
+    menu.setObjectName(QStringLiteral("resultMenu"));
+    const bool kept = ref.kind == document::ResultRef::Kind::Favourite
+        || document::favouriteIndex(m_workspace->state(), document::favouriteOf(m_workspace->state(), index)) >= 0;
+    QAction* star = menu.addAction(kept ? tr("Drop Favourite") : tr("Keep as Favourite"));
+    QAction* reroll = ref.kind == document::ResultRef::Kind::Sample ? menu.addAction(tr("Re-roll")) : nullptr;
+    QAction* use = menu.addAction(tr("Use as Content"));
+    QAction* chosen = menu.exec(globalPos);
+    if (chosen == star)
+        toggleFavourite(ref);
+    else if (chosen && chosen == reroll)
+        rerollSample(ref.index);
+    else if (chosen == use)
+        useAsContent(ref);
 }
 
 QStringList MainWindow::recentFiles() const
@@ -777,6 +1197,26 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event)
             dropOnCell(e->mimeData(), m_view->cellAt(e->position().toPoint()));
             return true;
         }
+        // A result's menu on a right click that did not drag (a right drag zooms), or the menu key.
+        case QEvent::MouseButtonPress: {
+            auto* e = static_cast<QMouseEvent*>(event);
+            if (e->button() == Qt::RightButton)
+                m_rightPress = e->position().toPoint();
+            break;
+        }
+        case QEvent::MouseButtonRelease: {
+            auto* e = static_cast<QMouseEvent*>(event);
+            if (e->button() == Qt::RightButton
+                && (e->position().toPoint() - m_rightPress).manhattanLength() <= QApplication::startDragDistance())
+                showResultMenu(m_view->cellAt(e->position().toPoint()), e->globalPosition().toPoint());
+            break;
+        }
+        case QEvent::ContextMenu: {
+            auto* e = static_cast<QContextMenuEvent*>(event);
+            if (e->reason() == QContextMenuEvent::Keyboard)
+                showResultMenu(m_view->activeCell(), m_view->mapToGlobal(m_view->rect().center()));
+            return true;
+        }
         default: break;
         }
     }
@@ -797,12 +1237,18 @@ void MainWindow::showEvent(QShowEvent* event)
     if (!m_preloaded) {
         m_preloaded = true;
         m_runner->preload(); // the style labels, off the GUI thread
+        if (m_offerRestore)
+            QTimer::singleShot(0, this, &MainWindow::offerAutosaveRestore); // once the window is up
     }
     QMainWindow::showEvent(event);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event)
 {
+    if (!maybeKeepChanges()) {
+        event->ignore();
+        return;
+    }
     saveSettings();
     QMainWindow::closeEvent(event);
 }

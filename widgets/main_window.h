@@ -7,6 +7,7 @@
 
 #include "widgets/document/document.h"
 #include "widgets/document/stylize_job.h"
+#include "widgets/document/workspace_state.h"
 
 #include <QElapsedTimer>
 #include <QMainWindow>
@@ -28,12 +29,16 @@ class SceneView;
 namespace ms::document {
 class ClipLoader;
 struct LibraryClip;
+class Workspace;
+class WorkspaceStylizer;
+struct WorkspaceResults;
 } // namespace ms::document
 
 namespace ms::widgets {
 
 class LibraryPanel;
 class MessageBar;
+class ResultsPanel;
 class StylePanel;
 class Timeline;
 
@@ -107,6 +112,31 @@ public:
     // content's skeleton, asking before overwriting; false when cancelled or a write failed.
     bool exportResults(const QString& dir);
 
+    // --- The workspace: undo, project files, autosave, the results' actions ---------------------
+    // Every style dock edit goes through it (an undo step); the dock and the grid show its state.
+    document::Workspace* workspace() const { return m_workspace; }
+    ResultsPanel* resultsPanel() const { return m_resultsPanel; }
+    // The favourites' results, shown after the samples in the grid (named "★ ...").
+    const std::vector<document::StylizeResult>& favouriteResults() const { return m_favouriteResults; }
+    // Results being computed (possibly several requests one after another).
+    bool restyling() const;
+    void undo();
+    void redo();
+    // Keeps a sample as a favourite or drops a favourite (a sample that is one drops it too).
+    void toggleFavourite(document::ResultRef result);
+    // Sample `sample` again with a fresh seed; the other samples stay.
+    void rerollSample(int sample);
+    // The result becomes the content clip: written beside the project (or into the autosave's
+    // scratch folder without one), so that the project reopens it.
+    bool useAsContent(document::ResultRef result);
+    // Project files; errors go to the message bar (file:line: what was expected) and return false.
+    bool saveProject(const QString& path);
+    bool openProject(const QString& path);
+    // A leftover autosave (the studio crashed) is offered for restore once the window shows; off
+    // for a window started with a content clip from the command line.
+    void offerAutosaveRestore();
+    void setOfferAutosaveRestore(bool on) { m_offerRestore = on; }
+
     static constexpr int kMaxRecentFiles = 10;
     QStringList recentFiles() const;
 
@@ -122,8 +152,21 @@ protected:
 
 private:
     void buildMenus(QDockWidget* library, QDockWidget* properties, QDockWidget* style);
+    void buildWorkspaceMenus(QDockWidget* results);
     void restyle();
-    void onStylized(int generation, const std::vector<document::StylizeResult>& results, double seconds);
+    void onStylized(const document::WorkspaceResults& results, double seconds);
+    // Style dock -> workspace (one undo step), workspace -> style dock, content and results.
+    void onPanelEdited();
+    void applyWorkspace();
+    void ensureContent();
+    void attachContent(int row);
+    void updateTitle();
+    void showResultsList();
+    void onSaveProjectTriggered(bool saveAs);
+    void onOpenProjectTriggered();
+    // Asks before unsaved changes go; false: cancelled.
+    bool maybeKeepChanges();
+    void showResultMenu(int cell, const QPoint& globalPos);
     void showStyleLayout();
     void removeResults();
     void onExportTriggered();
@@ -178,7 +221,16 @@ private:
     std::vector<document::StylizeResult> m_results;
     std::vector<const io::Clip*> m_resultClips; // the results' clips in the library
     int m_contentBatch = -1; // the load batch of a file dropped on the content slot
-    QString m_wantedLabel; // from the command line, until the labels arrive
+    QString m_loadingContent; // the workspace's content file while it loads
+    document::Workspace* m_workspace = nullptr;
+    document::WorkspaceStylizer* m_stylizer = nullptr;
+    ResultsPanel* m_resultsPanel = nullptr;
+    std::vector<document::StylizeResult> m_favouriteResults;
+    QAction* m_undoAction = nullptr;
+    QAction* m_redoAction = nullptr;
+    bool m_applying = false; // the style dock is being set from the workspace
+    QPoint m_rightPress; // where the right button went down in the view
+    bool m_offerRestore = true;
     QElapsedTimer m_restyleTimer;
     double m_lastRestyleSeconds = 0;
     bool m_preloaded = false;

@@ -27,6 +27,8 @@ void showShortcutsDialog(QWidget* parent)
         { "Ctrl+1 ... Ctrl+9", "1 to 9 viewports" },
         { "Delete (library)", "remove the clip from the library" },
         { "Ctrl+O", "open clips" },
+        { "Ctrl+Z / Ctrl+Shift+Z", "undo / redo a style change" },
+        { "Ctrl+S, Ctrl+Shift+S, Ctrl+Shift+O", "save the project, save it as, open one" },
         { "Middle drag / Alt+left drag / left drag", "orbit" },
         { "Shift+middle / Alt+middle / Shift+left drag", "pan" },
         { "Wheel / Ctrl+middle / Alt+right / right drag", "zoom" },

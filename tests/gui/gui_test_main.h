@@ -16,8 +16,9 @@ namespace ms::test {
 // Exit status ctest reports as skipped (SKIP_RETURN_CODE) when there is no display.
 constexpr int kNoDisplay = 77;
 
-// Checks DISPLAY, points XDG_CONFIG_HOME and (if unset) XDG_RUNTIME_DIR into the build tree, and sets
-// the surface format VTK needs; call before constructing QApplication. False without a display.
+// Checks DISPLAY, points XDG_CONFIG_HOME, the autosave folder and (if unset) XDG_RUNTIME_DIR into the
+// build tree, and sets the surface format VTK needs; call before constructing QApplication. False
+// without a display.
 inline bool prepareGuiTest(const char* suite)
 {
     if (qEnvironmentVariableIsEmpty("DISPLAY")) {
@@ -26,6 +27,9 @@ inline bool prepareGuiTest(const char* suite)
     }
     const QByteArray home = QByteArray::fromStdString((outputDir(suite) / "home").string());
     qputenv("XDG_CONFIG_HOME", home + "/config");
+    // The studio's autosaves: a fresh folder per run, so that no earlier run's leftover is offered.
+    std::filesystem::remove_all((home + "/autosave").toStdString());
+    qputenv("MS_AUTOSAVE_DIR", home + "/autosave");
     if (!qEnvironmentVariableIsSet("XDG_RUNTIME_DIR")) {
         const QByteArray runtime = home + "/runtime";
         std::filesystem::create_directories(runtime.toStdString());
