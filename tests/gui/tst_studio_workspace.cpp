@@ -150,6 +150,7 @@ private slots:
     void staleAutosaveIsOfferedAndRestores();
     void declinedAutosaveIsDiscarded();
     void rerolledReferenceMeanDrawsFromTheSpread();
+    void closingWithUnsavedChangesAsks();
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
@@ -514,6 +515,29 @@ void TestStudioWorkspace::rerolledReferenceMeanDrawsFromTheSpread()
     QVERIFY(relativeError(*window.results()[0].clip.clip, *drawn[0].clip.clip) <= 1e-6);
     QVERIFY(relativeError(*window.results()[0].clip.clip, *meanAgain[0].clip.clip) > 1e-3);
     QVERIFY(relativeError(*window.results()[1].clip.clip, *mean[1].clip.clip) <= 1e-6); // untouched
+}
+
+void TestStudioWorkspace::closingWithUnsavedChangesAsks()
+{
+    ms::widgets::MainWindow window;
+    ms::widgets::MainWindow::StyleStart start;
+    start.content = m_content;
+    start.label = "elderly";
+    start.samples = 1;
+    window.startStyling(start);
+    window.show();
+    QVERIFY(waitIdle(window));
+    QVERIFY(!window.isWindowModified()); // the command line's start is no change
+    QVERIFY(window.close());
+    window.show();
+    window.stylePanel()->setSeed(8);
+    QVERIFY(window.isWindowModified());
+    QVERIFY(window.windowTitle().startsWith("Untitled[*]"));
+    answerBox("unsavedChangesQuestion", QMessageBox::Cancel);
+    QVERIFY(!window.close());
+    QVERIFY(window.isVisible());
+    answerBox("unsavedChangesQuestion", QMessageBox::Discard);
+    QVERIFY(window.close());
 }
 
 int main(int argc, char** argv)
