@@ -1,7 +1,8 @@
 // io::parseJson: nesting, escapes, numbers whatever the locale, the line of every value, errors
-// with line and column, and the nesting limit.
+// with line and column, and the nesting limit; io::JsonWriter's compact and indented output read back.
 
 #include "io/json.h"
+#include "io/json_writer.h"
 
 #include <QTest>
 
@@ -41,6 +42,7 @@ private slots:
     void errors_data();
     void errors();
     void nestingLimit();
+    void writerCompactAndIndented();
 };
 
 void TestJson::nesting()
@@ -188,6 +190,31 @@ void TestJson::nestingLimit()
     const Result<JsonValue> bomb = parseJson(std::string(1'000'000, '['));
     QVERIFY(!bomb.ok());
     QVERIFY(QString::fromStdString(bomb.error().message).contains("nested more than 64 deep"));
+}
+
+void TestJson::writerCompactAndIndented()
+{
+    const auto write = [](JsonWriter& w) {
+        w.beginObject();
+        w.key("a").beginArray().value(1).value(18446744073709551615ULL).endArray();
+        w.key("b").beginObject().endObject();
+        w.key("c").beginArray().endArray();
+        w.key("d").beginObject().key("e").value("x\"y").key("f").null().endObject();
+        w.endObject();
+    };
+    JsonWriter compact;
+    write(compact);
+    QCOMPARE(compact.str(), std::string(R"({"a":[1,18446744073709551615],"b":{},"c":[],"d":{"e":"x\"y","f":null}})"));
+    JsonWriter indented(2);
+    write(indented);
+    QCOMPARE(indented.str(),
+        std::string("{\n  \"a\": [\n    1,\n    18446744073709551615\n  ],\n  \"b\": {},\n  \"c\": [],\n"
+                    "  \"d\": {\n    \"e\": \"x\\\"y\",\n    \"f\": null\n  }\n}"));
+    // One value a line: the reader's lines name them.
+    const JsonValue v = parsed(indented.str());
+    QCOMPARE(v.find("a")->items[1].line, 4);
+    QCOMPARE(v.find("d")->find("f")->line, 10);
+    QCOMPARE(v.find("d")->find("e")->text, std::string("x\"y"));
 }
 
 QTEST_APPLESS_MAIN(TestJson)
