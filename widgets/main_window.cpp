@@ -981,16 +981,11 @@ void MainWindow::showResultMenu(int cell, const QPoint& globalPos)
     menu.setObjectName(QStringLiteral("resultMenu"));
     const bool kept = ref.kind == document::ResultRef::Kind::Favourite
         || document::favouriteIndex(m_workspace->state(), document::favouriteOf(m_workspace->state(), index)) >= 0;
-    QAction* star = menu.addAction(kept ? tr("Drop Favourite") : tr("Keep as Favourite"));
-    QAction* reroll = ref.kind == document::ResultRef::Kind::Sample ? menu.addAction(tr("Re-roll")) : nullptr;
-    QAction* use = menu.addAction(tr("Use as Content"));
-    QAction* chosen = menu.exec(globalPos);
-    if (chosen == star)
-        toggleFavourite(ref);
-    else if (chosen && chosen == reroll)
-        rerollSample(ref.index);
-    else if (chosen == use)
-        useAsContent(ref);
+    menu.addAction(kept ? tr("Drop Favourite") : tr("Keep as Favourite"), this, [this, ref] { toggleFavourite(ref); });
+    if (ref.kind == document::ResultRef::Kind::Sample)
+        menu.addAction(tr("Re-roll"), this, [this, ref] { rerollSample(ref.index); });
+    menu.addAction(tr("Use as Content"), this, [this, ref] { useAsContent(ref); });
+    menu.exec(globalPos);
 }
 
 QStringList MainWindow::recentFiles() const

@@ -24,6 +24,7 @@
 #include <QApplication>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QProcess>
@@ -151,6 +152,7 @@ private slots:
     void declinedAutosaveIsDiscarded();
     void rerolledReferenceMeanDrawsFromTheSpread();
     void closingWithUnsavedChangesAsks();
+    void viewportMenuKeepsAFavourite();
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
@@ -538,6 +540,47 @@ void TestStudioWorkspace::closingWithUnsavedChangesAsks()
     QVERIFY(window.isVisible());
     answerBox("unsavedChangesQuestion", QMessageBox::Discard);
     QVERIFY(window.close());
+}
+
+void TestStudioWorkspace::viewportMenuKeepsAFavourite()
+{
+    ms::widgets::MainWindow window;
+    ms::widgets::MainWindow::StyleStart start;
+    start.content = m_content;
+    start.label = "elderly";
+    start.samples = 2;
+    start.seed = 3;
+    window.startStyling(start);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(waitIdle(window));
+    ms::render::SceneView* view = window.sceneView();
+    QCOMPARE(view->gridSize(), 3);
+    const QPoint inCell = view->cellRect(2).center(); // sample 2 of 2: seed 4
+    QCOMPARE(view->cellAt(inCell), 2);
+    // A right click that does not drag opens the result's menu; pick "Keep as Favourite".
+    QString shown;
+    QTimer::singleShot(200, [&] {
+        if (auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget())) {
+            for (QAction* a : menu->actions())
+                shown += a->text() + ";";
+            menu->actions().front()->trigger();
+            menu->close();
+        }
+    });
+    QTest::mousePress(view, Qt::RightButton, {}, inCell);
+    QTest::mouseRelease(view, Qt::RightButton, {}, inCell);
+    QCOMPARE(shown, QString("Keep as Favourite;Re-roll;Use as Content;"));
+    QCOMPARE(int(window.workspace()->state().favourites.size()), 1);
+    QCOMPARE(window.workspace()->state().favourites[0].seed, 4ULL);
+    QVERIFY(waitIdle(window));
+    QCOMPARE(view->gridSize(), 4);
+    // A right drag (the zoom) opens nothing.
+    QTest::mousePress(view, Qt::RightButton, {}, inCell);
+    QTest::mouseMove(view, inCell + QPoint(0, 40));
+    QTest::mouseRelease(view, Qt::RightButton, {}, inCell + QPoint(0, 40));
+    QVERIFY(!QApplication::activePopupWidget());
+    QCOMPARE(int(window.workspace()->state().favourites.size()), 1);
 }
 
 int main(int argc, char** argv)
