@@ -6,6 +6,7 @@ add_subdirectory(document)
 add_library(ms_widgets STATIC
   library_panel.cpp
   main_window.cpp
+  main_window_workspace.cpp
   shortcuts_dialog.cpp
   timeline.cpp
   message_bar.cpp
