@@ -33,7 +33,7 @@ void resetSeeds(WorkspaceState& state);
 // Whether a sample of `style` with that flag draws from the spread: reference styles give the mean
 // code for sample 0 unless re-rolled, and draw for the others. Labels and the prior always draw.
 bool drawsFromSpread(const StyleSettings& style, int sample, bool sampleAll);
-// A seed no current sample uses and none used before in this run of seeds: one past the largest.
+// A seed no sample or favourite uses: one past the largest of theirs and of seed + samples - 1.
 unsigned long long freshSeed(const WorkspaceState& state);
 // Sample `sample` with a fresh seed (reference styles: drawn from the spread).
 WorkspaceState rerolled(const WorkspaceState& state, int sample);
