@@ -4,12 +4,9 @@
 #include "json_writer.h"
 #include "png_canvas.h"
 
-#include "model/dataset.h"
-#include "model/model_rig.h"
+#include "model/style_map.h"
 #include "model/stylizer.h"
 #include "model/tsne.h"
-
-#include "io/clip_file.h"
 
 #include <algorithm>
 #include <chrono>
@@ -18,9 +15,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <set>
 
 namespace ms::cli {
 
@@ -70,137 +65,13 @@ double secondsSince(std::chrono::steady_clock::time_point t)
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::string lower(std::string s)
-{
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return s;
-}
-
-bool isClipFile(const std::filesystem::path& p)
-{
-    static const std::set<std::string> kExt = { ".bvh", ".fbx", ".gltf", ".glb" };
-    return kExt.count(lower(p.extension().string())) > 0;
-}
-
-// Every clip file under the inputs (files are taken as given), sorted, without duplicates.
-Result<std::vector<std::filesystem::path>> clipFiles(const std::vector<std::string>& inputs)
-{
-    std::set<std::filesystem::path> out;
-    for (const std::string& in : inputs) {
-        std::error_code ec;
-        if (std::filesystem::is_regular_file(in, ec)) {
-            out.insert(std::filesystem::path(in).lexically_normal());
-            continue;
-        }
-        if (!std::filesystem::is_directory(in, ec))
-            return makeError(Error::Kind::Io, "no such file or folder", in);
-        for (auto it = std::filesystem::recursive_directory_iterator(
-                 in, std::filesystem::directory_options::skip_permission_denied, ec);
-             !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
-            if (it->is_regular_file(ec) && isClipFile(it->path()))
-                out.insert(it->path().lexically_normal());
-        if (ec)
-            return makeError(Error::Kind::Io, "cannot list the folder: " + ec.message(), in);
-    }
-    return std::vector<std::filesystem::path>(out.begin(), out.end());
-}
-
-std::string csvField(const std::string& s)
-{
-    if (s.find_first_of(",\"\n\r") == std::string::npos)
-        return s;
-    std::string q = "\"";
-    for (char c : s)
-        q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-}
-
-struct MapClip {
-    std::filesystem::path file;
-    std::string name, label;
-    std::vector<float> code;
-};
-
-// Splits one CSV line (RFC 4180 quoting; no line breaks inside fields).
-std::vector<std::string> csvSplit(const std::string& line)
-{
-    std::vector<std::string> out(1);
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
-            out.back() += line[++i];
-        else if (c == '"')
-            quoted = !quoted;
-        else if (c == ',' && !quoted)
-            out.emplace_back();
-        else if (c != '\r')
-            out.back() += c;
-    }
-    return out;
-}
-
-// A --codes-out file back: file,name,label,c0,...
-Result<std::vector<MapClip>> readCodes(const std::filesystem::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-        return makeError(Error::Kind::Io, "cannot open the codes file", file);
-    std::string line;
-    std::getline(in, line);
-    const std::vector<std::string> header = csvSplit(line);
-    if (header.size() < 4 || header[0] != "file" || header[1] != "name" || header[2] != "label" || header[3] != "c0")
-        return makeError(Error::Kind::Parse, "expected the header file,name,label,c0,... of --codes-out", file, 1);
-    std::vector<MapClip> clips;
-    for (int row = 2; std::getline(in, line); ++row) {
-        if (line.empty() || line == "\r")
-            continue;
-        const std::vector<std::string> f = csvSplit(line);
-        if (f.size() != header.size())
-            return makeError(Error::Kind::Parse,
-                "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(header.size()), file, row);
-        MapClip m;
-        m.file = f[0];
-        m.name = f[1];
-        m.label = f[2];
-        for (std::size_t j = 3; j < f.size(); ++j) {
-            char* end = nullptr;
-            const float v = std::strtof(f[j].c_str(), &end);
-            if (end == f[j].c_str() || *end != '\0' || !std::isfinite(v))
-                return makeError(Error::Kind::Parse, "'" + f[j] + "' is not a number", file, row);
-            m.code.push_back(v);
-        }
-        clips.push_back(std::move(m));
-    }
-    return clips;
-}
-
-// Writes `text` to a temporary file beside `file`, then renames it over `file`.
-Status writeText(const std::filesystem::path& file, const std::string& text)
-{
-    const std::filesystem::path tmp = file.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        if (!out.flush())
-            return makeError(Error::Kind::Io, "cannot write the file", file);
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        return makeError(Error::Kind::Io, "cannot write the file: " + ec.message(), file);
-    }
-    return Ok {};
-}
-
 // Tableau 10 without its grey, which marks clips without a label.
 constexpr Rgb kPalette[] = { { 31, 119, 180 }, { 255, 127, 14 }, { 44, 160, 44 }, { 214, 39, 40 }, { 148, 103, 189 },
     { 140, 86, 75 }, { 227, 119, 194 }, { 188, 189, 34 }, { 23, 190, 207 } };
 constexpr Rgb kNoLabel = { 150, 150, 150 };
 
-Status writePlot(const std::filesystem::path& file, const std::vector<MapClip>& clips, const Eigen::MatrixX2d& y,
-    bool names, const std::string& title)
+Status writePlot(const std::filesystem::path& file, const std::vector<model::StyleMapClip>& clips,
+    const Eigen::MatrixX2d& y, bool names, const std::string& title)
 {
     constexpr int kPlot = 760, kMargin = 20, kTop = 44, kLegend = 300;
     Canvas c(kMargin + kPlot + kMargin + kLegend, kTop + kPlot + kMargin, { 255, 255, 255 });
@@ -210,7 +81,7 @@ Status writePlot(const std::filesystem::path& file, const std::vector<MapClip>& 
 
     // Labels in name order, then the unlabelled; a colour each (cycling past nine labels).
     std::map<std::string, int> counts;
-    for (const MapClip& m : clips)
+    for (const model::StyleMapClip& m : clips)
         ++counts[m.label];
     std::map<std::string, Rgb> colour;
     int next = 0;
@@ -302,18 +173,19 @@ int runMap(const std::vector<std::string>& rawArgs)
     }
 
     const std::string codesIn = args.value("--codes");
-    std::vector<MapClip> clips;
+    std::vector<model::StyleMapClip> clips;
     std::vector<std::string> skipped; // "file: reason"
     std::size_t total = 0;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now(); // the style codes' time includes the model's loading
     if (!codesIn.empty()) {
-        Result<std::vector<MapClip>> read = readCodes(codesIn);
+        Result<std::vector<model::StyleMapClip>> read = model::readStyleCodes(codesIn);
         if (!read)
             return fail(toDisplayString(read.error()));
         clips = std::move(*read);
         total = clips.size();
     } else {
-        Result<std::vector<std::filesystem::path>> files = clipFiles(args.positionals());
+        std::vector<std::filesystem::path> inputs(args.positionals().begin(), args.positionals().end());
+        Result<std::vector<std::filesystem::path>> files = model::styleMapFiles(inputs);
         if (!files)
             return fail(toDisplayString(files.error()));
         if (files->empty())
@@ -326,40 +198,16 @@ int runMap(const std::vector<std::string>& rawArgs)
         Result<model::Stylizer> stylizer = model::Stylizer::loadShipped(false, 1, modelsDir);
         if (!stylizer)
             return fail(toDisplayString(stylizer.error()));
-
-        // Style codes, one clip at a time; a bad clip is skipped, never the end of the run.
-        auto skip = [&](Error e, const std::filesystem::path& f) {
-            if (e.file.empty())
-                e.file = f;
-            skipped.push_back(toDisplayString(e));
+        const auto report = [](model::StyleMapStage, int done, int all) {
+            if (done % 500 == 0 && done < all)
+                std::fprintf(stderr, "map: style codes of %d of %d clips\n", done, all);
+            return true;
         };
-        for (std::size_t i = 0; i < files->size(); ++i) {
-            const std::filesystem::path& f = (*files)[i];
-            if (i > 0 && i % 500 == 0)
-                std::fprintf(stderr, "map: style codes of %zu of %zu clips\n", i, files->size());
-            Result<io::Clip> clip = io::readClip(f);
-            if (!clip) {
-                skip(clip.error(), f);
-                continue;
-            }
-            Result<model::ModelInput> onModel = model::toModelSkeleton(*clip);
-            if (!onModel) {
-                skip(onModel.error(), f);
-                continue;
-            }
-            Result<std::vector<float>> code = stylizer->styleCode(onModel->clip);
-            if (!code) {
-                skip(code.error(), f);
-                continue;
-            }
-            MapClip m;
-            m.file = f;
-            m.name = f.stem().string();
-            Result<model::ClipEntry> e = model::describeClip(f);
-            m.label = e ? e->style : std::string();
-            m.code = std::move(*code);
-            clips.push_back(std::move(m));
-        }
+        Result<model::StyleCodes> codes = model::styleCodes(*stylizer, *files, report);
+        if (!codes)
+            return fail(toDisplayString(codes.error()));
+        clips = std::move(codes->clips);
+        skipped = std::move(codes->skipped);
     }
     const double codeSeconds = secondsSince(t0);
     for (const std::string& why : skipped)
@@ -369,48 +217,22 @@ int runMap(const std::vector<std::string>& rawArgs)
             + std::to_string(total) + " had one");
 
     const int n = int(clips.size()), d = int(clips.front().code.size());
-    Eigen::MatrixXf codes(n, d);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < d; ++j)
-            codes(i, j) = clips[std::size_t(i)].code[std::size_t(j)];
-    // A perplexity needs about 3P neighbours: small libraries get a smaller one unless one was given.
     if (!perplexityGiven)
-        o.perplexity = std::min(o.perplexity, std::max(1.0, (n - 1) / 3.0));
+        o.perplexity = model::fittedPerplexity(n, o.perplexity);
     if (o.perplexity >= n)
         return fail("--perplexity must be below the number of clips (" + std::to_string(n) + ")", kUsage);
 
-    if (!args.value("--codes-out").empty()) {
-        std::string text = "file,name,label";
-        for (int j = 0; j < d; ++j)
-            text += ",c" + std::to_string(j);
-        text += "\n";
-        char buf[32];
-        for (const MapClip& m : clips) {
-            text += csvField(m.file.string()) + "," + csvField(m.name) + "," + csvField(m.label);
-            for (float v : m.code) {
-                std::snprintf(buf, sizeof buf, ",%.9g", double(v));
-                text += buf;
-            }
-            text += "\n";
-        }
-        if (Status st = writeText(args.value("--codes-out"), text); !st)
+    if (!args.value("--codes-out").empty())
+        if (Status st = model::writeTextFile(args.value("--codes-out"), model::styleCodesCsv(clips)); !st)
             return fail(toDisplayString(st.error()));
-    }
 
     const std::clock_t cpu0 = std::clock(); // process CPU time, all threads
-    Result<model::TsneResult> map = model::tsne(codes, o);
+    Result<model::TsneResult> map = model::embedStyleCodes(clips, o);
     const double tsneCpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     if (!map)
         return fail(toDisplayString(map.error()));
 
-    std::string text = "file,name,label,x,y\n";
-    char buf[64];
-    for (int i = 0; i < n; ++i) {
-        const MapClip& m = clips[std::size_t(i)];
-        std::snprintf(buf, sizeof buf, ",%.6f,%.6f\n", map->points(i, 0), map->points(i, 1));
-        text += csvField(m.file.string()) + "," + csvField(m.name) + "," + csvField(m.label) + buf;
-    }
-    if (Status st = writeText(out, text); !st)
+    if (Status st = model::writeTextFile(out, model::styleMapCsv(clips, map->points)); !st)
         return fail(toDisplayString(st.error()));
     if (!args.value("--png").empty()) {
         const std::string title = "style map: " + std::to_string(n) + " clips, t-SNE perplexity "

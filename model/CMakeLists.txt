@@ -19,6 +19,7 @@ add_library(ms_model STATIC
   evaluation.cpp
   synthetic_clip.cpp
   tsne.cpp
+  style_map.cpp
 )
 target_link_libraries(ms_model PUBLIC ms_io PRIVATE ms_warnings ${TORCH_LIBRARIES})
 # Only the torch translation units pay for the torch flags; the Eigen-only files stay light.
