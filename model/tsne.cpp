@@ -518,6 +518,46 @@ Result<TsneResult> run(const Eigen::MatrixXf& data, const TsneOptions& o, bool e
 
 } // namespace
 
+Result<Eigen::MatrixX2d> placeOnEmbedding(
+    const Eigen::MatrixXf& data, const Eigen::MatrixX2d& embedded, const Eigen::MatrixXf& added, double perplexity)
+{
+    const int n = int(data.rows());
+    if (embedded.rows() != n || n < 1)
+        return makeError(Error::Kind::Usage, "placeOnEmbedding: the embedding has another number of points");
+    if (added.rows() > 0 && added.cols() != data.cols())
+        return makeError(Error::Kind::Usage,
+            "placeOnEmbedding: the new points have " + std::to_string(added.cols()) + " dimensions, not "
+                + std::to_string(data.cols()));
+    if (!data.allFinite() || !embedded.allFinite() || !added.allFinite())
+        return makeError(Error::Kind::Usage, "placeOnEmbedding: a NaN or infinite value");
+    if (!(perplexity > 0) || perplexity > n)
+        return makeError(Error::Kind::Usage, "placeOnEmbedding: the perplexity must be in (0, N]");
+    const int k = std::min(n, int(3 * perplexity + 1));
+    const Eigen::MatrixXd x = data.cast<double>();
+    Eigen::MatrixX2d out(added.rows(), 2);
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::vector<double> d2(static_cast<std::size_t>(n)), near(static_cast<std::size_t>(k)),
+        p(static_cast<std::size_t>(k));
+    for (int a = 0; a < int(added.rows()); ++a) {
+        const Eigen::RowVectorXd q = added.row(a).cast<double>();
+        for (int j = 0; j < n; ++j)
+            d2[std::size_t(j)] = (x.row(j) - q).squaredNorm();
+        std::iota(order.begin(), order.end(), 0);
+        auto closer = [&](int i, int j) {
+            return d2[std::size_t(i)] < d2[std::size_t(j)] || (d2[std::size_t(i)] == d2[std::size_t(j)] && i < j);
+        };
+        std::partial_sort(order.begin(), order.begin() + k, order.end(), closer);
+        for (int m = 0; m < k; ++m)
+            near[std::size_t(m)] = d2[std::size_t(order[std::size_t(m)])];
+        calibrateRow(near.data(), k, perplexity, p.data());
+        Eigen::RowVector2d y = Eigen::RowVector2d::Zero();
+        for (int m = 0; m < k; ++m)
+            y += p[std::size_t(m)] * embedded.row(order[std::size_t(m)]);
+        out.row(a) = y;
+    }
+    return out;
+}
+
 Result<double> trustworthiness(const Eigen::MatrixXf& data, const Eigen::MatrixXd& embedded, int k)
 {
     const int n = int(data.rows());

@@ -54,6 +54,15 @@ struct TsneResult {
 // non-finite value, bad options, the exact method on more than kMaxExactPoints points, no memory.
 Result<TsneResult> tsne(const Eigen::MatrixXf& data, const TsneOptions& options = {});
 
+// New points on an existing embedding, which stays as it is (t-SNE has no mapping for points it was
+// not fitted on): each row of `added` gets Gaussian conditionals over its min(N, 3 * perplexity + 1)
+// nearest rows of `data`, calibrated to `perplexity` as the fitted points' were, and lies at the
+// mean of those rows' embedded points weighted by them. So a new point lies among the points it is
+// most similar to, inside their convex hull. Errors: mismatched sizes, non-finite values, a
+// perplexity not in (0, N].
+Result<Eigen::MatrixX2d> placeOnEmbedding(
+    const Eigen::MatrixXf& data, const Eigen::MatrixX2d& embedded, const Eigen::MatrixXf& added, double perplexity);
+
 // Trustworthiness T(k) (Venna and Kaski 2001) of `embedded` (rows: the same points as `data`):
 // 1 - 2 / (N k (2N - 3k - 1)) * sum over points i of sum over the embedded k nearest neighbours j of
 // i that are not among its k nearest in `data` of (rank of j among i's neighbours in data - k).

@@ -61,6 +61,7 @@ private slots:
     void cancellationStopsEarly();
     void trustworthinessByHand();
     void badInput();
+    void newPointsJoinTheirNeighbours();
 };
 
 void TestTsne::clustersStayApart_data()
@@ -203,6 +204,33 @@ void TestTsne::badInput()
         QVERIFY(r->points.allFinite());
         QVERIFY(std::isfinite(r->kl));
     }
+}
+
+// placeOnEmbedding by hand: 1-D points at 0, 10 and 1000, embedded at (0, 0), (1, 0) and (5, 5). A new
+// point at 0 with perplexity 1 (entropy 0: all weight on the nearest) lands on (0, 0); one at 5, as
+// far from 0 as from 10, with perplexity 2 (two equal weights; 1000 is e^-(995^2 - 25^2) beta away)
+// lands halfway, on (0.5, 0). The embedding itself does not move.
+void TestTsne::newPointsJoinTheirNeighbours()
+{
+    Eigen::MatrixXf data(3, 1);
+    data << 0, 10, 1000;
+    Eigen::MatrixX2d embedded(3, 2);
+    embedded << 0, 0, 1, 0, 5, 5;
+    Eigen::MatrixXf added(1, 1);
+    added << 0;
+    ms::Result<Eigen::MatrixX2d> one = ms::model::placeOnEmbedding(data, embedded, added, 1.0);
+    QVERIFY(one);
+    QVERIFY2((one->row(0) - Eigen::RowVector2d(0, 0)).norm() < 1e-3, qPrintable(QString::number(one->norm())));
+    added << 5;
+    ms::Result<Eigen::MatrixX2d> half = ms::model::placeOnEmbedding(data, embedded, added, 2.0);
+    QVERIFY(half);
+    QVERIFY2((half->row(0) - Eigen::RowVector2d(0.5, 0)).norm() < 1e-3,
+        qPrintable(QString("%1 %2").arg((*half)(0, 0)).arg((*half)(0, 1))));
+    // Nothing to place, and bad input.
+    QVERIFY(ms::model::placeOnEmbedding(data, embedded, Eigen::MatrixXf(0, 1), 2.0)->rows() == 0);
+    QVERIFY(!ms::model::placeOnEmbedding(data, embedded, Eigen::MatrixXf::Zero(1, 2), 2.0));
+    QVERIFY(!ms::model::placeOnEmbedding(data, embedded.topRows(2), added, 2.0));
+    QVERIFY(!ms::model::placeOnEmbedding(data, embedded, added, 4.0));
 }
 
 QTEST_GUILESS_MAIN(TestTsne)
