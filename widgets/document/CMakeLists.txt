@@ -15,3 +15,9 @@ target_link_libraries(ms_document PUBLIC ms_render_core ms_io Qt6::Core PRIVATE 
 add_library(ms_stylize_job STATIC stylize_job.cpp)
 target_include_directories(ms_stylize_job PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_stylize_job PUBLIC ms_document ms_model Qt6::Core PRIVATE ms_warnings)
+
+# ms_style_map_job: the style map (t-SNE of the library's style codes) off the GUI thread. Qt Core
+# only, beside ms_stylize_job for the same reason.
+add_library(ms_style_map_job STATIC style_map_job.cpp)
+target_include_directories(ms_style_map_job PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ms_style_map_job PUBLIC ms_model Qt6::Core PRIVATE ms_warnings)
