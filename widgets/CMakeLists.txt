@@ -10,6 +10,7 @@ add_library(ms_widgets STATIC
   timeline.cpp
   message_bar.cpp
   style_panel.cpp
+  style_map_view.cpp
 )
 target_include_directories(ms_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ms_widgets PUBLIC ms_document ms_stylize_job ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)
+target_link_libraries(ms_widgets PUBLIC ms_document ms_stylize_job ms_style_map_job ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)

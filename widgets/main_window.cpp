@@ -6,6 +6,7 @@
 #include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
 #include "widgets/shortcuts_dialog.h"
+#include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
 #include "widgets/timeline.h"
 
@@ -150,6 +151,17 @@ MainWindow::MainWindow(QWidget* parent)
     });
 
     buildMenus(dock, propertiesDock, styleDock);
+
+    // Style map: the t-SNE map of a library folder; clicking a clip makes it the style reference.
+    auto* mapDock = new QDockWidget(tr("Style Map"), this);
+    mapDock->setObjectName(QStringLiteral("styleMapDock"));
+    m_styleMap = new StyleMapPanel(mapDock);
+    mapDock->setWidget(m_styleMap);
+    addDockWidget(Qt::RightDockWidgetArea, mapDock);
+    connect(m_styleMap, &StyleMapPanel::clipActivated, this, [this](const QString& file) {
+        m_stylePanel->setReferences({ file }); // the source becomes Reference; changed() restyles
+        statusBar()->showMessage(tr("Style reference: %1").arg(QFileInfo(file).fileName()));
+    });
 
     m_cellLabel = new QLabel(this);
     m_progress = new QProgressBar(this);
@@ -483,6 +495,7 @@ void MainWindow::onStylized(int, const std::vector<document::StylizeResult>& res
         m_resultClips.push_back(r.clip.clip.get());
     }
     showStyleLayout();
+    m_styleMap->setResults(m_results);
     m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
     const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(results.size()))
                              .arg(m_lastRestyleSeconds, 0, 'f', 2)

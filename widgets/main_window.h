@@ -34,6 +34,7 @@ namespace ms::widgets {
 
 class LibraryPanel;
 class MessageBar;
+class StyleMapPanel;
 class StylePanel;
 class Timeline;
 
@@ -96,6 +97,8 @@ public:
     // --- Stylizing (the style dock) -------------------------------------------------------------
     StylePanel* stylePanel() const { return m_stylePanel; }
     document::StylizeRunner* stylizeRunner() const { return m_runner; }
+    // The Style Map dock.
+    StyleMapPanel* styleMapPanel() const { return m_styleMap; }
     // Makes library row `row` the content: shown in viewport 1, restyled with the panel's settings.
     bool setContentRow(int row);
     // The content's file ("" without content) and the results shown beside it.
@@ -172,6 +175,7 @@ private:
     QString m_lastError;
     // Stylizing.
     StylePanel* m_stylePanel = nullptr;
+    StyleMapPanel* m_styleMap = nullptr;
     document::StylizeRunner* m_runner = nullptr;
     std::shared_ptr<const io::Clip> m_contentClip;
     QString m_contentPath;
