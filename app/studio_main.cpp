@@ -2,6 +2,7 @@
 //   motionstyle-studio walk.bvh --screenshot walk.png --frame 100 --size 1280x720
 //   motionstyle-studio a.bvh b.bvh c.bvh d.bvh --grid 4 --screenshot grid.png
 //   motionstyle-studio --content walk.bvh --label elderly --samples 4 --screenshot styles.png
+//   motionstyle-studio --map library/ --screenshot map.png
 
 #include "render/palette.h"
 #include "render/scene_view.h"
@@ -9,6 +10,7 @@
 #include "widgets/document/document.h"
 #include "widgets/document/stylize_job.h"
 #include "widgets/main_window.h"
+#include "widgets/style_map_view.h"
 
 #include <QApplication>
 #include <QImage>
@@ -30,6 +32,7 @@ constexpr const char* kUsage
     = "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
       "       motionstyle-studio --content CLIP (--reference REF... | --label NAME | --prior) [--samples N]\n"
       "                          [--seed S] [--strength W] [--no-cleanup] [--screenshot OUT.png] [--frame N]\n"
+      "       motionstyle-studio --map DIR [--map DIR...] [--content CLIP ...] [--screenshot OUT.png]\n"
       "\n"
       "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio.\n"
       "\n"
@@ -43,6 +46,11 @@ constexpr const char* kUsage
       "  --seed S              sample i uses seed S + i (default 1)\n"
       "  --strength W          0 keeps the content's style, 1 (default) applies the target fully\n"
       "  --no-cleanup          no foot locking\n"
+      "\n"
+      "  --map DIR             the Style Map dock maps the style codes of DIR's clips (searched\n"
+      "                        recursively; repeat for several folders or files), as 'motionstyle map'\n"
+      "                        does; with --screenshot, the map is rendered (default 1200x860) instead\n"
+      "                        of the 3D view, with --content's results marked as stars\n"
       "\n"
       "  --screenshot OUT.png  render the 3D view to OUT.png without showing a window, then exit\n"
       "  --frame N             timeline frame to show (default 0; the timeline counts frames of the\n"
@@ -72,6 +80,8 @@ struct Options {
     double strength = 1.0;
     bool cleanup = true;
     bool samplesGiven = false, seedGiven = false, strengthGiven = false;
+    std::vector<std::string> maps; // the style map's folders
+    bool sizeGiven = false;
 };
 
 void fail(const std::string& message)
@@ -136,6 +146,12 @@ bool parseOptions(int argc, char** argv, Options& o)
                 fail("--size expects WxH between 16x16 and 8192x8192, got '" + s + "'");
                 return false;
             }
+            o.sizeGiven = true;
+        } else if (a == "--map") {
+            const char* v = value("--map");
+            if (!v)
+                return false;
+            o.maps.push_back(v);
         } else if (a == "--content" || a == "--reference" || a == "--label") {
             const char* v = value(a.c_str());
             if (!v)
@@ -219,6 +235,58 @@ public:
 private:
     std::string m_dir;
 };
+
+// Renders the Style Map dock's view of the --map folders (what the dock computes, on this thread),
+// with --content's results marked.
+int takeMapScreenshot(const Options& o)
+{
+    ms::document::StyleMapRequest request;
+    for (const std::string& m : o.maps)
+        request.inputs << QString::fromLocal8Bit(m.c_str());
+    if (!o.content.empty()) {
+        ms::document::StylizeRequest r;
+        r.contentPath = QString::fromLocal8Bit(o.content.c_str());
+        r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
+            : o.prior                    ? ms::document::StylizeRequest::Source::Prior
+                                         : ms::document::StylizeRequest::Source::Label;
+        for (const std::string& ref : o.references)
+            r.references << QString::fromLocal8Bit(ref.c_str());
+        r.label = QString::fromStdString(o.label);
+        r.samples = o.samples;
+        r.seed = static_cast<unsigned long long>(o.seed);
+        r.strength = o.strength;
+        r.cleanup = o.cleanup;
+        auto results = ms::document::StylizeRunner::runNow(r);
+        if (!results) {
+            fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
+            return 1;
+        }
+        for (const ms::document::StylizeResult& res : *results)
+            request.extras.push_back({ res.clip.path, res.clip.clip });
+    }
+    auto progress = [](ms::model::StyleMapStage stage, int done, int total) {
+        if (stage == ms::model::StyleMapStage::Codes && done % 500 == 0 && done < total)
+            std::fprintf(stderr, "motionstyle-studio: style codes of %d of %d clips\n", done, total);
+        return true;
+    };
+    auto map = ms::document::StyleMapRunner::runNow(request, progress);
+    if (!map) {
+        fail(ms::document::printable(ms::toDisplayString(map.error())).toStdString());
+        return 1;
+    }
+    for (const QString& why : (*map)->skipped)
+        std::fprintf(stderr, "motionstyle-studio: skipped %s\n", why.toLocal8Bit().constData());
+    std::fprintf(
+        stderr, "motionstyle-studio: style map: %s\n", ms::widgets::styleMapSummary(**map).toLocal8Bit().constData());
+    ms::widgets::StyleMapView view;
+    view.setMap(*map);
+    const QImage image = view.renderImage(o.sizeGiven ? QSize(o.width, o.height) : QSize(1200, 860));
+    if (!image.save(QString::fromLocal8Bit(o.screenshot.c_str()), "PNG")) {
+        fail("cannot write '" + o.screenshot + "'");
+        return 1;
+    }
+    return 0;
+}
 
 // Renders what the studio's viewports show, through the same document rules (one clock, each clip
 // at its own frame), with the frame stamp and the axis and scale markers.
@@ -339,7 +407,7 @@ int main(int argc, char** argv)
     QApplication::setApplicationDisplayName(QApplication::tr("MotionStyle Studio"));
 
     if (!options.screenshot.empty())
-        return takeScreenshot(options);
+        return options.maps.empty() ? takeScreenshot(options) : takeMapScreenshot(options);
 
     ms::widgets::MainWindow window;
     ms::widgets::MainWindow::StartOptions start;
@@ -364,6 +432,12 @@ int main(int argc, char** argv)
         [](const QString&, const QString& message) { fail(message.toStdString()); });
     window.start(start);
     window.startStyling(style);
+    if (!options.maps.empty()) {
+        QStringList maps;
+        for (const std::string& m : options.maps)
+            maps << QString::fromLocal8Bit(m.c_str());
+        window.styleMapPanel()->setInputs(maps);
+    }
     window.show();
     return app.exec();
 }

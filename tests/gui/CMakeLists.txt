@@ -23,3 +23,12 @@ ms_add_qtest(NAME tst_studio_stylize SOURCES tst_studio_stylize.cpp LIBS ms_widg
 target_compile_definitions(tst_studio_stylize PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
 add_dependencies(tst_studio_stylize motionstyle)
 set_tests_properties(tst_studio_stylize PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Style Map dock on a generated library, against `motionstyle map` run as a process, and the
+# headless `motionstyle-studio --map DIR --screenshot`.
+ms_add_qtest(NAME tst_studio_map SOURCES tst_studio_map.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_studio_map PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>"
+                           MS_STUDIO="$<TARGET_FILE:motionstyle-studio>")
+add_dependencies(tst_studio_map motionstyle motionstyle-studio)
+set_tests_properties(tst_studio_map PROPERTIES SKIP_RETURN_CODE 77)
