@@ -279,14 +279,21 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
     const double starSize = std::max(9.0, 11 * unit);
     p.setFont(font);
     const QFontMetricsF metrics(font);
+    // Results of one content ("walk · label elderly · seed 2") are named without it; the legend says it.
+    const QString sep = QStringLiteral(" \u00b7 ");
+    QString content = map.extras.empty() ? QString() : map.extras.front().name.section(sep, 0, 0);
+    for (const auto& e : map.extras)
+        if (!e.name.contains(sep) || e.name.section(sep, 0, 0) != content)
+            content.clear();
     std::vector<QRectF> taken;
     for (const auto& e : map.extras) {
+        const QString name = content.isEmpty() ? e.name : e.name.section(sep, 1);
         const QPointF c = l.at(e.x, e.y);
         p.setPen(QPen(Qt::black, std::max(1.5, 2 * unit)));
         p.setBrush(kResultFill);
         p.drawPath(star(c, starSize));
         QRectF box(
-            c.x() + starSize + 3, c.y() - metrics.height() / 2, metrics.horizontalAdvance(e.name), metrics.height());
+            c.x() + starSize + 3, c.y() - metrics.height() / 2, metrics.horizontalAdvance(name), metrics.height());
         for (int tries = 0;
              tries < 20 && std::any_of(taken.begin(), taken.end(), [&](const QRectF& t) { return t.intersects(box); });
              ++tries)
@@ -294,12 +301,12 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
         taken.push_back(box);
         const QPointF baseline(box.left(), box.top() + metrics.ascent());
         QPainterPath halo;
-        halo.addText(baseline, font, e.name);
+        halo.addText(baseline, font, name);
         p.setPen(QPen(QColor(255, 255, 255, 220), 4 * unit, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
         p.setBrush(Qt::NoBrush);
         p.drawPath(halo);
         p.setPen(Qt::black);
-        p.drawText(baseline, e.name);
+        p.drawText(baseline, name);
     }
     p.restore();
 
@@ -328,6 +335,10 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
         p.setPen(kInk);
         p.drawText(QPointF(l.legend.left() + 3 * swatch + 6, y + font.pixelSize() * 0.35),
             tr("current results (%1)").arg(map.extras.size()));
+        if (!content.isEmpty())
+            p.drawText(QRectF(l.legend.left() + 3 * swatch + 6, y + line * 0.45,
+                           l.legend.right() - l.legend.left() - 3 * swatch - 6, line * 2),
+                Qt::TextWordWrap, tr("of %1").arg(content));
     }
 }
 
