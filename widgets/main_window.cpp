@@ -158,6 +158,9 @@ MainWindow::MainWindow(QWidget* parent)
     m_styleMap = new StyleMapPanel(mapDock);
     mapDock->setWidget(m_styleMap);
     addDockWidget(Qt::RightDockWidgetArea, mapDock);
+    for (QAction* menu : menuBar()->actions()) // beside the other docks in View
+        if (menu->menu() && menu->text() == tr("&View"))
+            menu->menu()->addAction(mapDock->toggleViewAction());
     connect(m_styleMap, &StyleMapPanel::clipActivated, this, [this](const QString& file) {
         m_stylePanel->setReferences({ file }); // the source becomes Reference; changed() restyles
         statusBar()->showMessage(tr("Style reference: %1").arg(QFileInfo(file).fileName()));

@@ -32,3 +32,8 @@ target_compile_definitions(tst_studio_map PRIVATE MS_CLI="$<TARGET_FILE:motionst
                            MS_STUDIO="$<TARGET_FILE:motionstyle-studio>")
 add_dependencies(tst_studio_map motionstyle motionstyle-studio)
 set_tests_properties(tst_studio_map PROPERTIES SKIP_RETURN_CODE 77)
+if(MS_HAVE_SHARED_DATA)
+  add_test(NAME tst_studio_map_data COMMAND tst_studio_map headlessMapOfDataset2)
+  set_tests_properties(tst_studio_map_data PROPERTIES LABELS "gui;data" TIMEOUT 900 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
+endif()

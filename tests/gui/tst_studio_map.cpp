@@ -80,6 +80,7 @@ private slots:
     void resultsAreMarkedWithoutMovingTheLibrary();
     void newerFolderSupersedesTheRunningMap();
     void headlessCommandRendersTheMap();
+    void headlessMapOfDataset2();
 
 private:
     ms::widgets::StyleMapPanel* panel() const { return m_window->styleMapPanel(); }
@@ -296,6 +297,39 @@ void TestStudioMap::headlessCommandRendersTheMap()
     QVERIFY(countColour(image, QColor(31, 119, 180)) > 20);
     QVERIFY(countColour(image, QColor(255, 127, 14)) > 20);
     QCOMPARE(countColour(image, QColor(255, 214, 0)), 0); // no results without --content
+}
+
+// MS_DATA_TESTS=1 (tst_studio_map_data): the headless map of all of dataset-2 (about a minute on the
+// shared machine) shows each of the dataset's style labels (cfg/style_label.txt) in its own colour:
+// Tableau 10's first colours in the labels' name order, as `motionstyle map --png` colours them.
+void TestStudioMap::headlessMapOfDataset2()
+{
+    if (qgetenv("MS_DATA_TESTS") != "1")
+        QSKIP("Bandai-Namco data test: run with MS_DATA_TESTS=1 (ctest -L data)");
+    const fs::path data = ms::test::sharedData() / "bandai-namco" / "dataset-2";
+    if (!fs::exists(data / "cfg" / "style_label.txt"))
+        QSKIP("needs the Bandai-Namco data in ../shared/data");
+    std::ifstream labelFile(data / "cfg" / "style_label.txt");
+    int labels = 0;
+    for (std::string line; std::getline(labelFile, line);)
+        labels += !line.empty();
+    const QColor tableau[] = { QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
+        QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(188, 189, 34), QColor(23, 190, 207) };
+    QVERIFY(labels >= 2 && labels <= 9);
+
+    const fs::path out = m_dir / "dataset-2.png";
+    fs::remove(out);
+    QProcess studio;
+    studio.start(MS_STUDIO, { "--map", q(data), "--screenshot", q(out) });
+    QVERIFY(studio.waitForFinished(900000));
+    const QByteArray err = studio.readAllStandardError();
+    QVERIFY2(studio.exitCode() == 0, err.constData());
+    QVERIFY2(err.contains("style map:") && err.contains("Barnes-Hut"), err.constData());
+    qInfo("%s", err.mid(err.indexOf("style map:")).trimmed().constData());
+    const QImage image(q(out));
+    QCOMPARE(image.size(), QSize(1200, 860));
+    for (int k = 0; k < labels; ++k)
+        QVERIFY2(countColour(image, tableau[k]) > 20, qPrintable(QString("label %1's colour").arg(k)));
 }
 
 int main(int argc, char** argv)
