@@ -158,6 +158,7 @@ MainWindow::MainWindow(QWidget* parent)
     m_styleMap = new StyleMapPanel(mapDock);
     mapDock->setWidget(m_styleMap);
     addDockWidget(Qt::RightDockWidgetArea, mapDock);
+    resizeDocks({ styleDock, mapDock }, { 280, 480 }, Qt::Vertical);
     for (QAction* menu : menuBar()->actions()) // beside the other docks in View
         if (menu->menu() && menu->text() == tr("&View"))
             menu->menu()->addAction(mapDock->toggleViewAction());

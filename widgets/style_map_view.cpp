@@ -133,19 +133,76 @@ QPointF StyleMapView::Layout::at(double x, double y) const
     return { plot.center().x() + (x - midX) * scale, plot.center().y() - (y - midY) * scale }; // y up
 }
 
+QString StyleMapView::resultsContent() const
+{
+    // Results of one content ("walk · label elderly · seed 2") are named without it; the legend says it.
+    if (!m_map || m_map->extras.empty())
+        return {};
+    const QString sep = QStringLiteral(" \u00b7 ");
+    const QString content = m_map->extras.front().name.section(sep, 0, 0);
+    for (const auto& e : m_map->extras)
+        if (!e.name.contains(sep) || e.name.section(sep, 0, 0) != content)
+            return {};
+    return content;
+}
+
+std::vector<StyleMapView::LegendEntry> StyleMapView::legendEntries(bool oneLine) const
+{
+    std::vector<LegendEntry> out;
+    for (std::size_t k = 0; k < m_labels.size(); ++k)
+        out.push_back({ m_colours[k],
+            tr("%1 (%2)").arg(m_labels[k].isEmpty() ? tr("no label") : m_labels[k]).arg(m_counts[k]), false });
+    if (m_map && !m_map->extras.empty()) {
+        QString text = tr("current results (%1)").arg(m_map->extras.size());
+        const QString content = resultsContent();
+        if (oneLine && !content.isEmpty())
+            text += tr(" of %1").arg(content);
+        out.push_back({ kResultFill, text, true });
+    }
+    return out;
+}
+
 StyleMapView::Layout StyleMapView::layoutFor(const QRectF& rect) const
 {
     Layout l;
-    const double unit = std::clamp(std::min(rect.width(), rect.height() * 1.4) / 1100.0, 0.55, 2.0);
-    const double margin = 14 * unit;
-    l.title = QRectF(rect.left() + margin, rect.top() + margin * 0.5, rect.width() - 2 * margin, 30 * unit);
-    const double legendWidth = std::clamp(rect.width() * 0.24, 120.0, 320.0 * unit);
+    l.unit = std::clamp(std::min(rect.width(), rect.height() * 1.4) / 1100.0, 0.55, 2.0);
+    l.font = font();
+    l.font.setPixelSize(std::max(10, int(std::lround(15 * l.unit))));
+    l.titleFont = l.font;
+    l.titleFont.setPixelSize(std::max(11, int(std::lround(19 * l.unit))));
+    l.titleFont.setBold(true);
+    l.line = l.font.pixelSize() * 1.7;
+    l.swatch = std::max(5.0, 7 * l.unit);
+    const double margin = 14 * l.unit;
+    l.title = QRectF(rect.left() + margin, rect.top() + margin * 0.5, rect.width() - 2 * margin,
+        std::max(30 * l.unit, l.titleFont.pixelSize() * 1.5));
     const double top = l.title.bottom() + margin * 0.5;
-    l.legend = QRectF(rect.right() - margin - legendWidth, top, legendWidth, rect.bottom() - top - margin);
-    l.plot = QRectF(
-        rect.left() + margin, top, l.legend.left() - margin - rect.left() - margin, rect.bottom() - margin - top);
+    // A narrow view (a dock) has its legend below the plot, its entries flowing in rows.
+    l.below = rect.width() < 560;
+    if (l.below) {
+        const QFontMetricsF metrics(l.font);
+        const double width = rect.width() - 2 * margin;
+        double x = 0;
+        int rows = 1;
+        for (const LegendEntry& e : legendEntries(true)) {
+            const double w = 3 * l.swatch + 6 + metrics.horizontalAdvance(e.text) + 12;
+            if (x > 0 && x + w > width) {
+                ++rows;
+                x = 0;
+            }
+            x += w;
+        }
+        const double height = rows * l.line;
+        l.legend = QRectF(rect.left() + margin, rect.bottom() - margin * 0.5 - height, width, height);
+        l.plot = QRectF(rect.left() + margin, top, width, std::max(20.0, l.legend.top() - margin * 0.5 - top));
+    } else {
+        const double legendWidth = std::clamp(rect.width() * 0.24, 120.0, 320.0 * l.unit);
+        l.legend = QRectF(rect.right() - margin - legendWidth, top, legendWidth, rect.bottom() - top - margin);
+        l.plot = QRectF(
+            rect.left() + margin, top, l.legend.left() - margin - rect.left() - margin, rect.bottom() - margin - top);
+    }
     const std::size_t n = m_map ? m_map->clips.size() : 0;
-    l.radius = (n > 1500 ? 2.6 : n > 300 ? 3.5 : 5.0) * std::max(1.0, unit);
+    l.radius = (n > 1500 ? 2.6 : n > 300 ? 3.5 : 5.0) * std::max(1.0, l.unit);
     if (!m_map || n == 0)
         return l;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -230,12 +287,8 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
     p.setRenderHint(QPainter::Antialiasing);
     p.fillRect(rect, Qt::white);
     const Layout l = layoutFor(rect);
-    const double unit = std::clamp(std::min(rect.width(), rect.height() * 1.4) / 1100.0, 0.55, 2.0);
-    QFont font = p.font();
-    font.setPixelSize(std::max(10, int(std::lround(15 * unit))));
-    QFont titleFont = font;
-    titleFont.setPixelSize(std::max(11, int(std::lround(19 * unit))));
-    titleFont.setBold(true);
+    const double unit = l.unit;
+    const QFont& font = l.font;
 
     p.setPen(QColor(205, 205, 205));
     p.setBrush(QColor(250, 250, 250));
@@ -247,13 +300,16 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
         return;
     }
     const document::StyleMapData& map = *m_map;
-    p.setFont(titleFont);
+    p.setFont(l.titleFont);
     p.setPen(kInk);
+    // A dock's title bar already says "Style Map".
+    const QString title
+        = (l.below ? tr("%1 clips, t-SNE %2, perplexity %3") : tr("Style map: %1 clips, t-SNE %2, perplexity %3"))
+              .arg(map.clips.size())
+              .arg(map.exact ? tr("exact") : tr("Barnes-Hut"))
+              .arg(map.perplexity, 0, 'g', 3);
     p.drawText(l.title, Qt::AlignLeft | Qt::AlignVCenter,
-        tr("Style map: %1 clips, t-SNE %2, perplexity %3")
-            .arg(map.clips.size())
-            .arg(map.exact ? tr("exact") : tr("Barnes-Hut"))
-            .arg(map.perplexity, 0, 'g', 3));
+        QFontMetricsF(l.titleFont).elidedText(title, Qt::ElideRight, l.title.width()));
 
     // The points, label by label (the unlabelled first, underneath), a little translucent so that
     // dense islands show their density.
@@ -279,12 +335,8 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
     const double starSize = std::max(9.0, 11 * unit);
     p.setFont(font);
     const QFontMetricsF metrics(font);
-    // Results of one content ("walk · label elderly · seed 2") are named without it; the legend says it.
+    const QString content = resultsContent();
     const QString sep = QStringLiteral(" \u00b7 ");
-    QString content = map.extras.empty() ? QString() : map.extras.front().name.section(sep, 0, 0);
-    for (const auto& e : map.extras)
-        if (!e.name.contains(sep) || e.name.section(sep, 0, 0) != content)
-            content.clear();
     std::vector<QRectF> taken;
     for (const auto& e : map.extras) {
         const QString name = content.isEmpty() ? e.name : e.name.section(sep, 1);
@@ -310,35 +362,48 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
     }
     p.restore();
 
-    // The legend: a swatch, the label and its count, a line each; then the results' star.
+    // The legend: a swatch, the label and its count; then the results' star. A line each beside the
+    // plot, in rows below it.
     p.setFont(font);
-    const double line = font.pixelSize() * 1.7;
-    double y = l.legend.top() + line * 0.6;
-    const double swatch = std::max(5.0, 7 * unit);
-    for (std::size_t k = 0; k < m_labels.size(); ++k) {
-        if (y > l.legend.bottom() - line)
-            break;
-        p.setPen(Qt::NoPen);
-        p.setBrush(m_colours[k]);
-        p.drawEllipse(QPointF(l.legend.left() + swatch + 2, y), swatch, swatch);
+    auto entry = [&](const LegendEntry& e, const QPointF& at) { // at: the swatch's left, the line's middle
+        if (e.star) {
+            p.setPen(QPen(Qt::black, std::max(1.5, 2 * unit)));
+            p.setBrush(kResultFill);
+            p.drawPath(star(QPointF(at.x() + l.swatch + 2, at.y()), l.swatch * 1.5));
+        } else {
+            p.setPen(Qt::NoPen);
+            p.setBrush(e.colour);
+            p.drawEllipse(QPointF(at.x() + l.swatch + 2, at.y()), l.swatch, l.swatch);
+        }
         p.setPen(kInk);
-        const QString name = m_labels[k].isEmpty() ? tr("no label") : m_labels[k];
-        p.drawText(QPointF(l.legend.left() + 3 * swatch + 6, y + font.pixelSize() * 0.35),
-            tr("%1 (%2)").arg(name).arg(m_counts[k]));
-        y += line;
+        p.drawText(QPointF(at.x() + 3 * l.swatch + 6, at.y() + font.pixelSize() * 0.35), e.text);
+    };
+    const std::vector<LegendEntry> entries = legendEntries(l.below);
+    if (l.below) {
+        double x = 0, y = l.legend.top() + l.line * 0.5;
+        for (const LegendEntry& e : entries) {
+            const double w = 3 * l.swatch + 6 + metrics.horizontalAdvance(e.text) + 12;
+            if (x > 0 && x + w > l.legend.width()) {
+                x = 0;
+                y += l.line;
+            }
+            entry(e, QPointF(l.legend.left() + x, y));
+            x += w;
+        }
+        return;
     }
-    if (!map.extras.empty() && y <= l.legend.bottom() - line) {
-        y += line * 0.3;
-        p.setPen(QPen(Qt::black, std::max(1.5, 2 * unit)));
-        p.setBrush(kResultFill);
-        p.drawPath(star(QPointF(l.legend.left() + swatch + 2, y), swatch * 1.5));
-        p.setPen(kInk);
-        p.drawText(QPointF(l.legend.left() + 3 * swatch + 6, y + font.pixelSize() * 0.35),
-            tr("current results (%1)").arg(map.extras.size()));
-        if (!content.isEmpty())
-            p.drawText(QRectF(l.legend.left() + 3 * swatch + 6, y + line * 0.45,
-                           l.legend.right() - l.legend.left() - 3 * swatch - 6, line * 2),
+    double y = l.legend.top() + l.line * 0.6;
+    for (const LegendEntry& e : entries) {
+        if (y > l.legend.bottom() - l.line)
+            break;
+        if (e.star)
+            y += l.line * 0.3;
+        entry(e, QPointF(l.legend.left(), y));
+        if (e.star && !content.isEmpty())
+            p.drawText(QRectF(l.legend.left() + 3 * l.swatch + 6, y + l.line * 0.45,
+                           l.legend.width() - 3 * l.swatch - 6, l.line * 2),
                 Qt::TextWordWrap, tr("of %1").arg(content));
+        y += l.line;
     }
 }
 

@@ -10,6 +10,7 @@
 #include "widgets/document/stylize_job.h"
 
 #include <QColor>
+#include <QFont>
 #include <QImage>
 #include <QPointF>
 #include <QRectF>
@@ -64,9 +65,19 @@ protected:
 private:
     struct Layout {
         QRectF plot, legend, title;
+        bool below = false; // the legend below the plot (a narrow view), else beside it
+        QFont font, titleFont;
+        double unit = 1, line = 20, swatch = 7;
         double scale = 1, midX = 0, midY = 0, radius = 4;
         QPointF at(double x, double y) const;
     };
+    struct LegendEntry {
+        QColor colour;
+        QString text;
+        bool star = false; // the results' entry
+    };
+    std::vector<LegendEntry> legendEntries(bool oneLine) const;
+    QString resultsContent() const; // the content all results share, "" when they do not
     Layout layoutFor(const QRectF& rect) const;
     void paintMap(QPainter& p, const QRectF& rect) const;
     void rebuildColours();
