@@ -75,4 +75,7 @@ if(MS_BUILD_STUDIO)
   # The stylize job off the GUI thread, with the shipped models (no display).
   ms_add_qtest(NAME tst_stylize_job SOURCES document/tst_stylize_job.cpp LIBS ms_stylize_job LABELS unit
                ENV QTEST_FUNCTION_TIMEOUT=900000)
+  # The style map job off the GUI thread, with the shipped unsupervised stylizer (no display).
+  ms_add_qtest(NAME tst_style_map_job SOURCES document/tst_style_map_job.cpp LIBS ms_style_map_job LABELS unit
+               ENV QTEST_FUNCTION_TIMEOUT=900000)
 endif()
