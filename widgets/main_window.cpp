@@ -9,6 +9,7 @@
 #include "widgets/message_bar.h"
 #include "widgets/results_panel.h"
 #include "widgets/shortcuts_dialog.h"
+#include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
 #include "widgets/timeline.h"
 
@@ -184,6 +185,21 @@ MainWindow::MainWindow(QWidget* parent)
 
     buildMenus(dock, propertiesDock, styleDock);
     buildWorkspaceMenus(resultsDock);
+
+    // Style map: the t-SNE map of a library folder; clicking a clip makes it the style reference.
+    auto* mapDock = new QDockWidget(tr("Style Map"), this);
+    mapDock->setObjectName(QStringLiteral("styleMapDock"));
+    m_styleMap = new StyleMapPanel(mapDock);
+    mapDock->setWidget(m_styleMap);
+    addDockWidget(Qt::RightDockWidgetArea, mapDock);
+    resizeDocks({ styleDock, mapDock }, { 280, 480 }, Qt::Vertical);
+    for (QAction* menu : menuBar()->actions()) // beside the other docks in View
+        if (menu->menu() && menu->text() == tr("&View"))
+            menu->menu()->addAction(mapDock->toggleViewAction());
+    connect(m_styleMap, &StyleMapPanel::clipActivated, this, [this](const QString& file) {
+        m_stylePanel->setReferences({ file }); // the source becomes Reference; changed() restyles
+        statusBar()->showMessage(tr("Style reference: %1").arg(QFileInfo(file).fileName()));
+    });
 
     m_cellLabel = new QLabel(this);
     m_progress = new QProgressBar(this);
@@ -590,6 +606,9 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
         }
     showStyleLayout();
     showResultsList();
+    std::vector<document::StylizeResult> marked = m_results;
+    marked.insert(marked.end(), m_favouriteResults.begin(), m_favouriteResults.end());
+    m_styleMap->setResults(marked);
     m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
     const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(m_results.size()))
                              .arg(m_lastRestyleSeconds, 0, 'f', 2)

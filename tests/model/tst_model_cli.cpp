@@ -763,9 +763,15 @@ void TestModelCli::styleMapOfDataset2()
     const Run r = motionstyle({ "map", q(data), "-o", q(dir / "map.csv"), "--json" }, 900000);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QJsonObject summary = QJsonDocument::fromJson(r.out.toUtf8()).object();
-    // 2,902 files; 2 are shorter than a style reference's 32 frames.
-    QCOMPARE(summary["clips"].toInt(), 2900);
-    QCOMPARE(summary["skipped"].toInt(), 2);
+    // Every BVH file below the folder is mapped or skipped (a few are shorter than a style
+    // reference's 32 frames); the count is the folder's own, not a number the data once had.
+    int files = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(data))
+        files += e.is_regular_file() && QString::fromStdString(e.path().extension().string()).toLower() == ".bvh";
+    const int clips = summary["clips"].toInt();
+    QVERIFY(files > 0);
+    QCOMPARE(clips + summary["skipped"].toInt(), files);
+    QVERIFY2(summary["skipped"].toInt() <= files / 100, qPrintable(r.out));
     QCOMPARE(summary["method"].toString(), QString("barnes-hut"));
     qInfo("t-SNE of dataset-2: %.2f s (target 10 s), KL %.4f", summary["tsne_seconds"].toDouble(),
         summary["kl"].toDouble());
@@ -782,7 +788,7 @@ void TestModelCli::styleMapOfDataset2()
         labels.push_back(f[2]);
         points.push_back({ f[3].toDouble(), f[4].toDouble() });
     }
-    QCOMPARE(int(points.size()), 2900);
+    QCOMPARE(int(points.size()), clips);
     int same = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
         double best = 1e300;
@@ -796,7 +802,7 @@ void TestModelCli::styleMapOfDataset2()
         }
         same += labels[nearest] == labels[i];
     }
-    QVERIFY2(same >= 2900 * 0.98, qPrintable(QString::number(same)));
+    QVERIFY2(same >= clips * 0.98, qPrintable(QString::number(same)));
 }
 
 QTEST_GUILESS_MAIN(TestModelCli)
