@@ -1,6 +1,7 @@
 // Stylizer inference: content and style codes, generation, decoding, global motion, clean-up.
 
 #include "model/foot_cleanup.h"
+#include "model/live_stylizer.h"
 #include "model/stylizer_impl.h"
 
 #include "io/kinematics.h"
@@ -174,51 +175,77 @@ struct Stylizer::Impl {
         return nets->style->forward(z, oneHot);
     }
 
-    // The generator's output for content latents z (1, dz, Tz) and style vectors w (S, W): (S, dz, Tz).
-    torch::Tensor generate(const torch::Tensor& z, const torch::Tensor& w) const
+    // The content encoder's codes of content latents z (1, dz, Tz): whole, or in overlapping windows
+    // (they do not depend on the style, so a live update reuses them).
+    struct ContentCodes {
+        torch::Tensor c; // (1 or W, content, window / 2)
+        std::vector<std::int64_t> starts; // window starts in code frames; empty: whole
+        std::int64_t Tz = 0, dz = 0, window = 0, hop = 0;
+        std::vector<torch::Tensor> ramps; // each window's blend weights (window)
+        torch::Tensor weight; // their sum per code frame (Tz)
+    };
+
+    ContentCodes contentCodes(const torch::Tensor& z) const
     {
         const AutocastScope autocast(bf16);
-        const std::int64_t S = w.size(0), Tz = z.size(2);
-        const std::int64_t whole = kWholeRows / rowsPerCode(), window = kWindowRows / rowsPerCode(),
-                           hop = kHopRows / rowsPerCode();
-        if (Tz <= whole) {
-            const torch::Tensor c = nets->content->forward(z);
-            return nets->generator->forward(c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
+        ContentCodes cc;
+        cc.Tz = z.size(2);
+        cc.dz = z.size(1);
+        const std::int64_t whole = kWholeRows / rowsPerCode();
+        cc.window = kWindowRows / rowsPerCode();
+        cc.hop = kHopRows / rowsPerCode();
+        if (cc.Tz <= whole) {
+            cc.c = nets->content->forward(z);
+            return cc;
         }
-        // Overlapping windows, batched, blended with linear ramps over the overlaps.
-        std::vector<std::int64_t> starts;
-        for (std::int64_t s = 0;; s += hop) {
-            if (s + window >= Tz) {
-                starts.push_back(Tz - window); // Tz and the window are even: so is the start
+        for (std::int64_t s = 0;; s += cc.hop) {
+            if (s + cc.window >= cc.Tz) {
+                cc.starts.push_back(cc.Tz - cc.window); // Tz and the window are even: so is the start
                 break;
             }
-            starts.push_back(s);
+            cc.starts.push_back(s);
         }
         std::vector<torch::Tensor> windows;
-        for (std::int64_t s : starts)
-            windows.push_back(z.slice(2, s, s + window));
-        const std::int64_t W = std::int64_t(starts.size());
-        const torch::Tensor c = nets->content->forward(torch::cat(windows, 0)); // (W, C, win/2)
-        const torch::Tensor cs = c.unsqueeze(0).expand({ S, -1, -1, -1 }).reshape({ S * W, c.size(1), c.size(2) });
-        const torch::Tensor ws = w.unsqueeze(1).expand({ -1, W, -1 }).reshape({ S * W, w.size(1) });
-        const torch::Tensor out
-            = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, z.size(1), window });
-        torch::Tensor acc = torch::zeros({ S, z.size(1), Tz });
-        torch::Tensor weight = torch::zeros({ Tz });
-        const std::int64_t overlap = window - hop;
+        for (std::int64_t s : cc.starts)
+            windows.push_back(z.slice(2, s, s + cc.window));
+        cc.c = nets->content->forward(torch::cat(windows, 0)); // (W, C, win/2)
+        const std::int64_t W = std::int64_t(cc.starts.size()), overlap = cc.window - cc.hop;
+        cc.weight = torch::zeros({ cc.Tz });
         for (std::int64_t i = 0; i < W; ++i) {
-            torch::Tensor ramp = torch::ones({ window });
+            torch::Tensor ramp = torch::ones({ cc.window });
             for (std::int64_t k = 0; k < overlap; ++k) {
                 const float r = float(k + 1) / float(overlap + 1);
                 if (i > 0)
                     ramp[k] = r;
                 if (i + 1 < W)
-                    ramp[window - 1 - k] = std::min(ramp[window - 1 - k].item<float>(), r);
+                    ramp[cc.window - 1 - k] = std::min(ramp[cc.window - 1 - k].item<float>(), r);
             }
-            acc.slice(2, starts[std::size_t(i)], starts[std::size_t(i)] + window) += out.select(1, i) * ramp;
-            weight.slice(0, starts[std::size_t(i)], starts[std::size_t(i)] + window) += ramp;
+            const std::int64_t s = cc.starts[std::size_t(i)];
+            cc.weight.slice(0, s, s + cc.window) += ramp;
+            cc.ramps.push_back(ramp);
         }
-        return acc / weight;
+        return cc;
+    }
+
+    // The generator's output for content codes and style vectors w (S, W): (S, dz, Tz). Windows are
+    // batched and blended with linear ramps over the overlaps.
+    torch::Tensor generate(const ContentCodes& cc, const torch::Tensor& w) const
+    {
+        const AutocastScope autocast(bf16);
+        const std::int64_t S = w.size(0);
+        if (cc.starts.empty())
+            return nets->generator->forward(cc.c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
+        const torch::Tensor& c = cc.c;
+        const std::int64_t W = std::int64_t(cc.starts.size()), window = cc.window;
+        const torch::Tensor cs = c.unsqueeze(0).expand({ S, -1, -1, -1 }).reshape({ S * W, c.size(1), c.size(2) });
+        const torch::Tensor ws = w.unsqueeze(1).expand({ -1, W, -1 }).reshape({ S * W, w.size(1) });
+        const torch::Tensor out = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, cc.dz, window });
+        torch::Tensor acc = torch::zeros({ S, cc.dz, cc.Tz });
+        for (std::int64_t i = 0; i < W; ++i) {
+            const std::int64_t s = cc.starts[std::size_t(i)];
+            acc.slice(2, s, s + window) += out.select(1, i) * cc.ramps[std::size_t(i)];
+        }
+        return acc / cc.weight;
     }
 
     Result<Prepared> prepare(const io::Clip& clip, int minFrames, const char* what) const
@@ -246,6 +273,11 @@ struct Stylizer::Impl {
         p.features = std::move(*f);
         return p;
     }
+
+    Result<std::unique_ptr<StylizePlan>> plan(const io::Clip& content, const StyleSource& style,
+        const StylizeOptions& o, bool live, StylizeTimings& tm) const;
+    Result<std::vector<StylizedClip>> render(
+        const StylizePlan& p, double strength, double towardsWeight, StylizeTimings& tm) const;
 
     int labelIndex(const std::string& name) const
     {
@@ -377,12 +409,261 @@ Result<std::vector<float>> Stylizer::styleCode(const io::Clip& clip, const std::
     }
 }
 
+// Everything of one stylize call that does not depend on the strength and the interpolation
+// weight: the content's features, latents and content codes, and the style vectors of the source,
+// of the second source and of the content's own style.
+struct StylizePlan {
+    Stylizer::Impl::Prepared content;
+    Stylizer::Impl::ContentCodes codes;
+    io::Skeleton contentSkeleton; // for the end sites of the results
+    torch::Tensor first, second, own; // (S, W), (S, W) or undefined, (1, W) or undefined
+    std::string firstName, secondName;
+    int samples = 1;
+    unsigned long long seed = 1;
+    bool cleanup = true, keepRaw = false;
+};
+
+Result<std::unique_ptr<StylizePlan>> Stylizer::Impl::plan(
+    const io::Clip& content, const StyleSource& style, const StylizeOptions& o, bool live, StylizeTimings& tm) const
+{
+    if (o.samples < 1 || o.samples > 64)
+        return makeError(Error::Kind::Usage, "samples must be 1 to 64");
+    auto t = std::chrono::steady_clock::now();
+    auto plan = std::make_unique<StylizePlan>();
+    Result<Prepared> prepared = prepare(content, kMinContentFrames, "content clip");
+    if (!prepared)
+        return prepared.error();
+    plan->content = std::move(*prepared);
+    const Prepared& c = plan->content;
+    tm.encodeMs = msSince(t);
+    t = std::chrono::steady_clock::now();
+    plan->codes = contentCodes(c.z);
+    tm.generateMs = msSince(t); // the content encoder's part of the generation
+    t = std::chrono::steady_clock::now();
+    plan->contentSkeleton = content.skeleton;
+    plan->samples = o.samples;
+    plan->seed = o.seed;
+    plan->cleanup = o.cleanup;
+    plan->keepRaw = o.keepRaw;
+
+    const int S = o.samples;
+    const int styleSize = nets->sizes.style;
+    const bool supervised = nets->supervised();
+    const int labelCount = int(nets->labels.size());
+
+    // Style vectors [code ; one-hot] of one source, one row per sample.
+    auto vectorsOf = [&](const StyleSource& src, unsigned long long seed, std::string* name) -> Result<torch::Tensor> {
+        torch::Tensor codes = torch::empty({ S, styleSize });
+        int label = -1;
+        switch (src.kind) {
+        case StyleSource::Kind::Label: {
+            if (!supervised)
+                return makeError(Error::Kind::Usage,
+                    "this stylizer has no labels (it is unsupervised); use a "
+                    "reference clip or the prior, or the supervised model");
+            label = labelIndex(src.label);
+            if (label < 0)
+                return makeError(
+                    Error::Kind::Usage, "unknown style label '" + src.label + "'; the labels are: " + labelList());
+            for (int i = 0; i < S; ++i)
+                codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
+            *name = "label " + src.label;
+            break;
+        }
+        case StyleSource::Kind::Prior: {
+            if (supervised)
+                return makeError(Error::Kind::Usage,
+                    "prior sampling needs the unsupervised stylizer (the "
+                    "supervised one draws styles per label: use a label)");
+            for (int i = 0; i < S; ++i)
+                codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
+            *name = "prior";
+            break;
+        }
+        case StyleSource::Kind::Reference: {
+            if (src.references.empty())
+                return makeError(Error::Kind::Usage, "no reference clip");
+            std::vector<torch::Tensor> mus, vars;
+            std::vector<int> votes(std::size_t(std::max(1, labelCount)), 0);
+            for (std::size_t r = 0; r < src.references.size(); ++r) {
+                int refLabel = 0;
+                if (supervised) {
+                    const std::string l = r < src.referenceLabels.size() ? src.referenceLabels[r] : std::string();
+                    refLabel = labelIndex(l);
+                    if (refLabel < 0)
+                        return makeError(Error::Kind::Usage,
+                            "the supervised stylizer needs each reference's style label (one of: " + labelList() + "); "
+                                + (l.empty() ? "reference " + std::to_string(r + 1) + " has none"
+                                             : "'" + l + "' is not one")
+                                + ". The unsupervised stylizer takes any clip");
+                    ++votes[std::size_t(refLabel)];
+                }
+                Result<Impl::Prepared> p = prepare(src.references[r], kMinReferenceFrames, "style reference");
+                if (!p)
+                    return p.error();
+                const StyleCode sc = styleOf(p->z, refLabel);
+                mus.push_back(sc.mu[0]);
+                vars.push_back(sc.logvar[0].exp());
+            }
+            const torch::Tensor mu = torch::stack(mus).mean(0);
+            torch::Tensor var = torch::stack(vars).mean(0);
+            if (mus.size() > 1)
+                var = var + torch::stack(mus).var(0, /*unbiased=*/false);
+            const torch::Tensor sd = var.sqrt();
+            for (int i = 0; i < S; ++i)
+                codes[i] = (i == 0 && !o.sampleAll) ? mu : mu + sd * normalVector(styleSize, seed + std::uint64_t(i));
+            label = supervised ? int(std::max_element(votes.begin(), votes.end()) - votes.begin()) : -1;
+            *name = src.references.size() == 1 ? "reference" : "references x" + std::to_string(src.references.size());
+            break;
+        }
+        }
+        torch::Tensor oneHot;
+        if (supervised) {
+            oneHot = torch::zeros({ S, labelCount });
+            oneHot.select(1, label).fill_(1.0f);
+        }
+        return nets->styleVector(codes, oneHot);
+    };
+
+    Result<torch::Tensor> w = vectorsOf(style, o.seed, &plan->firstName);
+    if (!w)
+        return w.error();
+    plan->first = *w;
+    if (o.towards && (live || o.towardsWeight > 0)) {
+        Result<torch::Tensor> other = vectorsOf(*o.towards, o.towardsSeed.value_or(o.seed), &plan->secondName);
+        if (!other)
+            return other.error();
+        plan->second = *other;
+    }
+    if (live || o.strength < 1) {
+        int own = 0;
+        if (supervised) {
+            const std::string name = !o.contentLabel.empty() ? o.contentLabel
+                : labelIndex("normal") >= 0                  ? "normal"
+                                                             : nets->labels.front();
+            own = labelIndex(name);
+            if (own < 0)
+                return makeError(
+                    Error::Kind::Usage, "unknown content style label '" + name + "'; the labels are: " + labelList());
+        }
+        const StyleCode sc = styleOf(c.z, own);
+        torch::Tensor oneHot;
+        if (supervised) {
+            oneHot = torch::zeros({ 1, labelCount });
+            oneHot.select(1, own).fill_(1.0f);
+        }
+        plan->own = nets->styleVector(sc.mu, oneHot);
+    }
+    tm.styleMs = msSince(t);
+    return plan;
+}
+
+Result<std::vector<StylizedClip>> Stylizer::Impl::render(
+    const StylizePlan& p, double strength, double towardsWeight, StylizeTimings& tm) const
+{
+    if (!(strength >= 0 && strength <= 1))
+        return makeError(Error::Kind::Usage, "strength must be between 0 and 1");
+    if (!(towardsWeight >= 0 && towardsWeight <= 1))
+        return makeError(Error::Kind::Usage, "the interpolation weight must be between 0 and 1");
+    auto t = std::chrono::steady_clock::now();
+    const Prepared& c = p.content;
+    const int S = p.samples;
+    torch::Tensor target = p.first;
+    std::string styleName = p.firstName;
+    if (p.second.defined() && towardsWeight > 0) {
+        target = (1 - towardsWeight) * target + towardsWeight * p.second;
+        styleName += " to " + p.secondName + " " + std::to_string(int(std::lround(100 * towardsWeight))) + "%";
+    }
+    if (strength < 1) {
+        target = strength * target + (1 - strength) * p.own;
+        styleName += " at " + std::to_string(int(std::lround(100 * strength))) + "%";
+    }
+    tm.styleMs += msSince(t);
+    t = std::chrono::steady_clock::now();
+
+    const torch::Tensor zhat = generate(p.codes, target);
+    tm.generateMs += msSince(t);
+    t = std::chrono::steady_clock::now();
+
+    torch::Tensor decoded = decode(zhat);
+    const int rows = c.rows;
+    // (S, 260, T) raw features of the generated motion.
+    decoded = decoded.slice(2, 0, rows) * ae->std.view({ 1, -1, 1 }) + ae->mean.view({ 1, -1, 1 });
+    tm.decodeMs = msSince(t);
+    t = std::chrono::steady_clock::now();
+
+    // Global motion: heading from the content, pace from the regressor on the generated pose.
+    torch::Tensor contentRows
+        = torch::from_blob(const_cast<float*>(c.features.rows.data()), { rows, kFeatureDim }, torch::kFloat32)
+              .transpose(0, 1)
+              .unsqueeze(0);
+    decoded.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1)
+        .copy_(contentRows.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1).expand({ S, -1, -1 }));
+    {
+        torch::Tensor x = (decoded - gmr->mean.view({ 1, -1, 1 })) / gmr->std.view({ 1, -1, 1 });
+        x = padTime(x);
+        const AutocastScope autocast(bf16);
+        torch::Tensor v = gmr->regressor->forward(gmrInput(x)).to(torch::kFloat32).slice(2, 0, rows);
+        v = v * gmr->std.slice(0, 1, 3).view({ 1, 2, 1 }) + gmr->mean.slice(0, 1, 3).view({ 1, 2, 1 });
+        decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2).copy_(v);
+    }
+    const torch::Tensor out = decoded.transpose(1, 2).contiguous(); // (S, T, 260)
+    tm.globalMs = msSince(t);
+    t = std::chrono::steady_clock::now();
+
+    std::vector<StylizedClip> results;
+    for (int i = 0; i < S; ++i) {
+        PoseFeatures pf;
+        pf.frames = rows + 1;
+        pf.placement = c.features.placement;
+        pf.skeleton = c.features.skeleton;
+        pf.rows.resize(rows, kFeatureDim);
+        std::memcpy(pf.rows.data(), out[i].data_ptr<float>(), std::size_t(rows) * kFeatureDim * sizeof(float));
+        StylizedClip r;
+        r.clip = featuresToClip(pf);
+        r.clip.sourceFormat = "stylized";
+        if (p.keepRaw) {
+            r.features.assign(pf.rows.data(), pf.rows.data() + pf.rows.size());
+            r.featureRows = rows;
+            r.raw = r.clip;
+            addEndSites(r.raw, p.contentSkeleton);
+        }
+        if (p.cleanup) {
+            std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
+            for (int f = 0; f <= rows; ++f)
+                for (int k = 0; k < 4; ++k)
+                    predicted[std::size_t(f)][std::size_t(k)]
+                        = pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
+            cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
+        }
+        addEndSites(r.clip, p.contentSkeleton);
+        // Back to the content's frame rate and frame count.
+        if (std::abs(c.sourceFps - kModelFps) > 1e-6) {
+            r.clip = io::resample(r.clip, c.sourceFps);
+            if (r.clip.frameCount != c.sourceFrames) {
+                io::Clip fixed = r.clip;
+                fixed.resetTransforms(c.sourceFrames);
+                for (int f = 0; f < c.sourceFrames; ++f)
+                    for (int j = 0; j < fixed.skeleton.size(); ++j) {
+                        const int src = std::min(f, r.clip.frameCount - 1);
+                        fixed.translation(f, j) = r.clip.translation(src, j);
+                        fixed.rotation(f, j) = r.clip.rotation(src, j);
+                    }
+                r.clip = std::move(fixed);
+            }
+        }
+        r.seed = p.seed + std::uint64_t(i);
+        r.style = styleName;
+        results.push_back(std::move(r));
+    }
+    tm.cleanupMs = msSince(t);
+    return results;
+}
+
 Result<std::vector<StylizedClip>> Stylizer::stylize(
     const io::Clip& content, const StyleSource& style, const StylizeOptions& o, StylizeTimings* timings) const
 {
     const Impl& im = *m_impl;
-    if (o.samples < 1 || o.samples > 64)
-        return makeError(Error::Kind::Usage, "samples must be 1 to 64");
     if (!(o.strength >= 0 && o.strength <= 1))
         return makeError(Error::Kind::Usage, "strength must be between 0 and 1");
     if (!(o.towardsWeight >= 0 && o.towardsWeight <= 1))
@@ -391,210 +672,64 @@ Result<std::vector<StylizedClip>> Stylizer::stylize(
         c10::InferenceMode guard;
         StylizeTimings tm;
         const auto t0 = std::chrono::steady_clock::now();
-        auto t = t0;
-        Result<Impl::Prepared> c = im.prepare(content, kMinContentFrames, "content clip");
-        if (!c)
-            return c.error();
-        tm.encodeMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-
-        const int S = o.samples;
-        const int styleSize = im.nets->sizes.style;
-        const bool supervised = im.nets->supervised();
-        const int labelCount = int(im.nets->labels.size());
-
-        // Style vectors [code ; one-hot] of one source, one row per sample.
-        auto vectorsOf
-            = [&](const StyleSource& src, unsigned long long seed, std::string* name) -> Result<torch::Tensor> {
-            torch::Tensor codes = torch::empty({ S, styleSize });
-            int label = -1;
-            switch (src.kind) {
-            case StyleSource::Kind::Label: {
-                if (!supervised)
-                    return makeError(Error::Kind::Usage,
-                        "this stylizer has no labels (it is unsupervised); use a "
-                        "reference clip or the prior, or the supervised model");
-                label = im.labelIndex(src.label);
-                if (label < 0)
-                    return makeError(Error::Kind::Usage,
-                        "unknown style label '" + src.label + "'; the labels are: " + im.labelList());
-                for (int i = 0; i < S; ++i)
-                    codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
-                *name = "label " + src.label;
-                break;
-            }
-            case StyleSource::Kind::Prior: {
-                if (supervised)
-                    return makeError(Error::Kind::Usage,
-                        "prior sampling needs the unsupervised stylizer (the "
-                        "supervised one draws styles per label: use a label)");
-                for (int i = 0; i < S; ++i)
-                    codes[i] = normalVector(styleSize, seed + std::uint64_t(i));
-                *name = "prior";
-                break;
-            }
-            case StyleSource::Kind::Reference: {
-                if (src.references.empty())
-                    return makeError(Error::Kind::Usage, "no reference clip");
-                std::vector<torch::Tensor> mus, vars;
-                std::vector<int> votes(std::size_t(std::max(1, labelCount)), 0);
-                for (std::size_t r = 0; r < src.references.size(); ++r) {
-                    int refLabel = 0;
-                    if (supervised) {
-                        const std::string l = r < src.referenceLabels.size() ? src.referenceLabels[r] : std::string();
-                        refLabel = im.labelIndex(l);
-                        if (refLabel < 0)
-                            return makeError(Error::Kind::Usage,
-                                "the supervised stylizer needs each reference's style label (one of: " + im.labelList()
-                                    + "); "
-                                    + (l.empty() ? "reference " + std::to_string(r + 1) + " has none"
-                                                 : "'" + l + "' is not one")
-                                    + ". The unsupervised stylizer takes any clip");
-                        ++votes[std::size_t(refLabel)];
-                    }
-                    Result<Impl::Prepared> p = im.prepare(src.references[r], kMinReferenceFrames, "style reference");
-                    if (!p)
-                        return p.error();
-                    const StyleCode sc = im.styleOf(p->z, refLabel);
-                    mus.push_back(sc.mu[0]);
-                    vars.push_back(sc.logvar[0].exp());
-                }
-                const torch::Tensor mu = torch::stack(mus).mean(0);
-                torch::Tensor var = torch::stack(vars).mean(0);
-                if (mus.size() > 1)
-                    var = var + torch::stack(mus).var(0, /*unbiased=*/false);
-                const torch::Tensor sd = var.sqrt();
-                for (int i = 0; i < S; ++i)
-                    codes[i]
-                        = (i == 0 && !o.sampleAll) ? mu : mu + sd * normalVector(styleSize, seed + std::uint64_t(i));
-                label = supervised ? int(std::max_element(votes.begin(), votes.end()) - votes.begin()) : -1;
-                *name
-                    = src.references.size() == 1 ? "reference" : "references x" + std::to_string(src.references.size());
-                break;
-            }
-            }
-            torch::Tensor oneHot;
-            if (supervised) {
-                oneHot = torch::zeros({ S, labelCount });
-                oneHot.select(1, label).fill_(1.0f);
-            }
-            return im.nets->styleVector(codes, oneHot);
-        };
-
-        std::string styleName;
-        Result<torch::Tensor> w = vectorsOf(style, o.seed, &styleName);
-        if (!w)
-            return w.error();
-        torch::Tensor target = *w;
-        if (o.towards && o.towardsWeight > 0) {
-            std::string otherName;
-            Result<torch::Tensor> other = vectorsOf(*o.towards, o.seed, &otherName);
-            if (!other)
-                return other.error();
-            target = (1 - o.towardsWeight) * target + o.towardsWeight * *other;
-            styleName += " to " + otherName + " " + std::to_string(int(std::lround(100 * o.towardsWeight))) + "%";
-        }
-        if (o.strength < 1) {
-            int own = 0;
-            if (supervised) {
-                const std::string name = !o.contentLabel.empty() ? o.contentLabel
-                    : im.labelIndex("normal") >= 0               ? "normal"
-                                                                 : im.nets->labels.front();
-                own = im.labelIndex(name);
-                if (own < 0)
-                    return makeError(Error::Kind::Usage,
-                        "unknown content style label '" + name + "'; the labels are: " + im.labelList());
-            }
-            const StyleCode sc = im.styleOf(c->z, own);
-            torch::Tensor oneHot;
-            if (supervised) {
-                oneHot = torch::zeros({ 1, labelCount });
-                oneHot.select(1, own).fill_(1.0f);
-            }
-            const torch::Tensor ownVector = im.nets->styleVector(sc.mu, oneHot);
-            target = o.strength * target + (1 - o.strength) * ownVector;
-            styleName += " at " + std::to_string(int(std::lround(100 * o.strength))) + "%";
-        }
-        tm.styleMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-
-        const torch::Tensor zhat = im.generate(c->z, target);
-        tm.generateMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-
-        torch::Tensor decoded = im.decode(zhat);
-        const int rows = c->rows;
-        // (S, 260, T) raw features of the generated motion.
-        decoded = decoded.slice(2, 0, rows) * im.ae->std.view({ 1, -1, 1 }) + im.ae->mean.view({ 1, -1, 1 });
-        tm.decodeMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-
-        // Global motion: heading from the content, pace from the regressor on the generated pose.
-        torch::Tensor contentRows = torch::from_blob(c->features.rows.data(), { rows, kFeatureDim }, torch::kFloat32)
-                                        .transpose(0, 1)
-                                        .unsqueeze(0);
-        decoded.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1)
-            .copy_(contentRows.slice(1, FeatureLayout::omega, FeatureLayout::omega + 1).expand({ S, -1, -1 }));
-        {
-            torch::Tensor x = (decoded - im.gmr->mean.view({ 1, -1, 1 })) / im.gmr->std.view({ 1, -1, 1 });
-            x = padTime(x);
-            const AutocastScope autocast(im.bf16);
-            torch::Tensor v = im.gmr->regressor->forward(gmrInput(x)).to(torch::kFloat32).slice(2, 0, rows);
-            v = v * im.gmr->std.slice(0, 1, 3).view({ 1, 2, 1 }) + im.gmr->mean.slice(0, 1, 3).view({ 1, 2, 1 });
-            decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2).copy_(v);
-        }
-        const torch::Tensor out = decoded.transpose(1, 2).contiguous(); // (S, T, 260)
-        tm.globalMs = msSince(t);
-        t = std::chrono::steady_clock::now();
-
-        std::vector<StylizedClip> results;
-        for (int i = 0; i < S; ++i) {
-            PoseFeatures pf;
-            pf.frames = rows + 1;
-            pf.placement = c->features.placement;
-            pf.skeleton = c->features.skeleton;
-            pf.rows.resize(rows, kFeatureDim);
-            std::memcpy(pf.rows.data(), out[i].data_ptr<float>(), std::size_t(rows) * kFeatureDim * sizeof(float));
-            StylizedClip r;
-            r.clip = featuresToClip(pf);
-            r.clip.sourceFormat = "stylized";
-            if (o.keepRaw) {
-                r.features.assign(pf.rows.data(), pf.rows.data() + pf.rows.size());
-                r.featureRows = rows;
-                r.raw = r.clip;
-                addEndSites(r.raw, content.skeleton);
-            }
-            if (o.cleanup) {
-                std::vector<std::array<float, 4>> predicted(std::size_t(rows + 1));
-                for (int f = 0; f <= rows; ++f)
-                    for (int k = 0; k < 4; ++k)
-                        predicted[std::size_t(f)][std::size_t(k)]
-                            = pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
-                cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
-            }
-            addEndSites(r.clip, content.skeleton);
-            // Back to the content's frame rate and frame count.
-            if (std::abs(c->sourceFps - kModelFps) > 1e-6) {
-                r.clip = io::resample(r.clip, c->sourceFps);
-                if (r.clip.frameCount != c->sourceFrames) {
-                    io::Clip fixed = r.clip;
-                    fixed.resetTransforms(c->sourceFrames);
-                    for (int f = 0; f < c->sourceFrames; ++f)
-                        for (int j = 0; j < fixed.skeleton.size(); ++j) {
-                            const int src = std::min(f, r.clip.frameCount - 1);
-                            fixed.translation(f, j) = r.clip.translation(src, j);
-                            fixed.rotation(f, j) = r.clip.rotation(src, j);
-                        }
-                    r.clip = std::move(fixed);
-                }
-            }
-            r.seed = o.seed + std::uint64_t(i);
-            r.style = styleName;
-            results.push_back(std::move(r));
-        }
-        tm.cleanupMs = msSince(t);
+        Result<std::unique_ptr<StylizePlan>> plan = im.plan(content, style, o, false, tm);
+        if (!plan)
+            return plan.error();
+        Result<std::vector<StylizedClip>> results = im.render(**plan, o.strength, o.towardsWeight, tm);
         tm.totalMs = msSince(t0);
-        if (timings)
+        if (timings && results)
+            *timings = tm;
+        return results;
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("stylization failed: ") + e.what());
+    }
+}
+
+// --- Live -----------------------------------------------------------------------------------------
+
+LiveStylizer::LiveStylizer(const Stylizer* stylizer, std::unique_ptr<StylizePlan> plan)
+    : m_stylizer(stylizer)
+    , m_plan(std::move(plan))
+{ }
+LiveStylizer::LiveStylizer(LiveStylizer&&) noexcept = default;
+LiveStylizer& LiveStylizer::operator=(LiveStylizer&&) noexcept = default;
+LiveStylizer::~LiveStylizer() = default;
+
+Result<LiveStylizer> LiveStylizer::prepare(
+    const Stylizer& stylizer, const io::Clip& content, const StyleSource& style, const StylizeOptions& options)
+{
+    try {
+        c10::InferenceMode guard;
+        StylizeTimings tm;
+        Result<std::unique_ptr<StylizePlan>> plan = stylizer.m_impl->plan(content, style, options, true, tm);
+        if (!plan)
+            return plan.error();
+        return LiveStylizer(&stylizer, std::move(*plan));
+    } catch (const std::exception& e) {
+        return makeError(Error::Kind::Model, std::string("stylization failed: ") + e.what());
+    }
+}
+
+bool LiveStylizer::interpolates() const
+{
+    return m_plan->second.defined();
+}
+
+int LiveStylizer::samples() const
+{
+    return m_plan->samples;
+}
+
+Result<std::vector<StylizedClip>> LiveStylizer::update(
+    double strength, double towardsWeight, StylizeTimings* timings) const
+{
+    try {
+        c10::InferenceMode guard;
+        StylizeTimings tm;
+        const auto t0 = std::chrono::steady_clock::now();
+        Result<std::vector<StylizedClip>> results = m_stylizer->m_impl->render(*m_plan, strength, towardsWeight, tm);
+        tm.totalMs = msSince(t0);
+        if (timings && results)
             *timings = tm;
         return results;
     } catch (const std::exception& e) {

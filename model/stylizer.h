@@ -132,6 +132,8 @@ struct StylizeOptions {
     // Interpolation: mix the target style code with a second source's (0 = only the first).
     std::optional<StyleSource> towards;
     double towardsWeight = 0.0;
+    // The second source's seed (default: seed): two draws of the prior, or of one label, need two.
+    std::optional<unsigned long long> towardsSeed;
     // Supervised model: the content's own style label (for strength < 1). Default: "normal" when
     // the model knows it, else its first label.
     std::string contentLabel;
@@ -190,6 +192,8 @@ public:
     void setBf16(bool on);
 
 private:
+    friend class LiveStylizer;
+    friend struct StylizePlan;
     struct Impl;
     explicit Stylizer(std::unique_ptr<Impl>);
     std::unique_ptr<Impl> m_impl;

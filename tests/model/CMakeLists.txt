@@ -45,3 +45,7 @@ if(MS_HAVE_SHARED_DATA)
   set_tests_properties(tst_classifier_data PROPERTIES LABELS data TIMEOUT 900
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
+# The studio's slider path (model::LiveStylizer) against Stylizer::stylize on the shipped models and
+# CMU 01_01 (skips without assimp-testmodels).
+ms_add_qtest(NAME tst_live_stylizer SOURCES tst_live_stylizer.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_live_stylizer PRIVATE MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
