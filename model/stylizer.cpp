@@ -6,10 +6,15 @@
 
 #include "io/kinematics.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <random>
+#include <thread>
 #include <unistd.h>
 
 #ifndef MS_SOURCE_MODELS_DIR
@@ -73,6 +78,34 @@ void addEndSites(io::Clip& out, const io::Skeleton& source)
             c.rotation(f, j) = out.rotation(f, j);
         }
     out = std::move(c);
+}
+
+// fn(0) ... fn(n - 1), on up to two threads (the calling one and one more).
+void forEachSample(int n, const std::function<void(int)>& fn)
+{
+    if (n < 2) {
+        for (int i = 0; i < n; ++i)
+            fn(i);
+        return;
+    }
+    std::atomic<int> next { 0 };
+    std::exception_ptr error;
+    std::mutex errorMutex;
+    auto work = [&] {
+        for (int i = next++; i < n; i = next++) {
+            try {
+                fn(i);
+            } catch (...) {
+                const std::lock_guard lock(errorMutex);
+                error = std::current_exception();
+            }
+        }
+    };
+    std::thread helper(work);
+    work();
+    helper.join();
+    if (error)
+        std::rethrow_exception(error);
 }
 
 std::filesystem::path executableDir()
@@ -178,7 +211,7 @@ struct Stylizer::Impl {
     // The content encoder's codes of content latents z (1, dz, Tz): whole, or in overlapping windows
     // (they do not depend on the style, so a live update reuses them).
     struct ContentCodes {
-        torch::Tensor c; // (1 or W, content, window / 2)
+        torch::Tensor c; // the generator's first block on them (1 or W, gen1, window / 2)
         std::vector<std::int64_t> starts; // window starts in code frames; empty: whole
         std::int64_t Tz = 0, dz = 0, window = 0, hop = 0;
         std::vector<torch::Tensor> ramps; // each window's blend weights (window)
@@ -195,7 +228,7 @@ struct Stylizer::Impl {
         cc.window = kWindowRows / rowsPerCode();
         cc.hop = kHopRows / rowsPerCode();
         if (cc.Tz <= whole) {
-            cc.c = nets->content->forward(z);
+            cc.c = nets->generator->contentPart(nets->content->forward(z));
             return cc;
         }
         for (std::int64_t s = 0;; s += cc.hop) {
@@ -208,7 +241,7 @@ struct Stylizer::Impl {
         std::vector<torch::Tensor> windows;
         for (std::int64_t s : cc.starts)
             windows.push_back(z.slice(2, s, s + cc.window));
-        cc.c = nets->content->forward(torch::cat(windows, 0)); // (W, C, win/2)
+        cc.c = nets->generator->contentPart(nets->content->forward(torch::cat(windows, 0))); // (W, gen1, win/2)
         const std::int64_t W = std::int64_t(cc.starts.size()), overlap = cc.window - cc.hop;
         cc.weight = torch::zeros({ cc.Tz });
         for (std::int64_t i = 0; i < W; ++i) {
@@ -234,12 +267,13 @@ struct Stylizer::Impl {
         const AutocastScope autocast(bf16);
         const std::int64_t S = w.size(0);
         if (cc.starts.empty())
-            return nets->generator->forward(cc.c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
+            return nets->generator->forwardFrom(cc.c.expand({ S, -1, -1 }), w).to(torch::kFloat32);
         const torch::Tensor& c = cc.c;
         const std::int64_t W = std::int64_t(cc.starts.size()), window = cc.window;
         const torch::Tensor cs = c.unsqueeze(0).expand({ S, -1, -1, -1 }).reshape({ S * W, c.size(1), c.size(2) });
         const torch::Tensor ws = w.unsqueeze(1).expand({ -1, W, -1 }).reshape({ S * W, w.size(1) });
-        const torch::Tensor out = nets->generator->forward(cs, ws).to(torch::kFloat32).reshape({ S, W, cc.dz, window });
+        const torch::Tensor out
+            = nets->generator->forwardFrom(cs, ws).to(torch::kFloat32).reshape({ S, W, cc.dz, window });
         torch::Tensor acc = torch::zeros({ S, cc.dz, cc.Tz });
         for (std::int64_t i = 0; i < W; ++i) {
             const std::int64_t s = cc.starts[std::size_t(i)];
@@ -611,15 +645,18 @@ Result<std::vector<StylizedClip>> Stylizer::Impl::render(
     tm.globalMs = msSince(t);
     t = std::chrono::steady_clock::now();
 
-    std::vector<StylizedClip> results;
-    for (int i = 0; i < S; ++i) {
+    // Each sample's clip and clean-up on its own, two at a time (the networks' threads idle here).
+    std::vector<StylizedClip> results(static_cast<std::size_t>(S));
+    const float* generated = out.data_ptr<float>();
+    forEachSample(S, [&](int i) {
         PoseFeatures pf;
         pf.frames = rows + 1;
         pf.placement = c.features.placement;
         pf.skeleton = c.features.skeleton;
         pf.rows.resize(rows, kFeatureDim);
-        std::memcpy(pf.rows.data(), out[i].data_ptr<float>(), std::size_t(rows) * kFeatureDim * sizeof(float));
-        StylizedClip r;
+        std::memcpy(pf.rows.data(), generated + std::size_t(i) * std::size_t(rows) * kFeatureDim,
+            std::size_t(rows) * kFeatureDim * sizeof(float));
+        StylizedClip& r = results[std::size_t(i)];
         r.clip = featuresToClip(pf);
         r.clip.sourceFormat = "stylized";
         if (p.keepRaw) {
@@ -654,8 +691,7 @@ Result<std::vector<StylizedClip>> Stylizer::Impl::render(
         }
         r.seed = p.seed + std::uint64_t(i);
         r.style = styleName;
-        results.push_back(std::move(r));
-    }
+    });
     tm.cleanupMs = msSince(t);
     return results;
 }

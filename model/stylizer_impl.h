@@ -51,6 +51,8 @@ class AdaInImpl : public torch::nn::Module
 public:
     AdaInImpl(int styleWidth, int channels);
     torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& w); // x (B, C, T), w (B, W)
+    // The same on instanceNorm(x), computed before.
+    torch::Tensor modulate(const torch::Tensor& normalised, const torch::Tensor& w);
 
 private:
     int m_channels;
@@ -63,6 +65,10 @@ class GeneratorImpl : public torch::nn::Module
 public:
     GeneratorImpl(const StylizerSizes& s, int labels);
     torch::Tensor forward(const torch::Tensor& c, const torch::Tensor& w); // (B, content, Tc) -> (B, dz, 2 Tc)
+    // forward() in two parts: the first block's normalised activations depend on the content codes
+    // only (the style enters at its AdaIN), so samples and live updates share them.
+    torch::Tensor contentPart(const torch::Tensor& c); // (B, gen1, Tc)
+    torch::Tensor forwardFrom(const torch::Tensor& contentPart, const torch::Tensor& w);
 
 private:
     torch::nn::Conv1d g1 { nullptr }, g2 { nullptr }, g3 { nullptr }, g4 { nullptr };

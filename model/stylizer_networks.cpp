@@ -69,8 +69,13 @@ AdaInImpl::AdaInImpl(int styleWidth, int channels)
 
 torch::Tensor AdaInImpl::forward(const torch::Tensor& x, const torch::Tensor& w)
 {
+    return modulate(instanceNorm(x), w);
+}
+
+torch::Tensor AdaInImpl::modulate(const torch::Tensor& normalised, const torch::Tensor& w)
+{
     const torch::Tensor gb = affine(w).to(torch::kFloat32).unsqueeze(2);
-    return gb.slice(1, 0, m_channels) * instanceNorm(x) + gb.slice(1, m_channels, 2 * m_channels);
+    return gb.slice(1, 0, m_channels) * normalised + gb.slice(1, m_channels, 2 * m_channels);
 }
 
 GeneratorImpl::GeneratorImpl(const StylizerSizes& s, int labels)
@@ -87,7 +92,17 @@ GeneratorImpl::GeneratorImpl(const StylizerSizes& s, int labels)
 
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& c, const torch::Tensor& w)
 {
-    torch::Tensor h = a1(lrelu(g1(c)), w);
+    return forwardFrom(contentPart(c), w);
+}
+
+torch::Tensor GeneratorImpl::contentPart(const torch::Tensor& c)
+{
+    return instanceNorm(lrelu(g1(c)));
+}
+
+torch::Tensor GeneratorImpl::forwardFrom(const torch::Tensor& contentPart, const torch::Tensor& w)
+{
+    torch::Tensor h = a1->modulate(contentPart, w);
     h = a2(lrelu(g2(h)), w);
     h = a3(lrelu(g3(up2(h))), w);
     return g4(h);
