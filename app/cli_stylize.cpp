@@ -39,6 +39,8 @@ constexpr const char* kHelp
       "  --strength W      0 keeps the content's own style, 1 (default) applies the target fully\n"
       "  --towards REF|label:NAME|prior   interpolate from the style source towards a second one ...\n"
       "  --mix W           ... by W (0 to 1, default 0.5)\n"
+      "  --towards-seed S  the second source's seed (default: --seed): --prior --towards prior mixes two\n"
+      "                    draws of the prior\n"
       "  --model M         supervised, unsupervised or a stylizer file (default: supervised for --label,\n"
       "                    unsupervised otherwise; with the supervised model a reference needs its\n"
       "                    Bandai-Namco style label beside it)\n"
@@ -101,7 +103,7 @@ int runStylize(const std::vector<std::string>& rawArgs)
             a = "--out";
     const Arguments args(argv, { "--help", "--prior", "--no-cleanup", "--force", "--json", "--model-skeleton" },
         { "--reference", "--label", "--samples", "--seed", "--strength", "--model", "--models", "--out", "--threads",
-            "--towards", "--mix", "--map", "--format" });
+            "--towards", "--mix", "--towards-seed", "--map", "--format" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -142,6 +144,14 @@ int runStylize(const std::vector<std::string>& rawArgs)
         return fail("--threads needs a positive integer", kUsage);
     if (args.has("--mix") && !args.has("--towards"))
         return fail("--mix needs --towards", kUsage);
+    if (args.has("--towards-seed") && !args.has("--towards"))
+        return fail("--towards-seed needs --towards", kUsage);
+    if (args.has("--towards-seed")) {
+        int towardsSeed = 0;
+        if (args.value("--towards-seed") != "0" && !parseCount(args.value("--towards-seed"), towardsSeed))
+            return fail("--towards-seed needs a non-negative integer", kUsage);
+        o.towardsSeed = static_cast<unsigned long long>(towardsSeed);
+    }
     o.towardsWeight = 0.5;
     if (args.has("--mix") && !parseUnit(args.value("--mix"), o.towardsWeight))
         return fail("--mix needs a number from 0 to 1", kUsage);

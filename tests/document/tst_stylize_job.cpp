@@ -1,5 +1,6 @@
 // The studio's stylize job without a display: the worker thread gives what runNow() (the command
-// line's work) gives, names results as `motionstyle stylize` does, and drops superseded requests.
+// line's work) gives, names results as `motionstyle stylize` does, and drops superseded requests;
+// live updates coalesce (the running one finishes, only the newest waits) and equal runNow's.
 
 #include "io/bvh.h"
 #include "io/kinematics.h"
@@ -25,6 +26,7 @@ private slots:
     void workerMatchesRunNow();
     void supersededRequestsAreDropped();
     void referenceAndPriorNames();
+    void liveUpdatesCoalesce();
 
 private:
     StylizeRequest request(unsigned long long seed) const
@@ -121,6 +123,62 @@ void TestStylizeJob::referenceAndPriorNames()
     QVERIFY(prior.ok());
     QCOMPARE((*prior)[0].fileStem, QString("content_prior-w50_s2"));
     QCOMPARE((*prior)[0].clip.clip->frameCount, 64);
+}
+
+void TestStylizeJob::liveUpdatesCoalesce()
+{
+    StylizeRunner runner;
+    std::vector<int> shown; // generations of the updates shown
+    std::vector<std::vector<StylizeResult>> results;
+    int finished = 0;
+    connect(&runner, &StylizeRunner::updated, this, [&](int g, const std::vector<StylizeResult>& r, double) {
+        shown.push_back(g);
+        results.push_back(r);
+    });
+    connect(
+        &runner, &StylizeRunner::finished, this, [&](int, const std::vector<StylizeResult>&, double) { ++finished; });
+    // The first update prepares; wait until it runs, then queue five more at once.
+    StylizeRequest r = request(3);
+    r.strength = 0.9;
+    const int first = runner.requestLive(r);
+    int started = 0;
+    connect(&runner, &StylizeRunner::jobStarted, this, [&](int g) { started = std::max(started, g); });
+    QVERIFY(QTest::qWaitFor([&] { return started == first; }, 300000));
+    int newest = 0;
+    for (double s : { 0.8, 0.7, 0.6, 0.5, 0.4 }) {
+        r.strength = s;
+        newest = runner.requestLive(r);
+    }
+    QVERIFY(runner.busy());
+    QVERIFY(runner.waitForIdle());
+    // The running one and the newest are shown, in order; the three between never ran.
+    QCOMPARE(int(shown.size()), 2);
+    QCOMPARE(shown[0], first);
+    QCOMPARE(shown[1], newest);
+    QCOMPARE(finished, 0);
+    QCOMPARE(results[1].front().fileStem, QString("content_label-elderly-w40_s3"));
+    // They are the full path's results at the newest strength.
+    auto now = StylizeRunner::runNow(r);
+    QVERIFY(now.ok());
+    QCOMPARE(results[1].size(), now->size());
+    for (std::size_t i = 0; i < now->size(); ++i) {
+        const ms::io::Clip& a = *results[1][i].clip.clip;
+        const ms::io::Clip& b = *(*now)[i].clip.clip;
+        QCOMPARE(a.frameCount, b.frameCount);
+        for (int f = 0; f < a.frameCount; f += 5) {
+            const auto pa = ms::io::forwardKinematics(a, f), pb = ms::io::forwardKinematics(b, f);
+            for (std::size_t j = 0; j < pa.positions.size(); ++j)
+                QVERIFY((pa.positions[j] - pb.positions[j]).norm() < 1e-4);
+        }
+    }
+    // A full request supersedes a running live update: only the full result is reported.
+    r.strength = 0.3;
+    runner.requestLive(r);
+    r.strength = 0.2;
+    runner.request(r);
+    QVERIFY(runner.waitForIdle());
+    QCOMPARE(finished, 1);
+    QCOMPARE(int(shown.size()), 2);
 }
 
 QTEST_GUILESS_MAIN(TestStylizeJob)

@@ -30,6 +30,13 @@ struct StylizeRequest {
     unsigned long long seed = 1; // sample i uses seed + i
     double strength = 1.0;
     bool cleanup = true;
+    // Interpolation towards a second source of the same kind (WorkspaceState's StyleSettings): a
+    // second reference set, a second label, or a second prior draw with its own seed.
+    bool interpolate = false;
+    QStringList towardsReferences;
+    QString towardsLabel;
+    unsigned long long towardsSeed = 2; // Prior only: the other kinds draw with `seed`
+    double towardsWeight = 0.5; // 0: only the first source
 };
 
 struct StylizeResult {
@@ -51,8 +58,15 @@ public:
     explicit StylizeRunner(QObject* parent = nullptr);
     ~StylizeRunner() override; // waits for the running job to end
 
-    // Queues `request` and returns its generation; a queued request that has not started is dropped.
+    // Queues `request` and returns its generation; a queued request that has not started is dropped,
+    // a running one stops at its next check.
     int request(const StylizeRequest& request);
+    // A live update while a strength or interpolation slider is dragged: the same results as
+    // request() (updated() instead of finished()), from a prepared content and style, so that only
+    // the generator and what follows it run again. A running live update is not stopped (it is
+    // shown: progress while dragging); a queued request of either kind is replaced, so at most one
+    // waits. Superseded by a later request() or cancel().
+    int requestLive(const StylizeRequest& request);
     // Discards whatever is queued or running (its results will not be reported).
     void cancel();
     // Loads the supervised model in the background so that labelsReady() arrives early.
@@ -74,18 +88,43 @@ signals:
     // arrives, and is then never finished()).
     void jobStarted(int generation);
     void finished(int generation, const std::vector<ms::document::StylizeResult>& results, double seconds);
+    // A live update's results (requestLive()); the newest one of a drag arrives last.
+    void updated(int generation, const std::vector<ms::document::StylizeResult>& results, double seconds);
     void failed(int generation, const QString& message);
     void labelsReady(const QStringList& labels);
 
 private:
     struct Worker;
-    void deliver(int generation, Result<std::vector<StylizeResult>> results, double seconds);
+    void deliver(int generation, bool live, Result<std::vector<StylizeResult>> results, double seconds);
+    int queue(const StylizeRequest& request, bool live);
 
     std::unique_ptr<Worker> m_worker;
     int m_generation = 0;
+    int m_fullGeneration = 0; // newest request() or cancel(): live updates before it are stale
     int m_done = 0; // newest generation finished or failed
     bool m_busy = false;
     QStringList m_labels;
+};
+
+// The runner's work on the calling thread, keeping the models and what it read between calls
+// (benchmarks and tests of the live path: bench_live, tst_stylize_job).
+class StylizeSession
+{
+public:
+    explicit StylizeSession(int threads = 1);
+    ~StylizeSession();
+    StylizeSession(const StylizeSession&) = delete;
+    StylizeSession& operator=(const StylizeSession&) = delete;
+
+    // What request() does, and what requestLive() does (the content and style prepared once for
+    // the requests that differ only in strength and towardsWeight).
+    Result<std::vector<StylizeResult>> run(const StylizeRequest& request);
+    Result<std::vector<StylizeResult>> runLive(const StylizeRequest& request);
+
+private:
+    friend class StylizeRunner;
+    struct State;
+    std::unique_ptr<State> m_state;
 };
 
 } // namespace ms::document
