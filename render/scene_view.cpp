@@ -452,6 +452,16 @@ int SceneView::addClipToCell(int cell, std::shared_ptr<const SkeletonGeometry> g
     return m_impl->globalIndex(cell, local);
 }
 
+void SceneView::replaceClip(int index, std::shared_ptr<const SkeletonGeometry> geometry,
+    std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour)
+{
+    const auto [cell, local] = m_impl->locate(index);
+    if (cell < 0)
+        return;
+    m_impl->cells[std::size_t(cell)]->replaceClip(local, std::move(geometry), std::move(analysis), colour);
+    update();
+}
+
 void SceneView::removeClip(int index)
 {
     const auto [cell, local] = m_impl->locate(index);

@@ -63,6 +63,10 @@ public:
     int addClipToCell(int cell, std::shared_ptr<const SkeletonGeometry> geometry,
         std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour);
     void removeClip(int index);
+    // Another clip in place of the one at global `index` (a live restyle's result): same cell and
+    // frame, the camera not framed again.
+    void replaceClip(int index, std::shared_ptr<const SkeletonGeometry> geometry,
+        std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour);
     void clearClips();
     int clipCount() const;
     // The clip and analysis at a global index; null when out of range.

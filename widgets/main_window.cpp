@@ -121,6 +121,11 @@ MainWindow::MainWindow(QWidget* parent)
     addDockWidget(Qt::RightDockWidgetArea, styleDock);
     m_runner = new document::StylizeRunner(this);
     connect(m_stylePanel, &StylePanel::changed, this, &MainWindow::restyle);
+    connect(m_stylePanel, &StylePanel::liveChanged, this, &MainWindow::restyleLive);
+    connect(m_stylePanel->towardsReferenceSlot(), &ClipSlot::dropped, this, [this](const QStringList&, int row) {
+        if (row >= 0 && row < m_doc.library().count()) // dropped files the panel takes itself
+            m_stylePanel->setTowardsReferences({ m_doc.library().at(row).path });
+    });
     connect(m_stylePanel, &StylePanel::contentDropped, this, [this](const QStringList& files, int row) {
         if (row >= 0) {
             setContentRow(row);
@@ -144,6 +149,7 @@ MainWindow::MainWindow(QWidget* parent)
         m_wantedLabel.clear();
     });
     connect(m_runner, &document::StylizeRunner::finished, this, &MainWindow::onStylized);
+    connect(m_runner, &document::StylizeRunner::updated, this, &MainWindow::onLiveUpdated);
     connect(m_runner, &document::StylizeRunner::failed, this, [this](int, const QString& message) {
         m_stylePanel->setStatus(tr("Stylizing failed: %1").arg(message));
         m_messageBar->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
@@ -434,11 +440,29 @@ bool MainWindow::setContentRow(int row)
 
 void MainWindow::restyle()
 {
+    document::StylizeRequest r;
+    if (!buildRequest(r))
+        return;
+    m_restyleTimer.start();
+    m_runner->request(r);
+    m_stylePanel->setStatus(tr("Restyling..."));
+}
+
+void MainWindow::restyleLive()
+{
+    document::StylizeRequest r;
+    if (m_results.empty() || !buildRequest(r))
+        return; // nothing shown to update yet: the release restyles
+    m_restyleTimer.start();
+    m_runner->requestLive(r);
+}
+
+bool MainWindow::buildRequest(document::StylizeRequest& r)
+{
     if (!m_contentClip) {
         m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
-        return;
+        return false;
     }
-    document::StylizeRequest r;
     r.contentPath = m_contentPath;
     r.content = m_contentClip;
     switch (m_stylePanel->source()) {
@@ -448,7 +472,13 @@ void MainWindow::restyle()
         if (r.references.isEmpty()) {
             m_runner->cancel();
             m_stylePanel->setStatus(tr("Drop reference clips or a folder on the reference slot."));
-            return;
+            return false;
+        }
+        r.towardsReferences = m_stylePanel->towardsReferences();
+        if (m_stylePanel->interpolate() && r.towardsReferences.isEmpty()) {
+            m_runner->cancel();
+            m_stylePanel->setStatus(tr("Drop the second reference clips on the 'Towards' slot."));
+            return false;
         }
         break;
     case StylePanel::Source::Label:
@@ -460,8 +490,9 @@ void MainWindow::restyle()
                 m_preloaded = true;
                 m_runner->preload();
             }
-            return; // labelsReady fills the list and comes back here
+            return false; // labelsReady fills the list and comes back here
         }
+        r.towardsLabel = m_stylePanel->towardsLabel();
         break;
     case StylePanel::Source::Prior: r.source = document::StylizeRequest::Source::Prior; break;
     }
@@ -469,26 +500,62 @@ void MainWindow::restyle()
     r.seed = static_cast<unsigned long long>(m_stylePanel->seed());
     r.strength = m_stylePanel->strength();
     r.cleanup = m_stylePanel->cleanup();
-    m_restyleTimer.start();
-    m_runner->request(r);
-    m_stylePanel->setStatus(tr("Restyling..."));
+    r.interpolate = m_stylePanel->interpolate();
+    r.towardsSeed = static_cast<unsigned long long>(m_stylePanel->towardsSeed());
+    r.towardsWeight = m_stylePanel->towardsWeight();
+    return true;
 }
 
 void MainWindow::onStylized(int, const std::vector<document::StylizeResult>& results, double seconds)
 {
-    removeResults();
-    m_results = results;
-    for (const document::StylizeResult& r : m_results) {
-        m_doc.library().add(r.clip);
-        m_resultClips.push_back(r.clip.clip.get());
+    // After a drag the release's results take the live ones' places.
+    const bool inPlace = m_liveShown && replaceResults(results);
+    m_liveShown = false;
+    if (!inPlace) {
+        removeResults();
+        m_results = results;
+        for (const document::StylizeResult& r : m_results) {
+            m_doc.library().add(r.clip);
+            m_resultClips.push_back(r.clip.clip.get());
+        }
+        showStyleLayout();
     }
-    showStyleLayout();
     m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
     const QString text = tr("%n sample(s) in %1 s (stylizer %2 s)", nullptr, int(results.size()))
                              .arg(m_lastRestyleSeconds, 0, 'f', 2)
                              .arg(seconds, 0, 'f', 2);
     m_stylePanel->setStatus(text);
     statusBar()->showMessage(text);
+}
+
+void MainWindow::onLiveUpdated(int generation, const std::vector<document::StylizeResult>& results, double seconds)
+{
+    if (!replaceResults(results)) {
+        onStylized(generation, results, seconds); // another count: laid out anew
+        return;
+    }
+    m_liveShown = true;
+    ++m_liveUpdatesShown;
+    m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
+    m_stylePanel->setStatus(
+        tr("Live: %n sample(s) in %1 ms", nullptr, int(results.size())).arg(seconds * 1000, 0, 'f', 0));
+}
+
+bool MainWindow::replaceResults(const std::vector<document::StylizeResult>& results)
+{
+    if (results.empty() || results.size() != m_resultClips.size())
+        return false;
+    document::ClipLibrary& library = m_doc.library();
+    for (const io::Clip* clip : m_resultClips)
+        if (library.rowOf(clip) < 0)
+            return false;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        const int row = library.rowOf(m_resultClips[i]);
+        library.replace(row, results[i].clip);
+        m_resultClips[i] = results[i].clip.clip.get();
+    }
+    m_results = results;
+    return true;
 }
 
 void MainWindow::removeResults()
@@ -500,6 +567,7 @@ void MainWindow::removeResults()
     }
     m_resultClips.clear();
     m_results.clear();
+    m_liveShown = false;
 }
 
 // The content in viewport 1 and the results in the next ones, the grid grown to fit (at most 9).
@@ -590,6 +658,15 @@ void MainWindow::syncView()
     for (int c = 0; c < grid; ++c) {
         const std::vector<int>& want = m_doc.library().rowsIn(c);
         std::vector<int>& have = m_viewRows[std::size_t(c)];
+        // The same rows with other clips (ClipLibrary::replace, a live restyle): swapped in place,
+        // so that the camera stays where it is.
+        if (have == want)
+            for (std::size_t i = 0; i < want.size(); ++i) {
+                const document::LibraryClip& clip = m_doc.library().at(want[i]);
+                if (m_view->clip(base + int(i)) != clip.clip.get())
+                    m_view->replaceClip(
+                        base + int(i), clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
+            }
         // How many of the view's clips already are the document's (rows renumber when one is
         // removed: compare the clips); the rest is shown anew. Adding a clip keeps the others.
         std::size_t kept = 0;

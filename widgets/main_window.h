@@ -103,6 +103,8 @@ public:
     const std::vector<document::StylizeResult>& results() const { return m_results; }
     // Seconds from the last change to its results shown (the grid laid out); 0 before any.
     double lastRestyleSeconds() const { return m_lastRestyleSeconds; }
+    // Live updates shown so far (a dragged strength or towards slider).
+    int liveUpdatesShown() const { return m_liveUpdatesShown; }
     // Writes the results into `dir` as CONTENT_STYLE_sSEED in the content's format (else BVH) on the
     // content's skeleton, asking before overwriting; false when cancelled or a write failed.
     bool exportResults(const QString& dir);
@@ -123,7 +125,13 @@ protected:
 private:
     void buildMenus(QDockWidget* library, QDockWidget* properties, QDockWidget* style);
     void restyle();
+    // While a slider is dragged: the same request as restyle(), run on the live path.
+    void restyleLive();
+    bool buildRequest(document::StylizeRequest& r);
     void onStylized(int generation, const std::vector<document::StylizeResult>& results, double seconds);
+    void onLiveUpdated(int generation, const std::vector<document::StylizeResult>& results, double seconds);
+    // New results of the same request in the viewports of the shown ones (no new layout, same clock).
+    bool replaceResults(const std::vector<document::StylizeResult>& results);
     void showStyleLayout();
     void removeResults();
     void onExportTriggered();
@@ -182,6 +190,8 @@ private:
     QElapsedTimer m_restyleTimer;
     double m_lastRestyleSeconds = 0;
     bool m_preloaded = false;
+    bool m_liveShown = false; // live results are shown: the next full ones replace them in place
+    int m_liveUpdatesShown = 0;
 };
 
 } // namespace ms::widgets

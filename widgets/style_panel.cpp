@@ -108,6 +108,7 @@ StylePanel::StylePanel(QWidget* parent)
 {
     setObjectName(QStringLiteral("stylePanel"));
     auto* form = new QFormLayout(this);
+    m_form = form;
     m_content = new ClipSlot(tr("Drop a content clip here"), false, this);
     m_content->setObjectName(QStringLiteral("contentSlot"));
     m_reference = new ClipSlot(tr("Drop reference clips or a folder here"), true, this);
@@ -138,6 +139,29 @@ StylePanel::StylePanel(QWidget* parent)
     m_strengthValue = new QLabel(QStringLiteral("1.00"), strengthRow);
     strengthLayout->addWidget(m_strength, 1);
     strengthLayout->addWidget(m_strengthValue);
+    m_interpolate = new QCheckBox(tr("Interpolate towards a second style"), this);
+    m_interpolate->setObjectName(QStringLiteral("styleInterpolate"));
+    m_towardsReference = new ClipSlot(tr("Drop the second reference clips here"), true, this);
+    m_towardsReference->setObjectName(QStringLiteral("towardsReferenceSlot"));
+    m_towardsLabel = new QComboBox(this);
+    m_towardsLabel->setObjectName(QStringLiteral("towardsLabel"));
+    m_towardsLabel->setPlaceholderText(tr("loading the model..."));
+    m_towardsSeed = new QSpinBox(this);
+    m_towardsSeed->setObjectName(QStringLiteral("towardsSeed"));
+    m_towardsSeed->setRange(0, 1000000);
+    m_towardsSeed->setValue(2);
+    m_towardsSeed->setToolTip(tr("The seed of the second draw of the prior"));
+    m_towardsRow = new QWidget(this);
+    auto* towardsLayout = new QHBoxLayout(m_towardsRow);
+    towardsLayout->setContentsMargins(0, 0, 0, 0);
+    m_towards = new QSlider(Qt::Horizontal, m_towardsRow);
+    m_towards->setObjectName(QStringLiteral("styleTowards"));
+    m_towards->setRange(0, 100);
+    m_towards->setValue(50);
+    m_towards->setToolTip(tr("0 is the first style only, 1 the second only"));
+    m_towardsValue = new QLabel(QStringLiteral("0.50"), m_towardsRow);
+    towardsLayout->addWidget(m_towards, 1);
+    towardsLayout->addWidget(m_towardsValue);
     m_cleanup = new QCheckBox(tr("Lock feet in contact"), this);
     m_cleanup->setObjectName(QStringLiteral("styleCleanup"));
     m_cleanup->setChecked(true);
@@ -158,6 +182,11 @@ StylePanel::StylePanel(QWidget* parent)
     form->addRow(tr("Samples:"), m_samples);
     form->addRow(tr("Seed:"), m_seed);
     form->addRow(tr("Strength:"), strengthRow);
+    form->addRow(QString(), m_interpolate);
+    form->addRow(tr("Towards:"), m_towardsReference);
+    form->addRow(tr("Towards label:"), m_towardsLabel);
+    form->addRow(tr("Towards seed:"), m_towardsSeed);
+    form->addRow(tr("Mix:"), m_towardsRow);
     form->addRow(QString(), m_cleanup);
     form->addRow(m_busy);
     form->addRow(m_status);
@@ -173,12 +202,44 @@ StylePanel::StylePanel(QWidget* parent)
     });
     connect(m_samples, &QSpinBox::valueChanged, this, &StylePanel::changed);
     connect(m_seed, &QSpinBox::valueChanged, this, &StylePanel::changed);
-    connect(m_strength, &QSlider::valueChanged, this, [this](int v) {
-        m_strengthValue->setText(QString::number(v / 100.0, 'f', 2));
+    connectSlider(m_strength, m_strengthValue);
+    connectSlider(m_towards, m_towardsValue);
+    connect(m_cleanup, &QCheckBox::toggled, this, &StylePanel::changed);
+    connect(m_interpolate, &QCheckBox::toggled, this, [this] {
+        updateEnabled();
         emit changed();
     });
-    connect(m_cleanup, &QCheckBox::toggled, this, &StylePanel::changed);
+    connect(m_towardsReference, &ClipSlot::dropped, this, [this](const QStringList& files, int row) {
+        if (row < 0 && !files.isEmpty())
+            setTowardsReferences(files); // library rows: the main window knows their files
+    });
+    connect(m_towardsLabel, &QComboBox::currentIndexChanged, this, [this] {
+        if (interpolate() && source() == Source::Label)
+            emit changed();
+    });
+    connect(m_towardsSeed, &QSpinBox::valueChanged, this, [this] {
+        if (interpolate() && source() == Source::Prior)
+            emit changed();
+    });
     updateEnabled();
+}
+
+// A drag emits liveChanged() for every move and changed() on release; keys and clicks emit changed().
+void StylePanel::connectSlider(QSlider* slider, QLabel* value)
+{
+    connect(slider, &QSlider::valueChanged, this, [this, slider, value](int v) {
+        value->setText(QString::number(v / 100.0, 'f', 2));
+        if (slider == m_towards && !interpolate())
+            return;
+        if (slider->isSliderDown())
+            emit liveChanged();
+        else
+            emit changed();
+    });
+    connect(slider, &QSlider::sliderReleased, this, [this, slider] {
+        if (slider != m_towards || interpolate())
+            emit changed();
+    });
 }
 
 void StylePanel::setReferences(const QStringList& files)
@@ -218,6 +279,15 @@ void StylePanel::setLabels(const QStringList& labels)
         m_label->addItems(labels);
         const int i = labels.indexOf(keep);
         m_label->setCurrentIndex(i >= 0 ? i : labels.isEmpty() ? -1 : 0);
+    }
+    const QString keepTowards = m_towardsLabel->currentText();
+    {
+        const QSignalBlocker block(m_towardsLabel);
+        m_towardsLabel->clear();
+        m_towardsLabel->addItems(labels);
+        const int i = labels.indexOf(keepTowards);
+        // By default another label than the first one's.
+        m_towardsLabel->setCurrentIndex(i >= 0 ? i : labels.size() > 1 ? 1 : labels.isEmpty() ? -1 : 0);
     }
     if (source() == Source::Label)
         emit changed();
@@ -277,6 +347,66 @@ void StylePanel::setCleanup(bool on)
     m_cleanup->setChecked(on);
 }
 
+bool StylePanel::interpolate() const
+{
+    return m_interpolate->isChecked();
+}
+
+void StylePanel::setInterpolate(bool on)
+{
+    m_interpolate->setChecked(on);
+}
+
+void StylePanel::setTowardsReferences(const QStringList& files)
+{
+    m_towardsReferences = files;
+    QStringList names;
+    for (const QString& f : files)
+        names << (QFileInfo(f).isDir() ? tr("%1 (folder)").arg(QFileInfo(f).fileName()) : QFileInfo(f).fileName());
+    m_towardsReference->setText(names.join(QStringLiteral(", ")));
+    QSignalBlocker block(this); // one changed() below
+    setInterpolate(true);
+    if (source() != Source::Reference)
+        setSource(Source::Reference);
+    updateEnabled();
+    block.unblock();
+    emit changed();
+}
+
+QString StylePanel::towardsLabel() const
+{
+    return m_towardsLabel->currentText();
+}
+
+bool StylePanel::setTowardsLabel(const QString& label)
+{
+    const int i = m_towardsLabel->findText(label);
+    if (i < 0)
+        return false;
+    m_towardsLabel->setCurrentIndex(i);
+    return true;
+}
+
+int StylePanel::towardsSeed() const
+{
+    return m_towardsSeed->value();
+}
+
+void StylePanel::setTowardsSeed(int seed)
+{
+    m_towardsSeed->setValue(seed);
+}
+
+double StylePanel::towardsWeight() const
+{
+    return m_towards->value() / 100.0;
+}
+
+void StylePanel::setTowardsWeight(double w)
+{
+    m_towards->setValue(qRound(w * 100));
+}
+
 void StylePanel::setBusy(bool busy)
 {
     m_busy->setVisible(busy);
@@ -301,6 +431,12 @@ void StylePanel::updateEnabled()
 {
     m_reference->setEnabled(true); // a drop there always works: it switches to the reference
     m_label->setEnabled(source() == Source::Label);
+    // The second source's row of the current kind, and the mix, while interpolating.
+    const bool on = interpolate();
+    m_form->setRowVisible(m_towardsReference, on && source() == Source::Reference);
+    m_form->setRowVisible(m_towardsLabel, on && source() == Source::Label);
+    m_form->setRowVisible(m_towardsSeed, on && source() == Source::Prior);
+    m_form->setRowVisible(m_towardsRow, on);
 }
 
 } // namespace ms::widgets

@@ -2,8 +2,11 @@
 // The style dock: a content slot and a reference slot that take dropped clip files (from a file
 // manager) or library rows (the library's drag MIME type), the reference slot several clips or a
 // folder; the style source (reference clips, a label of the supervised model, the prior of the
-// unsupervised one), samples 1-9, seed, strength 0-1 and clean-up. Every change emits changed(); the
-// main window restyles. A busy bar shows while a job runs.
+// unsupervised one), samples 1-9, seed, strength 0-1 and clean-up, and the interpolation towards a
+// second source of the same kind (a second reference slot, a second label, or a second prior seed)
+// by a "towards" weight 0-1. Every change emits changed(); the main window restyles. While the
+// strength or towards slider is dragged, its moves emit liveChanged() instead (the main window
+// updates the shown results live) and its release emits changed(). A busy bar shows while a job runs.
 
 #include <QFrame>
 #include <QStringList>
@@ -11,6 +14,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QFormLayout;
 class QLabel;
 class QMimeData;
 class QProgressBar;
@@ -56,6 +60,7 @@ public:
 
     ClipSlot* contentSlot() const { return m_content; }
     ClipSlot* referenceSlot() const { return m_reference; }
+    ClipSlot* towardsReferenceSlot() const { return m_towardsReference; }
 
     // Reference files or folders, as the slot shows them.
     void setReferences(const QStringList& files);
@@ -76,6 +81,19 @@ public:
     bool cleanup() const;
     void setCleanup(bool on);
 
+    // Interpolation (StyleSettings' interpolate, towards*): only the second source of the current
+    // kind is used.
+    bool interpolate() const;
+    void setInterpolate(bool on);
+    void setTowardsReferences(const QStringList& files); // also checks "Interpolate"
+    QStringList towardsReferences() const { return m_towardsReferences; }
+    QString towardsLabel() const;
+    bool setTowardsLabel(const QString& label);
+    int towardsSeed() const;
+    void setTowardsSeed(int seed);
+    double towardsWeight() const; // 0..1
+    void setTowardsWeight(double w);
+
     void setBusy(bool busy);
     bool isBusy() const;
     void setStatus(const QString& text);
@@ -83,10 +101,13 @@ public:
 
 signals:
     void changed();
+    // A slider (strength or towards) moved while the user drags it.
+    void liveChanged();
     void contentDropped(const QStringList& files, int row);
 
 private:
     void updateEnabled();
+    void connectSlider(QSlider* slider, QLabel* value);
 
     ClipSlot* m_content = nullptr;
     ClipSlot* m_reference = nullptr;
@@ -97,6 +118,15 @@ private:
     QSlider* m_strength = nullptr;
     QLabel* m_strengthValue = nullptr;
     QCheckBox* m_cleanup = nullptr;
+    QCheckBox* m_interpolate = nullptr;
+    ClipSlot* m_towardsReference = nullptr;
+    QComboBox* m_towardsLabel = nullptr;
+    QSpinBox* m_towardsSeed = nullptr;
+    QWidget* m_towardsRow = nullptr;
+    QSlider* m_towards = nullptr;
+    QLabel* m_towardsValue = nullptr;
+    QStringList m_towardsReferences;
+    QFormLayout* m_form = nullptr;
     QProgressBar* m_busy = nullptr;
     QLabel* m_status = nullptr;
     QStringList m_references;

@@ -64,6 +64,22 @@ int Scene::addClip(std::shared_ptr<const SkeletonGeometry> geometry, std::shared
     return int(m_clips.size()) - 1;
 }
 
+void Scene::replaceClip(int index, std::shared_ptr<const SkeletonGeometry> geometry,
+    std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour)
+{
+    if (index < 0 || index >= clipCount())
+        return;
+    auto actor = std::make_unique<SkeletonActor>(std::move(geometry), std::move(analysis), colour);
+    actor->setInPlace(m_inPlace);
+    actor->setTrajectoryVisible(m_showTrajectory);
+    actor->setContactsVisible(m_showContacts);
+    actor->setFrame(m_clips[std::size_t(index)]->frame());
+    m_clips[std::size_t(index)]->removeFrom(m_renderer);
+    actor->addTo(m_renderer);
+    m_clips[std::size_t(index)] = std::move(actor);
+    m_haveFollowAnchor = false;
+}
+
 void Scene::removeClip(int index)
 {
     if (index < 0 || index >= clipCount())

@@ -32,6 +32,9 @@ public:
     int addClip(std::shared_ptr<const SkeletonGeometry> geometry, std::shared_ptr<const ClipAnalysis> analysis,
         const QColor& colour);
     void removeClip(int index);
+    // Another clip in place of clip `index`, at its frame, the camera left where it is.
+    void replaceClip(int index, std::shared_ptr<const SkeletonGeometry> geometry,
+        std::shared_ptr<const ClipAnalysis> analysis, const QColor& colour);
     void clearClips();
     int clipCount() const { return int(m_clips.size()); }
     SkeletonActor& clip(int index) { return *m_clips[std::size_t(index)]; }

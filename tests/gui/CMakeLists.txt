@@ -23,3 +23,9 @@ ms_add_qtest(NAME tst_studio_stylize SOURCES tst_studio_stylize.cpp LIBS ms_widg
 target_compile_definitions(tst_studio_stylize PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
 add_dependencies(tst_studio_stylize motionstyle)
 set_tests_properties(tst_studio_stylize PROPERTIES SKIP_RETURN_CODE 77)
+# Live strength and interpolation sliders against runNow and `motionstyle stylize --towards`.
+ms_add_qtest(NAME tst_studio_live SOURCES tst_studio_live.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_studio_live PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_studio_live motionstyle)
+set_tests_properties(tst_studio_live PROPERTIES SKIP_RETURN_CODE 77)

@@ -71,6 +71,17 @@ int ClipLibrary::add(LibraryClip clip)
     return row;
 }
 
+bool ClipLibrary::replace(int row, LibraryClip clip)
+{
+    if (row < 0 || row >= count())
+        return false;
+    clip.colourIndex = m_clips[std::size_t(row)].colourIndex;
+    m_clips[std::size_t(row)] = std::move(clip);
+    emit dataChanged(index(row), index(row));
+    emit cellsChanged();
+    return true;
+}
+
 bool ClipLibrary::remove(int row)
 {
     if (row < 0 || row >= count())

@@ -48,6 +48,9 @@ public:
     int count() const { return int(m_clips.size()); }
     // Appends a clip and returns its row; its colour is the next of the palette.
     int add(LibraryClip clip);
+    // Puts `clip` in row `row` in place of the clip there, with its colour and viewports (a live
+    // restyle's new result): rows and cells stay as they are.
+    bool replace(int row, LibraryClip clip);
     // Removes row `row` and every viewport's showing of it.
     bool remove(int row);
     const LibraryClip& at(int row) const { return m_clips.at(std::size_t(row)); }
