@@ -227,6 +227,9 @@ void TestStudioLive::labelInterpolationEqualsTheCommandLine()
     QVERIFY(waitIdle());
     QCOMPARE(panel()->towardsWeight(), 0.3);
     compareWithCli(cli);
+    // For a look at the dock (not compared): the interpolation rows of a label source.
+    panel()->grab().save(QString::fromStdString((m_dir / "style_panel_label.png").string()));
+    m_window->grab().save(QString::fromStdString((m_dir / "window_label.png").string()));
 }
 
 void TestStudioLive::priorInterpolationEqualsTheCommandLine()
