@@ -5,6 +5,8 @@
 // ones never start). The work is what `motionstyle stylize` does (app/cli_stylize.cpp): content and
 // references onto the model skeleton (model::toModelSkeleton), the results back onto the content's
 // own (model::toInputSkeleton, feet locked with the clean-up), so one seed gives the CLI's result.
+// Live updates (a dragged strength or mix slider) reuse the content and styles prepared for the
+// previous one (model::LiveStylizer) and coalesce instead of superseding each other.
 // Qt Core only: testable without a display.
 
 #include "io/error.h"
