@@ -133,6 +133,11 @@ MainWindow::MainWindow(QWidget* parent)
     connect(m_stylePanel, &StylePanel::changed, this, &MainWindow::onPanelEdited);
     connect(m_workspace, &document::Workspace::changed, this, &MainWindow::applyWorkspace);
     connect(m_workspace, &document::Workspace::historyChanged, this, &MainWindow::updateTitle);
+    connect(m_stylePanel, &StylePanel::liveChanged, this, &MainWindow::restyleLive);
+    connect(m_stylePanel->towardsReferenceSlot(), &ClipSlot::dropped, this, [this](const QStringList&, int row) {
+        if (row >= 0 && row < m_doc.library().count()) // dropped files the panel takes itself
+            m_stylePanel->setTowardsReferences({ m_doc.library().at(row).path });
+    });
     connect(m_stylePanel, &StylePanel::contentDropped, this, [this](const QStringList& files, int row) {
         if (row >= 0) {
             setContentRow(row);
@@ -168,6 +173,7 @@ MainWindow::MainWindow(QWidget* parent)
         }
     });
     connect(m_stylizer, &document::WorkspaceStylizer::finished, this, &MainWindow::onStylized);
+    connect(m_runner, &document::StylizeRunner::updated, this, &MainWindow::onLiveUpdated);
     connect(m_runner, &document::StylizeRunner::failed, this, [this](int, const QString& message) {
         m_stylePanel->setStatus(tr("Stylizing failed: %1").arg(message));
         m_messageBar->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
@@ -552,41 +558,87 @@ void MainWindow::attachContent(int row)
 void MainWindow::restyle()
 {
     const document::WorkspaceState& s = m_workspace->state();
-    if (s.content.isEmpty() || !m_contentClip || m_contentPath != s.content) {
-        if (m_loadingContent.isEmpty())
-            m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
+    if (!readyToStyle(s.style, true))
         return;
-    }
-    switch (s.style.source) {
-    case document::StyleSettings::Source::Reference:
-        if (s.style.references.isEmpty()) {
-            m_stylizer->cancel();
-            m_stylePanel->setStatus(tr("Drop reference clips or a folder on the reference slot."));
+    m_restyleTimer.start();
+    m_stylizer->run(s, m_contentPath, m_contentClip); // may finish at once: everything kept
+    if (m_stylizer->busy())
+        m_stylePanel->setStatus(tr("Restyling..."));
+}
+
+// While the strength or towards slider is dragged: the shown samples with the dock's two weights,
+// on the runner's live path (not an undo step: the release is). Only a plain set of samples (seed
+// + i, none re-rolled) with its results shown and nothing else running updates live; otherwise
+// the release restyles.
+void MainWindow::restyleLive()
+{
+    if (m_results.empty() || m_stylizer->busy())
+        return;
+    document::WorkspaceState s = m_workspace->state();
+    s.style.strength = m_stylePanel->strength();
+    s.style.towardsWeight = m_stylePanel->towardsWeight();
+    if (!readyToStyle(s.style, false))
+        return;
+    for (std::size_t i = 0; i < s.seeds.size(); ++i)
+        if (s.seeds[i] != s.style.seed + i || (i < s.sampleAll.size() && s.sampleAll[i]))
             return;
+    if (int(m_results.size()) != s.style.samples)
+        return;
+    m_restyleTimer.start();
+    m_runner->requestLive(document::WorkspaceStylizer::requestFor(
+        s.style, m_contentPath, m_contentClip, s.style.seed, s.style.samples, false));
+}
+
+// Whether `style` can run on the current content; else says what is missing (and, with `full`,
+// fills in a label from before the labels came or starts loading them).
+bool MainWindow::readyToStyle(const document::StyleSettings& style, bool full)
+{
+    const document::WorkspaceState& s = m_workspace->state();
+    if (s.content.isEmpty() || !m_contentClip || m_contentPath != s.content) {
+        if (full && m_loadingContent.isEmpty())
+            m_stylePanel->setStatus(tr("Drop a content clip on the content slot."));
+        return false;
+    }
+    switch (style.source) {
+    case document::StyleSettings::Source::Reference:
+        if (style.references.isEmpty()) {
+            if (full)
+                m_stylizer->cancel();
+            m_stylePanel->setStatus(tr("Drop reference clips or a folder on the reference slot."));
+            return false;
+        }
+        if (style.interpolate && style.towardsReferences.isEmpty()) {
+            if (full)
+                m_stylizer->cancel();
+            m_stylePanel->setStatus(tr("Drop the second reference clips on the 'Towards' slot."));
+            return false;
         }
         break;
     case document::StyleSettings::Source::Label:
-        if (s.style.label.isEmpty()) {
+        if (style.label.isEmpty()) {
+            if (!full)
+                return false;
             if (!m_runner->labels().isEmpty()) { // a state from before the labels came (undone to)
                 document::WorkspaceState filled = s;
                 filled.style.label = m_runner->labels().front();
                 m_workspace->amend(filled); // comes back here
-                return;
+                return false;
             }
             m_stylePanel->setStatus(tr("Loading the style labels..."));
             if (!m_preloaded) {
                 m_preloaded = true;
                 m_runner->preload();
             }
-            return; // labelsReady fills the list and comes back here
+            return false; // labelsReady fills the list and comes back here
+        }
+        if (style.interpolate && style.towardsLabel.isEmpty()) {
+            m_stylePanel->setStatus(tr("Choose the second label to interpolate towards."));
+            return false;
         }
         break;
     case document::StyleSettings::Source::Prior: break;
     }
-    m_restyleTimer.start();
-    m_stylizer->run(s, m_contentPath, m_contentClip); // may finish at once: everything kept
-    if (m_stylizer->busy())
-        m_stylePanel->setStatus(tr("Restyling..."));
+    return true;
 }
 
 bool MainWindow::restyling() const
@@ -596,15 +648,20 @@ bool MainWindow::restyling() const
 
 void MainWindow::onStylized(const document::WorkspaceResults& results, double seconds)
 {
-    removeResults();
-    m_results = results.samples;
-    m_favouriteResults = results.favourites;
-    for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
-        for (const document::StylizeResult& r : *list) {
-            m_doc.library().add(r.clip);
-            m_resultClips.push_back(r.clip.clip.get());
-        }
-    showStyleLayout();
+    // After a drag the release's samples take the live ones' places (favourites stay).
+    const bool inPlace = m_liveShown && sameFavourites(results.favourites) && replaceResults(results.samples);
+    m_liveShown = false;
+    if (!inPlace) {
+        removeResults();
+        m_results = results.samples;
+        m_favouriteResults = results.favourites;
+        for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
+            for (const document::StylizeResult& r : *list) {
+                m_doc.library().add(r.clip);
+                m_resultClips.push_back(r.clip.clip.get());
+            }
+        showStyleLayout();
+    }
     showResultsList();
     std::vector<document::StylizeResult> marked = m_results;
     marked.insert(marked.end(), m_favouriteResults.begin(), m_favouriteResults.end());
@@ -617,6 +674,45 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
     statusBar()->showMessage(text);
 }
 
+void MainWindow::onLiveUpdated(int, const std::vector<document::StylizeResult>& results, double seconds)
+{
+    if (!replaceResults(results))
+        return; // the shown samples changed meanwhile: the release restyles
+    m_liveShown = true;
+    ++m_liveUpdatesShown;
+    m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
+    m_stylePanel->setStatus(
+        tr("Live: %n sample(s) in %1 ms", nullptr, int(results.size())).arg(seconds * 1000, 0, 'f', 0));
+}
+
+bool MainWindow::sameFavourites(const std::vector<document::StylizeResult>& favourites) const
+{
+    if (favourites.size() != m_favouriteResults.size())
+        return false;
+    for (std::size_t i = 0; i < favourites.size(); ++i)
+        if (favourites[i].clip.clip != m_favouriteResults[i].clip.clip)
+            return false;
+    return true;
+}
+
+// The samples are the first entries of m_resultClips, the favourites after them.
+bool MainWindow::replaceResults(const std::vector<document::StylizeResult>& results)
+{
+    if (results.empty() || results.size() != m_results.size() || m_resultClips.size() < results.size())
+        return false;
+    document::ClipLibrary& library = m_doc.library();
+    for (std::size_t i = 0; i < results.size(); ++i)
+        if (library.rowOf(m_resultClips[i]) < 0)
+            return false;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        const int row = library.rowOf(m_resultClips[i]);
+        library.replace(row, results[i].clip);
+        m_resultClips[i] = results[i].clip.clip.get();
+    }
+    m_results = results;
+    return true;
+}
+
 void MainWindow::removeResults()
 {
     for (const io::Clip* clip : m_resultClips) {
@@ -627,6 +723,7 @@ void MainWindow::removeResults()
     m_resultClips.clear();
     m_results.clear();
     m_favouriteResults.clear();
+    m_liveShown = false;
 }
 
 // The content in viewport 1 and the results in the next ones, the grid grown to fit (at most 9).
@@ -717,6 +814,15 @@ void MainWindow::syncView()
     for (int c = 0; c < grid; ++c) {
         const std::vector<int>& want = m_doc.library().rowsIn(c);
         std::vector<int>& have = m_viewRows[std::size_t(c)];
+        // The same rows with other clips (ClipLibrary::replace, a live restyle): swapped in place,
+        // so that the camera stays where it is.
+        if (have == want)
+            for (std::size_t i = 0; i < want.size(); ++i) {
+                const document::LibraryClip& clip = m_doc.library().at(want[i]);
+                if (m_view->clip(base + int(i)) != clip.clip.get())
+                    m_view->replaceClip(
+                        base + int(i), clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
+            }
         // How many of the view's clips already are the document's (rows renumber when one is
         // removed: compare the clips); the rest is shown anew. Adding a clip keeps the others.
         std::size_t kept = 0;

@@ -111,6 +111,8 @@ public:
     const std::vector<document::StylizeResult>& results() const { return m_results; }
     // Seconds from the last change to its results shown (the grid laid out); 0 before any.
     double lastRestyleSeconds() const { return m_lastRestyleSeconds; }
+    // Live updates shown so far (a dragged strength or towards slider).
+    int liveUpdatesShown() const { return m_liveUpdatesShown; }
     // Writes the results into `dir` as CONTENT_STYLE_sSEED in the content's format (else BVH) on the
     // content's skeleton, asking before overwriting; false when cancelled or a write failed.
     bool exportResults(const QString& dir);
@@ -170,6 +172,13 @@ private:
     // Asks before unsaved changes go; false: cancelled.
     bool maybeKeepChanges();
     void showResultMenu(int cell, const QPoint& globalPos);
+    // While a slider is dragged: the shown samples with the dock's weights, on the live path.
+    void restyleLive();
+    bool readyToStyle(const document::StyleSettings& style, bool full);
+    void onLiveUpdated(int generation, const std::vector<document::StylizeResult>& results, double seconds);
+    // New samples of the same request in the viewports of the shown ones (no new layout, same clock).
+    bool replaceResults(const std::vector<document::StylizeResult>& samples);
+    bool sameFavourites(const std::vector<document::StylizeResult>& favourites) const;
     void showStyleLayout();
     void removeResults();
     void onExportTriggered();
@@ -238,6 +247,8 @@ private:
     QElapsedTimer m_restyleTimer;
     double m_lastRestyleSeconds = 0;
     bool m_preloaded = false;
+    bool m_liveShown = false; // live results are shown: the next full ones replace them in place
+    int m_liveUpdatesShown = 0;
 };
 
 } // namespace ms::widgets

@@ -120,6 +120,26 @@ void MainWindow::onPanelEdited()
         st.cleanup = m_stylePanel->cleanup();
         keys << QStringLiteral("style.cleanup");
     }
+    if (st.interpolate != m_stylePanel->interpolate()) {
+        st.interpolate = m_stylePanel->interpolate();
+        keys << QStringLiteral("style.interpolate");
+    }
+    if (st.towardsReferences != m_stylePanel->towardsReferences()) {
+        st.towardsReferences = m_stylePanel->towardsReferences();
+        keys << QStringLiteral("style.towardsReferences");
+    }
+    if (!m_stylePanel->towardsLabel().isEmpty() && st.towardsLabel != m_stylePanel->towardsLabel()) {
+        st.towardsLabel = m_stylePanel->towardsLabel();
+        keys << QStringLiteral("style.towardsLabel");
+    }
+    if (st.towardsSeed != (unsigned long long)m_stylePanel->towardsSeed()) {
+        st.towardsSeed = (unsigned long long)m_stylePanel->towardsSeed();
+        keys << QStringLiteral("style.towardsSeed");
+    }
+    if (qRound(st.towardsWeight * 100) != qRound(m_stylePanel->towardsWeight() * 100)) { // the slider's steps
+        st.towardsWeight = m_stylePanel->towardsWeight();
+        keys << QStringLiteral("style.towardsWeight");
+    }
     if (reseed)
         document::resetSeeds(s); // a new seed or count: every sample from seed + i again
     m_workspace->edit(s, keys.size() == 1 ? keys.front() : QString());
@@ -143,6 +163,17 @@ void MainWindow::applyWorkspace()
         m_stylePanel->setSeed(int(std::min<unsigned long long>(s.style.seed, 1000000)));
         m_stylePanel->setStrength(s.style.strength);
         m_stylePanel->setCleanup(s.style.cleanup);
+        if (!s.style.towardsReferences.isEmpty())
+            m_stylePanel->setTowardsReferences(s.style.towardsReferences); // checks Interpolate: set below
+        if (!s.style.towardsLabel.isEmpty())
+            m_stylePanel->setTowardsLabel(s.style.towardsLabel);
+        m_stylePanel->setTowardsSeed(int(std::min<unsigned long long>(s.style.towardsSeed, 1000000)));
+        m_stylePanel->setTowardsWeight(s.style.towardsWeight);
+        m_stylePanel->setSource(s.style.source == document::StyleSettings::Source::Reference
+                ? StylePanel::Source::Reference
+                : s.style.source == document::StyleSettings::Source::Prior ? StylePanel::Source::Prior
+                                                                           : StylePanel::Source::Label);
+        m_stylePanel->setInterpolate(s.style.interpolate);
         m_applying = false;
     }
     ensureContent();

@@ -43,3 +43,10 @@ if(MS_HAVE_SHARED_DATA)
   set_tests_properties(tst_studio_map_data PROPERTIES LABELS "gui;data" TIMEOUT 900 SKIP_RETURN_CODE 77
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
+
+# Live strength and interpolation sliders against runNow and `motionstyle stylize --towards`.
+ms_add_qtest(NAME tst_studio_live SOURCES tst_studio_live.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_studio_live PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_studio_live motionstyle)
+set_tests_properties(tst_studio_live PROPERTIES SKIP_RETURN_CODE 77)

@@ -35,6 +35,13 @@ StylizeRequest WorkspaceStylizer::requestFor(const StyleSettings& style, const Q
     r.sampleAll = sampleAll;
     r.strength = style.strength;
     r.cleanup = style.cleanup;
+    r.interpolate = style.interpolate;
+    if (style.interpolate) {
+        r.towardsReferences = style.towardsReferences;
+        r.towardsLabel = style.towardsLabel;
+        r.towardsSeed = style.towardsSeed;
+        r.towardsWeight = style.towardsWeight;
+    }
     return r;
 }
 
