@@ -20,6 +20,7 @@ add_library(ms_io STATIC
   json_writer.cpp
   joint_map.cpp
   retarget.cpp
+  body_mix.cpp
 )
 target_include_directories(ms_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_io PUBLIC Eigen3::Eigen PRIVATE ms_warnings assimp::assimp)

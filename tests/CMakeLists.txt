@@ -39,6 +39,7 @@ ms_add_qtest(NAME tst_body_side SOURCES io/tst_body_side.cpp LIBS ms_io LABELS u
 ms_add_qtest(NAME tst_foot_contact SOURCES io/tst_foot_contact.cpp LIBS ms_io LABELS unit)
 ms_add_qtest(NAME tst_joint_map SOURCES io/tst_joint_map.cpp LIBS ms_io LABELS unit)
 ms_add_qtest(NAME tst_retarget SOURCES io/tst_retarget.cpp LIBS ms_io LABELS unit)
+ms_add_qtest(NAME tst_body_mix SOURCES io/tst_body_mix.cpp LIBS ms_io LABELS unit)
 ms_add_qtest(NAME tst_json SOURCES io/tst_json.cpp LIBS ms_io LABELS unit)
 if(MS_HAVE_SHARED_DATA)
   ms_add_qtest(NAME tst_bandai_data SOURCES io/tst_bandai_data.cpp LIBS ms_io LABELS data)
