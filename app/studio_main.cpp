@@ -3,12 +3,14 @@
 //   motionstyle-studio a.bvh b.bvh c.bvh d.bvh --grid 4 --screenshot grid.png
 //   motionstyle-studio --content walk.bvh --label elderly --samples 4 --screenshot styles.png
 //   motionstyle-studio --map library/ --screenshot map.png
+//   motionstyle-studio --content walk.bvh --label elderly --samples 2 --mix sample1,content --screenshot mix.png
 
 #include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/document.h"
+#include "widgets/document/result_mix.h"
 #include "widgets/document/stylize_job.h"
 #include "widgets/document/workspace_state.h"
 #include "widgets/main_window.h"
@@ -49,6 +51,8 @@ constexpr const char* kUsage
       "  --seed S              sample i uses seed S + i (default 1)\n"
       "  --strength W          0 keeps the content's style, 1 (default) applies the target fully\n"
       "  --no-cleanup          no foot locking\n"
+      "  --mix UPPER,LOWER     the body mix on: upper body from UPPER, lower body and root from LOWER,\n"
+      "                        each 'content' or 'sampleN' (1-based), shown after the samples\n"
       "\n"
       "  --map DIR             the Style Map dock maps the style codes of DIR's clips (searched\n"
       "                        recursively; repeat for several folders or files), as 'motionstyle map'\n"
@@ -85,6 +89,7 @@ struct Options {
     bool samplesGiven = false, seedGiven = false, strengthGiven = false;
     std::vector<std::string> maps; // the style map's folders
     bool sizeGiven = false;
+    ms::document::BodyMix mix; // --mix
 };
 
 void fail(const std::string& message)
@@ -99,6 +104,21 @@ bool parseInt(const char* text, int& out)
     if (!text[0] || *end || v < 0 || v > 1000000)
         return false;
     out = int(v);
+    return true;
+}
+
+// "content" or "sampleN" / "N" (1-based).
+bool parseMixSide(const std::string& text, ms::document::ResultRef& out)
+{
+    if (text == "content") {
+        out = { ms::document::ResultRef::Kind::Content, 0 };
+        return true;
+    }
+    int n = 0;
+    const std::string number = text.rfind("sample", 0) == 0 ? text.substr(6) : text;
+    if (!parseInt(number.c_str(), n) || n < 1 || n > ms::document::kMaxSamples)
+        return false;
+    out = { ms::document::ResultRef::Kind::Sample, n - 1 };
     return true;
 }
 
@@ -165,6 +185,18 @@ bool parseOptions(int argc, char** argv, Options& o)
                 o.references.push_back(v);
             else
                 o.label = v;
+        } else if (a == "--mix") {
+            const char* v = value("--mix");
+            if (!v)
+                return false;
+            const std::string m = v;
+            const std::size_t comma = m.find(',');
+            if (comma == std::string::npos || !parseMixSide(m.substr(0, comma), o.mix.upper)
+                || !parseMixSide(m.substr(comma + 1), o.mix.lower)) {
+                fail("--mix expects UPPER,LOWER, each 'content' or 'sampleN', got '" + m + "'");
+                return false;
+            }
+            o.mix.enabled = true;
         } else if (a == "--prior") {
             o.prior = true;
         } else if (a == "--no-cleanup") {
@@ -204,7 +236,8 @@ bool parseOptions(int argc, char** argv, Options& o)
         fail("--content needs exactly one style source: --reference REF, --label NAME or --prior");
         return false;
     }
-    if (o.content.empty() && (sources > 0 || o.samplesGiven || o.seedGiven || o.strengthGiven || !o.cleanup)) {
+    if (o.content.empty()
+        && (sources > 0 || o.samplesGiven || o.seedGiven || o.strengthGiven || !o.cleanup || o.mix.enabled)) {
         fail("the style options need --content CLIP");
         return false;
     }
@@ -331,6 +364,16 @@ int takeScreenshot(const Options& o)
             fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
             return 1;
         }
+        if (o.mix.enabled) {
+            // After the samples, as the body-mix dock shows it.
+            ms::document::ResultMixer mixer;
+            auto mixed = mixer.mix(r.contentPath, r.content, *results, o.mix);
+            if (!mixed) {
+                fail(ms::document::printable(ms::toDisplayString(mixed.error())).toStdString());
+                return 1;
+            }
+            results->push_back(std::move(mixed).value());
+        }
         doc.library().clearCell(0);
         grid = std::min(ms::render::kMaxCells, 1 + int(results->size()));
         doc.options().setGridSize(grid);
@@ -425,6 +468,7 @@ int main(int argc, char** argv)
     style.label = QString::fromStdString(options.label);
     style.prior = options.prior;
     style.cleanup = options.cleanup;
+    style.mix = options.mix;
     if (options.samplesGiven)
         style.samples = options.samples;
     if (options.seedGiven)

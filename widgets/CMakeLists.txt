@@ -13,6 +13,8 @@ add_library(ms_widgets STATIC
   style_panel.cpp
   results_panel.cpp
   style_map_view.cpp
+  mix_panel.cpp
+  export_dialog.cpp
 )
 target_include_directories(ms_widgets PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_widgets PUBLIC ms_document ms_stylize_job ms_style_map_job ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)

@@ -5,8 +5,10 @@
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/workspace.h"
 #include "widgets/document/workspace_stylizer.h"
+#include "widgets/export_dialog.h"
 #include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
+#include "widgets/mix_panel.h"
 #include "widgets/results_panel.h"
 #include "widgets/shortcuts_dialog.h"
 #include "widgets/style_map_view.h"
@@ -183,6 +185,14 @@ MainWindow::MainWindow(QWidget* parent)
     connect(m_resultsPanel, &ResultsPanel::rerollRequested, this, &MainWindow::rerollSample);
     connect(m_resultsPanel, &ResultsPanel::useAsContentRequested, this, &MainWindow::useAsContent);
 
+    // Body mix: upper body from one result, lower body from another, one more result in the grid.
+    m_mixDock = new QDockWidget(tr("Body Mix"), this);
+    m_mixDock->setObjectName(QStringLiteral("mixDock"));
+    m_mixPanel = new MixPanel(m_mixDock);
+    m_mixDock->setWidget(m_mixPanel);
+    addDockWidget(Qt::RightDockWidgetArea, m_mixDock);
+    connect(m_mixPanel, &MixPanel::changed, this, &MainWindow::onMixEdited);
+
     buildMenus(dock, propertiesDock, styleDock);
     buildWorkspaceMenus(resultsDock);
 
@@ -265,6 +275,8 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDock
     remove->setObjectName(QStringLiteral("removeClipAction"));
     QAction* exportResults = file->addAction(tr("&Export Results..."), this, &MainWindow::onExportTriggered);
     exportResults->setObjectName(QStringLiteral("exportResultsAction"));
+    QAction* exportThis = file->addAction(tr("Export &This Result..."), this, [this] { openExportDialog(true); });
+    exportThis->setObjectName(QStringLiteral("exportThisResultAction"));
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
@@ -296,6 +308,7 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDock
     view->addAction(library->toggleViewAction());
     view->addAction(properties->toggleViewAction());
     view->addAction(style->toggleViewAction());
+    view->addAction(m_mixDock->toggleViewAction());
 
     // Playback. Space is a window shortcut, so it works whichever widget has the focus (the library
     // too); the arrows stay with widgets that use them (the library's rows) and reach the timeline
@@ -368,6 +381,7 @@ void MainWindow::startStyling(const StyleStart& options)
         style.label = options.label;
     }
     s.content = QFileInfo(options.content).absoluteFilePath();
+    s.mix = options.mix;
     document::resetSeeds(s);
     m_offerRestore = false;
     m_workspace->reset(s);
@@ -604,6 +618,9 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
             m_doc.library().add(r.clip);
             m_resultClips.push_back(r.clip.clip.get());
         }
+    m_mixPanel->setSampleCount(int(m_results.size()));
+    m_mixPanel->setFavouriteCount(int(m_favouriteResults.size()));
+    updateMix(false);
     showStyleLayout();
     showResultsList();
     std::vector<document::StylizeResult> marked = m_results;
@@ -627,6 +644,7 @@ void MainWindow::removeResults()
     m_resultClips.clear();
     m_results.clear();
     m_favouriteResults.clear();
+    removeMix();
 }
 
 // The content in viewport 1 and the results in the next ones, the grid grown to fit (at most 9).
@@ -636,25 +654,88 @@ void MainWindow::showStyleLayout()
     const int contentRow = library.rowOf(m_contentClip.get());
     if (contentRow < 0)
         return;
-    const int cells = std::min(document::ClipLibrary::kMaxCells, 1 + int(m_resultClips.size()));
-    if (!m_resultClips.empty())
+    std::vector<const io::Clip*> shown = m_resultClips;
+    if (m_mixClip)
+        shown.push_back(m_mixClip); // after the samples
+    const int cells = std::min(document::ClipLibrary::kMaxCells, 1 + int(shown.size()));
+    if (!shown.empty())
         setGridSize(cells);
     for (int c = 0; c < document::ClipLibrary::kMaxCells; ++c)
         library.clearCell(c);
     library.show(contentRow, 0);
     for (std::size_t i = 0; i + 1 < std::size_t(cells); ++i)
-        library.show(library.rowOf(m_resultClips[i]), int(i) + 1);
+        library.show(library.rowOf(shown[i]), int(i) + 1);
 }
 
-bool MainWindow::exportResults(const QString& dir)
+void MainWindow::removeMix()
 {
-    if (m_results.empty())
+    if (m_mixClip) {
+        const int row = m_doc.library().rowOf(m_mixClip);
+        if (row >= 0)
+            m_doc.library().remove(row);
+    }
+    m_mixClip = nullptr;
+    m_mix.reset();
+}
+
+// The dock's choice as the workspace's next state (one undo step); applyWorkspace() remakes the mix.
+void MainWindow::onMixEdited()
+{
+    if (m_applying)
+        return;
+    document::WorkspaceState s = m_workspace->state();
+    s.mix = m_mixPanel->bodyMix();
+    m_workspace->edit(s);
+}
+
+void MainWindow::updateMix(bool relayout)
+{
+    removeMix();
+    const document::BodyMix& mix = m_workspace->state().mix;
+    m_mixPanel->setStatus(QString());
+    if (mix.enabled && m_contentClip) {
+        Result<document::StylizeResult> r
+            = m_mixer.mix(m_contentPath, m_contentClip, m_results, mix, m_favouriteResults);
+        if (r) {
+            m_mix = std::move(r).value();
+            m_doc.library().add(m_mix->clip);
+            m_mixClip = m_mix->clip.clip.get();
+        } else {
+            m_mixPanel->setStatus(document::printable(toDisplayString(r.error())));
+        }
+    }
+    if (relayout)
+        showStyleLayout();
+}
+
+std::vector<const document::StylizeResult*> MainWindow::exportableResults() const
+{
+    std::vector<const document::StylizeResult*> out;
+    for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
+        for (const document::StylizeResult& r : *list)
+            out.push_back(&r);
+    if (m_mix)
+        out.push_back(&*m_mix);
+    return out;
+}
+
+bool MainWindow::exportResults(const QString& dir, const QString& extension, const std::vector<int>& which)
+{
+    const std::vector<const document::StylizeResult*> all = exportableResults();
+    std::vector<const document::StylizeResult*> chosen;
+    if (which.empty())
+        chosen = all;
+    for (int i : which)
+        if (i >= 0 && i < int(all.size()))
+            chosen.push_back(all[std::size_t(i)]);
+    if (chosen.empty())
         return false;
     std::vector<std::filesystem::path> paths;
     QStringList existing;
     const std::filesystem::path folder(QFile::encodeName(dir).toStdString());
-    for (const document::StylizeResult& r : m_results) {
-        paths.push_back(folder / QFile::encodeName(r.fileStem + r.extension).toStdString());
+    for (const document::StylizeResult* r : chosen) {
+        const QString ext = extension.isEmpty() ? r->extension : extension;
+        paths.push_back(folder / QFile::encodeName(r->fileStem + ext).toStdString());
         if (std::filesystem::exists(paths.back()))
             existing << QString::fromStdString(paths.back().filename().string());
     }
@@ -670,33 +751,61 @@ bool MainWindow::exportResults(const QString& dir)
     }
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);
-    for (std::size_t i = 0; i < m_results.size(); ++i) {
-        io::Clip clip = *m_results[i].clip.clip;
+    QStringList formats;
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+        io::Clip clip = *chosen[i]->clip.clip;
         clip.sourcePath = m_contentClip ? m_contentClip->sourcePath : std::filesystem::path();
         if (Status st = io::writeClip(clip, paths[i]); !st) { // through a temporary: atomic
             const QString message = document::printable(toDisplayString(st.error()));
             m_messageBar->showMessage(tr("Export failed: %1").arg(message), MessageBar::Kind::Error);
-            statusBar()->showMessage(tr("Export failed: %1").arg(message));
+            statusBar()->showMessage(tr("Export failed after %n file(s): %1", nullptr, int(i)).arg(message));
             return false;
         }
+        const std::string_view name = io::toString(io::formatFromPath(paths[i]));
+        const QString format = QString::fromUtf8(name.data(), qsizetype(name.size()));
+        if (!formats.contains(format))
+            formats << format;
     }
-    statusBar()->showMessage(tr("Exported %n result(s) to %1", nullptr, int(paths.size())).arg(dir));
+    statusBar()->showMessage(tr("Exported %n result(s) as %1 to %2", nullptr, int(paths.size()))
+                                 .arg(formats.join(QStringLiteral(", ")), dir));
     return true;
 }
 
 void MainWindow::onExportTriggered()
 {
-    if (m_results.empty()) {
+    openExportDialog(false);
+}
+
+void MainWindow::openExportDialog(bool activeOnly)
+{
+    const std::vector<const document::StylizeResult*> results = exportableResults();
+    if (results.empty()) {
         statusBar()->showMessage(tr("No results to export: drop a content clip on the style panel first."));
         return;
     }
+    int active = -1;
+    if (activeOnly) {
+        for (int row : m_doc.library().rowsIn(m_view->activeCell()))
+            for (std::size_t i = 0; i < results.size(); ++i)
+                if (results[i]->clip.clip == m_doc.library().at(row).clip)
+                    active = int(i);
+        if (active < 0) {
+            statusBar()->showMessage(tr("Viewport %1 shows no result to export.").arg(m_view->activeCell() + 1));
+            return;
+        }
+    }
+    std::vector<ExportDialog::Item> items;
+    for (std::size_t i = 0; i < results.size(); ++i)
+        items.push_back({ results[i]->clip.path, results[i]->fileStem, !activeOnly || int(i) == active });
     QSettings settings;
-    const QString dir = QFileDialog::getExistingDirectory(
-        this, tr("Export Results To"), settings.value(QStringLiteral("lastExportDir")).toString());
-    if (dir.isEmpty())
+    ExportDialog dialog(items,
+        settings.value(QStringLiteral("lastExportFormat"), results.front()->extension).toString(),
+        settings.value(QStringLiteral("lastExportDir")).toString(), this);
+    if (dialog.exec() != QDialog::Accepted)
         return;
-    settings.setValue(QStringLiteral("lastExportDir"), dir);
-    exportResults(dir);
+    settings.setValue(QStringLiteral("lastExportDir"), dialog.folder());
+    settings.setValue(QStringLiteral("lastExportFormat"), dialog.extension());
+    exportResults(dialog.folder(), dialog.extension(), dialog.checkedItems());
 }
 
 QStringList MainWindow::recentFiles() const

@@ -6,6 +6,7 @@
 // GUI thread, with a busy bar for big ones.
 
 #include "widgets/document/document.h"
+#include "widgets/document/result_mix.h"
 #include "widgets/document/stylize_job.h"
 #include "widgets/document/workspace_state.h"
 
@@ -14,6 +15,7 @@
 #include <QStringList>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 class QAction;
@@ -38,6 +40,7 @@ namespace ms::widgets {
 
 class LibraryPanel;
 class MessageBar;
+class MixPanel;
 class ResultsPanel;
 class StyleMapPanel;
 class StylePanel;
@@ -66,6 +69,7 @@ public:
         int seed = -1;
         double strength = -1;
         bool cleanup = true;
+        document::BodyMix mix; // the body mix dock's start
     };
 
     explicit MainWindow(QWidget* parent = nullptr);
@@ -111,9 +115,22 @@ public:
     const std::vector<document::StylizeResult>& results() const { return m_results; }
     // Seconds from the last change to its results shown (the grid laid out); 0 before any.
     double lastRestyleSeconds() const { return m_lastRestyleSeconds; }
-    // Writes the results into `dir` as CONTENT_STYLE_sSEED in the content's format (else BVH) on the
-    // content's skeleton, asking before overwriting; false when cancelled or a write failed.
-    bool exportResults(const QString& dir);
+    // Writes the results (favourites and mix too) into `dir` as CONTENT_STYLE_sSEED in the content's format
+    // (else BVH) on the content's skeleton, asking before overwriting; false when cancelled or a
+    // write failed.
+    bool exportResults(const QString& dir) { return exportResults(dir, QString()); }
+
+    // --- Body mix and export ----------------------------------------------------------------------
+    MixPanel* mixPanel() const { return m_mixPanel; }
+    // The mixed result, shown after the samples, while the body mix is on and can be made.
+    const std::optional<document::StylizeResult>& mixResult() const { return m_mix; }
+    // What Export lists, in order: the samples, the favourites, then the mix.
+    std::vector<const document::StylizeResult*> exportableResults() const;
+    // Writes exportableResults()[i] for each i of `which` (empty: all) into `dir` as STEM +
+    // `extension` (".bvh", ".fbx", ".gltf", ".glb"; empty: the content's format, else BVH), each
+    // file through a temporary (atomic), after one question listing the files that exist; the
+    // status bar sums up. False when nothing was chosen, the question was cancelled or a write failed.
+    bool exportResults(const QString& dir, const QString& extension, const std::vector<int>& which = {});
 
     // --- The workspace: undo, project files, autosave, the results' actions ---------------------
     // Every style dock edit goes through it (an undo step); the dock and the grid show its state.
@@ -173,6 +190,12 @@ private:
     void showStyleLayout();
     void removeResults();
     void onExportTriggered();
+    // The export dialog with every result checked, or only the active viewport's.
+    void openExportDialog(bool activeOnly);
+    // Remakes the mixed result from the mix dock's choice; `relayout` shows it in the grid.
+    void updateMix(bool relayout = true);
+    void onMixEdited();
+    void removeMix();
     void onLoaded(const document::LibraryClip& clip, int cell, int batch);
     void onLoadFailed(const QString& path, const QString& message, int batch);
     void onOpenTriggered();
@@ -238,6 +261,12 @@ private:
     QElapsedTimer m_restyleTimer;
     double m_lastRestyleSeconds = 0;
     bool m_preloaded = false;
+    // Body mix.
+    QDockWidget* m_mixDock = nullptr;
+    MixPanel* m_mixPanel = nullptr;
+    document::ResultMixer m_mixer;
+    std::optional<document::StylizeResult> m_mix;
+    const io::Clip* m_mixClip = nullptr; // the mix's clip in the library
 };
 
 } // namespace ms::widgets

@@ -8,6 +8,7 @@
 #include "widgets/document/workspace.h"
 #include "widgets/document/workspace_stylizer.h"
 #include "widgets/message_bar.h"
+#include "widgets/mix_panel.h"
 #include "widgets/results_panel.h"
 #include "widgets/style_panel.h"
 
@@ -143,6 +144,7 @@ void MainWindow::applyWorkspace()
         m_stylePanel->setSeed(int(std::min<unsigned long long>(s.style.seed, 1000000)));
         m_stylePanel->setStrength(s.style.strength);
         m_stylePanel->setCleanup(s.style.cleanup);
+        m_mixPanel->setBodyMix(s.mix);
         m_applying = false;
     }
     ensureContent();

@@ -43,3 +43,8 @@ if(MS_HAVE_SHARED_DATA)
   set_tests_properties(tst_studio_map_data PROPERTIES LABELS "gui;data" TIMEOUT 900 SKIP_RETURN_CODE 77
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")
 endif()
+
+# The body-mix dock and the export dialog with the shipped models.
+ms_add_qtest(NAME tst_studio_mix SOURCES tst_studio_mix.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+set_tests_properties(tst_studio_mix PROPERTIES SKIP_RETURN_CODE 77)

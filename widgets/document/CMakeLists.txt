@@ -13,7 +13,7 @@ target_link_libraries(ms_document PUBLIC ms_render_core ms_io Qt6::Core PRIVATE 
 
 # ms_stylize_job: restyling off the GUI thread (the shipped stylizers through ms_model). Qt Core only;
 # a library of its own so that the document's tests do not load LibTorch.
-add_library(ms_stylize_job STATIC stylize_job.cpp workspace_stylizer.cpp)
+add_library(ms_stylize_job STATIC stylize_job.cpp workspace_stylizer.cpp result_mix.cpp)
 target_include_directories(ms_stylize_job PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ms_stylize_job PUBLIC ms_document ms_model Qt6::Core PRIVATE ms_warnings)
 

@@ -1,0 +1,299 @@
+// The body-mix dock and the export dialog under Xvfb with the shipped models: two samples of a
+// generated walk, the mix of sample 1's upper body over the content's legs shown as one more result
+// (legs bit for bit the content's, arms sample 1's, remade when the choice or the results change);
+// Export This Result writes only the active viewport's sample as FBX, which reads back on the
+// content's skeleton; a second export asks before overwriting; Export all writes the mix too.
+
+#include "gui/gui_test_main.h"
+#include "io/bvh.h"
+#include "io/clip_file.h"
+#include "io/joint_map.h"
+#include "model/synthetic_clip.h"
+#include "render/scene_view.h"
+#include "test_utils.h"
+#include "widgets/document/stylize_job.h"
+#include "widgets/export_dialog.h"
+#include "widgets/main_window.h"
+#include "widgets/mix_panel.h"
+#include "widgets/style_panel.h"
+
+#include <QAbstractButton>
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDir>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QTest>
+#include <QTimer>
+#include <QUrl>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ms::io::BodySlot;
+
+bool dropOn(QWidget& target, const QString& file)
+{
+    QMimeData mime;
+    mime.setUrls({ QUrl::fromLocalFile(file) });
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(&target, &enter);
+    if (!enter.isAccepted())
+        return false;
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QCoreApplication::sendEvent(&target, &drop);
+    return drop.isAccepted();
+}
+
+// Calls `f` with the first visible top-level widget named `name` once it shows (a modal dialog's own
+// event loop runs the timer), for up to 20 s.
+void whenShown(const QString& name, std::function<void(QWidget*)> f, int tries = 1000)
+{
+    QTimer::singleShot(20, [name, f, tries] {
+        for (QWidget* w : QApplication::topLevelWidgets())
+            if (w->isVisible() && w->objectName() == name) {
+                f(w);
+                return;
+            }
+        if (tries > 0)
+            whenShown(name, f, tries - 1);
+    });
+}
+
+// The joints of the slots from `first` to `last` (inclusive) on the skeleton.
+std::vector<int> slotJoints(const ms::io::JointMap& map, BodySlot first, BodySlot last)
+{
+    std::vector<int> out;
+    for (int s = int(first); s <= int(last); ++s)
+        if (map[BodySlot(s)] >= 0)
+            out.push_back(map[BodySlot(s)]);
+    return out;
+}
+
+// Every frame's local rotation and translation of `joints` in `a` equal `b`'s exactly.
+bool sameJoints(const ms::io::Clip& a, const ms::io::Clip& b, const std::vector<int>& joints)
+{
+    if (a.frameCount != b.frameCount || a.skeleton.size() != b.skeleton.size())
+        return false;
+    for (int f = 0; f < a.frameCount; ++f)
+        for (int j : joints)
+            if (a.rotation(f, j).coeffs() != b.rotation(f, j).coeffs() || a.translation(f, j) != b.translation(f, j)) {
+                qInfo("frame %d: joint %s differs", f, a.skeleton.joints[std::size_t(j)].name.c_str());
+                return false;
+            }
+    return true;
+}
+
+} // namespace
+
+class TestStudioMix : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void cleanupTestCase();
+    void mixShowsUpperSampleOverContentLegs();
+    void mixFollowsTheChoiceAndTheResults();
+    void exportThisResultAsFbx();
+    void exportAllWritesTheMix();
+
+private:
+    ms::widgets::MixPanel* mixPanel() const { return m_window->mixPanel(); }
+    bool waitForResults(int samples, unsigned long long seed)
+    {
+        return QTest::qWaitFor(
+            [&] {
+                const auto& r = m_window->results();
+                return !m_window->stylizeRunner()->busy() && int(r.size()) == samples && r.front().seed == seed;
+            },
+            600000);
+    }
+    const ms::io::Clip& content() const { return *m_window->document().library().at(0).clip; }
+    const ms::io::Clip& sample(int i) const { return *m_window->results()[std::size_t(i)].clip.clip; }
+
+    fs::path m_dir;
+    QString m_content;
+    ms::io::JointMap m_map;
+    std::vector<int> m_legs, m_arms;
+    std::unique_ptr<ms::widgets::MainWindow> m_window;
+};
+
+void TestStudioMix::initTestCase()
+{
+    m_dir = ms::test::outputDir("studio_mix");
+    fs::remove_all(m_dir / "export");
+    fs::remove_all(m_dir / "all");
+    m_content = QString::fromStdString((m_dir / "generated_walk.bvh").string());
+    const ms::io::Clip walk = ms::model::syntheticBandaiClip(90, 0.01, true);
+    QVERIFY(ms::io::writeBvh(walk, m_content.toStdString()).ok());
+    // The joints as the studio reads the file (the writer adds end sites, which shift the indices).
+    auto read = ms::io::readClip(m_content.toStdString());
+    QVERIFY(read.ok());
+    auto map = ms::io::detectJointMap(read->skeleton);
+    QVERIFY(map.ok());
+    m_map = *map;
+    m_legs = slotJoints(m_map, BodySlot::Hips, BodySlot::RightToes);
+    m_arms = slotJoints(m_map, BodySlot::Neck, BodySlot::RightHand);
+    QVERIFY(m_legs.size() >= 7 && m_arms.size() >= 8);
+
+    m_window = std::make_unique<ms::widgets::MainWindow>();
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->stylizeRunner()->labels().contains("elderly"); }, 300000));
+    ms::widgets::StylePanel* panel = m_window->stylePanel();
+    QVERIFY(panel->setLabel("elderly"));
+    panel->setSamples(2);
+    panel->setSeed(5);
+    QVERIFY(dropOn(*panel->contentSlot(), m_content));
+    QVERIFY(waitForResults(2, 5));
+    QCOMPARE(m_window->document().library().at(0).path, m_content);
+}
+
+void TestStudioMix::cleanupTestCase()
+{
+    m_window.reset();
+}
+
+void TestStudioMix::mixShowsUpperSampleOverContentLegs()
+{
+    QVERIFY(!m_window->mixResult());
+    QCOMPARE(m_window->sceneView()->gridSize(), 3);
+    QCOMPARE(mixPanel()->sampleCount(), 2);
+    // The user's clicks: upper body from sample 1, lower from the content, then on.
+    mixPanel()->upperBox()->setCurrentIndex(mixPanel()->upperBox()->findText("Sample 1"));
+    mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Content"));
+    mixPanel()->enabledBox()->setChecked(true);
+    QVERIFY(m_window->mixResult());
+    const ms::document::StylizeResult& mix = *m_window->mixResult();
+    QCOMPARE(mix.style, QString::fromUtf8("mix: upper sample 1 \u00b7 lower content"));
+    QCOMPARE(mix.fileStem, QString("generated_walk_mix_upper-label-elderly-s5_lower-content"));
+    QCOMPARE(mix.extension, QString(".bvh"));
+    QVERIFY(mixPanel()->status().isEmpty());
+    // Legs and hips are the content's, neck, head and arms sample 1's, bit for bit.
+    QVERIFY(sameJoints(*mix.clip.clip, content(), m_legs));
+    QVERIFY(sameJoints(*mix.clip.clip, sample(0), m_arms));
+    // ... and the two differ there, or the checks above prove nothing.
+    QVERIFY(!sameJoints(content(), sample(0), m_arms));
+    QVERIFY(!sameJoints(content(), sample(0), m_legs));
+    // One more viewport, after the samples, showing the mix.
+    QCOMPARE(m_window->sceneView()->gridSize(), 4);
+    const auto& rows = m_window->document().library().rowsIn(3);
+    QCOMPARE(int(rows.size()), 1);
+    QVERIFY(m_window->document().library().at(rows.front()).clip == mix.clip.clip);
+    QCOMPARE(int(m_window->exportableResults().size()), 3);
+    // For a look at the docks (the viewports may come out black in a widget grab).
+    m_window->grab().save(QString::fromStdString((m_dir / "window_with_mix.png").string()));
+}
+
+void TestStudioMix::mixFollowsTheChoiceAndTheResults()
+{
+    // The lower body from sample 2 now.
+    mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Sample 2"));
+    QVERIFY(m_window->mixResult());
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(1), m_legs));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QCOMPARE(
+        m_window->mixResult()->fileStem, QString("generated_walk_mix_upper-label-elderly-s5_lower-label-elderly-s6"));
+    // New results: the mix is remade from them.
+    m_window->stylePanel()->setSeed(9);
+    QVERIFY(waitForResults(2, 9));
+    QVERIFY(m_window->mixResult());
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(1), m_legs));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QCOMPARE(m_window->sceneView()->gridSize(), 4);
+    // Back to the content's legs; off removes it from the grid and the export list.
+    mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Content"));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
+    mixPanel()->enabledBox()->setChecked(false);
+    QVERIFY(!m_window->mixResult());
+    QCOMPARE(int(m_window->exportableResults().size()), 2);
+    QCOMPARE(m_window->sceneView()->gridSize(), 3);
+    mixPanel()->enabledBox()->setChecked(true);
+    QVERIFY(m_window->mixResult());
+}
+
+void TestStudioMix::exportThisResultAsFbx()
+{
+    const QString dir = QString::fromStdString((m_dir / "export").string());
+    auto* action = m_window->findChild<QAction*>("exportThisResultAction");
+    QVERIFY(action);
+    m_window->sceneView()->setActiveCell(2); // sample 2
+    std::vector<int> checked;
+    whenShown("exportDialog", [&](QWidget* w) {
+        auto* dialog = qobject_cast<ms::widgets::ExportDialog*>(w);
+        checked = dialog->checkedItems();
+        dialog->grab().save(QString::fromStdString((m_dir / "export_dialog.png").string()));
+        dialog->setExtension(".fbx");
+        dialog->setFolder(dir);
+        dialog->accept();
+    });
+    action->trigger();
+    QCOMPARE(checked, std::vector<int> { 1 });
+    const QString name = m_window->results()[1].fileStem + ".fbx";
+    QCOMPARE(name, QString("generated_walk_label-elderly_s10.fbx"));
+    QCOMPARE(QDir(dir).entryList(QDir::Files), QStringList { name });
+    auto back = ms::io::readClip((dir + "/" + name).toStdString());
+    QVERIFY2(back.ok(), back.ok() ? "" : back.error().message.c_str());
+    QCOMPARE(back->skeleton.size(), content().skeleton.size()); // FBX keeps the end sites as nodes
+    QCOMPARE(back->frameCount, content().frameCount);
+    for (const ms::io::Joint& j : content().skeleton.joints)
+        QVERIFY2(j.isEndSite || back->skeleton.find(j.name) >= 0, j.name.c_str());
+
+    // Again: the file exists, so one question lists it; Cancel leaves it as it was.
+    const auto before = fs::last_write_time(m_dir / "export" / name.toStdString());
+    QString question, format;
+    whenShown("exportDialog", [&](QWidget* w) {
+        auto* dialog = qobject_cast<ms::widgets::ExportDialog*>(w);
+        format = dialog->extension();
+        dialog->accept();
+    });
+    whenShown("overwriteResultsQuestion", [&](QWidget* w) {
+        auto* box = qobject_cast<QMessageBox*>(w);
+        question = box->text();
+        box->button(QMessageBox::Cancel)->click();
+    });
+    action->trigger();
+    QCOMPARE(format, QString(".fbx")); // the last format, remembered
+    QVERIFY2(question.contains(name), qPrintable(question));
+    QVERIFY(fs::last_write_time(m_dir / "export" / name.toStdString()) == before);
+}
+
+void TestStudioMix::exportAllWritesTheMix()
+{
+    const QString dir = QString::fromStdString((m_dir / "all").string());
+    QVERIFY(m_window->exportResults(dir, ".glb"));
+    QStringList expected;
+    for (const ms::document::StylizeResult* r : m_window->exportableResults())
+        expected << r->fileStem + ".glb";
+    expected.sort();
+    QCOMPARE(QDir(dir).entryList(QDir::Files, QDir::Name), expected);
+    QVERIFY(expected.contains("generated_walk_mix_upper-label-elderly-s9_lower-content.glb"));
+    auto mix = ms::io::readClip((dir + "/generated_walk_mix_upper-label-elderly-s9_lower-content.glb").toStdString());
+    QVERIFY(mix.ok());
+    QCOMPARE(mix->frameCount, content().frameCount);
+    // No temporaries left beside them.
+    QCOMPARE(QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden).size(), expected.size());
+}
+
+int main(int argc, char** argv)
+{
+    if (!ms::test::prepareGuiTest("studio_mix"))
+        return ms::test::kNoDisplay;
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("MotionStyleTest"));
+    QApplication::setApplicationName(QStringLiteral("tst_studio_mix"));
+    TestStudioMix test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_studio_mix.moc"
