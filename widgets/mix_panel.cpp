@@ -12,10 +12,15 @@ namespace ms::widgets {
 
 namespace {
 
-// A choice as combo box data: -1 for the content, i for sample i (0-based).
+// A choice as combo box data: i for sample i (0-based), -1 for the content, -2 - j for favourite j.
 int encode(const document::ResultRef& ref)
 {
-    return ref.kind == document::ResultRef::Kind::Sample ? ref.index : -1;
+    switch (ref.kind) {
+    case document::ResultRef::Kind::Sample: return ref.index;
+    case document::ResultRef::Kind::Favourite: return -2 - ref.index;
+    case document::ResultRef::Kind::Content: break;
+    }
+    return -1;
 }
 
 } // namespace
@@ -55,9 +60,11 @@ MixPanel::MixPanel(QWidget* parent)
 document::ResultRef MixPanel::refOf(const QComboBox* box)
 {
     const int v = box->currentData().toInt();
-    if (v < 0)
-        return { document::ResultRef::Kind::Content, 0 };
-    return { document::ResultRef::Kind::Sample, v };
+    if (v >= 0)
+        return { document::ResultRef::Kind::Sample, v };
+    if (v <= -2)
+        return { document::ResultRef::Kind::Favourite, -2 - v };
+    return { document::ResultRef::Kind::Content, 0 };
 }
 
 document::BodyMix MixPanel::bodyMix() const
@@ -73,6 +80,9 @@ void MixPanel::fill(QComboBox* box, const document::ResultRef& keep)
     const int want = encode(keep);
     for (int i = 0; i < std::max(m_samples, want + 1); ++i)
         box->addItem(tr("Sample %1").arg(i + 1), i);
+    const int wantFavourite = keep.kind == document::ResultRef::Kind::Favourite ? keep.index : -1;
+    for (int j = 0; j < std::max(m_favourites, wantFavourite + 1); ++j)
+        box->addItem(tr("Favourite %1").arg(j + 1), -2 - j);
     box->setCurrentIndex(std::max(0, box->findData(want)));
 }
 
@@ -89,6 +99,13 @@ void MixPanel::setBodyMix(const document::BodyMix& mix)
 void MixPanel::setSampleCount(int n)
 {
     m_samples = std::max(0, n);
+    fill(m_upper, refOf(m_upper));
+    fill(m_lower, refOf(m_lower));
+}
+
+void MixPanel::setFavouriteCount(int n)
+{
+    m_favourites = std::max(0, n);
     fill(m_upper, refOf(m_upper));
     fill(m_lower, refOf(m_lower));
 }

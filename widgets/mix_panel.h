@@ -1,6 +1,6 @@
 #pragma once
-// The body-mix dock: "Body mix" on or off, the upper body from the content or a sample, the lower
-// body likewise. A view of workspace_state.h's BodyMix: setBodyMix() shows one (undo, a project
+// The body-mix dock: "Body mix" on or off, the upper body from the content, a sample or a
+// favourite, the lower body likewise. A view of workspace_state.h's BodyMix: setBodyMix() shows one (undo, a project
 // file), every user change emits changed(); the main window remakes the mixed result.
 
 #include "widgets/document/workspace_state.h"
@@ -26,6 +26,9 @@ public:
     // The samples the choices offer (1 to n beside the content); a choice past them stays chosen.
     void setSampleCount(int n);
     int sampleCount() const { return m_samples; }
+    // The favourites the choices offer after the samples (none until the studio keeps favourites).
+    void setFavouriteCount(int n);
+    int favouriteCount() const { return m_favourites; }
     // Why there is no mix (empty when there is one or the mix is off).
     void setStatus(const QString& text);
     QString status() const;
@@ -46,6 +49,7 @@ private:
     QComboBox* m_lower = nullptr;
     QLabel* m_status = nullptr;
     int m_samples = 0;
+    int m_favourites = 0;
 };
 
 } // namespace ms::widgets

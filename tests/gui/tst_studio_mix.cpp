@@ -105,6 +105,7 @@ private slots:
     void mixFollowsTheChoiceAndTheResults();
     void exportThisResultAsFbx();
     void exportAllWritesTheMix();
+    void dockShowsAGivenMix();
 
 private:
     ms::widgets::MixPanel* mixPanel() const { return m_window->mixPanel(); }
@@ -282,6 +283,36 @@ void TestStudioMix::exportAllWritesTheMix()
     QCOMPARE(mix->frameCount, content().frameCount);
     // No temporaries left beside them.
     QCOMPARE(QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden).size(), expected.size());
+}
+
+// What undo or a project file hands the dock comes back from it unchanged, favourites included,
+// without a changed() signal; the user's next choice signals.
+void TestStudioMix::dockShowsAGivenMix()
+{
+    ms::widgets::MixPanel panel;
+    panel.setSampleCount(2);
+    int changes = 0;
+    connect(&panel, &ms::widgets::MixPanel::changed, this, [&] { ++changes; });
+    using Ref = ms::document::ResultRef;
+    const ms::document::BodyMix given { true, Ref { Ref::Kind::Favourite, 1 }, Ref { Ref::Kind::Sample, 3 } };
+    panel.setBodyMix(given);
+    QVERIFY(panel.bodyMix() == given);
+    QCOMPARE(changes, 0);
+    QCOMPARE(panel.upperBox()->currentText(), QString("Favourite 2"));
+    QCOMPARE(panel.lowerBox()->currentText(), QString("Sample 4")); // kept though past the two samples
+    panel.setFavouriteCount(3);
+    panel.setSampleCount(1);
+    QVERIFY(panel.bodyMix() == given);
+    panel.lowerBox()->setCurrentIndex(panel.lowerBox()->findText("Content"));
+    QCOMPARE(changes, 1);
+    QCOMPARE(panel.bodyMix().lower.kind, Ref::Kind::Content);
+    // A sample that is not there is an error the dock shows, not a mix.
+    ms::document::ResultMixer mixer;
+    auto none = mixer.mix(m_content, std::make_shared<const ms::io::Clip>(content()), m_window->results(),
+        { true, Ref { Ref::Kind::Sample, 5 }, Ref {} });
+    QVERIFY(!none.ok());
+    QVERIFY2(
+        QString::fromStdString(none.error().message).contains("sample 6 is not there"), none.error().message.c_str());
 }
 
 int main(int argc, char** argv)

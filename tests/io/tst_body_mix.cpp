@@ -10,6 +10,7 @@
 #include "io/skeleton_builder.h"
 #include "test_utils.h"
 
+#include <QElapsedTimer>
 #include <QTest>
 
 #include <cmath>
@@ -49,6 +50,7 @@ private slots:
     void spineLiesBetween();
     void unmappedJointsFollowTheirSide();
     void mixWithItselfIsIdentity();
+    void wholeClipWithItsMirror();
     void refusals();
 
 private:
@@ -162,6 +164,26 @@ void TestBodyMix::mixWithItselfIsIdentity()
             QVERIFY(ms::test::rotationDistance(same->rotation(f, j), m_upper.rotation(f, j)) < 1e-12);
             QVERIFY(ms::test::near(same->translation(f, j), m_upper.translation(f, j), 1e-12));
         }
+    }
+}
+
+// All 4,511 frames of 01_03 under the legs of its own mirror image (a modified copy on the same
+// skeleton): what the studio remakes on every change, timed.
+void TestBodyMix::wholeClipWithItsMirror()
+{
+    auto b = readClip(ms::test::assimpModels() / "BVH" / "01_03.bvh");
+    QVERIFY(b.ok());
+    const Clip mirrored = mirror(*b);
+    QElapsedTimer timer;
+    timer.start();
+    auto mix = mixBodyParts(*b, mirrored);
+    const double ms = double(timer.nsecsElapsed()) * 1e-6;
+    QVERIFY(mix.ok());
+    qInfo("mixing %d frames of %d joints: %.1f ms", b->frameCount, b->skeleton.size(), ms);
+    for (int f = 0; f < b->frameCount; f += 97) {
+        QVERIFY(mix->translation(f, joint("Hips")) == mirrored.translation(f, joint("Hips")));
+        QVERIFY(mix->rotation(f, joint("RightFoot")).coeffs() == mirrored.rotation(f, joint("RightFoot")).coeffs());
+        QVERIFY(mix->rotation(f, joint("LeftHand")).coeffs() == b->rotation(f, joint("LeftHand")).coeffs());
     }
 }
 
