@@ -28,7 +28,7 @@ Result<Side> pick(const ResultRef& ref, const std::shared_ptr<const io::Clip>& c
     if (ref.index < 0 || ref.index >= int(list.size()) || !list[std::size_t(ref.index)].clip.clip)
         return makeError(Error::Kind::Usage,
             resultRefName(ref).toStdString() + " is not there (" + std::to_string(list.size())
-                + (ref.kind == ResultRef::Kind::Sample ? " samples)" : " favourites)"));
+                + (ref.kind == ResultRef::Kind::Sample ? " sample" : " favourite") + (list.size() == 1 ? ")" : "s)"));
     const StylizeResult& r = list[std::size_t(ref.index)];
     return Side { r.clip.clip.get(), &r };
 }
