@@ -2,7 +2,8 @@
 // generated walk, the mix of sample 1's upper body over the content's legs shown as one more result
 // (legs bit for bit the content's, arms sample 1's, remade when the choice or the results change);
 // Export This Result writes only the active viewport's sample as FBX, which reads back on the
-// content's skeleton; a second export asks before overwriting; Export all writes the mix too.
+// content's skeleton; a second export asks before overwriting; Export all writes the mix too; the
+// choice is undone and redone with the workspace.
 
 #include "gui/gui_test_main.h"
 #include "io/bvh.h"
@@ -12,6 +13,7 @@
 #include "render/scene_view.h"
 #include "test_utils.h"
 #include "widgets/document/stylize_job.h"
+#include "widgets/document/workspace.h"
 #include "widgets/export_dialog.h"
 #include "widgets/main_window.h"
 #include "widgets/mix_panel.h"
@@ -218,6 +220,15 @@ void TestStudioMix::mixFollowsTheChoiceAndTheResults()
     QVERIFY(!m_window->mixResult());
     QCOMPARE(int(m_window->exportableResults().size()), 2);
     QCOMPARE(m_window->sceneView()->gridSize(), 3);
+    // The choice is a workspace step: undo brings the mix back, redo takes it off again.
+    m_window->undo();
+    QVERIFY(m_window->mixResult());
+    QVERIFY(mixPanel()->enabledBox()->isChecked());
+    QVERIFY(m_window->workspace()->state().mix.enabled);
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
+    m_window->redo();
+    QVERIFY(!m_window->mixResult());
+    QVERIFY(!mixPanel()->enabledBox()->isChecked());
     mixPanel()->enabledBox()->setChecked(true);
     QVERIFY(m_window->mixResult());
 }
