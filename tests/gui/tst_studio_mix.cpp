@@ -193,7 +193,8 @@ void TestStudioMix::mixShowsUpperSampleOverContentLegs()
     QCOMPARE(int(rows.size()), 1);
     QVERIFY(m_window->document().library().at(rows.front()).clip == mix.clip.clip);
     QCOMPARE(int(m_window->exportableResults().size()), 3);
-    // For a look at the docks (the viewports may come out black in a widget grab).
+    // For a look at the docks (the viewports may come out black in a widget grab), once laid out.
+    QTest::qWait(200);
     m_window->grab().save(QString::fromStdString((m_dir / "window_with_mix.png").string()));
 }
 
