@@ -8,6 +8,7 @@
 #include "widgets/document/workspace.h"
 #include "widgets/document/workspace_stylizer.h"
 #include "widgets/message_bar.h"
+#include "widgets/mix_panel.h"
 #include "widgets/results_panel.h"
 #include "widgets/style_panel.h"
 
@@ -174,6 +175,7 @@ void MainWindow::applyWorkspace()
                 : s.style.source == document::StyleSettings::Source::Prior ? StylePanel::Source::Prior
                                                                            : StylePanel::Source::Label);
         m_stylePanel->setInterpolate(s.style.interpolate);
+        m_mixPanel->setBodyMix(s.mix);
         m_applying = false;
     }
     ensureContent();

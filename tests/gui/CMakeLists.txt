@@ -50,3 +50,8 @@ ms_add_qtest(NAME tst_studio_live SOURCES tst_studio_live.cpp LIBS ms_widgets LA
 target_compile_definitions(tst_studio_live PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
 add_dependencies(tst_studio_live motionstyle)
 set_tests_properties(tst_studio_live PROPERTIES SKIP_RETURN_CODE 77)
+
+# The body-mix dock and the export dialog with the shipped models.
+ms_add_qtest(NAME tst_studio_mix SOURCES tst_studio_mix.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+set_tests_properties(tst_studio_mix PROPERTIES SKIP_RETURN_CODE 77)
