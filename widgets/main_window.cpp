@@ -197,6 +197,9 @@ MainWindow::MainWindow(QWidget* parent)
     m_mixPanel = new MixPanel(m_mixDock);
     m_mixDock->setWidget(m_mixPanel);
     addDockWidget(Qt::RightDockWidgetArea, m_mixDock);
+    // Stacked in one column the four docks leave the results list two rows; the mix is a tab beside it.
+    tabifyDockWidget(resultsDock, m_mixDock);
+    resultsDock->raise();
     connect(m_mixPanel, &MixPanel::changed, this, &MainWindow::onMixEdited);
 
     buildMenus(dock, propertiesDock, styleDock);

@@ -46,7 +46,8 @@ QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
     const QString suffix = suffixOf(ref);
     auto* w = new QWidget(m_rows->parentWidget());
     w->setObjectName(QStringLiteral("resultRow") + suffix);
-    // The name on a line of its own (names are long), the actions under it.
+    // One line a result: star, name (clipped when the dock is narrow; the tooltip has all of it),
+    // actions. A wrapped name under a scroll area let the rows overlap.
     auto* grid = new QGridLayout(w);
     grid->setContentsMargins(0, 2, 0, 2);
     grid->setHorizontalSpacing(4);
@@ -62,13 +63,11 @@ QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
     auto* name = new QLabel(row.name, w);
     name->setObjectName(QStringLiteral("resultName") + suffix);
     name->setToolTip(row.name);
-    name->setWordWrap(true);
-    name->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    name->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     grid->addWidget(star, 0, 0);
     grid->addWidget(name, 0, 1);
     auto* actions = new QHBoxLayout;
     actions->setContentsMargins(0, 0, 0, 0);
-    actions->addStretch(1);
     if (!isFavourite) {
         auto* reroll = new QToolButton(w);
         reroll->setObjectName(QStringLiteral("rerollButton") + suffix);
@@ -84,7 +83,7 @@ QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
     use->setToolTip(tr("Make this result the content clip and restyle it"));
     use->setAutoRaise(true);
     actions->addWidget(use);
-    grid->addLayout(actions, 1, 1);
+    grid->addLayout(actions, 0, 2);
     grid->setColumnStretch(1, 1);
     // The handlers rebuild the rows, this one among them: setResults() deletes them later.
     connect(star, &QToolButton::clicked, this, [this, ref] { emit favouriteToggled(ref); });
