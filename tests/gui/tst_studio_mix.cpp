@@ -29,6 +29,7 @@
 #include <QDropEvent>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QSlider>
 #include <QTest>
 #include <QTimer>
 #include <QUrl>
@@ -105,6 +106,7 @@ private slots:
     void cleanupTestCase();
     void mixShowsUpperSampleOverContentLegs();
     void mixFollowsTheChoiceAndTheResults();
+    void mixFollowsALiveDrag();
     void exportThisResultAsFbx();
     void exportAllWritesTheMix();
     void dockShowsAGivenMix();
@@ -232,6 +234,42 @@ void TestStudioMix::mixFollowsTheChoiceAndTheResults()
     QVERIFY(!mixPanel()->enabledBox()->isChecked());
     mixPanel()->enabledBox()->setChecked(true);
     QVERIFY(m_window->mixResult());
+}
+
+// Dragging the strength slider updates the samples live; the mix is remade from them in its own
+// viewport (no new layout), and after the release from the full results.
+void TestStudioMix::mixFollowsALiveDrag()
+{
+    QVERIFY(m_window->mixResult());
+    auto* strength = m_window->stylePanel()->findChild<QSlider*>(QStringLiteral("styleStrength"));
+    QVERIFY(strength);
+    const int cells = m_window->sceneView()->gridSize();
+    const int before = m_window->liveUpdatesShown();
+    const ms::io::Clip* mixBefore = m_window->mixResult()->clip.clip.get();
+    const ms::io::Clip* sampleBefore = &sample(0);
+    strength->setSliderDown(true);
+    for (int v : { 90, 80, 70, 60, 50 }) {
+        strength->setValue(v);
+        QTest::qWait(30);
+    }
+    QVERIFY(QTest::qWaitFor(
+        [&] { return m_window->liveUpdatesShown() > before && !m_window->stylizeRunner()->busy(); }, 600000));
+    QVERIFY(&sample(0) != sampleBefore);
+    QVERIFY(m_window->mixResult()->clip.clip.get() != mixBefore);
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
+    QVERIFY(!sameJoints(*mixBefore, sample(0), m_arms)); // the live samples moved the arms
+    QCOMPARE(m_window->sceneView()->gridSize(), cells);
+    const auto& rows = m_window->document().library().rowsIn(cells - 1);
+    QCOMPARE(int(rows.size()), 1);
+    QVERIFY(m_window->document().library().at(rows.front()).clip == m_window->mixResult()->clip.clip);
+    // The release restyles on the full path; then back to full strength for the next cases.
+    strength->setSliderDown(false);
+    QVERIFY(QTest::qWaitFor([&] { return !m_window->restyling(); }, 600000));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    strength->setValue(100);
+    QVERIFY(QTest::qWaitFor([&] { return !m_window->restyling(); }, 600000));
+    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
 }
 
 void TestStudioMix::exportThisResultAsFbx()
