@@ -6,6 +6,7 @@
 // --mix W` with the same seed.
 
 #include "gui/gui_test_main.h"
+#include "gui/studio_test_utils.h"
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/kinematics.h"
@@ -30,35 +31,14 @@
 
 namespace {
 
-namespace fs = std::filesystem;
+using ms::test::relativeError;
 
-// The largest joint position difference over all frames, divided by b's standing height.
-double relativeError(const ms::io::Clip& a, const ms::io::Clip& b)
-{
-    if (a.frameCount != b.frameCount || a.skeleton.joints.size() != b.skeleton.joints.size())
-        return 1e9;
-    double worst = 0;
-    for (int f = 0; f < a.frameCount; ++f) {
-        const ms::io::GlobalPose pa = ms::io::forwardKinematics(a, f), pb = ms::io::forwardKinematics(b, f);
-        for (std::size_t j = 0; j < pa.positions.size(); ++j)
-            worst = std::max(worst, (pa.positions[j] - pb.positions[j]).norm());
-    }
-    return worst / ms::io::standingHeight(b);
-}
+namespace fs = std::filesystem;
 
 // `motionstyle stylize CONTENT ARGS... -o DIR --force`: the files it wrote, by name.
 QStringList runCli(const QString& content, const QStringList& args, const QString& dir)
 {
-    QProcess p;
-    p.start(MS_CLI, QStringList { "stylize", content } + args + QStringList { "-o", dir, "--force" });
-    if (!p.waitForFinished(300000) || p.exitCode() != 0) {
-        qWarning("%s", p.readAllStandardError().constData());
-        return {};
-    }
-    QStringList files = QDir(dir).entryList({ "*.bvh" }, QDir::Files, QDir::Name);
-    for (QString& f : files)
-        f = dir + "/" + f;
-    return files;
+    return ms::test::runStylize(MS_CLI, content, args, dir);
 }
 
 } // namespace

@@ -6,6 +6,7 @@
 // choice is undone and redone with the workspace.
 
 #include "gui/gui_test_main.h"
+#include "gui/studio_test_utils.h"
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/joint_map.h"
@@ -40,21 +41,10 @@
 
 namespace {
 
+using ms::test::dropOn;
+
 namespace fs = std::filesystem;
 using ms::io::BodySlot;
-
-bool dropOn(QWidget& target, const QString& file)
-{
-    QMimeData mime;
-    mime.setUrls({ QUrl::fromLocalFile(file) });
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &enter);
-    if (!enter.isAccepted())
-        return false;
-    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &drop);
-    return drop.isAccepted();
-}
 
 // Calls `f` with the first visible top-level widget named `name` once it shows (a modal dialog's own
 // event loop runs the timer), for up to 20 s.

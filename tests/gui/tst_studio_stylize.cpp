@@ -4,6 +4,7 @@
 // thread keeps ticking meanwhile; export writes the CLI's names and asks before overwriting.
 
 #include "gui/gui_test_main.h"
+#include "gui/studio_test_utils.h"
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/kinematics.h"
@@ -33,50 +34,16 @@
 
 namespace {
 
+using ms::test::dropOn;
+using ms::test::relativeError;
+
 namespace fs = std::filesystem;
-
-bool dropOn(QWidget& target, const QString& file)
-{
-    QMimeData mime;
-    mime.setUrls({ QUrl::fromLocalFile(file) });
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &enter);
-    if (!enter.isAccepted())
-        return false;
-    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &drop);
-    return drop.isAccepted();
-}
-
-// The largest joint position difference over all frames, divided by b's standing height.
-double relativeError(const ms::io::Clip& a, const ms::io::Clip& b)
-{
-    if (a.frameCount != b.frameCount || a.skeleton.joints.size() != b.skeleton.joints.size())
-        return 1e9;
-    double worst = 0;
-    for (int f = 0; f < a.frameCount; ++f) {
-        const ms::io::GlobalPose pa = ms::io::forwardKinematics(a, f), pb = ms::io::forwardKinematics(b, f);
-        for (std::size_t j = 0; j < pa.positions.size(); ++j)
-            worst = std::max(worst, (pa.positions[j] - pb.positions[j]).norm());
-    }
-    return worst / ms::io::standingHeight(b);
-}
 
 // `motionstyle stylize CONTENT --label elderly --samples N --seed S -o DIR`: the files it wrote.
 QStringList runCli(const QString& content, int samples, int seed, const QString& dir)
 {
-    QProcess p;
-    p.start(MS_CLI,
-        { "stylize", content, "--label", "elderly", "--samples", QString::number(samples), "--seed",
-            QString::number(seed), "-o", dir, "--force" });
-    if (!p.waitForFinished(300000) || p.exitCode() != 0) {
-        qWarning("%s", p.readAllStandardError().constData());
-        return {};
-    }
-    QStringList files = QDir(dir).entryList({ "*.bvh" }, QDir::Files, QDir::Name);
-    for (QString& f : files)
-        f = dir + "/" + f;
-    return files;
+    return ms::test::runStylize(MS_CLI, content,
+        { "--label", "elderly", "--samples", QString::number(samples), "--seed", QString::number(seed) }, dir);
 }
 
 } // namespace

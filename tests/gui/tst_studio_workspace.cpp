@@ -7,6 +7,7 @@
 // line's work, run here on its own.
 
 #include "gui/gui_test_main.h"
+#include "gui/studio_test_utils.h"
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/kinematics.h"
@@ -40,38 +41,14 @@
 
 namespace {
 
+using ms::test::dropOn;
+using ms::test::relativeError;
+
 namespace fs = std::filesystem;
 using ms::document::ResultRef;
 using ms::document::StylizeRequest;
 using ms::document::StylizeResult;
 using ms::document::WorkspaceState;
-
-bool dropOn(QWidget& target, const QString& file)
-{
-    QMimeData mime;
-    mime.setUrls({ QUrl::fromLocalFile(file) });
-    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &enter);
-    if (!enter.isAccepted())
-        return false;
-    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
-    QCoreApplication::sendEvent(&target, &drop);
-    return drop.isAccepted();
-}
-
-// The largest joint position difference over all frames, divided by b's standing height.
-double relativeError(const ms::io::Clip& a, const ms::io::Clip& b)
-{
-    if (a.frameCount != b.frameCount || a.skeleton.joints.size() != b.skeleton.joints.size())
-        return 1e9;
-    double worst = 0;
-    for (int f = 0; f < a.frameCount; ++f) {
-        const ms::io::GlobalPose pa = ms::io::forwardKinematics(a, f), pb = ms::io::forwardKinematics(b, f);
-        for (std::size_t j = 0; j < pa.positions.size(); ++j)
-            worst = std::max(worst, (pa.positions[j] - pb.positions[j]).norm());
-    }
-    return worst / ms::io::standingHeight(b);
-}
 
 // What the command line's code gives for one label request, run apart from the studio.
 std::vector<StylizeResult> reference(
