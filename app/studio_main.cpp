@@ -272,6 +272,22 @@ private:
     std::string m_dir;
 };
 
+// The style the command line asks for (--reference, --prior or --label, samples, seed, strength,
+// clean-up) into `r`.
+void styleRequestOf(const Options& o, ms::document::StylizeRequest& r)
+{
+    r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
+        : o.prior                    ? ms::document::StylizeRequest::Source::Prior
+                                     : ms::document::StylizeRequest::Source::Label;
+    for (const std::string& ref : o.references)
+        r.references << QString::fromLocal8Bit(ref.c_str());
+    r.label = QString::fromStdString(o.label);
+    r.samples = o.samples;
+    r.seed = static_cast<unsigned long long>(o.seed);
+    r.strength = o.strength;
+    r.cleanup = o.cleanup;
+}
+
 // Renders the Style Map dock's view of the --map folders (what the dock computes, on this thread),
 // with --content's results marked.
 int takeMapScreenshot(const Options& o)
@@ -282,16 +298,7 @@ int takeMapScreenshot(const Options& o)
     if (!o.content.empty()) {
         ms::document::StylizeRequest r;
         r.contentPath = QString::fromLocal8Bit(o.content.c_str());
-        r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
-            : o.prior                    ? ms::document::StylizeRequest::Source::Prior
-                                         : ms::document::StylizeRequest::Source::Label;
-        for (const std::string& ref : o.references)
-            r.references << QString::fromLocal8Bit(ref.c_str());
-        r.label = QString::fromStdString(o.label);
-        r.samples = o.samples;
-        r.seed = static_cast<unsigned long long>(o.seed);
-        r.strength = o.strength;
-        r.cleanup = o.cleanup;
+        styleRequestOf(o, r);
         auto results = ms::document::StylizeRunner::runNow(r);
         if (!results) {
             fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
@@ -349,16 +356,7 @@ int takeScreenshot(const Options& o)
             return 1;
         }
         r.content = content->clip;
-        r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
-            : o.prior                    ? ms::document::StylizeRequest::Source::Prior
-                                         : ms::document::StylizeRequest::Source::Label;
-        for (const std::string& ref : o.references)
-            r.references << QString::fromLocal8Bit(ref.c_str());
-        r.label = QString::fromStdString(o.label);
-        r.samples = o.samples;
-        r.seed = static_cast<unsigned long long>(o.seed);
-        r.strength = o.strength;
-        r.cleanup = o.cleanup;
+        styleRequestOf(o, r);
         auto results = ms::document::StylizeRunner::runNow(r);
         if (!results) {
             fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
