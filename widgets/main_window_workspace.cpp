@@ -196,12 +196,23 @@ void MainWindow::updateTitle()
 void MainWindow::showResultsList()
 {
     const document::WorkspaceState& s = m_workspace->state();
+    // Every result is of the one content: the list names them without it (a narrow dock would clip
+    // the style and the seed, the part that tells them apart).
+    const QString common = QFileInfo(m_contentPath).completeBaseName() + QStringLiteral(" \u00b7 ");
+    auto shortName = [&common](QString name) {
+        const bool star = name.startsWith(QStringLiteral("\u2605 "));
+        if (star)
+            name.remove(0, 2);
+        if (name.startsWith(common))
+            name.remove(0, common.size());
+        return name;
+    };
     std::vector<ResultsPanel::Row> samples, favourites;
     for (std::size_t i = 0; i < m_results.size(); ++i)
-        samples.push_back({ m_results[i].clip.path,
+        samples.push_back({ shortName(m_results[i].clip.path),
             i < s.seeds.size() && document::favouriteIndex(s, document::favouriteOf(s, int(i))) >= 0 });
     for (const document::StylizeResult& r : m_favouriteResults)
-        favourites.push_back({ r.clip.path, true });
+        favourites.push_back({ shortName(r.clip.path), true });
     m_resultsPanel->setResults(samples, favourites);
 }
 

@@ -4,6 +4,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -28,6 +29,7 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     auto* scroll = new QScrollArea(this);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     auto* inner = new QWidget(scroll);
     m_rows = new QVBoxLayout(inner);
     m_rows->setContentsMargins(4, 4, 4, 4);
@@ -46,8 +48,8 @@ QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
     const QString suffix = suffixOf(ref);
     auto* w = new QWidget(m_rows->parentWidget());
     w->setObjectName(QStringLiteral("resultRow") + suffix);
-    // One line a result: star, name (clipped when the dock is narrow; the tooltip has all of it),
-    // actions. A wrapped name under a scroll area let the rows overlap.
+    // One line a result: star, name, actions (a wrapped name under a scroll area let the rows
+    // overlap; the panel widens to the longest row instead).
     auto* grid = new QGridLayout(w);
     grid->setContentsMargins(0, 2, 0, 2);
     grid->setHorizontalSpacing(4);
@@ -63,7 +65,7 @@ QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
     auto* name = new QLabel(row.name, w);
     name->setObjectName(QStringLiteral("resultName") + suffix);
     name->setToolTip(row.name);
-    name->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    name->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed); // all of it: the seed is at the end
     grid->addWidget(star, 0, 0);
     grid->addWidget(name, 0, 1);
     auto* actions = new QHBoxLayout;
@@ -117,6 +119,12 @@ void ResultsPanel::setResults(const std::vector<Row>& samples, const std::vector
     }
     for (std::size_t i = 0; i < favourites.size(); ++i)
         m_rows->insertWidget(at++, makeRow(favourites[i], { document::ResultRef::Kind::Favourite, int(i) }));
+    // The dock as wide as a row (names and actions whole), scrolling only up and down.
+    if (auto* scroll = findChild<QScrollArea*>()) {
+        m_rows->parentWidget()->adjustSize();
+        scroll->setMinimumWidth(
+            m_rows->parentWidget()->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width());
+    }
 }
 
 } // namespace ms::widgets
