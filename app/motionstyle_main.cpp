@@ -80,7 +80,7 @@ int main(int argc, char** argv)
         return kOk;
     }
     if (name == "--version") {
-        std::printf("motionstyle 0.1.0\n");
+        std::printf("motionstyle %s\n", MS_VERSION);
         return kOk;
     }
     const std::vector<std::string> args(argv + 2, argv + argc);

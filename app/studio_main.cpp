@@ -65,6 +65,7 @@ constexpr const char* kUsage
       "  --grid N              N viewports (1 to 12); clips go to viewports 1, 2, ... in order. Wins\n"
       "                        over the grid saved by the last session\n"
       "  --size WxH            screenshot size in pixels (default 1280x720)\n"
+      "  --version             print the version and exit\n"
       "  -h, --help            show this help\n"
       "\n"
       "Needs an X display; without one, run under xvfb-run -a -s \"-screen 0 1920x1080x24\".\n";
@@ -77,6 +78,7 @@ struct Options {
     int width = 1280;
     int height = 720;
     bool help = false;
+    bool version = false;
     // The style panel.
     std::string content;
     std::vector<std::string> references;
@@ -136,6 +138,8 @@ bool parseOptions(int argc, char** argv, Options& o)
         };
         if (a == "-h" || a == "--help") {
             o.help = true;
+        } else if (a == "--version") {
+            o.version = true;
         } else if (a == "--screenshot") {
             const char* v = value("--screenshot");
             if (!v)
@@ -434,6 +438,10 @@ int main(int argc, char** argv)
         std::fputs(kUsage, stdout);
         return 0;
     }
+    if (options.version) { // needs no display
+        std::printf("motionstyle-studio %s\n", MS_VERSION);
+        return 0;
+    }
     // Without X, Qt's xcb plugin and VTK both abort; say why instead.
     const char* display = std::getenv("DISPLAY");
     if (!display || !*display) {
@@ -448,6 +456,7 @@ int main(int argc, char** argv)
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("MotionStyle"));
     QApplication::setApplicationName(QStringLiteral("motionstyle-studio"));
+    QApplication::setApplicationVersion(QStringLiteral(MS_VERSION));
     QApplication::setApplicationDisplayName(QApplication::tr("MotionStyle Studio"));
 
     if (!options.screenshot.empty())

@@ -1,6 +1,10 @@
 # The motionstyle command line, run as a user would: exit codes, stdout, stderr, files written.
 ms_add_qtest(NAME tst_cli SOURCES tst_cli.cpp LIBS ms_io LABELS unit)
-target_compile_definitions(tst_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+target_compile_definitions(tst_cli PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>" MS_PROJECT_VERSION="${PROJECT_VERSION}")
+if(MS_BUILD_STUDIO)
+  target_compile_definitions(tst_cli PRIVATE MS_STUDIO="$<TARGET_FILE:motionstyle-studio>")
+  add_dependencies(tst_cli motionstyle-studio)
+endif()
 add_dependencies(tst_cli motionstyle)
 if(MS_HAVE_SHARED_DATA)
   # The same suite's Bandai-Namco cases, which read ../shared/data.

@@ -92,6 +92,7 @@ private slots:
     void assimpAssertionIsAnErrorNotAnAbort();
     void fbxUnitIsTheFilesNotAGuess();
     void infoLoadsNeitherLibTorchNorQt5();
+    void versionIsTheProjects();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
     void bandaiHeightIsTheSkeletons();
@@ -480,6 +481,28 @@ void TestCli::fbxUnitIsTheFilesNotAGuess()
     QVERIFY(std::abs(info["standingHeightMetres"].toDouble() - 8.0) < 1e-3);
     const Run text = motionstyle({ "info", fbx });
     QVERIFY2(text.out.contains("= 8.00 m (unit declared by the file)"), text.out.constData());
+}
+
+// Both programs print the project's version (CMakeLists.txt's project()); the studio without an X
+// display, like --help.
+void TestCli::versionIsTheProjects()
+{
+    QProcess p;
+    p.start(MS_CLI, { "--version" });
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 0);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardOutput()), QStringLiteral("motionstyle " MS_PROJECT_VERSION "\n"));
+#ifdef MS_STUDIO
+    QProcess studio;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove("DISPLAY");
+    studio.setProcessEnvironment(env);
+    studio.start(MS_STUDIO, { "--version" });
+    QVERIFY(studio.waitForFinished(60000));
+    QCOMPARE(studio.exitCode(), 0);
+    QCOMPARE(QString::fromUtf8(studio.readAllStandardOutput()),
+        QStringLiteral("motionstyle-studio " MS_PROJECT_VERSION "\n"));
+#endif
 }
 
 void TestCli::infoLoadsNeitherLibTorchNorQt5()
