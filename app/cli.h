@@ -50,5 +50,8 @@ std::vector<std::string> dataFolders(const Arguments& args);
 
 // Parses a positive finite number; false on anything else.
 bool parsePositive(const std::string& text, double& out);
+// Parses a positive whole number that fits an int (counts, seeds, threads, frame numbers); false on
+// anything else.
+bool parseCount(const std::string& text, int& out);
 
 } // namespace ms::cli

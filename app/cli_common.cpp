@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 namespace ms::cli {
 
@@ -98,6 +99,15 @@ bool parsePositive(const std::string& text, double& out)
     const char* end = text.data() + text.size();
     const auto [ptr, ec] = std::from_chars(text.data(), end, out);
     return ec == std::errc() && ptr == end && std::isfinite(out) && out > 0;
+}
+
+bool parseCount(const std::string& text, int& out)
+{
+    double d = 0;
+    if (!parsePositive(text, d) || d != std::floor(d) || d > double(std::numeric_limits<int>::max()))
+        return false;
+    out = int(d);
+    return true;
 }
 
 } // namespace ms::cli

@@ -61,15 +61,6 @@ struct SetResult {
     double rootMm() const { return rootCount ? 10.0 * rootErrorSum / double(rootCount) : -1; }
 };
 
-bool parseInt(const std::string& s, int& out)
-{
-    double d = 0;
-    if (!parsePositive(s, d) || d != double(int(d)))
-        return false;
-    out = int(d);
-    return true;
-}
-
 } // namespace
 
 int runEvaluate(const std::vector<std::string>& argv)
@@ -101,9 +92,9 @@ int runEvaluate(const std::vector<std::string>& argv)
     if (split != "auto" && split != "test" && split != "val" && split != "train" && split != "all")
         return fail("--split takes test, val, train or all", kUsage);
     int window = 64, threads = 2;
-    if (args.has("--window") && (!parseInt(args.value("--window"), window) || window < 2))
+    if (args.has("--window") && (!parseCount(args.value("--window"), window) || window < 2))
         return fail("--window needs an integer of at least 2", kUsage);
-    if (args.has("--threads") && !parseInt(args.value("--threads"), threads))
+    if (args.has("--threads") && !parseCount(args.value("--threads"), threads))
         return fail("--threads needs a positive integer", kUsage);
     const bool json = args.has("--json");
 

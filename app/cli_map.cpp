@@ -51,15 +51,6 @@ constexpr const char* kHelp
       "\n"
       "Timings (style codes, neighbours, optimisation) and the skipped clips are reported on stderr.\n";
 
-bool parseCount(const std::string& s, int& out)
-{
-    double d = 0;
-    if (!parsePositive(s, d) || d != double(int(d)))
-        return false;
-    out = int(d);
-    return true;
-}
-
 double secondsSince(std::chrono::steady_clock::time_point t)
 {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

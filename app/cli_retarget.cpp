@@ -40,17 +40,14 @@ constexpr const char* kHelp
       "  --fps R           resample the result to R frames per second (default: IN's rate)\n"
       "  --force           overwrite OUT\n";
 
+// A frame number: 0 or a count.
 bool parseFrame(const std::string& s, int& out)
 {
-    double d = 0;
     if (s == "0") {
         out = 0;
         return true;
     }
-    if (!parsePositive(s, d) || d != double(int(d)))
-        return false;
-    out = int(d);
-    return true;
+    return parseCount(s, out);
 }
 
 Result<io::JointMap> mapOf(const io::Skeleton& skeleton, const std::string& file)

@@ -64,15 +64,6 @@ constexpr const char* kStylesHelp
       "\n"
       "Lists the style labels of the shipped supervised stylizer (for 'stylize --label').\n";
 
-bool parseCount(const std::string& s, int& out)
-{
-    double d = 0;
-    if (!parsePositive(s, d) || d != double(int(d)))
-        return false;
-    out = int(d);
-    return true;
-}
-
 bool parseUnit(const std::string& s, double& out)
 {
     if (s == "0") {
