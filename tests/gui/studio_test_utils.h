@@ -1,23 +1,28 @@
 #pragma once
 // What the studio's stylizing tests share: dropping files on a widget as a file manager does, the
-// joint-position difference of two clips, and running `motionstyle stylize` as a process to compare
-// the studio's results with.
+// joint-position difference of two clips, running `motionstyle stylize` as a process and comparing
+// the studio's results with the files it wrote.
 
 #include "io/clip.h"
+#include "io/clip_file.h"
 #include "io/kinematics.h"
+#include "widgets/document/stylize_job.h"
 
 #include <QCoreApplication>
 #include <QDir>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFileInfo>
 #include <QMimeData>
 #include <QProcess>
 #include <QString>
 #include <QStringList>
+#include <QTest>
 #include <QUrl>
 #include <QWidget>
 
 #include <algorithm>
+#include <vector>
 
 namespace ms::test {
 
@@ -63,6 +68,20 @@ inline QStringList runStylize(const QString& cli, const QString& content, const 
     for (QString& f : files)
         f = dir + "/" + f;
     return files;
+}
+
+// The studio's results are the files `motionstyle stylize` wrote: the same names, and joint positions
+// within 1e-4 of the height (a failure is reported in the calling test).
+inline void compareWithFiles(const std::vector<document::StylizeResult>& results, const QStringList& files)
+{
+    QCOMPARE(int(results.size()), int(files.size()));
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        QCOMPARE(QFileInfo(files[int(i)]).fileName(), results[i].fileStem + results[i].extension);
+        auto file = io::readClip(files[int(i)].toStdString());
+        QVERIFY(file.ok());
+        const double e = relativeError(*results[i].clip.clip, *file);
+        QVERIFY2(e <= 1e-4, qPrintable(QStringLiteral("sample %1: %2 of the height").arg(i).arg(e)));
+    }
 }
 
 } // namespace ms::test

@@ -71,18 +71,7 @@ private:
             QTest::qWait(30); // a hand's pace: the worker is mid-update now and then
         }
     }
-    void compareWithCli(const QStringList& cliFiles)
-    {
-        const auto& results = m_window->results();
-        QCOMPARE(int(results.size()), int(cliFiles.size()));
-        for (std::size_t i = 0; i < results.size(); ++i) {
-            QCOMPARE(QFileInfo(cliFiles[int(i)]).fileName(), results[i].fileStem + results[i].extension);
-            auto cli = ms::io::readClip(cliFiles[int(i)].toStdString());
-            QVERIFY(cli.ok());
-            const double e = relativeError(*results[i].clip.clip, *cli);
-            QVERIFY2(e <= 1e-4, qPrintable(QStringLiteral("sample %1: %2 of the height").arg(i).arg(e)));
-        }
-    }
+    void compareWithCli(const QStringList& cliFiles) { ms::test::compareWithFiles(m_window->results(), cliFiles); }
 
     fs::path m_dir;
     QString m_content;
