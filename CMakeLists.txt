@@ -6,6 +6,7 @@ option(MS_BUILD_STUDIO "Build the Qt 6 + VTK studio (motionstyle-studio)" ON)
 option(MS_BUILD_TESTS "Build the Qt Test suites" ON)
 option(MS_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(MS_STRICT_BUILD "Treat warnings as errors" OFF)
+option(MS_HARDENING "Build with Debian's hardening flags (fortify, stack protector, bind now)" OFF)
 set(MS_SANITIZER "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -21,6 +22,10 @@ endif()
 add_library(ms_warnings INTERFACE)
 target_compile_options(ms_warnings INTERFACE -Wall -Wextra -Wnon-virtual-dtor
                        $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local> $<$<BOOL:${MS_STRICT_BUILD}>:-Werror>)
+if(MS_HARDENING) # what dpkg-buildflags gives a Debian package (relro and PIE are gcc's defaults there)
+  add_compile_options(-D_FORTIFY_SOURCE=2 -fstack-protector-strong)
+  add_link_options(-Wl,-z,now)
+endif()
 if(MS_SANITIZER)
   add_compile_options(-fsanitize=${MS_SANITIZER} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${MS_SANITIZER})
@@ -41,6 +46,18 @@ if(MS_BUILD_STUDIO)
     RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
 endif()
 
+# The installed layout (FHS). The programs find what they need relative to their own folder (bin/), so
+# an installed tree and the build tree work alike: the build tree gets share/motionstyle/models as a
+# link to the source's resources/models.
+include(GNUInstallDirs)
+set(MS_INSTALL_MODELS_DIR "${CMAKE_INSTALL_DATADIR}/motionstyle/models")
+set(MS_INSTALL_HELPER_DIR "${CMAKE_INSTALL_LIBEXECDIR}/motionstyle") # motionstyle-model: not on the PATH
+file(RELATIVE_PATH MS_MODELS_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${MS_INSTALL_MODELS_DIR}")
+file(RELATIVE_PATH MS_HELPER_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${MS_INSTALL_HELPER_DIR}")
+file(RELATIVE_PATH MS_MODELS_FROM_HELPER "/${MS_INSTALL_HELPER_DIR}" "/${MS_INSTALL_MODELS_DIR}")
+file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/motionstyle")
+file(CREATE_LINK "${PROJECT_SOURCE_DIR}/resources/models" "${PROJECT_BINARY_DIR}/${MS_INSTALL_MODELS_DIR}" SYMBOLIC)
+
 # Dependencies point one way: io <- model, io <- render <- widgets <- app.
 add_subdirectory(io)
 add_subdirectory(model)
@@ -49,6 +66,7 @@ if(MS_BUILD_STUDIO)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+add_subdirectory(resources) # installed data, desktop integration and the Debian package
 
 if(MS_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@ target_link_libraries(ms_cli PUBLIC ms_io PRIVATE ms_warnings) # ms_io: the JSON
 add_executable(motionstyle motionstyle_main.cpp cli_info.cpp cli_convert.cpp)
 target_link_libraries(motionstyle PRIVATE ms_cli ms_io ms_warnings)
 # --version: the one version is the project's (CMakeLists.txt, project()).
-target_compile_definitions(motionstyle PRIVATE MS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(motionstyle PRIVATE MS_VERSION="${PROJECT_VERSION}" MS_HELPER_FROM_BIN="${MS_HELPER_FROM_BIN}")
 
 # The style map's PNG is written with zlib, not Qt: LibTorch brings Qt 5 into this process.
 find_package(ZLIB REQUIRED)
@@ -20,6 +20,12 @@ if(MS_BUILD_STUDIO)
   add_executable(motionstyle-studio studio_main.cpp)
   target_link_libraries(motionstyle-studio PRIVATE ms_widgets ms_render ms_io ms_warnings)
   target_compile_definitions(motionstyle-studio PRIVATE MS_VERSION="${PROJECT_VERSION}")
+endif()
+
+install(TARGETS motionstyle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS motionstyle-model RUNTIME DESTINATION ${MS_INSTALL_HELPER_DIR})
+if(MS_BUILD_STUDIO)
+  install(TARGETS motionstyle-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 # A build-tree `evaluate stylizer` finds the Bandai-Namco folders beside the checkout when they are

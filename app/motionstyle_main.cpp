@@ -44,13 +44,13 @@ void printUsage(std::FILE* out)
     std::fprintf(out, "\n'motionstyle COMMAND --help' describes one command.\n");
 }
 
-// motionstyle-model beside this program (build tree) or in ../lib/motionstyle (installed).
+// motionstyle-model beside this program (build tree) or in the private folder it is installed to.
 std::filesystem::path modelProgram()
 {
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
     for (const std::filesystem::path& p :
-        { dir / "motionstyle-model", dir / ".." / "lib" / "motionstyle" / "motionstyle-model" })
+        { dir / "motionstyle-model", dir / MS_HELPER_FROM_BIN / "motionstyle-model" })
         if (::access(p.c_str(), X_OK) == 0)
             return p;
     return {};

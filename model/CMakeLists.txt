@@ -25,6 +25,7 @@ target_link_libraries(ms_model PUBLIC ms_io PRIVATE ms_warnings ${TORCH_LIBRARIE
 # Only the torch translation units pay for the torch flags; the Eigen-only files stay light.
 separate_arguments(ms_torch_flags UNIX_COMMAND "${TORCH_CXX_FLAGS}")
 target_compile_options(ms_model PRIVATE ${ms_torch_flags})
-# A build-tree run finds the shipped models in the source tree (model/stylizer.cpp, modelDirectory()).
-set_source_files_properties(stylizer.cpp PROPERTIES
-  COMPILE_DEFINITIONS "MS_SOURCE_MODELS_DIR=\"${PROJECT_SOURCE_DIR}/resources/models\"")
+# The shipped models, relative to the running program's folder: bin/ (motionstyle-studio, and every
+# program of the build tree) or the helper's (motionstyle-model, installed). See CMakeLists.txt.
+set_source_files_properties(stylizer.cpp PROPERTIES COMPILE_DEFINITIONS
+  "MS_MODELS_FROM_BIN=\"${MS_MODELS_FROM_BIN}\";MS_MODELS_FROM_HELPER=\"${MS_MODELS_FROM_HELPER}\"")

@@ -17,8 +17,8 @@
 #include <thread>
 #include <unistd.h>
 
-#ifndef MS_SOURCE_MODELS_DIR
-#define MS_SOURCE_MODELS_DIR ""
+#if !defined(MS_MODELS_FROM_BIN) || !defined(MS_MODELS_FROM_HELPER)
+#error "the models' folders relative to the programs come from CMake (model/CMakeLists.txt)"
 #endif
 
 namespace ms::model {
@@ -121,11 +121,12 @@ std::filesystem::path modelDirectory()
 {
     if (const char* env = std::getenv("MOTIONSTYLE_MODELS"); env && *env)
         return env;
-    const std::filesystem::path installed = executableDir() / ".." / "share" / "motionstyle" / "models";
+    const std::filesystem::path exe = executableDir();
     std::error_code ec;
-    if (std::filesystem::exists(installed / kAutoencoderFile, ec))
-        return installed.lexically_normal();
-    return MS_SOURCE_MODELS_DIR;
+    const std::filesystem::path fromHelper = (exe / MS_MODELS_FROM_HELPER).lexically_normal();
+    if (std::filesystem::exists(fromHelper / kAutoencoderFile, ec))
+        return fromHelper;
+    return (exe / MS_MODELS_FROM_BIN).lexically_normal();
 }
 
 StyleSource StyleSource::fromReferences(std::vector<io::Clip> clips, std::vector<std::string> labels)

@@ -95,7 +95,8 @@ Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vect
 // --- Inference ------------------------------------------------------------------------------------
 
 // The folder of the shipped models: $MOTIONSTYLE_MODELS when set, else share/motionstyle/models
-// beside the installed program, else the source tree's resources/models (a build-tree run).
+// found from the running program's folder: bin/ (installed, or the build tree, where it links to the
+// sources') or libexec/motionstyle (the installed motionstyle-model).
 std::filesystem::path modelDirectory();
 
 // The shipped files in that folder.

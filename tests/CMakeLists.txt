@@ -1,6 +1,7 @@
 # Qt Test suites. Labels: unit (no display, no shared data), gui (needs an X server: run ctest under
 # xvfb-run), data (reads ../shared/data; registered only where that folder exists), interop (runs
-# Blender headless on our exports; skips itself where blender is not installed).
+# Blender headless on our exports; skips itself where blender is not installed), install (builds the
+# Debian package and installs it with apt: needs root and an X server).
 
 set(MS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Bandai-Namco data for the 'data' tests")
 set(MS_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian's assimp-testmodels")
@@ -66,6 +67,13 @@ ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp
 # Blender (Debian's blender package) imports our BVH/glTF/FBX exports; skipped where it is absent.
 ms_add_qtest(NAME tst_blender_interop SOURCES io/tst_blender_interop.cpp LIBS ms_io LABELS interop)
 target_compile_definitions(tst_blender_interop PRIVATE MS_TESTS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# --- the Debian package: built, installed with apt, run from /usr, removed (needs root and X) -----
+if(MS_BUILD_STUDIO)
+  add_test(NAME tst_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+                                    ${PROJECT_BINARY_DIR} ${MS_ASSIMP_MODELS}/BVH/01_01.bvh)
+  set_tests_properties(tst_install PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
 
 # --- model ----------------------------------------------------------------------------------------
 add_subdirectory(model)
