@@ -49,8 +49,7 @@ std::filesystem::path modelProgram()
 {
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
-    for (const std::filesystem::path& p :
-        { dir / "motionstyle-model", dir / MS_HELPER_FROM_BIN / "motionstyle-model" })
+    for (const std::filesystem::path& p : { dir / "motionstyle-model", dir / MS_HELPER_FROM_BIN / "motionstyle-model" })
         if (::access(p.c_str(), X_OK) == 0)
             return p;
     return {};
