@@ -27,13 +27,14 @@ done
 [ -f "$clip" ] || skip "$clip is missing (Debian's assimp-testmodels)"
 
 work=$(mktemp -d /tmp/motionstyle-install.XXXXXX)
+package_status() { dpkg-query -W -f='${Status}' motionstyle 2>/dev/null || true; }
 remove_package() {
-  if dpkg-query -W -f='${Status}' motionstyle 2>/dev/null | grep -q "ok installed"; then
+  if [ "$(package_status)" = "install ok installed" ]; then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get remove -y -q motionstyle >"$work/remove.log" 2>&1 || true
   fi
 }
 trap 'remove_package; rm -rf "$work"' EXIT
-if dpkg-query -W -f='${Status}' motionstyle 2>/dev/null | grep -q "ok installed"; then
+if [ "$(package_status)" = "install ok installed" ]; then
   echo "note: removing the motionstyle package left installed before this test"
   remove_package
 fi
@@ -94,7 +95,8 @@ echo "stylize: $(ls "$work/installed" | tr '\n' ' ')"
 shot=(--content "$clip" --label elderly --samples 2 --seed 3 --frame 60 --size 800x450)
 run motionstyle-studio "${shot[@]}" --screenshot "$work/installed.png" >"$work/studio.log" 2>&1 \
   || { cat "$work/studio.log"; fail "installed motionstyle-studio --screenshot failed"; }
-file "$work/installed.png" | grep -q "PNG image data, 800 x 450" || fail "no 800x450 PNG: $(file "$work/installed.png")"
+kind=$(file -b "$work/installed.png")
+[[ "$kind" == "PNG image data, 800 x 450"* ]] || fail "the screenshot is not an 800x450 PNG: $kind"
 run "$build/bin/motionstyle-studio" "${shot[@]}" --screenshot "$work/built.png" >/dev/null 2>&1 \
   || fail "build-tree screenshot failed"
 cmp "$work/built.png" "$work/installed.png" || fail "the installed studio's screenshot differs from the build tree's"
@@ -105,16 +107,18 @@ cp "$clip" "$work/walk.bvh"
 type=$(gio info -a standard::content-type "$work/walk.bvh" | sed -n 's/.*standard::content-type: //p')
 [ "$type" = "application/x-bvh" ] || fail "a .bvh file is '$type', not application/x-bvh (mime database)"
 for t in application/x-bvh application/vnd.autodesk.fbx model/gltf+json model/gltf-binary; do
-  gio mime "$t" | grep -q "motionstyle-studio.desktop" || fail "the studio does not open $t: $(gio mime "$t")"
+  handlers=$(gio mime "$t")
+  default=$(sed -n 's/^Default application for .*: //p' <<<"$handlers")
+  [ "$default" = "motionstyle-studio.desktop" ] || fail "the studio is not what opens $t: $handlers"
 done
-zcat /usr/share/man/man1/motionstyle.1.gz | grep -q "stylize" || fail "the motionstyle man page lacks stylize"
+manual=$(zcat /usr/share/man/man1/motionstyle.1.gz)
+[[ "$manual" == *"motionstyle stylize"* ]] || fail "the motionstyle man page lacks stylize"
 
 echo "== apt remove"
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get remove -y -q motionstyle >"$work/remove.log" 2>&1 \
   || { cat "$work/remove.log"; fail "apt-get remove failed"; }
-if dpkg-query -W -f='${Status}' motionstyle 2>/dev/null | grep -q "installed"; then
-  fail "dpkg still lists motionstyle: $(dpkg-query -W -f='${Status}' motionstyle)"
-fi
+status=$(package_status)
+[ -z "$status" ] || [ "$status" = "unknown ok not-installed" ] || fail "dpkg still lists motionstyle: $status"
 for f in "${files[@]}"; do
   [ ! -e "$f" ] || fail "$f is left after apt remove"
 done
