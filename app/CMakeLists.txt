@@ -28,3 +28,56 @@ set(MS_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bandai-namco" CACH
     "Default data folder of 'motionstyle evaluate stylizer'")
 set_source_files_properties(cli_evaluate_stylizer.cpp PROPERTIES
   COMPILE_DEFINITIONS "MS_DEFAULT_DATA_DIR=\"${MS_DEFAULT_DATA_DIR}\"")
+
+# --- Man pages -------------------------------------------------------------------------------------
+# help2man writes them from the programs' own --help, and app/man/help_sections.cmake adds every
+# command's --help and the models' licence (resources/licence-models.txt), so they never drift from
+# the programs. app/man/*.h2m hold the few hand-written sections. Needs help2man (and gzip).
+find_program(MS_HELP2MAN help2man)
+find_program(MS_GZIP gzip)
+if(MS_HELP2MAN AND MS_GZIP)
+  include(GNUInstallDirs)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/man)
+  # A reproducible date: the packager's SOURCE_DATE_EPOCH, else the last commit's, else today.
+  set(ms_man_epoch "$ENV{SOURCE_DATE_EPOCH}")
+  if(NOT ms_man_epoch)
+    execute_process(COMMAND git log -1 --format=%ct WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE ms_man_epoch OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  set(ms_man_env ${CMAKE_COMMAND} -E env)
+  if(ms_man_epoch MATCHES "^[0-9]+$")
+    list(APPEND ms_man_env SOURCE_DATE_EPOCH=${ms_man_epoch})
+  endif()
+  set(ms_man_pages motionstyle "restyle, retarget and convert human motion clips from the command line")
+  if(MS_BUILD_STUDIO)
+    list(APPEND ms_man_pages motionstyle-studio "the MotionStyle studio: restyle human motion in 3D viewports")
+  endif()
+  set(ms_man_files "")
+  while(ms_man_pages)
+    list(POP_FRONT ms_man_pages program name)
+    set(page ${PROJECT_BINARY_DIR}/man/${program}.1)
+    set(sections ${CMAKE_CURRENT_BINARY_DIR}/${program}.sections.h2m)
+    set(extra "")
+    set(programs ${program})
+    if(program STREQUAL "motionstyle")
+      set(extra -DCOMMANDS=ON)
+      list(APPEND programs motionstyle-model) # the model commands' --help
+    endif()
+    add_custom_command(OUTPUT ${page} ${page}.gz
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> ${extra}
+              -DLICENCE=${PROJECT_SOURCE_DIR}/resources/licence-models.txt -DOUT=${sections}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/man/help_sections.cmake
+      COMMAND ${ms_man_env} ${MS_HELP2MAN} --no-info --name=${name} --version-string=${PROJECT_VERSION}
+              --source=MotionStyle --include=${CMAKE_CURRENT_SOURCE_DIR}/man/${program}.h2m
+              --include=${sections} --output=${page} $<TARGET_FILE:${program}>
+      COMMAND ${MS_GZIP} -9nkf ${page}
+      DEPENDS ${programs}
+              man/help_sections.cmake man/${program}.h2m ${PROJECT_SOURCE_DIR}/resources/licence-models.txt
+      COMMENT "Man page ${program}.1 (help2man)" VERBATIM)
+    list(APPEND ms_man_files ${page} ${page}.gz)
+    install(FILES ${page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  endwhile()
+  add_custom_target(man ALL DEPENDS ${ms_man_files})
+else()
+  message(STATUS "motionstyle: help2man or gzip not found, the man pages are not built")
+endif()

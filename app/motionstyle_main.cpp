@@ -38,7 +38,8 @@ constexpr Command kCommands[] = {
 
 void printUsage(std::FILE* out)
 {
-    std::fprintf(out, "usage: motionstyle COMMAND [ARGS...]\n\ncommands:\n");
+    // "Usage:" as GNU programs write it: help2man makes it the man page's SYNOPSIS.
+    std::fprintf(out, "Usage: motionstyle COMMAND [ARGS...]\n\ncommands:\n");
     for (const Command& c : kCommands)
         std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
     std::fprintf(out, "\n'motionstyle COMMAND --help' describes one command.\n");

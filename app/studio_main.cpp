@@ -32,11 +32,12 @@
 
 namespace {
 
+// "Usage:" and "or:", one line each, as GNU programs write them: help2man makes them the man page's
+// SYNOPSIS (app/man/).
 constexpr const char* kUsage
-    = "usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
-      "       motionstyle-studio --content CLIP (--reference REF... | --label NAME | --prior) [--samples N]\n"
-      "                          [--seed S] [--strength W] [--no-cleanup] [--screenshot OUT.png] [--frame N]\n"
-      "       motionstyle-studio --map DIR [--map DIR...] [--content CLIP ...] [--screenshot OUT.png]\n"
+    = "Usage: motionstyle-studio [CLIP...] [--grid N] [--screenshot OUT.png] [--frame N] [--size WxH]\n"
+      "  or:  motionstyle-studio --content CLIP (--reference REF... | --label NAME | --prior) [OPTION...]\n"
+      "  or:  motionstyle-studio --map DIR [--map DIR...] [--content CLIP ...] [--screenshot OUT.png]\n"
       "\n"
       "Opens the clips (BVH, FBX, glTF, GLB, Collada) in the studio; a project file (.msproj, saved by\n"
       "File > Save Project) opens its workspace.\n"

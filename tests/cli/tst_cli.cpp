@@ -102,7 +102,7 @@ void TestCli::badUsage_data()
 {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("messagePart");
-    QTest::addRow("no command") << QStringList {} << "usage: motionstyle";
+    QTest::addRow("no command") << QStringList {} << "Usage: motionstyle";
     QTest::addRow("unknown command") << QStringList { "frobnicate" } << "unknown command 'frobnicate'";
     QTest::addRow("info without clip") << QStringList { "info" } << "info takes one clip";
     QTest::addRow("unknown option") << QStringList { "info", "x.bvh", "--colour" } << "unknown option '--colour'";
