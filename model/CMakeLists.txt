@@ -1,6 +1,7 @@
 # ms_model: pose features, dataset pipeline (Eigen only) and the LibTorch networks (torch PRIVATE:
 # no public header includes torch, so that Qt and VTK code never sees its macros).
 find_package(Torch REQUIRED)
+set(MS_TORCH_VERSION "${Torch_VERSION}" PARENT_SCOPE) # the studio's Help > About
 
 add_library(ms_model STATIC
   features.cpp

@@ -2,6 +2,7 @@
 
 #include "render/palette.h"
 #include "render/scene_view.h"
+#include "widgets/about_dialog.h"
 #include "widgets/document/clip_loader.h"
 #include "widgets/document/workspace.h"
 #include "widgets/document/workspace_stylizer.h"
@@ -361,6 +362,8 @@ void MainWindow::buildMenus(QDockWidget* library, QDockWidget* properties, QDock
     QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, [this] { showShortcutsDialog(this); });
     keys->setObjectName(QStringLiteral("shortcutsAction"));
     keys->setShortcut(QKeySequence(Qt::Key_F1));
+    help->addAction(tr("&About MotionStyle"), this, [this] { showAboutDialog(this); })
+        ->setObjectName(QStringLiteral("aboutAction"));
     rebuildRecentMenu();
 }
 

@@ -10,6 +10,10 @@ target_compile_definitions(bench_studio_fps PRIVATE
 
 # GUI tests under Xvfb (skipped with code 77 without a display).
 ms_add_qtest(NAME tst_studio_ui SOURCES tst_studio_ui.cpp LIBS ms_widgets LABELS gui ENV QT_QPA_PLATFORM=xcb)
+# Help > About against `motionstyle-studio --version` and resources/licence-models.txt.
+target_compile_definitions(tst_studio_ui PRIVATE MS_STUDIO="$<TARGET_FILE:motionstyle-studio>"
+                           MS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_studio_ui motionstyle-studio)
 set_tests_properties(tst_studio_ui PROPERTIES SKIP_RETURN_CODE 77)
 
 # Render tests against tests/baselines/*.png (F3D's protocol; see tst_render.cpp).

@@ -15,6 +15,7 @@
 #include <QDialog>
 #include <QElapsedTimer>
 #include <QMenu>
+#include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QTimer>
@@ -27,12 +28,14 @@
 #include <QLabel>
 #include <QMimeData>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QScreen>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QTextDocument>
 #include <QUrl>
 #include <QWheelEvent>
 
@@ -106,6 +109,7 @@ private slots:
     void togglesReachTheView();
     void speedMenuShowsTheSpeed();
     void shortcutListOpens();
+    void aboutShowsVersionModelsAndLicence();
     void settingsPersistAndCommandLineWins();
 
 private:
@@ -606,6 +610,55 @@ void TestStudioUi::shortcutListOpens()
         text += l->text();
     for (const char* key : { "Space", "Left / Right", "End", "Ctrl+1", "Delete", "F1" })
         QVERIFY2(text.contains(QString::fromLatin1(key)), key);
+    dialog->close();
+}
+
+void TestStudioUi::aboutShowsVersionModelsAndLicence()
+{
+    // The version as the studio program prints it, the licence as the repository holds it.
+    QProcess studio;
+    studio.start(QStringLiteral(MS_STUDIO), { QStringLiteral("--version") });
+    QVERIFY(studio.waitForFinished(60000) && studio.exitCode() == 0);
+    const QString versionLine = QString::fromUtf8(studio.readAllStandardOutput()).trimmed();
+    QVERIFY2(versionLine.startsWith(QStringLiteral("motionstyle-studio ")), qPrintable(versionLine));
+    const QString version = versionLine.section(' ', 1);
+    QFile licenceFile(QStringLiteral(MS_SOURCE_DIR "/resources/licence-models.txt"));
+    QVERIFY(licenceFile.open(QIODevice::ReadOnly));
+    const QString licence = QString::fromUtf8(licenceFile.readAll()).simplified();
+    QVERIFY(licence.contains(QStringLiteral("CC BY-NC 4.0")));
+
+    // The models' folder shown is the one the models load from: here $MOTIONSTYLE_MODELS's.
+    const QString models = QString::fromStdString(ms::test::outputDir("about-models").string());
+    qputenv("MOTIONSTYLE_MODELS", models.toUtf8());
+    QAction* about = m_window->findChild<QAction*>(QStringLiteral("aboutAction"));
+    QVERIFY(about);
+    bool inHelpMenu = false; // reachable from the menu bar's Help menu
+    for (QAction* menu : m_window->menuBar()->actions())
+        inHelpMenu
+            |= menu->text() == QStringLiteral("&Help") && menu->menu() && menu->menu()->actions().contains(about);
+    QVERIFY(inHelpMenu);
+    about->trigger();
+    qunsetenv("MOTIONSTYLE_MODELS");
+    QDialog* dialog = nullptr;
+    QTRY_VERIFY((dialog = m_window->findChild<QDialog*>(QStringLiteral("aboutDialog"))) != nullptr);
+    QTRY_VERIFY(dialog->isVisible());
+    auto shown = [dialog](const char* name) {
+        QLabel* label = dialog->findChild<QLabel*>(QLatin1String(name));
+        if (!label)
+            return QString();
+        QTextDocument doc;
+        doc.setHtml(label->text());
+        return doc.toPlainText().simplified();
+    };
+    QVERIFY2(shown("aboutTitle").startsWith(QStringLiteral("MotionStyle ") + version + ' '),
+        qPrintable(shown("aboutTitle")));
+    QVERIFY2(shown("aboutVersions").contains(QStringLiteral("Qt ") + QString::fromLatin1(qVersion())),
+        qPrintable(shown("aboutVersions")));
+    QVERIFY2(shown("aboutModels").endsWith(models), qPrintable(shown("aboutModels")));
+    QCOMPARE(shown("aboutLicence"), licence);
+    QVERIFY(dialog->findChild<QLabel*>(QStringLiteral("aboutLicence"))
+                ->text()
+                .contains(QStringLiteral("href=\"https://creativecommons.org/licenses/by-nc/4.0/\"")));
     dialog->close();
 }
 
