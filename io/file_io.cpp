@@ -5,6 +5,9 @@
 #include <cstring>
 #include <random>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace ms::io {
 
 Result<std::string> readFileBytes(const std::filesystem::path& file)
@@ -67,10 +70,32 @@ std::filesystem::path temporarySibling(const std::filesystem::path& file)
     return tmp;
 }
 
+namespace {
+
+// fsync on a file or folder by name; false when it could not be opened or synced.
+bool syncPath(const std::filesystem::path& p, bool folder)
+{
+    const int fd = ::open(p.c_str(), (folder ? O_DIRECTORY : 0) | O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return false;
+    const bool ok = ::fsync(fd) == 0;
+    ::close(fd);
+    return ok;
+}
+
+} // namespace
+
 Status replaceFile(const std::filesystem::path& temporary, const std::filesystem::path& file)
 {
     std::error_code ec;
     const std::filesystem::path target = writeTarget(file);
+    // The data reaches the disk before the name does: after a crash the final name holds either the
+    // old file or the whole new one, never a torn one (a batch run trusts an existing result).
+    if (!syncPath(temporary, false)) {
+        const std::string why = std::strerror(errno);
+        std::filesystem::remove(temporary, ec);
+        return makeError(Error::Kind::Io, "cannot write: " + why, file);
+    }
     // The new file keeps the mode of the one it replaces (a 0640 file stays 0640).
     const std::filesystem::file_status old = std::filesystem::status(target, ec);
     if (!ec && std::filesystem::is_regular_file(old))
@@ -81,6 +106,8 @@ Status replaceFile(const std::filesystem::path& temporary, const std::filesystem
         std::filesystem::remove(temporary, ec);
         return makeError(Error::Kind::Io, "cannot write: " + ec.message(), file);
     }
+    const std::filesystem::path folder = target.parent_path();
+    syncPath(folder.empty() ? std::filesystem::path(".") : folder, true); // the rename itself; best effort
     return Ok {};
 }
 
