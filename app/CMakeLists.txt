@@ -11,7 +11,7 @@ target_compile_definitions(motionstyle PRIVATE MS_VERSION="${PROJECT_VERSION}")
 # The style map's PNG is written with zlib, not Qt: LibTorch brings Qt 5 into this process.
 find_package(ZLIB REQUIRED)
 add_executable(motionstyle-model motionstyle_model_main.cpp cli_train.cpp cli_evaluate.cpp
-  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_retarget.cpp cli_bench.cpp cli_map.cpp png_canvas.cpp)
+  cli_evaluate_stylizer.cpp cli_stylize.cpp cli_stylize_batch.cpp stylize_clip.cpp cli_retarget.cpp cli_bench.cpp cli_map.cpp png_canvas.cpp)
 target_link_libraries(motionstyle-model PRIVATE ms_cli ms_io ms_model ms_warnings ZLIB::ZLIB)
 add_dependencies(motionstyle motionstyle-model) # building motionstyle gives every command
 
@@ -28,3 +28,8 @@ set(MS_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bandai-namco" CACH
     "Default data folder of 'motionstyle evaluate stylizer'")
 set_source_files_properties(cli_evaluate_stylizer.cpp PROPERTIES
   COMPILE_DEFINITIONS "MS_DEFAULT_DATA_DIR=\"${MS_DEFAULT_DATA_DIR}\"")
+
+# The Slurm array job of `stylize --batch --shard` (README: Batch stylization).
+include(GNUInstallDirs)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/resources/slurm/stylize-array.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/motionstyle/slurm)

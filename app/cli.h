@@ -1,13 +1,14 @@
 #pragma once
 // The `motionstyle` command line: one function per command. Exit status 0 on success, 1 when the
-// work failed, 2 for bad usage; errors are one line on stderr ("motionstyle: error: ...").
+// work failed, 2 for bad usage, 3 when some clips of a batch failed (the others are done); errors
+// are one line on stderr ("motionstyle: error: ...").
 
 #include <string>
 #include <vector>
 
 namespace ms::cli {
 
-enum ExitCode { kOk = 0, kFailed = 1, kUsage = 2 };
+enum ExitCode { kOk = 0, kFailed = 1, kUsage = 2, kSomeFailed = 3 };
 
 int runInfo(const std::vector<std::string>& args);
 int runConvert(const std::vector<std::string>& args);

@@ -2,6 +2,7 @@
 
 #include "cli.h"
 #include "json_writer.h"
+#include "stylize_clip.h"
 
 #include "model/dataset.h"
 #include "model/model_rig.h"
@@ -20,6 +21,8 @@ namespace {
 
 constexpr const char* kHelp
     = "usage: motionstyle stylize CONTENT (--reference REF... | --label NAME | --prior) -o OUTDIR [options]\n"
+      "       motionstyle stylize --batch LIST_OR_DIR (--reference REF... | --label NAME | --prior) -o OUTDIR\n"
+      "                           [--jobs N] [--shard K/M] [options]\n"
       "\n"
       "Restyles the CONTENT clip and writes one file per sample to OUTDIR, named CONTENT_STYLE_sSEED,\n"
       "on the content's own skeleton (joint names, hierarchy, offsets, channel orders, frame rate) and\n"
@@ -51,7 +54,23 @@ constexpr const char* kHelp
       "  --format F        bvh, gltf, glb or fbx instead of the content's format\n"
       "  --force           overwrite existing output files\n"
       "  --threads N       LibTorch threads (default 2)\n"
-      "  --json            print one JSON object listing the files\n"
+      "  --json            print one JSON object listing the files (one clip only)\n"
+      "\n"
+      "Batches:\n"
+      "  --batch LIST_OR_DIR  every BVH, FBX, glTF and GLB clip of a folder (recursive), or the clips of a\n"
+      "                    list file (one path a line, relative to the list's folder; '#' starts a\n"
+      "                    comment), sorted by path. Each clip gets the files a single 'stylize CLIP'\n"
+      "                    would write, with the same seeds, in OUTDIR under the clip's folder relative\n"
+      "                    to the batch's (for a list: the deepest folder holding the list and its clips).\n"
+      "                    A clip whose files all exist is skipped, so a stopped batch resumes where it\n"
+      "                    was (--force redoes every clip); results appear only complete (written under\n"
+      "                    a temporary name, synced, renamed). Clips that cannot be stylized are listed\n"
+      "                    in OUTDIR/failed.csv (path,reason) and the others go on. Progress goes to\n"
+      "                    stderr about once a second. Exit status 3 when some clips failed.\n"
+      "  --jobs N          N worker processes (default 1), each with --threads threads (default 1 here)\n"
+      "  --shard K/M       only the clips whose 0-based index i in the sorted list has i % M == K, for\n"
+      "                    the tasks of an array job (K from 0 to M-1); failures go to failed-K.csv.\n"
+      "                    Shards and workers change no result: their files equal a one-process run's.\n"
       "\n"
       "Content and references may use any humanoid skeleton that 'motionstyle info' can map onto the\n"
       "body slots: they are retargeted onto the model's Bandai-Namco skeleton, and the results back onto\n"
@@ -64,26 +83,6 @@ constexpr const char* kStylesHelp
       "\n"
       "Lists the style labels of the shipped supervised stylizer (for 'stylize --label').\n";
 
-bool parseUnit(const std::string& s, double& out)
-{
-    if (s == "0") {
-        out = 0;
-        return true;
-    }
-    return parsePositive(s, out) && out <= 1;
-}
-
-// "label:NAME", "prior", or clip files / folders.
-Result<model::NamedStyleSource> loadSource(
-    const std::string& kind, const std::vector<std::string>& refs, const std::string& label)
-{
-    if (kind == "label")
-        return model::labelSource(label);
-    if (kind == "prior")
-        return model::priorSource();
-    return model::referenceSource(std::vector<std::filesystem::path>(refs.begin(), refs.end()));
-}
-
 } // namespace
 
 int runStylize(const std::vector<std::string>& rawArgs)
@@ -92,144 +91,67 @@ int runStylize(const std::vector<std::string>& rawArgs)
     for (std::string& a : argv)
         if (a == "-o")
             a = "--out";
-    const Arguments args(argv, { "--help", "--prior", "--no-cleanup", "--force", "--json", "--model-skeleton" },
+    const Arguments args(argv,
+        { "--help", "--prior", "--no-cleanup", "--force", "--json", "--model-skeleton", "--batch-worker" },
         { "--reference", "--label", "--samples", "--seed", "--strength", "--model", "--models", "--out", "--threads",
-            "--towards", "--mix", "--towards-seed", "--map", "--format" });
+            "--towards", "--mix", "--towards-seed", "--map", "--format", "--batch", "--jobs", "--shard" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
     }
     if (!args.ok())
         return fail(args.error() + " (see 'motionstyle stylize --help')", kUsage);
-    if (args.positionals().empty())
+    const bool batch = args.has("--batch");
+    if (!batch && args.positionals().empty())
         return fail("stylize needs a CONTENT clip (see 'motionstyle stylize --help')", kUsage);
     // Extra positionals after --reference are more references ("--reference a.bvh b.bvh").
     std::vector<std::string> refs = args.values("--reference");
-    const std::string contentPath = args.positionals()[0];
+    const std::size_t firstRef = batch ? 0 : 1; // a batch has no CONTENT positional
     if (!refs.empty())
-        refs.insert(refs.end(), args.positionals().begin() + 1, args.positionals().end());
-    else if (args.positionals().size() > 1)
-        return fail("stylize takes one CONTENT clip; unexpected '" + args.positionals()[1] + "'", kUsage);
-    const int sources = int(!refs.empty()) + int(args.has("--label")) + int(args.has("--prior"));
-    if (sources != 1)
-        return fail("stylize needs exactly one style source: --reference REF, --label NAME or --prior", kUsage);
+        refs.insert(refs.end(), args.positionals().begin() + std::ptrdiff_t(firstRef), args.positionals().end());
+    else if (args.positionals().size() > firstRef)
+        return fail(
+            std::string(batch ? "stylize --batch takes its clips from LIST_OR_DIR" : "stylize takes one CONTENT clip")
+                + "; unexpected '" + args.positionals()[firstRef] + "'",
+            kUsage);
+    if (!batch && (args.has("--jobs") || args.has("--shard")))
+        return fail(std::string(args.has("--jobs") ? "--jobs" : "--shard") + " needs --batch", kUsage);
+    StylizeRequest request;
+    if (const int code = parseStylizeRequest(args, std::move(refs), request); code != kOk)
+        return code;
     const std::string outDir = args.value("--out");
     if (outDir.empty())
         return fail("stylize needs -o OUTDIR", kUsage);
+    if (batch)
+        return runStylizeBatch(args, argv, request);
 
-    model::StylizeOptions o;
-    o.cleanup = !args.has("--no-cleanup");
-    int seed = 1, threads = 2;
-    if (args.has("--samples") && (!parseCount(args.value("--samples"), o.samples) || o.samples > 64))
-        return fail("--samples needs an integer from 1 to 64", kUsage);
-    if (args.has("--seed")) {
-        if (args.value("--seed") == "0")
-            seed = 0;
-        else if (!parseCount(args.value("--seed"), seed))
-            return fail("--seed needs a non-negative integer", kUsage);
-    }
-    o.seed = static_cast<unsigned long long>(seed);
-    if (args.has("--strength") && !parseUnit(args.value("--strength"), o.strength))
-        return fail("--strength needs a number from 0 to 1", kUsage);
-    if (args.has("--threads") && !parseCount(args.value("--threads"), threads))
-        return fail("--threads needs a positive integer", kUsage);
-    if (args.has("--mix") && !args.has("--towards"))
-        return fail("--mix needs --towards", kUsage);
-    if (args.has("--towards-seed") && !args.has("--towards"))
-        return fail("--towards-seed needs --towards", kUsage);
-    if (args.has("--towards-seed")) {
-        int towardsSeed = 0;
-        if (args.value("--towards-seed") != "0" && !parseCount(args.value("--towards-seed"), towardsSeed))
-            return fail("--towards-seed needs a non-negative integer", kUsage);
-        o.towardsSeed = static_cast<unsigned long long>(towardsSeed);
-    }
-    o.towardsWeight = 0.5;
-    if (args.has("--mix") && !parseUnit(args.value("--mix"), o.towardsWeight))
-        return fail("--mix needs a number from 0 to 1", kUsage);
-
-    const std::string kind = !refs.empty() ? "reference" : args.has("--label") ? "label" : "prior";
-    const std::string modelChoice = args.value("--model", kind == "label" ? "supervised" : "unsupervised");
-    const std::filesystem::path modelsDir
-        = args.has("--models") ? std::filesystem::path(args.value("--models")) : model::modelDirectory();
-    Result<model::Stylizer> stylizer = modelChoice == "supervised" || modelChoice == "unsupervised"
-        ? model::Stylizer::loadShipped(modelChoice == "supervised", threads, modelsDir)
-        : model::Stylizer::load(
-            modelChoice, modelsDir / model::kAutoencoderFile, modelsDir / model::kRegressorFile, threads);
-    if (!stylizer)
-        return fail(toDisplayString(stylizer.error()));
-
-    Result<io::Clip> content = io::readClip(contentPath);
-    if (!content)
-        return fail(toDisplayString(content.error()));
-    Result<io::JointMap> contentMap = args.has("--map") ? io::loadJointMap(args.value("--map"), content->skeleton)
-                                                        : io::detectJointMap(content->skeleton);
-    if (!contentMap)
-        return fail(contentPath + ": " + toDisplayString(contentMap.error()));
-    Result<model::ModelInput> input = model::toModelSkeleton(*content, &*contentMap);
-    if (!input)
-        return fail(contentPath + ": " + input.error().message);
-    o.contentLabel = model::contentLabelFor(contentPath, *stylizer);
-
-    Result<model::NamedStyleSource> style = loadSource(kind, refs, args.value("--label"));
-    if (!style)
-        return fail(toDisplayString(style.error()));
-    std::string name = style->name;
-    if (args.has("--towards")) {
-        const std::string t = args.value("--towards");
-        Result<model::NamedStyleSource> towards = t == "prior" ? loadSource("prior", {}, {})
-            : t.rfind("label:", 0) == 0                        ? loadSource("label", {}, t.substr(6))
-                                                               : loadSource("reference", { t }, {});
-        if (!towards)
-            return fail(toDisplayString(towards.error()));
-        o.towards = std::move(towards->source);
-        name += "-to-" + towards->name + "-" + std::to_string(int(std::lround(100 * o.towardsWeight)));
-    }
-    if (o.strength < 1)
-        name += "-w" + std::to_string(int(std::lround(100 * o.strength)));
-
-    // The content's format where we write it, else BVH; the model skeleton only in BVH.
-    const bool modelSkeleton = args.has("--model-skeleton");
-    std::string extension = modelSkeleton ? ".bvh" : model::resultExtension(contentPath);
-    if (args.has("--format")) {
-        extension = "." + args.value("--format");
-        const std::vector<std::string> writable = io::writableExtensions();
-        if (std::find(writable.begin(), writable.end(), extension) == writable.end())
-            return fail("--format takes bvh, gltf, glb or fbx", kUsage);
-    }
-
+    const std::string contentPath = args.positionals()[0];
+    StylizeSetup setup;
+    if (const int code = loadStylizeSetup(request, setup); code != kOk)
+        return code;
     // Names first, so that nothing is computed when a file would be overwritten.
-    std::vector<std::filesystem::path> outputs;
-    for (int i = 0; i < o.samples; ++i) {
-        outputs.push_back(std::filesystem::path(outDir)
-            / (model::resultStem(contentPath, name, o.seed + std::uint64_t(i)) + extension));
-        if (!args.has("--force") && std::filesystem::exists(outputs.back()))
-            return fail(outputs.back().string() + " exists; pass --force to overwrite it");
-    }
-
-    Result<std::vector<model::StylizedClip>> results = stylizer->stylize(input->clip, style->source, o);
-    if (!results)
-        return fail(contentPath + ": " + results.error().message);
+    const std::vector<std::filesystem::path> outputs = stylizeOutputs(setup, contentPath, outDir);
+    for (const std::filesystem::path& p : outputs)
+        if (!args.has("--force") && std::filesystem::exists(p))
+            return fail(p.string() + " exists; pass --force to overwrite it");
     std::error_code ec;
     std::filesystem::create_directories(outDir, ec);
     if (ec)
         return fail(outDir + ": cannot create the folder: " + ec.message());
-    for (std::size_t i = 0; i < results->size(); ++i) {
-        io::Clip& result = (*results)[i].clip;
-        if (!modelSkeleton)
-            result = model::toInputSkeleton(*input, result, o.cleanup);
-        if (Status st = io::writeClip(result, outputs[i]); !st)
-            return fail(toDisplayString(st.error()));
-    }
+    Result<StylizedFiles> done = stylizeClip(setup, contentPath, outputs);
+    if (!done)
+        return fail(done.error().message);
+    const std::vector<model::StylizedClip>& results = done->results;
 
     if (args.has("--json")) {
         JsonWriter w;
         w.beginObject();
         w.key("content").value(contentPath);
-        w.key("style").value((*results)[0].style);
-        w.key("model").value(stylizer->supervised() ? "supervised" : "unsupervised");
-        w.key("frames").value(content->frameCount);
-        w.key("fps").value(content->fps());
-        w.key("skeleton").value(modelSkeleton ? std::string("model") : input->mapping);
+        w.key("style").value(results[0].style);
+        w.key("model").value(setup.stylizer->supervised() ? "supervised" : "unsupervised");
+        w.key("frames").value(done->contentFrames);
+        w.key("fps").value(done->contentFps);
+        w.key("skeleton").value(done->skeleton);
         w.key("files").beginArray();
         for (const auto& p : outputs)
             w.value(p.string());
@@ -239,8 +161,8 @@ int runStylize(const std::vector<std::string>& rawArgs)
         return kOk;
     }
     for (std::size_t i = 0; i < outputs.size(); ++i)
-        std::printf("%s  (%s, seed %llu, %d frames)\n", outputs[i].c_str(), (*results)[i].style.c_str(),
-            (*results)[i].seed, (*results)[i].clip.frameCount);
+        std::printf("%s  (%s, seed %llu, %d frames)\n", outputs[i].c_str(), results[i].style.c_str(), results[i].seed,
+            results[i].clip.frameCount);
     return kOk;
 }
 
