@@ -47,6 +47,8 @@ endif()
 
 # --- cli ------------------------------------------------------------------------------------------
 add_subdirectory(cli)
+# --- cluster: a loopback Slurm (label cluster; skips without slurm-wlm and munge) -----------------
+add_subdirectory(cluster)
 
 # --- more suites are added below, one ms_add_qtest call each -----------------------------------
 add_subdirectory(bench)

@@ -11,3 +11,7 @@ if(MS_HAVE_SHARED_DATA)
   add_test(NAME tst_cli_data COMMAND tst_cli bandaiClipInfo bandaiConvertRoundTrip bandaiHeightIsTheSkeletons)
   set_tests_properties(tst_cli_data PROPERTIES LABELS data ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1")
 endif()
+# stylize --batch: failed.csv, resume, --jobs and --shard against single-clip runs (CMU clips, shipped model).
+ms_add_qtest(NAME tst_stylize_batch SOURCES tst_stylize_batch.cpp LIBS ms_io LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_stylize_batch PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_stylize_batch motionstyle)
