@@ -303,9 +303,9 @@ public:
     {
         const double s = seconds(m_start);
         std::fprintf(stderr,
-            "stylize: %d clips in %.1f s: %d stylized, %d already done, %d failed%s; %.2f clips/s after %.1f s of "
+            "stylize: %d clip%s in %.1f s: %d stylized, %d already done, %d failed%s; %.2f clips/s after %.1f s of "
             "start-up\n",
-            m_total, seconds(launched), m_stylized, m_skipped, m_failed,
+            m_total, m_total == 1 ? "" : "s", seconds(launched), m_stylized, m_skipped, m_failed,
             m_failed ? (" (listed in " + failedFile + ")").c_str() : "", worked() / std::max(1e-9, s),
             std::chrono::duration<double>(m_start - launched).count());
     }
@@ -462,7 +462,7 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
     const fs::path failedFile
         = outDir / (args.has("--shard") ? "failed-" + std::to_string(shard.index) + ".csv" : std::string("failed.csv"));
     jobs = std::max(1, std::min(jobs, int(clips.size())));
-    std::fprintf(stderr, "stylize: %zu clips%s%s\n", clips.size(),
+    std::fprintf(stderr, "stylize: %zu clip%s%s%s\n", clips.size(), clips.size() == 1 ? "" : "s",
         args.has("--shard") ? (" (shard " + args.value("--shard") + " of " + std::to_string(all->size()) + ")").c_str()
                             : "",
         jobs > 1 ? (", " + std::to_string(jobs) + " workers").c_str() : "");
