@@ -61,7 +61,7 @@ constexpr const char* kHelp
       "                    list file (one path a line, relative to the list's folder; '#' starts a\n"
       "                    comment), sorted by path. Each clip gets the files a single 'stylize CLIP'\n"
       "                    would write, with the same seeds, in OUTDIR under the clip's folder relative\n"
-      "                    to the batch's (for a list: the deepest folder holding the list and its clips).\n"
+      "                    to the batch's (for a list: the deepest folder holding all its clips).\n"
       "                    A clip whose files all exist is skipped, so a stopped batch resumes where it\n"
       "                    was (--force redoes every clip); results appear only complete (written under\n"
       "                    a temporary name, synced, renamed). Clips that cannot be stylized are listed\n"

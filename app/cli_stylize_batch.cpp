@@ -90,7 +90,8 @@ std::string trim(const std::string& s)
 }
 
 // The clips of a folder (recursive, by extension) or a list file, sorted by their path relative to the
-// base folder (the folder itself; for a list, the deepest folder holding the list and all its clips)
+// base folder (the folder itself; for a list, the deepest folder holding all its clips, so that a list
+// of absolute paths gives short names too)
 // and without repeats. The order is the same on every machine and in every shard.
 Result<std::vector<BatchClip>> listClips(const std::string& listOrDir, const fs::path& outDir)
 {
@@ -120,7 +121,6 @@ Result<std::vector<BatchClip>> listClips(const std::string& listOrDir, const fs:
             return makeError(Error::Kind::Io,
                 fs::exists(listOrDir, ec) ? "cannot read the list" : "no such file or folder", listOrDir);
         const fs::path listFolder = fs::path(listOrDir).parent_path();
-        base = normalAbsolute(listFolder.empty() ? fs::path(".") : listFolder);
         std::string line;
         while (std::getline(in, line)) {
             line = trim(line);
@@ -129,7 +129,7 @@ Result<std::vector<BatchClip>> listClips(const std::string& listOrDir, const fs:
             const fs::path entry
                 = fs::path(line).is_absolute() ? fs::path(line) : (listFolder / line).lexically_normal();
             const fs::path abs = normalAbsolute(entry);
-            base = commonFolder(base, abs.parent_path());
+            base = found.empty() ? abs.parent_path() : commonFolder(base, abs.parent_path());
             found.emplace_back(abs, entry);
         }
     }
@@ -281,6 +281,8 @@ public:
         , m_start(std::chrono::steady_clock::now())
         , m_lastLine(m_start)
     { }
+    // The clips/s count from now (the first worker has loaded its models).
+    void restart() { m_start = m_lastLine = std::chrono::steady_clock::now(); }
     void add(ClipStatus s)
     {
         ++(s == ClipStatus::Stylized ? m_stylized : s == ClipStatus::AlreadyDone ? m_skipped : m_failed);
@@ -331,12 +333,14 @@ bool writeFailed(const fs::path& file, const std::vector<std::pair<std::string, 
 }
 
 // --batch-worker: stylizes the clips whose indices (into `clips`) arrive on stdin and answers
-// "INDEX stylized|done|failed [REASON]" on kReportFd, one line each.
+// "ready" once, then "INDEX stylized|done|failed [REASON]" on kReportFd, one line each.
 int runWorker(const StylizeSetup& setup, const std::vector<BatchClip>& clips, bool force)
 {
     std::FILE* report = ::fdopen(kReportFd, "w");
     if (!report)
         return fail("--batch-worker is started by 'stylize --batch --jobs N', with its answers on descriptor 3");
+    std::fprintf(report, "ready\n"); // the models are loaded: the parent's clips/s start here
+    std::fflush(report);
     LeftoverTemporaries leftovers;
     char line[64];
     while (std::fgets(line, sizeof line, stdin)) {
@@ -542,6 +546,7 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
     };
 
     std::size_t alive = workers.size();
+    bool anyReady = false;
     while (alive > 0) {
         std::vector<pollfd> fds;
         std::vector<std::size_t> owner;
@@ -564,6 +569,12 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
                 for (auto nl = w.buffer.find('\n'); nl != std::string::npos; nl = w.buffer.find('\n')) {
                     const std::string line = w.buffer.substr(0, nl);
                     w.buffer.erase(0, nl + 1);
+                    if (line == "ready") {
+                        if (!anyReady)
+                            progress.restart();
+                        anyReady = true;
+                        continue;
+                    }
                     const auto s1 = line.find(' ');
                     const auto s2 = line.find(' ', s1 == std::string::npos ? s1 : s1 + 1);
                     int index = -1;
