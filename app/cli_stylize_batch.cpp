@@ -59,11 +59,20 @@ bool isClipFile(const fs::path& p)
     return ext == ".bvh" || ext == ".fbx" || ext == ".gltf" || ext == ".glb";
 }
 
+// Lexical, so that a symbolic link inside the batch's folder keeps its place (and its results stay
+// under OUTDIR).
 fs::path normalAbsolute(const fs::path& p)
 {
     std::error_code ec;
-    fs::path a = fs::weakly_canonical(fs::absolute(p, ec), ec);
-    return ec ? fs::absolute(p).lexically_normal() : a;
+    const fs::path a = fs::absolute(p, ec);
+    return (ec ? p : a).lexically_normal();
+}
+
+fs::path canonicalOr(const fs::path& p)
+{
+    std::error_code ec;
+    const fs::path c = fs::weakly_canonical(p, ec);
+    return ec ? normalAbsolute(p) : c;
 }
 
 bool isInside(const fs::path& p, const fs::path& folder)
@@ -100,7 +109,7 @@ Result<std::vector<BatchClip>> listClips(const std::string& listOrDir, const fs:
     fs::path base;
     if (fs::is_directory(listOrDir, ec)) {
         base = normalAbsolute(listOrDir);
-        const fs::path outAbs = normalAbsolute(outDir);
+        const fs::path outAbs = canonicalOr(outDir);
         fs::recursive_directory_iterator it(listOrDir, fs::directory_options::skip_permission_denied, ec), end;
         if (ec)
             return makeError(Error::Kind::Io, "cannot read the folder: " + ec.message(), listOrDir);
@@ -108,8 +117,10 @@ Result<std::vector<BatchClip>> listClips(const std::string& listOrDir, const fs:
             if (ec)
                 return makeError(Error::Kind::Io, "cannot read the folder: " + ec.message(), it->path());
             const fs::path abs = normalAbsolute(it->path());
-            if (it->is_directory(ec) && (abs == outAbs || isInside(abs, outAbs))) {
-                it.disable_recursion_pending(); // our own results are no input of a later run
+            if (it->is_directory(ec)) {
+                const fs::path real = canonicalOr(it->path());
+                if (real == outAbs || isInside(real, outAbs))
+                    it.disable_recursion_pending(); // our own results are no input of a later run
                 continue;
             }
             if (it->is_regular_file(ec) && isClipFile(it->path()))

@@ -77,7 +77,7 @@ wait_for() { # SECONDS COMMAND...
 }
 
 node_idle() {
-    SLURM_CONF="$1/slurm.conf" sinfo -h -N -o '%t' 2>/dev/null | grep -qx 'idle'
+    SLURM_CONF="$1/slurm.conf" timeout 5 sinfo -h -N -o '%t' 2>/dev/null | grep -qx 'idle'
 }
 
 start() {
@@ -157,7 +157,7 @@ stop_dir() {
     [ -f "$dir/slurm.conf" ] || [ -f "$dir/munged.pid" ] || die "$dir is not a cluster of this script"
     export SLURM_CONF="$dir/slurm.conf"
     if [ -f "$dir/slurmctld.daemon" ]; then
-        scancel --full --quiet --user="$(id -un)" >/dev/null 2>&1
+        timeout 10 scancel --full --quiet --user="$(id -un)" >/dev/null 2>&1
         timeout 10 scontrol shutdown >/dev/null 2>&1
     fi
     for name in slurmd slurmctld munged; do
