@@ -7,7 +7,8 @@
 // Resume: a clip is done when every one of its sample files exists. The writers only ever create a
 // result by renaming a complete, synced temporary sibling ("NAME.tmpDIGITS", a folder for glTF)
 // into place, so an existing final name is a whole file and no separate done-marker is needed; a
-// clip with some samples missing is redone, and the temporaries a stopped run left are removed.
+// clip with some samples missing is redone, and the temporaries a stopped run left for it are removed
+// (those beside a finished clip are ignored: no result name matches them).
 
 #include "cli.h"
 #include "stylize_clip.h"
