@@ -22,3 +22,8 @@ if(TARGET man)
   endif()
   add_dependencies(tst_man_pages man)
 endif()
+
+# stylize --batch: failed.csv, resume, --jobs and --shard against single-clip runs (CMU clips, shipped model).
+ms_add_qtest(NAME tst_stylize_batch SOURCES tst_stylize_batch.cpp LIBS ms_io LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_stylize_batch PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_stylize_batch motionstyle)
