@@ -4,10 +4,12 @@
 
 #include "model/classifier.h"
 #include "model/dataset.h"
+#include "model/distributed.h"
 #include "model/motion_model.h"
 #include "model/stylizer.h"
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -36,6 +38,15 @@ constexpr const char* kHelp
       "Mirrored copies of the training clips are added in feature space. The best model by validation\n"
       "loss is written to MODEL; MODEL.last.msm and MODEL.opt.pt hold the state for --resume.\n"
       "\n"
+      "With --distributed every kind trains data-parallel over the processes of a launcher, one per rank:\n"
+      "srun (SLURM_PROCID, SLURM_NTASKS; rank 0's address is the first node of the step, or 127.0.0.1 on\n"
+      "one node; the port comes from the job id) or torchrun-style RANK, WORLD_SIZE, MASTER_ADDR and\n"
+      "MASTER_PORT (MASTER_ADDR and MASTER_PORT also override srun's). --batch is the global batch: each\n"
+      "rank trains on batch / ranks items of it, the gradients are averaged over the ranks every step, so\n"
+      "that the run follows one process with the whole batch. Rank 0 writes MODEL, the checkpoints and\n"
+      "the log; every rank reads the data (and MODEL.last.msm with --resume) from shared storage.\n"
+      "GLOO_SOCKET_IFNAME picks the network interface between nodes.\n"
+      "\n"
       "  --data DIR          a folder or manifest; repeat it or list several after it\n"
       "  --out MODEL         the model file to write (.msm)\n"
       "  --steps N           total optimisation steps (default 20000; stylizer 6000; classifier 4000)\n"
@@ -62,7 +73,10 @@ constexpr const char* kHelp
       "  --no-mirror         no mirror augmentation\n"
       "  --max-minutes X     stop with a checkpoint after X minutes of wall time\n"
       "  --cache DIR         feature cache (default $MS_CACHE_DIR or ~/.cache/motionstyle/features)\n"
-      "  --half              store the weights as float16\n";
+      "  --half              store the weights as float16\n"
+      "  --distributed       data-parallel training over the launcher's ranks (see above)\n"
+      "  --dist-timeout S    seconds to wait for the other ranks, at the start and in every step\n"
+      "                      (default 300): a missing or stalled rank gives an error, not a hang\n";
 
 std::atomic<bool> g_stop { false };
 extern "C" void onSignal(int)
@@ -92,10 +106,11 @@ std::string timestamp()
 int runTrain(const std::vector<std::string>& argv)
 {
     const Arguments args(argv,
-        { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised", "--without-latent" },
+        { "--help", "--resume", "--vae", "--bf16", "--no-mirror", "--half", "--unsupervised", "--without-latent",
+            "--distributed" },
         { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
             "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window",
-            "--target", "--min-window", "--max-window", "--widths" });
+            "--target", "--min-window", "--max-window", "--widths", "--dist-timeout" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -243,13 +258,39 @@ int runTrain(const std::vector<std::string>& argv)
             }
         }
     }
+    // Where this process stands; the group itself is joined once the data is read (ranks read at
+    // different speeds, and a rendezvous is bounded by the timeout).
+    const bool distributed = args.has("--distributed");
+    double distTimeout = 300;
+    if (args.has("--dist-timeout") && !parsePositive(args.value("--dist-timeout"), distTimeout))
+        return fail("--dist-timeout needs a positive number of seconds", kUsage);
+    if (args.has("--dist-timeout") && !distributed)
+        return fail("--dist-timeout applies with --distributed only", kUsage);
+    model::DistributedEnv env;
+    if (distributed) {
+        Result<model::DistributedEnv> e = model::distributedEnvFromEnvironment();
+        if (!e)
+            return fail(toDisplayString(e.error()), kUsage);
+        env = *e;
+    }
+    const bool leader = env.rank == 0;
+    const std::string who
+        = distributed ? "rank " + std::to_string(env.rank) + " of " + std::to_string(env.worldSize) + ": " : "";
+    auto failRank = [&](const std::string& message, int code = kFailed) { return fail(who + message, code); };
+
     const std::filesystem::path cache
         = args.has("--cache") ? std::filesystem::path(args.value("--cache")) : model::defaultCacheDir();
 
-    auto log = [](const std::string& line) {
+    auto log = [leader](const std::string& line) {
+        if (!leader) // one log for the run: rank 0's
+            return;
         std::printf("[%s] %s\n", timestamp().c_str(), line.c_str());
         std::fflush(stdout);
     };
+    if (distributed)
+        log("distributed: rank 0 of " + std::to_string(env.worldSize) + " (" + env.launcher
+            + " environment), rendezvous at " + env.masterAddr + ":" + std::to_string(env.masterPort) + ", timeout "
+            + std::to_string(int(distTimeout + 0.5)) + " s");
     log("reading clips (feature cache " + cache.string() + ")");
     Result<model::LoadedDataset> loaded = model::loadDataset(inputs, cache);
     if (!loaded)
@@ -304,9 +345,21 @@ int runTrain(const std::vector<std::string>& argv)
     set.contentLabels.assign(contents.begin(), contents.end());
     set.styleLabels.assign(styles.begin(), styles.end());
     set.splitFile = o.out.string() + ".split.csv";
-    if (Status st = model::writeSplitFile(ds.entries, set.splitFile); !st)
-        return fail(toDisplayString(st.error()));
-    log("split written to " + set.splitFile);
+    if (leader) {
+        if (Status st = model::writeSplitFile(ds.entries, set.splitFile); !st)
+            return fail(toDisplayString(st.error()));
+        log("split written to " + set.splitFile);
+    }
+    if (distributed) {
+        const auto t0 = std::chrono::steady_clock::now();
+        Result<std::shared_ptr<model::ProcessGroup>> g = model::ProcessGroup::join(env, distTimeout);
+        if (!g)
+            return fail(toDisplayString(g.error()));
+        std::snprintf(buf, sizeof buf, "joined the process group of %d ranks in %.2f s", env.worldSize,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        log(buf);
+        o.group = so.group = co.group = *g;
+    }
 
     if (stylizer) {
         so.stop = &g_stop;
@@ -314,7 +367,7 @@ int runTrain(const std::vector<std::string>& argv)
         std::signal(SIGTERM, onSignal);
         Result<model::StylizerTrainReport> r = model::trainStylizer(set, so, log);
         if (!r)
-            return fail(toDisplayString(r.error()));
+            return failRank(toDisplayString(r.error()));
         std::snprintf(buf, sizeof buf,
             "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s", r->steps,
             r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, so.out.c_str());
@@ -333,13 +386,15 @@ int runTrain(const std::vector<std::string>& argv)
         std::signal(SIGTERM, onSignal);
         Result<model::ClassifierTrainReport> r = model::trainClassifier(set, co, log);
         if (!r)
-            return fail(toDisplayString(r.error()));
+            return failRank(toDisplayString(r.error()));
         std::snprintf(buf, sizeof buf,
             "done: %d steps, best validation loss %.5f (accuracy %.4f) at step %d, %.1f min this run (%.1f in all) "
             "-> %s",
             r->steps, r->bestValLoss, r->bestValAccuracy, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0,
             co.out.c_str());
         log(buf);
+        if (!leader)
+            return kOk;
         // The ceiling of the evaluation: the best model on the test split, whole clips and 160-row crops.
         Result<model::MotionClassifier> best = model::MotionClassifier::load(co.out, co.threads);
         if (!best)
@@ -367,7 +422,7 @@ int runTrain(const std::vector<std::string>& argv)
     std::signal(SIGTERM, onSignal);
     Result<model::TrainReport> r = model::train(set, o, log);
     if (!r)
-        return fail(toDisplayString(r.error()));
+        return failRank(toDisplayString(r.error()));
     std::snprintf(buf, sizeof buf,
         "done: %d steps, best validation loss %.5f at step %d, %.1f min this run (%.1f in all) -> %s", r->steps,
         r->bestValLoss, r->bestStep, r->seconds / 60.0, r->totalSeconds / 60.0, o.out.c_str());

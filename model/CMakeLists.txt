@@ -20,6 +20,7 @@ add_library(ms_model STATIC
   synthetic_clip.cpp
   tsne.cpp
   style_map.cpp
+  distributed.cpp
 )
 target_link_libraries(ms_model PUBLIC ms_io PRIVATE ms_warnings ${TORCH_LIBRARIES})
 # Only the torch translation units pay for the torch flags; the Eigen-only files stay light.

@@ -2,6 +2,7 @@
 
 #include "model/classifier.h"
 
+#include "model/distributed_impl.h"
 #include "model/networks_impl.h"
 #include "model/stylizer.h"
 #include "model/training_impl.h"
@@ -72,7 +73,7 @@ public:
         }
         dense = register_module("dense", torch::nn::Linear(in, embedding));
         fc = register_module("fc", torch::nn::Linear(torch::nn::LinearOptions(embedding, classes).bias(false)));
-        drop = register_module("drop", torch::nn::Dropout(dropout));
+        m_dropout = dropout;
     }
 
     // x: (B, 256, T), T >= 16, normalised -> embedding and logits.
@@ -80,7 +81,7 @@ public:
     {
         torch::Tensor h = x;
         for (auto& c : convs)
-            h = drop(lrelu(c(reflect1(h))));
+            h = shardedDropout(lrelu(c(reflect1(h))), m_dropout, is_training());
         ClassifierForward out;
         out.embedding = F::normalize(dense(h.mean(2)), F::NormalizeFuncOptions().p(2).dim(1));
         out.logits = fc(out.embedding);
@@ -89,7 +90,7 @@ public:
 
     std::vector<torch::nn::Conv1d> convs;
     torch::nn::Linear dense { nullptr }, fc { nullptr };
-    torch::nn::Dropout drop { nullptr };
+    double m_dropout = 0;
 };
 TORCH_MODULE(ClassifierNet);
 
@@ -247,6 +248,14 @@ Result<ClassifierTrainReport> trainClassifier(
                 "the classifier's crop lengths must be multiples of 8, at least 16, the shortest first");
         if (o.sizes.widths.empty())
             return makeError(Error::Kind::Usage, "the classifier needs at least one convolution");
+        ProcessGroup* const group = o.group.get();
+        const bool leader = !group || group->rank() == 0; // writes the files
+        const int world = group ? group->worldSize() : 1;
+        if (o.batch % world != 0)
+            return makeError(Error::Kind::Usage,
+                "the batch (" + std::to_string(o.batch) + ") must be a multiple of the number of ranks ("
+                    + std::to_string(world) + ")");
+        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
 
         // Labels: the data set's (sorted names) or those of the clips; every clip must carry one.
         std::vector<std::string> labels = o.target == ClassifierTarget::Style ? data.styleLabels : data.contentLabels;
@@ -339,6 +348,9 @@ Result<ClassifierTrainReport> trainClassifier(
                 + std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")");
         }
 
+        if (group) // every rank steps from rank 0's weights
+            broadcastFromRank0(*group, params);
+
         const std::vector<NormClip> trainClips = normalise(data.train, norm);
         const std::vector<NormClip> valClips = normalise(data.val, norm);
         std::vector<int> trainLabel, valLabel;
@@ -417,7 +429,9 @@ Result<ClassifierTrainReport> trainClassifier(
             + std::to_string(trainClips.size()) + " training clips (mirrors included), " + std::to_string(valCount)
             + " validation clips, crops " + std::to_string(o.minWindow) + "-" + std::to_string(o.maxWindow)
             + " rows, batch " + std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads "
-            + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32"));
+            + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32")
+            + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
+                     : ""));
 
         auto validate = [&](double& accuracy) -> double {
             accuracy = std::numeric_limits<double>::quiet_NaN();
@@ -425,16 +439,20 @@ Result<ClassifierTrainReport> trainClassifier(
                 return std::numeric_limits<double>::quiet_NaN();
             torch::NoGradGuard guard;
             n.net->train(false);
-            double loss = 0;
-            int correct = 0;
-            for (const ValBatch& b : valBatches) {
+            // With a group, rank r scores batches r, r + W, ...; the sums are added up over the ranks.
+            std::vector<double> sums { 0, 0 }; // loss sum, correct
+            for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valBatches.size();
+                 i += std::size_t(world)) {
+                const ValBatch& b = valBatches[i];
                 const BatchScore s = score(n, makeBatch(valClips, b.crops, b.T), torch::tensor(b.labels), false);
-                loss += s.loss.item<double>() * double(b.crops.size());
-                correct += s.correct;
+                sums[0] += s.loss.item<double>() * double(b.crops.size());
+                sums[1] += s.correct;
             }
+            if (group)
+                group->allreduceSum(sums);
             n.net->train(true);
-            accuracy = double(correct) / valCount;
-            return loss / valCount;
+            accuracy = sums[1] / valCount;
+            return sums[0] / valCount;
         };
 
         auto record = [&](ModelFile& f, int atStep, double seconds) {
@@ -455,6 +473,7 @@ Result<ClassifierTrainReport> trainClassifier(
             f.header["train.seed"] = std::to_string(o.seed);
             f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
             f.header["train.threads"] = std::to_string(at::get_num_threads());
+            f.header["train.ranks"] = std::to_string(world);
             f.header["train.steps"] = std::to_string(atStep);
             f.header["train.best_step"] = std::to_string(report.bestStep);
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
@@ -465,6 +484,8 @@ Result<ClassifierTrainReport> trainClassifier(
         const auto start = std::chrono::steady_clock::now();
         auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
         auto checkpoint = [&](int atStep) -> Status {
+            if (!leader)
+                return Ok {};
             ModelFile last;
             record(last, atStep, previousSeconds + elapsed());
             std::ostringstream rs;
@@ -481,10 +502,19 @@ Result<ClassifierTrainReport> trainClassifier(
         int lastLogStep = step;
         double lossSum = 0;
         int correctSum = 0, itemSum = 0, lossCount = 0;
+        const BatchShardScope shardScope({ group ? group->rank() : 0, world });
+        auto stopReason = [&]() -> const char* {
+            if (o.stop && o.stop->load())
+                return "interrupted";
+            if (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)
+                return "time limit";
+            return nullptr;
+        };
+        bool groupStops = false; // agreed by the ranks in the last step's allreduce
         while (step < o.steps) {
-            if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
-                log("stopping at step " + std::to_string(step) + " ("
-                    + (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+            const char* why = stopReason();
+            if (group ? groupStops : why != nullptr) {
+                log("stopping at step " + std::to_string(step) + " (" + (why ? why : "another rank stopped") + ")");
                 break;
             }
             const auto& [T, pool] = pools[std::uniform_int_distribution<std::size_t>(0, pools.size() - 1)(rng)];
@@ -496,30 +526,43 @@ Result<ClassifierTrainReport> trainClassifier(
                     clip, std::uniform_int_distribution<int>(0, trainClips[std::size_t(clip)].rows - T)(rng));
                 y.push_back(trainLabel[std::size_t(clip)]);
             }
+            // Every rank drew the whole global batch (the generator stays in step); it trains on its slice.
+            crops = std::vector<std::pair<int, int>>(crops.begin() + shardBegin, crops.begin() + shardEnd);
+            y = std::vector<std::int64_t>(y.begin() + shardBegin, y.begin() + shardEnd);
             const BatchScore s = score(n, makeBatch(trainClips, crops, T), torch::tensor(y), o.bf16);
             opt.zero_grad();
             s.loss.backward();
+            double lt = s.loss.item<double>();
+            int correct = s.correct;
+            if (group) {
+                std::vector<double> means { lt, double(correct), stopReason() ? 1.0 : 0.0 };
+                averageGradients(*group, params, means);
+                lt = means[0];
+                correct = int(std::lround(means[1] * world));
+                groupStops = means[2] > 0;
+            }
             torch::nn::utils::clip_grad_norm_(params, o.gradClip);
             opt.step();
             ++step;
-            const double lt = s.loss.item<double>();
             if (!std::isfinite(lt))
                 return makeError(Error::Kind::Model,
                     "the training loss became " + std::to_string(lt) + " at step " + std::to_string(step));
             lossSum += lt;
             ++lossCount;
-            correctSum += s.correct;
+            correctSum += correct;
             itemSum += o.batch;
 
             if (step % o.logEvery == 0 || step == o.steps) {
                 const auto now = std::chrono::steady_clock::now();
                 const double dt = std::chrono::duration<double>(now - lastLog).count();
                 const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
-                char buf[256];
-                std::snprintf(buf, sizeof buf, "step %d/%d  loss %.4f  accuracy %.3f  %.2f steps/s  elapsed %s  ETA %s",
-                    step, o.steps, lossSum / lossCount, double(correctSum) / itemSum, rate,
+                char buf[320];
+                std::snprintf(buf, sizeof buf,
+                    "step %d/%d  loss %.4f  accuracy %.3f  %.2f steps/s  elapsed %s  ETA %s%s", step, o.steps,
+                    lossSum / lossCount, double(correctSum) / itemSum, rate,
                     formatDuration(previousSeconds + elapsed()).c_str(),
-                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str(),
+                    collectiveNote(group, step - lastLogStep).c_str());
                 log(buf);
                 lastLog = now;
                 lastLogStep = step;
@@ -536,10 +579,12 @@ Result<ClassifierTrainReport> trainClassifier(
                     report.bestValLoss = v;
                     report.bestValAccuracy = acc;
                     report.bestStep = step;
-                    ModelFile best;
-                    record(best, step, previousSeconds + elapsed());
-                    if (Status st = saveModelFile(best, o.out); !st)
-                        return st.error();
+                    if (leader) {
+                        ModelFile best;
+                        record(best, step, previousSeconds + elapsed());
+                        if (Status st = saveModelFile(best, o.out); !st)
+                            return st.error();
+                    }
                     line += " (best, saved " + o.out.string() + ")";
                 } else {
                     std::snprintf(buf, sizeof buf, " (best %.4f, accuracy %.4f at step %d)", report.bestValLoss,
@@ -554,12 +599,14 @@ Result<ClassifierTrainReport> trainClassifier(
         }
         if (Status st = checkpoint(step); !st)
             return st.error();
-        if (report.bestStep == 0) { // no validation data: the last weights are the result
+        if (report.bestStep == 0 && leader) { // no validation data: the last weights are the result
             ModelFile best;
             record(best, step, previousSeconds + elapsed());
             if (Status st = saveModelFile(best, o.out); !st)
                 return st.error();
         }
+        if (group) // the other ranks end when rank 0's files are written
+            group->barrier();
         report.steps = step;
         report.seconds = elapsed();
         report.totalSeconds = previousSeconds + report.seconds;

@@ -58,6 +58,9 @@ struct ClassifierTrainOptions {
     double gradClip = 0.5;
     std::filesystem::path out; // best model by validation loss; OUT.last.msm / OUT.opt.pt: resume state
     const std::atomic<bool>* stop = nullptr;
+    // Data-parallel training (model/distributed.h): `batch` is the global batch, each rank trains on
+    // batch / world items of it; only rank 0 writes files. Null: one process.
+    std::shared_ptr<ProcessGroup> group;
 };
 
 struct ClassifierTrainReport {

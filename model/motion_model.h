@@ -10,6 +10,7 @@
 // Paper sizes: h1 = 384, h2 = 512, dz = 512.
 
 #include "model/dataset.h"
+#include "model/distributed.h"
 #include "model/features.h"
 #include "model/model_file.h"
 
@@ -65,6 +66,9 @@ struct TrainOptions {
     double gradClip = 0.5;
     bool storeHalf = false; // write weights as float16
     const std::atomic<bool>* stop = nullptr; // polled every step (e.g. set by SIGINT)
+    // Data-parallel training (model/distributed.h): `batch` is the global batch, each rank trains on
+    // batch / world items of it; only rank 0 writes files. Null: one process.
+    std::shared_ptr<ProcessGroup> group;
 };
 
 struct TrainReport {

@@ -67,6 +67,44 @@ void xavierInit(torch::nn::Module& m)
     }
 }
 
+namespace {
+thread_local BatchShard t_shard;
+} // namespace
+
+BatchShardScope::BatchShardScope(BatchShard shard)
+    : m_previous(t_shard)
+{
+    t_shard = shard;
+}
+
+BatchShardScope::~BatchShardScope()
+{
+    t_shard = m_previous;
+}
+
+torch::Tensor shardedRandnLike(const torch::Tensor& x)
+{
+    if (t_shard.world <= 1)
+        return torch::randn_like(x);
+    std::vector<std::int64_t> sizes = x.sizes().vec();
+    const std::int64_t b = sizes[0];
+    sizes[0] = b * t_shard.world;
+    return torch::randn(sizes, x.options()).slice(0, t_shard.rank * b, (t_shard.rank + 1) * b);
+}
+
+torch::Tensor shardedDropout(const torch::Tensor& x, double p, bool training)
+{
+    if (t_shard.world <= 1 || !training || p <= 0)
+        return torch::dropout(x, p, training);
+    // What torch::dropout does on the CPU (a Bernoulli mask scaled by 1 / (1 - p)), for the global batch.
+    std::vector<std::int64_t> sizes = x.sizes().vec();
+    const std::int64_t b = sizes[0];
+    sizes[0] = b * t_shard.world;
+    torch::Tensor noise = torch::empty(sizes, x.options()).bernoulli_(1 - p);
+    noise = noise.slice(0, t_shard.rank * b, (t_shard.rank + 1) * b).div_(1 - p);
+    return x * noise;
+}
+
 MotionEncoderImpl::MotionEncoderImpl(const NetSizes& s, bool vae)
     : m_vae(vae)
     , m_latent(s.latent)
@@ -74,14 +112,13 @@ MotionEncoderImpl::MotionEncoderImpl(const NetSizes& s, bool vae)
     e1 = register_module("e1", conv(kAeChannels, s.hidden1, 3, 2));
     e2 = register_module("e2", conv(s.hidden1, s.hidden2, 3, 2));
     e3 = register_module("e3", conv(s.hidden2, vae ? 2 * s.latent : s.latent, 1));
-    drop1 = register_module("drop1", torch::nn::Dropout(0.2));
-    drop2 = register_module("drop2", torch::nn::Dropout(0.2));
 }
 
 EncoderOut MotionEncoderImpl::forward(const torch::Tensor& x, bool sample)
 {
-    torch::Tensor h = lrelu(drop1(e1(reflect1(x))));
-    h = lrelu(drop2(e2(reflect1(h))));
+    constexpr double kDropout = 0.2;
+    torch::Tensor h = lrelu(shardedDropout(e1(reflect1(x)), kDropout, is_training()));
+    h = lrelu(shardedDropout(e2(reflect1(h)), kDropout, is_training()));
     h = e3(h);
     EncoderOut out;
     if (!m_vae) {
@@ -90,7 +127,7 @@ EncoderOut MotionEncoderImpl::forward(const torch::Tensor& x, bool sample)
     }
     out.mu = h.slice(1, 0, m_latent);
     out.logvar = h.slice(1, m_latent, 2 * m_latent);
-    out.z = sample ? out.mu + torch::randn_like(out.mu) * torch::exp(0.5 * out.logvar) : out.mu;
+    out.z = sample ? out.mu + shardedRandnLike(out.mu) * torch::exp(0.5 * out.logvar) : out.mu;
     return out;
 }
 

@@ -22,7 +22,6 @@ private:
     bool m_vae;
     int m_latent;
     torch::nn::Conv1d e1 { nullptr }, e2 { nullptr }, e3 { nullptr };
-    torch::nn::Dropout drop1 { nullptr }, drop2 { nullptr };
 };
 TORCH_MODULE(MotionEncoder);
 
@@ -65,6 +64,28 @@ struct Networks {
 };
 
 void xavierInit(torch::nn::Module& m);
+
+// Random draws of data-parallel training (model/distributed.h): while a BatchShardScope is alive, this
+// thread's batches are the items [rank b, (rank + 1) b) of a global batch of world b items, and the
+// noise of a batch is drawn for the whole global batch and sliced, so that every rank's generator
+// advances alike and W ranks draw exactly what one process with the global batch draws. Without a
+// scope (inference, one process) these are torch::randn_like and torch::dropout.
+struct BatchShard {
+    std::int64_t rank = 0, world = 1;
+};
+class BatchShardScope
+{
+public:
+    explicit BatchShardScope(BatchShard shard);
+    ~BatchShardScope();
+    BatchShardScope(const BatchShardScope&) = delete;
+    BatchShardScope& operator=(const BatchShardScope&) = delete;
+
+private:
+    BatchShard m_previous;
+};
+torch::Tensor shardedRandnLike(const torch::Tensor& x);
+torch::Tensor shardedDropout(const torch::Tensor& x, double p, bool training);
 // Layer pieces shared by every network of the project: LeakyReLU(0.2), reflection padding of one
 // frame on each side, nearest-neighbour upsampling x2 in time, a Conv1d.
 torch::Tensor lrelu(const torch::Tensor& x);

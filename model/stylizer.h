@@ -11,6 +11,7 @@
 // Decoded latents give pose features; the root's heading comes from the content and its pace from the
 // global motion regressor.
 
+#include "model/distributed.h"
 #include "model/motion_model.h"
 
 #include "io/clip.h"
@@ -64,6 +65,9 @@ struct StylizerTrainOptions {
     bool storeHalf = false;
     std::filesystem::path out;
     const std::atomic<bool>* stop = nullptr;
+    // Data-parallel training (model/distributed.h): `batch` is the global batch, each rank trains on
+    // batch / world items of it (an even number); only rank 0 writes files. Null: one process.
+    std::shared_ptr<ProcessGroup> group;
 };
 
 // The loss terms of one step (or the validation mean), each before its weight.

@@ -9,6 +9,7 @@
 // and the homo-style KL between the posteriors of M1 and M2. The best model is chosen on the
 // validation split.
 
+#include "model/distributed_impl.h"
 #include "model/stylizer_impl.h"
 #include "model/training_impl.h"
 
@@ -63,7 +64,7 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     const torch::Tensor z3 = swapPairs(z2), m3 = swapPairs(m2);
     const torch::Tensor l3 = label.defined() ? swapPairs(label) : label;
     auto draw = [&](const StyleCode& s) {
-        return sample ? s.mu + torch::randn_like(s.mu) * torch::exp(0.5 * s.logvar) : s.mu;
+        return sample ? s.mu + shardedRandnLike(s.mu) * torch::exp(0.5 * s.logvar) : s.mu;
     };
     auto G = [&](const torch::Tensor& c, const torch::Tensor& code, const torch::Tensor& l) {
         return n.generator->forward(c, n.styleVector(code, l)).to(torch::kFloat32);
@@ -112,6 +113,24 @@ StylizerLosses values(const LossTensors& t)
     v.klPrior = t.klPrior.item<double>();
     v.homoStyle = t.homo.item<double>();
     return v;
+}
+
+std::vector<double> toVector(const StylizerLosses& l)
+{
+    return { l.total, l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle };
+}
+
+StylizerLosses fromVector(const std::vector<double>& v)
+{
+    StylizerLosses l;
+    l.total = v[0];
+    l.recLatent = v[1];
+    l.recMotion = v[2];
+    l.cycLatent = v[3];
+    l.cycMotion = v[4];
+    l.klPrior = v[5];
+    l.homoStyle = v[6];
+    return l;
 }
 
 void accumulate(StylizerLosses& sum, const StylizerLosses& v, double k)
@@ -236,6 +255,15 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             return makeError(Error::Kind::Usage, "the stylizer's batch must be even (items are swapped in pairs)");
         if (o.window < 16 || o.window % 8 != 0)
             return makeError(Error::Kind::Usage, "the stylizer's window must be a multiple of 8, at least 16");
+        ProcessGroup* const group = o.group.get();
+        const bool leader = !group || group->rank() == 0; // writes the files
+        const int world = group ? group->worldSize() : 1;
+        if (o.batch % (2 * world) != 0)
+            return makeError(Error::Kind::Usage,
+                "the stylizer's batch (" + std::to_string(o.batch)
+                    + ") must be a multiple of twice the number of ranks (" + std::to_string(world)
+                    + "): each rank's part is swapped in pairs");
+        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
 
         Result<ModelFile> aeFile = loadModelFile(o.autoencoder);
         if (!aeFile)
@@ -314,6 +342,9 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             log("resumed from " + lastPath.string() + " at step " + std::to_string(step));
         }
 
+        if (group) // every rank steps from rank 0's weights
+            broadcastFromRank0(*group, params);
+
         const std::vector<NormClip> trainClips = normalise(data.train, norm);
         const std::vector<NormClip> valClips = normalise(data.val, norm);
         const Sampler sampler(data.train, o.window);
@@ -338,8 +369,10 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             + " training clips of " + std::to_string(o.window) + "+ rows (mirrors included), "
             + std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch "
             + std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads "
-            + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32") + "; weights rec "
-            + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc "
+            + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32")
+            + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
+                     : "")
+            + "; weights rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc "
             + std::to_string(w.cycle) + " kl " + std::to_string(w.prior));
 
         auto batchOf = [&](const std::vector<NormClip>& clips, const BatchPlan& p) {
@@ -354,9 +387,15 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             }
             torch::NoGradGuard guard;
             n.train(false);
-            for (const BatchPlan& p : valPlans) {
-                auto [m1, m2, l] = batchOf(valClips, p);
+            // With a group, rank r scores plans r, r + W, ...; the sums are added up over the ranks.
+            for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valPlans.size(); i += std::size_t(world)) {
+                auto [m1, m2, l] = batchOf(valClips, valPlans[i]);
                 accumulate(sum, values(stylizerLoss(n, ae, m1, m2, l, w, false, false)), 1.0 / double(valPlans.size()));
+            }
+            if (group) {
+                std::vector<double> v = toVector(sum);
+                group->allreduceSum(v);
+                sum = fromVector(v);
             }
             n.train(true);
             return sum;
@@ -383,6 +422,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             f.header["train.seed"] = std::to_string(o.seed);
             f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
             f.header["train.threads"] = std::to_string(at::get_num_threads());
+            f.header["train.ranks"] = std::to_string(world);
             f.header["train.steps"] = std::to_string(atStep);
             f.header["train.best_step"] = std::to_string(report.bestStep);
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
@@ -394,6 +434,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         const auto start = std::chrono::steady_clock::now();
         auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
         auto checkpoint = [&](int atStep) -> Status {
+            if (!leader)
+                return Ok {};
             ModelFile last;
             record(last, atStep, previousSeconds + elapsed());
             std::ostringstream rs;
@@ -411,23 +453,46 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         StylizerLosses interval;
         int intervalCount = 0;
         bool firstInterval = true;
+        const BatchShardScope shardScope({ group ? group->rank() : 0, world });
+        auto stopReason = [&]() -> const char* {
+            if (o.stop && o.stop->load())
+                return "interrupted";
+            if (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)
+                return "time limit";
+            return nullptr;
+        };
+        bool groupStops = false; // agreed by the ranks in the last step's allreduce
         while (step < o.steps) {
-            if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
-                log("stopping at step " + std::to_string(step) + " ("
-                    + (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+            const char* why = stopReason();
+            if (group ? groupStops : why != nullptr) {
+                log("stopping at step " + std::to_string(step) + " (" + (why ? why : "another rank stopped") + ")");
                 break;
             }
-            const BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
+            BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
+            if (group) { // every rank drew the whole global batch (the generator stays in step): its slice
+                auto slice = [&](auto& v) { v.assign(v.begin() + shardBegin, v.begin() + shardEnd); };
+                slice(plan.first);
+                slice(plan.second);
+                slice(plan.labels);
+            }
             auto [m1, m2, l] = batchOf(trainClips, plan);
             const LossTensors loss = stylizerLoss(n, ae, m1, m2, l, w, true, o.bf16);
             opt.zero_grad();
             loss.total.backward();
+            StylizerLosses v = values(loss);
+            if (group) {
+                std::vector<double> means = toVector(v);
+                means.push_back(stopReason() ? 1.0 : 0.0);
+                averageGradients(*group, params, means);
+                groupStops = means.back() > 0;
+                means.pop_back();
+                v = fromVector(means);
+            }
             torch::nn::utils::clip_grad_norm_(n.content->parameters(), o.gradClip);
             torch::nn::utils::clip_grad_norm_(n.style->parameters(), o.gradClip);
             torch::nn::utils::clip_grad_norm_(n.generator->parameters(), o.gradClip);
             opt.step();
             ++step;
-            const StylizerLosses v = values(loss);
             if (!std::isfinite(v.total))
                 return makeError(Error::Kind::Model,
                     "the training loss became " + std::to_string(v.total) + " at step " + std::to_string(step));
@@ -444,10 +509,11 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 const auto now = std::chrono::steady_clock::now();
                 const double dt = std::chrono::duration<double>(now - lastLog).count();
                 const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
-                char buf[128];
-                std::snprintf(buf, sizeof buf, "  %.2f steps/s  elapsed %s  ETA %s", rate,
+                char buf[192];
+                std::snprintf(buf, sizeof buf, "  %.2f steps/s  elapsed %s  ETA %s%s", rate,
                     formatDuration(previousSeconds + elapsed()).c_str(),
-                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str(),
+                    collectiveNote(group, step - lastLogStep).c_str());
                 log("step " + std::to_string(step) + "/" + std::to_string(o.steps) + "  " + formatLosses(mean) + buf);
                 lastLog = now;
                 lastLogStep = step;
@@ -460,10 +526,12 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 if (std::isfinite(val.total) && val.total < report.bestValLoss) {
                     report.bestValLoss = val.total;
                     report.bestStep = step;
-                    ModelFile best;
-                    record(best, step, previousSeconds + elapsed());
-                    if (Status st = saveModelFile(best, o.out); !st)
-                        return st.error();
+                    if (leader) {
+                        ModelFile best;
+                        record(best, step, previousSeconds + elapsed());
+                        if (Status st = saveModelFile(best, o.out); !st)
+                            return st.error();
+                    }
                     line += " (best, saved " + o.out.string() + ")";
                 } else {
                     line += " (best " + std::to_string(report.bestValLoss) + " at step "
@@ -477,12 +545,14 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         }
         if (Status st = checkpoint(step); !st)
             return st.error();
-        if (report.bestStep == 0) { // no validation data: the last weights are the result
+        if (report.bestStep == 0 && leader) { // no validation data: the last weights are the result
             ModelFile best;
             record(best, step, previousSeconds + elapsed());
             if (Status st = saveModelFile(best, o.out); !st)
                 return st.error();
         }
+        if (group) // the other ranks end when rank 0's files are written
+            group->barrier();
         report.steps = step;
         report.seconds = elapsed();
         report.totalSeconds = previousSeconds + report.seconds;

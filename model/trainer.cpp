@@ -1,5 +1,6 @@
 // Training loops of the autoencoder (AE / VAE) and the global motion regressor.
 
+#include "model/distributed_impl.h"
 #include "model/networks_impl.h"
 #include "model/training_impl.h"
 
@@ -35,7 +36,7 @@ Losses computeLoss(
         torch::Tensor x = gmrInput(batch);
         if (training && rng && std::uniform_real_distribution<double>(0, 1)(*rng) < o.noiseProb) {
             const double scale = o.noiseScale * std::uniform_real_distribution<double>(0, 1)(*rng);
-            x = x + torch::randn_like(x) * scale;
+            x = x + shardedRandnLike(x) * scale;
         }
         torch::Tensor v = n.regressor->forward(x).to(torch::kFloat32);
         l.rec = sl1(v, batch.slice(1, 1, 3));
@@ -73,6 +74,14 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         for (int w : o.windows)
             if (w < 8 || w % 4 != 0)
                 return makeError(Error::Kind::Usage, "window lengths must be multiples of 4 and at least 8");
+        ProcessGroup* const group = o.group.get();
+        const bool leader = !group || group->rank() == 0; // writes the files
+        const int world = group ? group->worldSize() : 1;
+        if (o.batch % world != 0)
+            return makeError(Error::Kind::Usage,
+                "the batch (" + std::to_string(o.batch) + ") must be a multiple of the number of ranks ("
+                    + std::to_string(world) + ")");
+        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
 
         const std::filesystem::path lastPath = o.out.string() + ".last.msm";
         const std::filesystem::path optPath = o.out.string() + ".opt.pt";
@@ -121,6 +130,9 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 + std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")");
         }
 
+        if (group) // every rank steps from rank 0's weights (a resumed run's are the same file's anyway)
+            broadcastFromRank0(*group, n.parameters());
+
         const std::vector<NormClip> trainClips = normalise(data.train, data.norm);
         const std::vector<NormClip> valClips = normalise(data.val, data.norm);
         std::vector<Pool> pools;
@@ -167,22 +179,29 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             + std::to_string(data.val.size()) + " validation clips (" + std::to_string(valWindows)
             + " windows), windows " + joinInts(o.windows) + ", batch " + std::to_string(o.batch) + ", lr "
             + std::to_string(lr) + ", threads " + std::to_string(at::get_num_threads())
-            + (o.bf16 ? ", bf16 autocast" : ", fp32"));
+            + (o.bf16 ? ", bf16 autocast" : ", fp32")
+            + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
+                     : ""));
 
         auto validate = [&]() -> double {
             if (valBatches.empty())
                 return std::numeric_limits<double>::quiet_NaN();
             torch::NoGradGuard guard;
             n.train(false);
-            double sum = 0, count = 0;
-            for (auto& [T, crops] : valBatches) {
+            // With a group, rank r scores batches r, r + W, ...; the sums are added up over the ranks.
+            std::vector<double> sums { 0, 0 }; // loss sum, windows
+            for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valBatches.size();
+                 i += std::size_t(world)) {
+                const auto& [T, crops] = valBatches[i];
                 torch::Tensor b = makeBatch(valClips, crops, T);
                 Losses l = computeLoss(n, b, o, false, false, nullptr);
-                sum += l.rec.item<double>() * double(crops.size());
-                count += double(crops.size());
+                sums[0] += l.rec.item<double>() * double(crops.size());
+                sums[1] += double(crops.size());
             }
+            if (group)
+                group->allreduceSum(sums);
             n.train(true);
-            return sum / count;
+            return sums[0] / sums[1];
         };
 
         auto record = [&](ModelFile& f, int atStep, double seconds) {
@@ -205,6 +224,7 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             f.header["train.seed"] = std::to_string(o.seed);
             f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
             f.header["train.threads"] = std::to_string(at::get_num_threads());
+            f.header["train.ranks"] = std::to_string(world);
             f.header["train.steps"] = std::to_string(atStep);
             f.header["train.best_step"] = std::to_string(report.bestStep);
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
@@ -225,6 +245,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         std::discrete_distribution<int> pickWindow(o.windowWeights.begin(), o.windowWeights.end());
 
         auto checkpoint = [&](int atStep) -> Status {
+            if (!leader)
+                return Ok {};
             ModelFile last;
             record(last, atStep, previousSeconds + elapsed());
             std::ostringstream rs;
@@ -237,10 +259,19 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             return Ok {};
         };
 
+        const BatchShardScope shardScope({ group ? group->rank() : 0, world });
+        auto stopReason = [&]() -> const char* {
+            if (o.stop && o.stop->load())
+                return "interrupted";
+            if (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)
+                return "time limit";
+            return nullptr;
+        };
+        bool groupStops = false; // agreed by the ranks in the last step's allreduce
         while (step < o.steps) {
-            if ((o.stop && o.stop->load()) || (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)) {
-                log("stopping at step " + std::to_string(step) + " ("
-                    + (o.stop && o.stop->load() ? "interrupted" : "time limit") + ")");
+            const char* why = stopReason();
+            if (group ? groupStops : why != nullptr) {
+                log("stopping at step " + std::to_string(step) + " (" + (why ? why : "another rank stopped") + ")");
                 break;
             }
             const Pool& pool = pools[std::size_t(pickWindow(rng))];
@@ -253,10 +284,20 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 const int maxStart = trainClips[std::size_t(clip)].rows - pool.window;
                 crops.emplace_back(clip, std::uniform_int_distribution<int>(0, maxStart)(rng));
             }
+            // Every rank drew the whole global batch (the generator stays in step); it trains on its slice.
+            crops = std::vector<std::pair<int, int>>(crops.begin() + shardBegin, crops.begin() + shardEnd);
             torch::Tensor batch = makeBatch(trainClips, crops, pool.window);
             Losses l = computeLoss(n, batch, o, true, o.bf16, &rng);
             opt.zero_grad();
             l.total.backward();
+            double lt = l.total.item<double>(), rec = l.rec.item<double>();
+            if (group) {
+                std::vector<double> means { lt, rec, stopReason() ? 1.0 : 0.0 };
+                averageGradients(*group, n.parameters(), means);
+                lt = means[0];
+                rec = means[1];
+                groupStops = means[2] > 0;
+            }
             if (o.kind == NetKind::Gmr) {
                 torch::nn::utils::clip_grad_norm_(n.regressor->parameters(), o.gradClip);
             } else {
@@ -265,12 +306,11 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             }
             opt.step();
             ++step;
-            const double lt = l.total.item<double>();
             if (!std::isfinite(lt))
                 return makeError(Error::Kind::Model,
                     "the training loss became " + std::to_string(lt) + " at step " + std::to_string(step));
             lossSum += lt;
-            recSum += l.rec.item<double>();
+            recSum += rec;
             ++lossCount;
             report.lastTrainLoss = lt;
 
@@ -278,11 +318,12 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 const auto now = std::chrono::steady_clock::now();
                 const double dt = std::chrono::duration<double>(now - lastLog).count();
                 const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
-                char buf[256];
-                std::snprintf(buf, sizeof buf, "step %d/%d  loss %.5f  rec %.5f  %.2f steps/s  elapsed %s  ETA %s",
+                char buf[320];
+                std::snprintf(buf, sizeof buf, "step %d/%d  loss %.5f  rec %.5f  %.2f steps/s  elapsed %s  ETA %s%s",
                     step, o.steps, lossSum / lossCount, recSum / lossCount, rate,
                     formatDuration(previousSeconds + elapsed()).c_str(),
-                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str());
+                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str(),
+                    collectiveNote(group, step - lastLogStep).c_str());
                 log(buf);
                 lastLog = now;
                 lastLogStep = step;
@@ -295,11 +336,13 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 if (std::isfinite(v) && v < report.bestValLoss) {
                     report.bestValLoss = v;
                     report.bestStep = step;
-                    ModelFile best;
-                    record(best, step, previousSeconds + elapsed());
-                    Status st = saveModelFile(best, o.out);
-                    if (!st)
-                        return st.error();
+                    if (leader) {
+                        ModelFile best;
+                        record(best, step, previousSeconds + elapsed());
+                        Status st = saveModelFile(best, o.out);
+                        if (!st)
+                            return st.error();
+                    }
                     line += " (best, saved " + o.out.string() + ")";
                 } else {
                     line += " (best " + std::to_string(report.bestValLoss) + " at step "
@@ -314,13 +357,15 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         Status st = checkpoint(step);
         if (!st)
             return st.error();
-        if (report.bestStep == 0) { // no validation happened (no val clips or very short run)
+        if (report.bestStep == 0 && leader) { // no validation happened (no val clips or very short run)
             ModelFile best;
             record(best, step, previousSeconds + elapsed());
             st = saveModelFile(best, o.out);
             if (!st)
                 return st.error();
         }
+        if (group) // the other ranks end when rank 0's files are written
+            group->barrier();
         report.steps = step;
         report.seconds = elapsed();
         report.totalSeconds = previousSeconds + report.seconds;
