@@ -64,6 +64,7 @@ std::string firstSlurmHost(const std::string& list)
             break;
         if (c == '[') {
             inBrackets = true;
+            tookNumber = false;
             continue;
         }
         if (c == ']') {
@@ -209,13 +210,28 @@ struct ProcessGroup::Impl {
     int collectiveCalls = 0;
 
     // Runs one collective on `tensors` and waits for it, timing it for the log.
+    // A failed collective (a peer gone or stalled past the timeout) throws std::runtime_error with
+    // a message for the user: c10's own carries a stack trace.
     template <class F> void run(F&& start)
     {
         const auto t0 = std::chrono::steady_clock::now();
-        c10::intrusive_ptr<c10d::Work> work = start();
-        work->wait();
+        try {
+            c10::intrusive_ptr<c10d::Work> work = start();
+            work->wait();
+        } catch (const c10::Error& e) {
+            throw std::runtime_error(failure(e.what_without_backtrace()));
+        } catch (const std::exception& e) {
+            throw std::runtime_error(failure(e.what()));
+        }
         collectiveSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ++collectiveCalls;
+    }
+    std::string failure(const std::string& what) const
+    {
+        return "rank " + std::to_string(env.rank) + " of " + std::to_string(env.worldSize)
+            + ": a collective with the other ranks failed (one stopped, or did not answer within the timeout: "
+              "see --dist-timeout): "
+            + what;
     }
     void allreduce(torch::Tensor& t)
     {
@@ -242,6 +258,13 @@ Result<std::shared_ptr<ProcessGroup>> ProcessGroup::join(const DistributedEnv& e
     const auto timeout = std::chrono::milliseconds(std::int64_t(timeoutSeconds * 1000.0));
     const std::string where = env.masterAddr + ":" + std::to_string(env.masterPort);
     const std::string who = "rank " + std::to_string(env.rank) + " of " + std::to_string(env.worldSize);
+    // Rank 0 serves the store and waits there for the others; the others wait for rank 0. A missing
+    // peer shows up here or, once the store is up, while the Gloo group connects.
+    auto rendezvousFailed = [&](const std::string& what) {
+        return who + ": the rendezvous at " + where + " failed within " + std::to_string(int(timeoutSeconds + 0.5))
+            + " s (" + (env.rank == 0 ? "not every rank arrived" : "rank 0 was not reachable")
+            + "; see --dist-timeout): " + what;
+    };
     try {
         c10d::TCPStoreOptions so;
         so.port = std::uint16_t(env.masterPort);
@@ -250,11 +273,10 @@ Result<std::shared_ptr<ProcessGroup>> ProcessGroup::join(const DistributedEnv& e
         so.waitWorkers = true; // rank 0 waits until every rank has connected (or the timeout)
         so.timeout = timeout;
         impl->store = c10::make_intrusive<c10d::TCPStore>(env.masterAddr, so);
+    } catch (const c10::Error& e) {
+        return makeError(Error::Kind::Io, rendezvousFailed(e.what_without_backtrace()));
     } catch (const std::exception& e) {
-        return makeError(Error::Kind::Io,
-            who + ": the rendezvous at " + where + " failed within " + std::to_string(int(timeoutSeconds + 0.5))
-                + " s (" + (env.rank == 0 ? "not every rank arrived" : "rank 0 was not reachable")
-                + "; see --dist-timeout): " + e.what());
+        return makeError(Error::Kind::Io, rendezvousFailed(e.what()));
     }
     try {
         auto options = c10d::ProcessGroupGloo::Options::create(timeout);
@@ -267,8 +289,10 @@ Result<std::shared_ptr<ProcessGroup>> ProcessGroup::join(const DistributedEnv& e
         else
             options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
         impl->group = c10::make_intrusive<c10d::ProcessGroupGloo>(impl->store, env.rank, env.worldSize, options);
+    } catch (const c10::Error& e) {
+        return makeError(Error::Kind::Io, rendezvousFailed(e.what_without_backtrace()));
     } catch (const std::exception& e) {
-        return makeError(Error::Kind::Io, who + ": creating the Gloo process group failed: " + std::string(e.what()));
+        return makeError(Error::Kind::Io, rendezvousFailed(e.what()));
     }
     return std::shared_ptr<ProcessGroup>(new ProcessGroup(std::move(impl)));
 }

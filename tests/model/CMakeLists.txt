@@ -49,3 +49,8 @@ endif()
 # CMU 01_01 (skips without assimp-testmodels).
 ms_add_qtest(NAME tst_live_stylizer SOURCES tst_live_stylizer.cpp LIBS ms_model LABELS unit ENV QTEST_FUNCTION_TIMEOUT=900000)
 target_compile_definitions(tst_live_stylizer PRIVATE MS_MODELS_DIR="${PROJECT_SOURCE_DIR}/resources/models")
+# Data-parallel training (--distributed): two ranks started by the test on loopback against one
+# process with the whole batch, the launcher's environment, rank 0 as the only writer, a missing peer.
+ms_add_qtest(NAME tst_distributed SOURCES tst_distributed.cpp LIBS ms_model LABELS cluster ENV QTEST_FUNCTION_TIMEOUT=900000)
+target_compile_definitions(tst_distributed PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+add_dependencies(tst_distributed motionstyle)
