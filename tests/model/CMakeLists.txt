@@ -52,5 +52,10 @@ target_compile_definitions(tst_live_stylizer PRIVATE MS_MODELS_DIR="${PROJECT_SO
 # Data-parallel training (--distributed): two ranks started by the test on loopback against one
 # process with the whole batch, the launcher's environment, rank 0 as the only writer, a missing peer.
 ms_add_qtest(NAME tst_distributed SOURCES tst_distributed.cpp LIBS ms_model LABELS cluster ENV QTEST_FUNCTION_TIMEOUT=900000)
-target_compile_definitions(tst_distributed PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
+target_compile_definitions(tst_distributed PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>" MS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tst_distributed motionstyle)
+# The same under `srun -n 2 --overcommit` on a throw-away Slurm (tests/cluster/slurm_loopback.sh; skips
+# without slurm-wlm, munge or root).
+add_test(NAME tst_distributed_srun COMMAND tst_distributed srunMatchesOneProcess)
+set_tests_properties(tst_distributed_srun PROPERTIES LABELS cluster TIMEOUT 900
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_SLURM_TESTS=1;QTEST_FUNCTION_TIMEOUT=900000")

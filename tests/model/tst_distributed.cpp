@@ -1,7 +1,8 @@
 // Data-parallel training (`motionstyle train ... --distributed`) on loopback, with the processes
 // started here in torchrun style: the launcher's environment is read as documented, two ranks with
 // half the batch each follow one process with the whole batch (same seed), only rank 0 writes files,
-// --resume works, and a rank whose peer never arrives fails within the timeout.
+// --resume works, and a rank whose peer never arrives fails within the timeout. With MS_SLURM_TESTS=1
+// the same under `srun -n 2` on a single-node Slurm on loopback.
 
 #include "../test_utils.h"
 #include "generated_clip.h"
@@ -151,6 +152,7 @@ private slots:
     void twoRanksFollowOneProcess();
     void onlyRankZeroWritesAndResumes();
     void missingPeerFailsWithinTheTimeout();
+    void srunMatchesOneProcess();
 
 private:
     std::filesystem::path m_dir;
@@ -410,6 +412,52 @@ void TestDistributed::missingPeerFailsWithinTheTimeout()
     const Run none = runOne(args + QStringList { "--out", q(dir / "m.msm") });
     QCOMPARE(none.code, 2);
     QVERIFY2(none.err.contains("RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT"), qPrintable(none.err));
+}
+
+// `srun -n 2 --overcommit` on a single-node Slurm started for the test on loopback
+// (tests/cluster/slurm_loopback.sh; needs slurm-wlm, munge and root): Slurm's variables alone place
+// the ranks, and the run follows one process like the torchrun-style one (same bounds).
+void TestDistributed::srunMatchesOneProcess()
+{
+    if (qgetenv("MS_SLURM_TESTS") != "1")
+        QSKIP("Slurm test: run with MS_SLURM_TESTS=1 (ctest -R tst_distributed_srun)");
+    const std::filesystem::path dir = m_dir / "srun";
+    std::filesystem::create_directories(dir);
+    const QStringList common
+        = QStringList { "train", "ae", "--latent", "16", "--hidden1", "32", "--hidden2", "32", "--windows", "32,16",
+              "--steps", "100", "--batch", "8", "--seed", "3", "--log-every", "1", "--validate-every", "50" }
+        + m_data;
+    const Run one = runOne(common + QStringList { "--out", q(dir / "one.msm") });
+    QVERIFY2(one.code == 0, qPrintable(one.err));
+
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    for (const char* k : kLauncherVariables)
+        env.remove(k);
+    p.setProcessEnvironment(env);
+    p.start(q(std::filesystem::path(MS_SOURCE_DIR) / "tests" / "cluster" / "slurm_loopback.sh"),
+        QStringList { "srun", "-n", "2", "--overcommit", MS_CLI } + common
+            + QStringList { "--out", q(dir / "two.msm"), "--distributed" });
+    QVERIFY(p.waitForFinished(600000));
+    const QString out = QString::fromUtf8(p.readAllStandardOutput());
+    const QString err = QString::fromUtf8(p.readAllStandardError());
+    if (p.exitCode() == 77)
+        QSKIP(qPrintable("no Slurm here: " + err));
+    QVERIFY2(p.exitCode() == 0, qPrintable(err));
+    QVERIFY2(out.contains("distributed: rank 0 of 2 (slurm environment), rendezvous at 127.0.0.1:"), qPrintable(out));
+    QCOMPARE(out.count("step 100/100"), 1); // srun merges the ranks' output: only rank 0 logs
+
+    const std::map<int, double> a = lossCurve(one.out), b = lossCurve(out);
+    QCOMPARE(int(b.size()), 100);
+    double worst = 0;
+    for (const auto& [step, loss] : a)
+        worst = std::max(worst,
+            std::max(0.0, std::abs((b.count(step) ? b.at(step) : 0.0) - loss) - 5e-5) / std::max(std::abs(loss), 1e-3));
+    double wDiff = 0, wScale = 0;
+    QVERIFY(weightDifference(dir / "one.msm.last.msm", dir / "two.msm.last.msm", wDiff, wScale));
+    qInfo("srun: worst relative loss difference %.2e, weights differ by %.2e", worst, wDiff);
+    QVERIFY(worst <= 2e-4);
+    QVERIFY(wDiff <= 20 * 1e-4);
 }
 
 QTEST_GUILESS_MAIN(TestDistributed)
