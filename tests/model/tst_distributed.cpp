@@ -161,7 +161,8 @@ private:
 
 void TestDistributed::initTestCase()
 {
-    m_dir = test::outputDir("tst_distributed");
+    // The srun entry has a folder of its own: ctest may run both entries at once.
+    m_dir = test::outputDir(qgetenv("MS_SLURM_TESTS") == "1" ? "tst_distributed_srun" : "tst_distributed");
     std::filesystem::remove_all(m_dir);
     std::filesystem::create_directories(m_dir / "clips");
     std::ofstream manifest(m_dir / "manifest.csv");
@@ -436,8 +437,8 @@ void TestDistributed::srunMatchesOneProcess()
         env.remove(k);
     p.setProcessEnvironment(env);
     p.start(q(std::filesystem::path(MS_SOURCE_DIR) / "tests" / "cluster" / "slurm_loopback.sh"),
-        QStringList { "srun", "-n", "2", "--overcommit", MS_CLI } + common
-            + QStringList { "--out", q(dir / "two.msm"), "--distributed" });
+        QStringList { "srun", "-n", "2", "--overcommit", "--kill-on-bad-exit=1", MS_CLI } + common
+            + QStringList { "--out", q(dir / "two.msm"), "--distributed", "--dist-timeout", "60" });
     QVERIFY(p.waitForFinished(600000));
     const QString out = QString::fromUtf8(p.readAllStandardOutput());
     const QString err = QString::fromUtf8(p.readAllStandardError());
