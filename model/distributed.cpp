@@ -228,9 +228,8 @@ struct ProcessGroup::Impl {
     }
     std::string failure(const std::string& what) const
     {
-        return "rank " + std::to_string(env.rank) + " of " + std::to_string(env.worldSize)
-            + ": a collective with the other ranks failed (one stopped, or did not answer within the timeout: "
-              "see --dist-timeout): "
+        return "a collective with the other ranks failed (one stopped, or did not answer within the timeout: "
+               "see --dist-timeout): "
             + what;
     }
     void allreduce(torch::Tensor& t)

@@ -152,6 +152,7 @@ private slots:
     void twoRanksFollowOneProcess();
     void onlyRankZeroWritesAndResumes();
     void missingPeerFailsWithinTheTimeout();
+    void lostPeerFailsTheOthers();
     void srunMatchesOneProcess();
 
 private:
@@ -413,6 +414,52 @@ void TestDistributed::missingPeerFailsWithinTheTimeout()
     const Run none = runOne(args + QStringList { "--out", q(dir / "m.msm") });
     QCOMPARE(none.code, 2);
     QVERIFY2(none.err.contains("RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT"), qPrintable(none.err));
+}
+
+// A rank that dies in the middle of a run (SIGKILL: no goodbye) makes the other fail at its next
+// allreduce, with a message, instead of waiting forever.
+void TestDistributed::lostPeerFailsTheOthers()
+{
+    const std::filesystem::path dir = m_dir / "lost";
+    std::filesystem::create_directories(dir);
+    const int port = freePort();
+    std::vector<std::unique_ptr<QProcess>> procs;
+    for (int r = 0; r < 2; ++r) {
+        auto p = std::make_unique<QProcess>();
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("RANK", QString::number(r));
+        env.insert("WORLD_SIZE", "2");
+        env.insert("MASTER_ADDR", "127.0.0.1");
+        env.insert("MASTER_PORT", QString::number(port));
+        p->setProcessEnvironment(env);
+        p->start(MS_CLI,
+            QStringList { "train", "ae", "--latent", "16", "--hidden1", "32", "--hidden2", "32", "--windows", "32,16",
+                "--steps", "1000000", "--log-every", "10", "--validate-every", "1000000", "--distributed",
+                "--dist-timeout", "20", "--out", q(dir / "m.msm") }
+                + m_data);
+        procs.push_back(std::move(p));
+    }
+    QProcess& zero = *procs[0];
+    QVERIFY(zero.waitForStarted());
+    QString out;
+    QElapsedTimer timer;
+    timer.start();
+    while (!out.contains("step 10/") && timer.elapsed() < 120000 && zero.state() == QProcess::Running) {
+        zero.waitForReadyRead(1000);
+        out += QString::fromUtf8(zero.readAllStandardOutput());
+    }
+    QVERIFY2(out.contains("step 10/"), qPrintable(out));
+    procs[1]->kill();
+    procs[1]->waitForFinished();
+    timer.restart();
+    QVERIFY(zero.waitForFinished(60000));
+    const double seconds = timer.elapsed() / 1000.0;
+    const QString err = QString::fromUtf8(zero.readAllStandardError());
+    QCOMPARE(zero.exitCode(), 1);
+    QVERIFY2(err.contains("rank 0 of 2: training failed: a collective with the other ranks failed"), qPrintable(err));
+    QVERIFY2(!err.contains("frame #"), qPrintable(err));
+    QVERIFY2(seconds < 25, qPrintable(QString::number(seconds))); // at once, or at worst the 20 s timeout
+    qInfo("rank 0 failed %.2f s after its peer was killed", seconds);
 }
 
 // `srun -n 2 --overcommit` on a single-node Slurm started for the test on loopback
