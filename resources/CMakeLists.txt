@@ -5,8 +5,8 @@
 install(DIRECTORY models/ DESTINATION ${MS_INSTALL_MODELS_DIR} PATTERN README.md EXCLUDE)
 install(FILES models/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME models.md) # the model card
 
-# The Slurm array job of `stylize --batch --shard` (README: Batch stylization).
-install(PROGRAMS slurm/stylize-array.sbatch DESTINATION ${CMAKE_INSTALL_DATADIR}/motionstyle/slurm)
+# Slurm job scripts: the array job of `stylize --batch --shard` and `train --distributed` (README).
+install(PROGRAMS slurm/stylize-array.sbatch slurm/train.sbatch DESTINATION ${CMAKE_INSTALL_DATADIR}/motionstyle/slurm)
 
 # Desktop integration: a menu entry, the clip types a file manager opens with the studio, the icon.
 install(FILES desktop/motionstyle-studio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
