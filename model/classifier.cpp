@@ -503,13 +503,7 @@ Result<ClassifierTrainReport> trainClassifier(
         double lossSum = 0;
         int correctSum = 0, itemSum = 0, lossCount = 0;
         const BatchShardScope shardScope({ group ? group->rank() : 0, world });
-        auto stopReason = [&]() -> const char* {
-            if (o.stop && o.stop->load())
-                return "interrupted";
-            if (o.maxMinutes > 0 && elapsed() > o.maxMinutes * 60.0)
-                return "time limit";
-            return nullptr;
-        };
+        auto stopReason = [&] { return trainingStopReason(o, elapsed()); };
         bool groupStops = false; // agreed by the ranks in the last step's allreduce
         while (step < o.steps) {
             const char* why = stopReason();

@@ -2,6 +2,7 @@
 // Helpers shared by the Qt Test suites: tolerance compares, paths, generated files.
 
 #include <QDir>
+#include <QProcess>
 #include <QString>
 #include <QTest>
 
@@ -12,6 +13,21 @@
 #include <string>
 
 namespace ms::test {
+
+// A program run to its end: exit code (-1 when it crashed), stdout, stderr.
+struct ProcessRun {
+    int exitCode = -1;
+    QByteArray out, err;
+};
+inline ProcessRun runProcess(const QString& program, const QStringList& args, int timeoutMs)
+{
+    QProcess p;
+    p.start(program, args);
+    if (!p.waitForFinished(timeoutMs))
+        qFatal("%s %s did not finish", qPrintable(program), qPrintable(args.join(' ')));
+    return { p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+        p.readAllStandardError() };
+}
 
 inline std::filesystem::path assimpModels()
 {

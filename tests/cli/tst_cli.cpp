@@ -18,19 +18,11 @@
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out, err;
-};
+using Run = ms::test::ProcessRun;
 
 Run motionstyle(const QStringList& args)
 {
-    QProcess p;
-    p.start(MS_CLI, args);
-    if (!p.waitForFinished(120000))
-        qFatal("motionstyle %s did not finish", qPrintable(args.join(' ')));
-    return { p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
-        p.readAllStandardError() };
+    return ms::test::runProcess(MS_CLI, args, 120000);
 }
 
 QString model(const char* relative)
