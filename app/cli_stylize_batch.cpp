@@ -25,6 +25,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -331,12 +332,15 @@ private:
     std::chrono::steady_clock::time_point m_start, m_lastLine;
 };
 
-// Writes "path,reason" rows (header first) through a temporary sibling renamed into place.
-bool writeFailed(const fs::path& file, const std::vector<std::pair<std::string, std::string>>& rows)
+// Writes a "path,reason" row (header first) for each clip with a reason, in clip order, through a
+// temporary sibling renamed into place.
+bool writeFailed(
+    const fs::path& file, const std::vector<BatchClip>& clips, const std::vector<std::optional<std::string>>& reasons)
 {
     std::string text = "path,reason\n";
-    for (const auto& [path, reason] : rows)
-        text += csvField(path) + "," + csvField(reason) + "\n";
+    for (std::size_t i = 0; i < clips.size(); ++i)
+        if (reasons[i])
+            text += csvField(clips[i].path.string()) + "," + csvField(*reasons[i]) + "\n";
     if (Status st = io::writeFileAtomically(file, text); !st) {
         fail(toDisplayString(st.error()));
         return false;
@@ -482,9 +486,7 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         args.has("--shard") ? (" (shard " + args.value("--shard") + " of " + std::to_string(all->size()) + ")").c_str()
                             : "",
         jobs > 1 ? (", " + std::to_string(jobs) + " workers").c_str() : "");
-    std::vector<std::pair<std::string, std::string>> failures;
-    std::vector<std::string> reasons(clips.size()); // by index, so the file lists them in clip order
-    std::vector<bool> failedAt(clips.size(), false);
+    std::vector<std::optional<std::string>> failures(clips.size()); // by clip index: the file lists them in order
 
     int workersBroken = 0;
     if (jobs == 1) {
@@ -495,16 +497,11 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         LeftoverTemporaries leftovers;
         for (std::size_t i = 0; i < clips.size(); ++i) {
             const ClipOutcome o = processClip(setup, clips[i], force, leftovers);
-            if (o.status == ClipStatus::Failed) {
-                failedAt[i] = true;
-                reasons[i] = o.reason;
-            }
+            if (o.status == ClipStatus::Failed)
+                failures[i] = o.reason;
             progress.add(o.status);
         }
-        for (std::size_t i = 0; i < clips.size(); ++i)
-            if (failedAt[i])
-                failures.emplace_back(clips[i].path.string(), reasons[i]);
-        if (!writeFailed(failedFile, failures))
+        if (!writeFailed(failedFile, clips, failures))
             return kFailed;
         progress.summary(failedFile.string(), launched);
         return progress.failed() ? kSomeFailed : kOk;
@@ -552,8 +549,7 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
     for (Worker& w : workers)
         feed(w);
     auto failClip = [&](int index, const std::string& reason) {
-        failedAt[std::size_t(index)] = true;
-        reasons[std::size_t(index)] = reason;
+        failures[std::size_t(index)] = reason;
         progress.add(ClipStatus::Failed);
     };
 
@@ -619,10 +615,7 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
     }
     for (; next < clips.size(); ++next) // every worker stopped before the end
         failClip(int(next), "not stylized: every worker process stopped");
-    for (std::size_t i = 0; i < clips.size(); ++i)
-        if (failedAt[i])
-            failures.emplace_back(clips[i].path.string(), reasons[i]);
-    if (!writeFailed(failedFile, failures))
+    if (!writeFailed(failedFile, clips, failures))
         return kFailed;
     progress.summary(failedFile.string(), launched);
     if (workersBroken)

@@ -249,13 +249,12 @@ Result<ClassifierTrainReport> trainClassifier(
         if (o.sizes.widths.empty())
             return makeError(Error::Kind::Usage, "the classifier needs at least one convolution");
         ProcessGroup* const group = o.group.get();
-        const bool leader = !group || group->rank() == 0; // writes the files
-        const int world = group ? group->worldSize() : 1;
-        if (o.batch % world != 0)
-            return makeError(Error::Kind::Usage,
-                "the batch (" + std::to_string(o.batch) + ") must be a multiple of the number of ranks ("
-                    + std::to_string(world) + ")");
-        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
+        const Result<RankShare> share = shareBatch(o.batch, group, false, "the batch");
+        if (!share)
+            return share.error();
+        const bool leader = share->leader; // writes the files
+        const int world = share->world;
+        const int shardBegin = share->begin, shardEnd = share->end;
 
         // Labels: the data set's (sorted names) or those of the clips; every clip must carry one.
         std::vector<std::string> labels = o.target == ClassifierTarget::Style ? data.styleLabels : data.contentLabels;

@@ -351,12 +351,22 @@ double ProcessGroup::takeCollectiveSeconds(int* calls)
 
 namespace detail {
 
-std::pair<int, int> shardOf(int batch, const ProcessGroup* group)
+Result<RankShare> shareBatch(int batch, const ProcessGroup* group, bool pairs, const std::string& what)
 {
-    if (!group)
-        return { 0, batch };
-    const int per = batch / group->worldSize();
-    return { group->rank() * per, (group->rank() + 1) * per };
+    RankShare share;
+    share.world = group ? group->worldSize() : 1;
+    share.leader = !group || group->rank() == 0;
+    if (batch % ((pairs ? 2 : 1) * share.world) != 0)
+        return makeError(Error::Kind::Usage,
+            what + " (" + std::to_string(batch) + ") must be a multiple of "
+                + (pairs ? "twice the number of ranks (" + std::to_string(share.world)
+                            + "): each rank's part is swapped in pairs"
+                         : "the number of ranks (" + std::to_string(share.world) + ")"));
+    const int per = batch / share.world;
+    const int rank = group ? group->rank() : 0;
+    share.begin = rank * per;
+    share.end = (rank + 1) * per;
+    return share;
 }
 
 std::string collectiveNote(ProcessGroup* group, int steps)

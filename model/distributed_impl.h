@@ -12,9 +12,15 @@
 
 namespace ms::model::detail {
 
-// The items [first, second) of a global batch of `batch` items that this rank trains on (all of them
-// without a group). The batch must be a multiple of the world size (checked by the training loops).
-std::pair<int, int> shardOf(int batch, const ProcessGroup* group);
+// This process's part of a training run (without a group: all of it).
+struct RankShare {
+    int world = 1;
+    bool leader = true; // rank 0: writes the model, its checkpoints and the log
+    int begin = 0, end = 0; // the items [begin, end) of every global batch that this rank trains on
+};
+// Fails unless `batch` splits evenly into `pairs ? 2 : 1` x world-size parts (the stylizer swaps each
+// rank's items in pairs). `what` names the batch in the message ("the batch", "the stylizer's batch").
+Result<RankShare> shareBatch(int batch, const ProcessGroup* group, bool pairs, const std::string& what);
 
 // Rank 0's values into every rank's tensors (identical shapes on all ranks), e.g. the parameters at
 // the start, so that every rank steps from the same weights.

@@ -256,14 +256,12 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         if (o.window < 16 || o.window % 8 != 0)
             return makeError(Error::Kind::Usage, "the stylizer's window must be a multiple of 8, at least 16");
         ProcessGroup* const group = o.group.get();
-        const bool leader = !group || group->rank() == 0; // writes the files
-        const int world = group ? group->worldSize() : 1;
-        if (o.batch % (2 * world) != 0)
-            return makeError(Error::Kind::Usage,
-                "the stylizer's batch (" + std::to_string(o.batch)
-                    + ") must be a multiple of twice the number of ranks (" + std::to_string(world)
-                    + "): each rank's part is swapped in pairs");
-        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
+        const Result<RankShare> share = shareBatch(o.batch, group, true, "the stylizer's batch");
+        if (!share)
+            return share.error();
+        const bool leader = share->leader; // writes the files
+        const int world = share->world;
+        const int shardBegin = share->begin, shardEnd = share->end;
 
         Result<ModelFile> aeFile = loadModelFile(o.autoencoder);
         if (!aeFile)

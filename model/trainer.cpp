@@ -75,13 +75,12 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             if (w < 8 || w % 4 != 0)
                 return makeError(Error::Kind::Usage, "window lengths must be multiples of 4 and at least 8");
         ProcessGroup* const group = o.group.get();
-        const bool leader = !group || group->rank() == 0; // writes the files
-        const int world = group ? group->worldSize() : 1;
-        if (o.batch % world != 0)
-            return makeError(Error::Kind::Usage,
-                "the batch (" + std::to_string(o.batch) + ") must be a multiple of the number of ranks ("
-                    + std::to_string(world) + ")");
-        const auto [shardBegin, shardEnd] = shardOf(o.batch, group);
+        const Result<RankShare> share = shareBatch(o.batch, group, false, "the batch");
+        if (!share)
+            return share.error();
+        const bool leader = share->leader; // writes the files
+        const int world = share->world;
+        const int shardBegin = share->begin, shardEnd = share->end;
 
         const std::filesystem::path lastPath = o.out.string() + ".last.msm";
         const std::filesystem::path optPath = o.out.string() + ".opt.pt";

@@ -2,6 +2,7 @@
 // project file's round trip and its errors (file:line: what was expected), and the autosave a crashed
 // process leaves behind (a real child process that exits without cleaning up).
 
+#include "document/crash_with_autosave.h"
 #include "io/json.h"
 #include "test_utils.h"
 #include "widgets/document/workspace.h"
@@ -35,21 +36,6 @@ void writeFile(const QString& path, const QByteArray& text)
     QFile f(path);
     QVERIFY(f.open(QIODevice::WriteOnly));
     f.write(text);
-}
-
-// The child process's work (see main): the project's state as an autosave, then an exit that runs no
-// destructor, as a crash does.
-int crashWithAutosave(const QString& project)
-{
-    Result<ProjectFile> read = readProject(project);
-    if (!read)
-        return 2;
-    auto* workspace = new Workspace; // never deleted: a crash
-    workspace->setAutosaveEnabled(true, 60000);
-    workspace->edit(read->state);
-    if (!workspace->writeAutosave())
-        return 3;
-    std::_Exit(0);
 }
 
 } // namespace
@@ -506,7 +492,7 @@ int main(int argc, char** argv)
     qputenv("MS_AUTOSAVE_DIR", QByteArray::fromStdString((ms::test::outputDir("workspace") / "autosave").string()));
     if (argc == 3 && QByteArray(argv[1]) == "--crash-with-autosave") {
         QCoreApplication app(argc, argv);
-        return crashWithAutosave(QString::fromLocal8Bit(argv[2]));
+        return ms::test::crashWithAutosave(QString::fromLocal8Bit(argv[2]));
     }
     QCoreApplication app(argc, argv);
     TestWorkspace test;

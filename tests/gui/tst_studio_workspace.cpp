@@ -6,6 +6,7 @@
 // giving the mean. Results are checked against StylizeRunner::runNow, the command
 // line's work, run here on its own.
 
+#include "document/crash_with_autosave.h"
 #include "gui/gui_test_main.h"
 #include "gui/studio_test_utils.h"
 #include "io/bvh.h"
@@ -94,21 +95,6 @@ void answerBox(const QString& name, QMessageBox::StandardButton button)
             }
     });
     timer->start();
-}
-
-// The child process's work (see main): a window's state as an autosave, then an exit that runs no
-// destructor, as a crash does.
-int crashWithAutosave(const QString& project)
-{
-    auto read = ms::document::readProject(project);
-    if (!read)
-        return 2;
-    auto* workspace = new ms::document::Workspace; // never deleted
-    workspace->setAutosaveEnabled(true, 60000);
-    workspace->edit(read->state);
-    if (!workspace->writeAutosave())
-        return 3;
-    std::_Exit(0);
 }
 
 } // namespace
@@ -564,7 +550,7 @@ int main(int argc, char** argv)
 {
     if (argc == 3 && QByteArray(argv[1]) == "--crash-with-autosave") {
         QCoreApplication app(argc, argv);
-        return crashWithAutosave(QString::fromLocal8Bit(argv[2]));
+        return ms::test::crashWithAutosave(QString::fromLocal8Bit(argv[2]));
     }
     if (!ms::test::prepareGuiTest("studio_workspace"))
         return ms::test::kNoDisplay;
