@@ -56,6 +56,8 @@ constexpr const char* kHelp
       "  --unsupervised      a stylizer without labels (style from clips or the prior only)\n"
       "  --without-latent    the ablation: the same stylizer on pose features, not on the autoencoder's\n"
       "                      codes (the autoencoder then only gives the normalisation)\n"
+      "  --design D          the stylizer's networks: pose-keeping (default; no instance normalisation,\n"
+      "                      held poses stay in the content code) or paper (as published)\n"
       "  --target T          what the classifier tells apart: style or content (with classifier)\n"
       "  --min-window N, --max-window N   the classifier's random crop lengths in rows, multiples of 8\n"
       "                      (default 32 and 160)\n"
@@ -110,7 +112,7 @@ int runTrain(const std::vector<std::string>& argv)
             "--distributed" },
         { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
             "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window",
-            "--target", "--min-window", "--max-window", "--widths", "--dist-timeout" });
+            "--target", "--min-window", "--max-window", "--widths", "--dist-timeout", "--design" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -128,8 +130,10 @@ int runTrain(const std::vector<std::string>& argv)
     if (stylizer && !args.has("--ae"))
         return fail("train stylizer needs --ae MODEL (the autoencoder it works on)", kUsage);
     if (!stylizer
-        && (args.has("--ae") || args.has("--unsupervised") || args.has("--window") || args.has("--without-latent")))
-        return fail("--ae, --unsupervised, --without-latent and --window apply to 'train stylizer' only", kUsage);
+        && (args.has("--ae") || args.has("--unsupervised") || args.has("--window") || args.has("--without-latent")
+            || args.has("--design")))
+        return fail(
+            "--ae, --unsupervised, --without-latent, --design and --window apply to 'train stylizer' only", kUsage);
     const bool classifier = what == "classifier";
     if (classifier && !args.has("--target"))
         return fail("train classifier needs --target style or --target content", kUsage);
@@ -169,6 +173,12 @@ int runTrain(const std::vector<std::string>& argv)
     model::StylizerTrainOptions so;
     so.supervised = !args.has("--unsupervised");
     so.featureSpace = args.has("--without-latent");
+    if (args.has("--design")) {
+        const std::string d = args.value("--design");
+        if (d != "pose-keeping" && d != "paper")
+            return fail("--design expects pose-keeping or paper, not '" + d + "'", kUsage);
+        so.design = d == "paper" ? model::StylizerDesign::Paper : model::StylizerDesign::PoseKeeping;
+    }
     so.autoencoder = args.value("--ae");
     so.out = o.out;
     so.resume = o.resume;

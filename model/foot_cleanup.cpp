@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ms::model {
 
@@ -102,14 +103,137 @@ FootContacts plantedByRule(const io::Clip& clip, double cmPerUnit)
     return out;
 }
 
-void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+namespace {
+
+// Per frame, how firmly a foot is held: 1 inside its contact runs, a smoothstep over kBlend frames
+// on either side, 0 elsewhere.
+std::vector<double> plantWeights(const FootContacts& contacts, int foot)
 {
-    const int F = clip.frameCount;
+    const int F = int(contacts.planted.size());
+    std::vector<double> weight(std::size_t(F), 0.0);
+    for (int a = 0; a < F;) {
+        if (!contacts.planted[std::size_t(a)][std::size_t(foot)]) {
+            ++a;
+            continue;
+        }
+        int b = a;
+        while (b < F && contacts.planted[std::size_t(b)][std::size_t(foot)])
+            ++b;
+        for (int t = std::max(0, a - kBlend); t < std::min(F, b + kBlend); ++t) {
+            double w = 1.0;
+            if (t < a)
+                w = smoothstep(1.0 - double(a - t) / double(kBlend + 1));
+            else if (t >= b)
+                w = smoothstep(1.0 - double(t - b + 1) / double(kBlend + 1));
+            weight[std::size_t(t)] = std::max(weight[std::size_t(t)], w);
+        }
+        a = b;
+    }
+    return weight;
+}
+
+bool legsFit(const io::Clip& clip, const LegChains& legs)
+{
     for (const auto& leg : legs)
         for (int j : leg)
             if (j < 0 || j >= clip.skeleton.size())
-                return;
-    if (int(contacts.planted.size()) != F || F < 2)
+                return false;
+    return true;
+}
+
+bool isBelow(const io::Skeleton& skeleton, int joint, int ancestor)
+{
+    for (int j = joint; j >= 0; j = skeleton.joints[std::size_t(j)].parent)
+        if (j == ancestor)
+            return true;
+    return false;
+}
+
+} // namespace
+
+void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+{
+    const int F = clip.frameCount;
+    if (!legsFit(clip, legs) || int(contacts.planted.size()) != F || F < 2)
+        return;
+    const int root = 0; // joints are stored parents first
+    const std::array<std::vector<double>, 2> weight { plantWeights(contacts, 0), plantWeights(contacts, 1) };
+    io::GlobalPose pose;
+    std::vector<std::array<Eigen::Vector3d, 2>> ankles(static_cast<std::size_t>(F));
+    double lowest = std::numeric_limits<double>::infinity();
+    std::vector<double> footLow(static_cast<std::size_t>(F));
+    for (int f = 0; f < F; ++f) {
+        io::forwardKinematics(clip, f, pose);
+        double low = std::numeric_limits<double>::infinity();
+        for (int foot = 0; foot < 2; ++foot) {
+            ankles[std::size_t(f)][std::size_t(foot)] = pose.positions[std::size_t(legs[std::size_t(foot)][2])];
+            for (int j = 0; j < clip.skeleton.size(); ++j) // the ankle and everything below it (toes)
+                if (isBelow(clip.skeleton, j, legs[std::size_t(foot)][2]))
+                    low = std::min(low, pose.positions[std::size_t(j)].y());
+        }
+        footLow[std::size_t(f)] = low;
+        lowest = std::min(lowest, low);
+    }
+    // Sideways: a planted foot's horizontal step is taken back by moving the whole body; in double
+    // support the two feet's steps are averaged. Translating the root changes no joint angle.
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    for (int f = 1; f < F; ++f) {
+        Eigen::Vector3d step = Eigen::Vector3d::Zero();
+        double held = 0;
+        for (int foot = 0; foot < 2; ++foot) {
+            const double w
+                = std::min(weight[std::size_t(foot)][std::size_t(f)], weight[std::size_t(foot)][std::size_t(f - 1)]);
+            Eigen::Vector3d d
+                = ankles[std::size_t(f)][std::size_t(foot)] - ankles[std::size_t(f - 1)][std::size_t(foot)];
+            d.y() = 0;
+            step += w * d;
+            held += w;
+        }
+        if (held > 0)
+            shift -= step / std::max(1.0, held);
+        clip.translation(f, root) += shift;
+    }
+    // Down: no foot below the floor the clip stands on (its planted feet's level); the lift is
+    // smoothed so that it never pops.
+    double floor = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < F; ++f)
+        for (int foot = 0; foot < 2; ++foot)
+            if (contacts.planted[std::size_t(f)][std::size_t(foot)])
+                floor = std::min(floor, footLow[std::size_t(f)]);
+    if (!std::isfinite(floor))
+        floor = lowest;
+    floor = std::max(floor, 0.0);
+    std::vector<double> lift(std::size_t(F), 0.0);
+    for (int f = 0; f < F; ++f)
+        lift[std::size_t(f)] = std::max(0.0, floor - footLow[std::size_t(f)]);
+    std::vector<double> smooth(std::size_t(F), 0.0);
+    for (int f = 0; f < F; ++f) { // the largest lift within kBlend frames, then a moving average
+        double m = 0;
+        for (int k = std::max(0, f - kBlend); k <= std::min(F - 1, f + kBlend); ++k)
+            m = std::max(m, lift[std::size_t(k)]);
+        smooth[std::size_t(f)] = m;
+    }
+    for (int f = 0; f < F; ++f) {
+        double sum = 0;
+        int n = 0;
+        for (int k = std::max(0, f - kBlend); k <= std::min(F - 1, f + kBlend); ++k, ++n)
+            sum += smooth[std::size_t(k)];
+        clip.translation(f, root).y() += std::max(lift[std::size_t(f)], sum / n);
+    }
+}
+
+void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+{
+    if (!legsFit(clip, legs) || int(contacts.planted.size()) != clip.frameCount || clip.frameCount < 2)
+        return;
+    anchorRootToFeet(clip, contacts, legs);
+    lockPlantedAnkles(clip, contacts, legs);
+}
+
+void lockPlantedAnkles(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+{
+    const int F = clip.frameCount;
+    if (!legsFit(clip, legs) || int(contacts.planted.size()) != F || F < 2)
         return;
     std::vector<io::GlobalPose> poses(static_cast<std::size_t>(F));
     for (int f = 0; f < F; ++f)

@@ -1,10 +1,13 @@
 #pragma once
 // Foot-skate clean-up for generated motion on the model skeleton, and the skating measure.
 //
-// Clean-up: per foot, contact runs come from the model's predicted contact channels AND the
-// features' position rule (height and speed thresholds); runs shorter than 3 frames are dropped and
-// gaps shorter than 3 frames filled. Each run locks the ankle at its position on the run's first
-// frame (the run's mean height), blended in and out over 5 frames with a smoothstep, and an
+// Clean-up, first with the whole body and then with the legs. Per foot, contact runs come from the model's predicted
+// contact channels AND the features' position rule (height and speed thresholds); runs shorter than 3 frames are
+// dropped and gaps shorter than 3 frames filled. The root first carries the body so that a planted foot does not slide
+// (its horizontal step each frame is taken back by moving the root; both feet's steps averaged in double support) and
+// no foot sinks below the floor: that changes no joint angle, so the pose, and with it the style, stays as generated.
+// What is left (the two feet of a double support disagreeing) goes to the legs: each run locks the ankle at its
+// position on the run's first frame (the run's mean height), blended in and out over 5 frames with a smoothstep, and an
 // analytic two-bone IK (hip, knee, ankle) reaches the target; the ankle keeps its world orientation
 // so the sole stays as it was. Eigen only.
 
@@ -39,6 +42,12 @@ inline constexpr LegChains kModelLegs { { { 1, 2, 3 }, { 5, 6, 7 } } }; // the m
 // Locks planted feet in place, in place on `clip`: a clip on the model skeleton, or on any rig whose
 // legs are given (a stylized result brought back onto the user's skeleton).
 void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
+
+// The two parts of cleanUpFeet. anchorRootToFeet moves the root only (horizontally against planted
+// feet's slide, upwards where a foot sinks below the planted feet's floor, smoothed over 5 frames);
+// lockPlantedAnkles then holds each planted ankle with the legs' IK.
+void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
+void lockPlantedAnkles(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
 
 // Mean horizontal speed (cm/s) of the ankle and toe joints over the frames where the features'
 // contact rule says they touch the ground; 0 when they never do. `clip` on the model skeleton

@@ -23,6 +23,42 @@
 
 namespace ms::model {
 
+namespace {
+
+// The root's velocity of a result (S, 2, T: x and z in each frame's heading, cm per row): the
+// content's own direction of travel at every frame, at the pace the regressor reads from the
+// generated pose. The pace is the ratio of the two speeds, each averaged over about a second, and
+// is held between half and twice the content's: a style changes how fast a walk goes, not where it
+// goes, and a regressor's sideways drift cannot turn a straight walk into a loop. Where the content
+// hardly travels (below 10 cm/s) the ratio fades to 1, so that standing stays standing.
+torch::Tensor keepContentPath(const torch::Tensor& content, const torch::Tensor& regressed)
+{
+    constexpr double kSigmaRows = 15; // half a second at 30 fps
+    constexpr double kStillCmPerRow = 10.0 / kModelFps;
+    const std::int64_t T = content.size(2);
+    const int radius = int(std::min<std::int64_t>(3 * std::int64_t(kSigmaRows), std::max<std::int64_t>(T - 1, 0)));
+    torch::Tensor kernel = torch::empty({ 2 * radius + 1 });
+    for (int k = -radius; k <= radius; ++k)
+        kernel[k + radius] = std::exp(-0.5 * k * k / (kSigmaRows * kSigmaRows));
+    kernel = (kernel / kernel.sum()).view({ 1, 1, -1 });
+    auto smoothSpeed = [&](const torch::Tensor& v) { // (N, 2, T) -> (N, 1, T), edges replicated
+        torch::Tensor speed = v.pow(2).sum(1, /*keepdim=*/true).sqrt();
+        if (radius == 0)
+            return speed;
+        speed = torch::cat({ speed.slice(2, 0, 1).expand({ -1, -1, radius }), speed,
+                               speed.slice(2, T - 1, T).expand({ -1, -1, radius }) },
+            2);
+        return torch::conv1d(speed, kernel);
+    };
+    const torch::Tensor own = smoothSpeed(content);
+    const torch::Tensor pace = (smoothSpeed(regressed) / own.clamp_min(1e-6)).clamp(0.5, 2.0);
+    const torch::Tensor moving = (own / kStillCmPerRow).clamp(0.0, 1.0);
+    const torch::Tensor fade = moving * moving * (3 - 2 * moving); // smoothstep
+    return content * (1 + fade * (pace - 1));
+}
+
+} // namespace
+
 using namespace detail;
 
 namespace {
@@ -640,7 +676,8 @@ Result<std::vector<StylizedClip>> Stylizer::Impl::render(
         const AutocastScope autocast(bf16);
         torch::Tensor v = gmr->regressor->forward(gmrInput(x)).to(torch::kFloat32).slice(2, 0, rows);
         v = v * gmr->std.slice(0, 1, 3).view({ 1, 2, 1 }) + gmr->mean.slice(0, 1, 3).view({ 1, 2, 1 });
-        decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2).copy_(v);
+        decoded.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2)
+            .copy_(keepContentPath(contentRows.slice(1, FeatureLayout::vel2, FeatureLayout::vel2 + 2), v));
     }
     const torch::Tensor out = decoded.transpose(1, 2).contiguous(); // (S, T, 260)
     tm.globalMs = msSince(t);

@@ -32,12 +32,25 @@ struct StylizerSizes {
     int gen1 = 768, gen2 = 1024, gen3 = 768; // generator widths
 };
 
+// The network design (model/stylizer_impl.h). Paper: instance normalisation in the content encoder
+// and AdaIN in the generator, as published; a pose held for a whole window then cannot pass through
+// the content code (its time mean is removed) and travels in the style code, which a new style
+// replaces: a raised arm drops. PoseKeeping: no instance normalisation; the content code keeps held
+// poses, the style modulates the generator's activations without replacing their means.
+enum class StylizerDesign { Paper, PoseKeeping };
+const char* toString(StylizerDesign d);
+
 // Loss weights. Defaults: the paper's supervised setting; unsupervisedWeights() gives the other.
 struct StylizerLossWeights {
     double reconstruction = 1.0; // latent and motion space, both inputs
-    double homoStyle = 1.0; // KL(N1 || N2) between two clips of one sequence
+    double homoStyle = 1.0; // KL(N1 || N2) between two clips of one style (of one take when unlabelled)
     double cycle = 0.1; // swap and cycle reconstruction
     double prior = 0.1; // KL of each style posterior to N(0, I)
+    // The swap's style target (labelled clips): the restyled window's per-channel time mean and
+    // spread must move as far as the same action's real clips move between the two styles.
+    double styleTarget = 1.0;
+    // The swap and prior outputs must keep the content's content code (the action stays the action).
+    double contentKeep = 1.0;
 };
 StylizerLossWeights supervisedWeights();
 StylizerLossWeights unsupervisedWeights();
@@ -47,6 +60,7 @@ struct StylizerTrainOptions {
     // The "without latent" ablation: train the same networks on the normalised pose features
     // directly (the autoencoder then only supplies the normalisation).
     bool featureSpace = false;
+    StylizerDesign design = StylizerDesign::PoseKeeping;
     StylizerSizes sizes;
     std::optional<StylizerLossWeights> weights; // default: by `supervised`
     std::filesystem::path autoencoder; // the frozen AE (ae or vae model file)
@@ -74,6 +88,7 @@ struct StylizerTrainOptions {
 struct StylizerLosses {
     double total = 0;
     double recLatent = 0, recMotion = 0, cycLatent = 0, cycMotion = 0, klPrior = 0, homoStyle = 0;
+    double styleTarget = 0, contentKeep = 0;
 };
 
 struct StylizerTrainReport {
@@ -94,7 +109,7 @@ Result<StylizerTrainReport> trainStylizer(
 // The header's stylizer.parameters lists the content encoder's, style encoder's and generator's counts.
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
     const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf = false,
-    bool featureSpace = false);
+    bool featureSpace = false, StylizerDesign design = StylizerDesign::PoseKeeping);
 
 // --- Inference ------------------------------------------------------------------------------------
 

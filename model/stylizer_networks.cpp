@@ -7,13 +7,19 @@
 
 namespace ms::model {
 
+// The paper's final settings for the first four; the style target and content keeping at 1.
 StylizerLossWeights supervisedWeights()
 {
-    return { 1.0, 1.0, 0.1, 0.1 };
+    return { 1.0, 1.0, 0.1, 0.1, 1.0, 1.0 };
 }
 StylizerLossWeights unsupervisedWeights()
 {
-    return { 1.0, 0.1, 1.0, 0.01 };
+    return { 1.0, 0.1, 1.0, 0.01, 1.0, 1.0 };
+}
+
+const char* toString(StylizerDesign d)
+{
+    return d == StylizerDesign::Paper ? "paper" : "pose-keeping";
 }
 
 namespace detail {
@@ -26,7 +32,8 @@ torch::Tensor instanceNorm(const torch::Tensor& x)
     return (f - mean) * torch::rsqrt(var + 1e-5);
 }
 
-ContentEncoderImpl::ContentEncoderImpl(const StylizerSizes& s)
+ContentEncoderImpl::ContentEncoderImpl(const StylizerSizes& s, StylizerDesign design)
+    : m_normalise(design == StylizerDesign::Paper)
 {
     c1 = register_module("c1", conv(s.latent, s.mid1, 3, 2));
     c2 = register_module("c2", conv(s.mid1, s.mid2, 1));
@@ -35,8 +42,9 @@ ContentEncoderImpl::ContentEncoderImpl(const StylizerSizes& s)
 
 torch::Tensor ContentEncoderImpl::forward(const torch::Tensor& z)
 {
-    torch::Tensor h = lrelu(instanceNorm(c1(reflect1(z))));
-    h = lrelu(instanceNorm(c2(h)));
+    auto norm = [this](const torch::Tensor& x) { return m_normalise ? instanceNorm(x) : x; };
+    torch::Tensor h = lrelu(norm(c1(reflect1(z))));
+    h = lrelu(norm(c2(h)));
     return c3(h);
 }
 
@@ -61,33 +69,35 @@ StyleCode StyleEncoderImpl::forward(const torch::Tensor& z, const torch::Tensor&
     return { h.slice(1, 0, m_style), h.slice(1, m_style, 2 * m_style) };
 }
 
-AdaInImpl::AdaInImpl(int styleWidth, int channels)
+AdaInImpl::AdaInImpl(int styleWidth, int channels, bool normalise)
     : m_channels(channels)
+    , m_normalise(normalise)
 {
     affine = register_module("affine", torch::nn::Linear(styleWidth, 2 * channels));
 }
 
 torch::Tensor AdaInImpl::forward(const torch::Tensor& x, const torch::Tensor& w)
 {
-    return modulate(instanceNorm(x), w);
+    return modulate(m_normalise ? instanceNorm(x) : x, w);
 }
 
-torch::Tensor AdaInImpl::modulate(const torch::Tensor& normalised, const torch::Tensor& w)
+torch::Tensor AdaInImpl::modulate(const torch::Tensor& prepared, const torch::Tensor& w)
 {
     const torch::Tensor gb = affine(w).to(torch::kFloat32).unsqueeze(2);
-    return gb.slice(1, 0, m_channels) * normalised + gb.slice(1, m_channels, 2 * m_channels);
+    return gb.slice(1, 0, m_channels) * prepared + gb.slice(1, m_channels, 2 * m_channels);
 }
 
-GeneratorImpl::GeneratorImpl(const StylizerSizes& s, int labels)
+GeneratorImpl::GeneratorImpl(const StylizerSizes& s, int labels, StylizerDesign design)
+    : m_normalise(design == StylizerDesign::Paper)
 {
     const int w = s.style + labels;
     g1 = register_module("g1", conv(s.mid2, s.gen1, 3, 1, 1));
     g2 = register_module("g2", conv(s.gen1, s.gen2, 3, 1, 1));
     g3 = register_module("g3", conv(s.gen2, s.gen3, 3, 1, 1));
     g4 = register_module("g4", conv(s.gen3, s.latent, 1));
-    a1 = register_module("a1", AdaIn(w, s.gen1));
-    a2 = register_module("a2", AdaIn(w, s.gen2));
-    a3 = register_module("a3", AdaIn(w, s.gen3));
+    a1 = register_module("a1", AdaIn(w, s.gen1, m_normalise));
+    a2 = register_module("a2", AdaIn(w, s.gen2, m_normalise));
+    a3 = register_module("a3", AdaIn(w, s.gen3, m_normalise));
 }
 
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& c, const torch::Tensor& w)
@@ -97,7 +107,8 @@ torch::Tensor GeneratorImpl::forward(const torch::Tensor& c, const torch::Tensor
 
 torch::Tensor GeneratorImpl::contentPart(const torch::Tensor& c)
 {
-    return instanceNorm(lrelu(g1(c)));
+    const torch::Tensor h = lrelu(g1(c));
+    return m_normalise ? instanceNorm(h) : h.to(torch::kFloat32);
 }
 
 torch::Tensor GeneratorImpl::forwardFrom(const torch::Tensor& contentPart, const torch::Tensor& w)
@@ -121,14 +132,15 @@ void initAdaIn(torch::nn::Module& generator)
 }
 } // namespace
 
-StylizerNets::StylizerNets(const StylizerSizes& s, std::vector<std::string> labelNames)
+StylizerNets::StylizerNets(const StylizerSizes& s, std::vector<std::string> labelNames, StylizerDesign d)
     : sizes(s)
     , labels(std::move(labelNames))
+    , design(d)
 {
     const int S = int(labels.size());
-    content = ContentEncoder(s);
+    content = ContentEncoder(s, d);
     style = StyleEncoder(s, S);
-    generator = Generator(s, S);
+    generator = Generator(s, S, d);
     xavierInit(*content);
     xavierInit(*style);
     xavierInit(*generator);
@@ -184,6 +196,7 @@ void writeStylizer(const StylizerNets& n, ModelFile& file, bool storeHalf)
     file.header["stylizer.sizes"] = joinSizes(n.sizes);
     file.header["stylizer.supervised"] = n.supervised() ? "1" : "0";
     file.header["stylizer.space"] = n.featureSpace ? "features" : "latent";
+    file.header["stylizer.design"] = toString(n.design);
     file.header["net.parameters"] = std::to_string(n.parameterCount());
     auto count = [](const torch::nn::Module& m) {
         long long c = 0;
@@ -219,7 +232,12 @@ Result<std::unique_ptr<StylizerNets>> readStylizer(const ModelFile& file)
         return makeError(Error::Kind::Model,
             "a feature-space stylizer must work on " + std::to_string(kFeatureDim) + " channels, this one has "
                 + std::to_string(s.latent));
-    auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string> {});
+    const std::string designName = file.get("stylizer.design", "paper");
+    if (designName != "paper" && designName != "pose-keeping")
+        return makeError(Error::Kind::Model,
+            "unknown stylizer design '" + designName + "' (expected paper or pose-keeping): a newer file?");
+    const StylizerDesign design = designName == "paper" ? StylizerDesign::Paper : StylizerDesign::PoseKeeping;
+    auto n = std::make_unique<StylizerNets>(s, supervised ? file.styleLabels : std::vector<std::string> {}, design);
     n->featureSpace = space == "features";
     torch::NoGradGuard guard;
     for (auto& [name, p] : n->namedParameters())
@@ -247,7 +265,8 @@ std::string weightsFingerprint(const Networks& ae)
 } // namespace detail
 
 Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vector<std::string>& labels,
-    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf, bool featureSpace)
+    const std::filesystem::path& autoencoder, unsigned long long seed, bool storeHalf, bool featureSpace,
+    StylizerDesign design)
 {
     using namespace detail;
     try {
@@ -260,7 +279,7 @@ Result<ModelFile> createStylizerFile(const StylizerSizes& sizes, const std::vect
         torch::manual_seed(seed);
         StylizerSizes s = sizes;
         s.latent = featureSpace ? kFeatureDim : (*ae)->sizes.latent;
-        StylizerNets n(s, labels);
+        StylizerNets n(s, labels, design);
         n.featureSpace = featureSpace;
         ModelFile f;
         f.skeleton = aeFile->skeleton;

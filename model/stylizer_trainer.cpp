@@ -9,6 +9,7 @@
 // and the homo-style KL between the posteriors of M1 and M2. The best model is chosen on the
 // validation split.
 
+#include "model/classifier.h"
 #include "model/distributed_impl.h"
 #include "model/stylizer_impl.h"
 #include "model/training_impl.h"
@@ -26,7 +27,7 @@ using namespace detail;
 namespace {
 
 struct LossTensors {
-    torch::Tensor total, recLatent, recMotion, cycLatent, cycMotion, klPrior, homo;
+    torch::Tensor total, recLatent, recMotion, cycLatent, cycMotion, klPrior, homo, styleTarget, contentKeep;
 };
 
 torch::Tensor klToPrior(const StyleCode& s)
@@ -51,17 +52,42 @@ torch::Tensor swapPairs(const torch::Tensor& t)
     return t.index_select(0, torch::tensor(order, torch::kLong));
 }
 
-LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1, const torch::Tensor& m2,
-    const torch::Tensor& label, const StylizerLossWeights& w, bool sample, bool bf16)
+// One batch, ready for the loss: latents and normalised features of M1 and M2, the one-hot labels
+// (supervised), and the swap's style target (the time mean and spread the restyled M1 should have,
+// with a mask of the items that have one).
+struct Batch {
+    torch::Tensor z1, z2, m1, m2, label;
+    torch::Tensor targetMean, targetStd, targetMask; // (B, 260), (B, 260), (B, 1)
+};
+
+// Per-channel SmoothL1 of the restyled windows' time mean and spread against their targets, over
+// the items that have a target.
+torch::Tensor styleTargetLoss(const torch::Tensor& decoded, const Batch& b)
+{
+    const torch::Tensor mask = b.targetMask;
+    const torch::Tensor count = mask.sum().clamp_min(1.0) * decoded.size(1);
+    const torch::Tensor mean = decoded.mean(2);
+    const torch::Tensor sd = (decoded - mean.unsqueeze(2)).pow(2).mean(2).add(1e-6).sqrt();
+    auto masked = [&](const torch::Tensor& a, const torch::Tensor& t) {
+        return (torch::smooth_l1_loss(a, t, at::Reduction::None) * mask).sum() / count;
+    };
+    return masked(mean, b.targetMean) + masked(sd, b.targetStd);
+}
+
+// The loss of one batch. M1 (content) and M2 (a window of M1's style: another action where the
+// labels tell, else the same take) give the reconstructions and the homo-style KL; the swap gives
+// M1's content M3's style (M3: the pair partner's M1, another style where the labels tell). The
+// swap, and in the supervised variant a prior draw with M3's label, are held to the style target
+// (styleTargetLoss) and must keep M1's content code; a prior draw of the unsupervised variant must
+// keep it too. The cycle brings the swap back to M1 and re-reads M3's style from it.
+LossTensors stylizerLoss(
+    StylizerNets& n, Networks& ae, const Batch& b, const StylizerLossWeights& w, bool sample, bool bf16)
 {
     const AutocastScope autocast(bf16);
-    torch::Tensor z1 = m1, z2 = m2; // feature space: the "codes" are the normalised features
-    if (!n.featureSpace) {
-        torch::NoGradGuard frozen;
-        z1 = ae.encoder->forward(aeInput(m1), false).z.to(torch::kFloat32);
-        z2 = ae.encoder->forward(aeInput(m2), false).z.to(torch::kFloat32);
-    }
-    const torch::Tensor z3 = swapPairs(z2), m3 = swapPairs(m2);
+    const torch::Tensor& z1 = b.z1;
+    const torch::Tensor& z2 = b.z2;
+    const torch::Tensor& label = b.label;
+    const torch::Tensor z3 = swapPairs(z1);
     const torch::Tensor l3 = label.defined() ? swapPairs(label) : label;
     auto draw = [&](const StyleCode& s) {
         return sample ? s.mu + shardedRandnLike(s.mu) * torch::exp(0.5 * s.logvar) : s.mu;
@@ -69,36 +95,42 @@ LossTensors stylizerLoss(StylizerNets& n, Networks& ae, const torch::Tensor& m1,
     auto G = [&](const torch::Tensor& c, const torch::Tensor& code, const torch::Tensor& l) {
         return n.generator->forward(c, n.styleVector(code, l)).to(torch::kFloat32);
     };
+    auto content = [&](const torch::Tensor& z) { return n.content->forward(z).to(torch::kFloat32); };
 
-    const torch::Tensor c1 = n.content->forward(z1), c2 = n.content->forward(z2);
+    const torch::Tensor c1 = content(z1), c2 = content(z2);
     const StyleCode s1 = n.style->forward(z1, label), s2 = n.style->forward(z2, label);
-    const torch::Tensor c3 = swapPairs(c2);
-    const StyleCode s3 { swapPairs(s2.mu), swapPairs(s2.logvar) };
+    const StyleCode s3 { swapPairs(s1.mu), swapPairs(s1.logvar) };
 
     const torch::Tensor zr1 = G(c1, draw(s1), label), zr2 = G(c2, draw(s2), label);
-    const torch::Tensor zt = G(c2.detach(), draw(s3), l3); // content of M2, style of M3
-    const torch::Tensor ct = n.content->forward(zt);
+    const torch::Tensor zt = G(c1, draw(s3), l3); // content of M1, style of M3
+    // A prior draw: with M3's label it is the label-based route; without labels, the prior route.
+    const torch::Tensor zp = G(c1, sample ? shardedRandnLike(s1.mu) : torch::zeros_like(s1.mu), l3);
+    const torch::Tensor ct = content(zt);
     const StyleCode st = n.style->forward(zt, l3);
-    const torch::Tensor zc2 = G(ct, draw({ s2.mu.detach(), s2.logvar.detach() }), label); // back to M2
-    const torch::Tensor zc3 = G(c3.detach(), draw(st), l3); // back to M3
+    const torch::Tensor zc1 = G(ct, draw({ s1.mu.detach(), s1.logvar.detach() }), label); // back to M1
+    const torch::Tensor zc3 = G(swapPairs(c1).detach(), draw(st), l3); // M3 again, its style read from zt
 
     LossTensors l;
     l.recLatent = sl1(zr1, z1) + sl1(zr2, z2);
-    l.cycLatent = sl1(zc2, z2) + sl1(zc3, z3);
+    l.cycLatent = sl1(zc1, z1) + sl1(zc3, z3);
+    l.contentKeep = sl1(ct, c1) + sl1(content(zp), c1);
+    const bool labelled = n.supervised();
     if (n.featureSpace) { // latent and motion space are one: count each term once
         l.recMotion = torch::zeros({}, l.recLatent.options());
         l.cycMotion = torch::zeros({}, l.cycLatent.options());
-    } else { // one decoder call for the four latents that have motion-space targets
+        l.styleTarget = styleTargetLoss(zt, b) + (labelled ? styleTargetLoss(zp, b) : torch::zeros({}));
+    } else { // one decoder call for every latent with a motion-space target
         const std::int64_t B = z1.size(0);
-        const torch::Tensor decoded = ae.decoder->forward(torch::cat({ zr1, zr2, zc2, zc3 }, 0)).to(torch::kFloat32);
+        const torch::Tensor decoded = ae.decoder->forward(torch::cat({ zr1, zr2, zc1, zt, zp }, 0)).to(torch::kFloat32);
         const auto p = decoded.split(B, 0);
-        l.recMotion = sl1(p[0], m1) + sl1(p[1], m2);
-        l.cycMotion = sl1(p[2], m2) + sl1(p[3], m3);
+        l.recMotion = sl1(p[0], b.m1) + sl1(p[1], b.m2);
+        l.cycMotion = sl1(p[2], b.m1);
+        l.styleTarget = styleTargetLoss(p[3], b) + (labelled ? styleTargetLoss(p[4], b) : torch::zeros({}));
     }
     l.klPrior = klToPrior(s1) + klToPrior(s2) + klToPrior(st);
     l.homo = klBetween(s1, s2);
     l.total = w.reconstruction * (l.recLatent + l.recMotion) + w.cycle * (l.cycLatent + l.cycMotion)
-        + w.prior * l.klPrior + w.homoStyle * l.homo;
+        + w.prior * l.klPrior + w.homoStyle * l.homo + w.styleTarget * l.styleTarget + w.contentKeep * l.contentKeep;
     return l;
 }
 
@@ -112,12 +144,15 @@ StylizerLosses values(const LossTensors& t)
     v.cycMotion = t.cycMotion.item<double>();
     v.klPrior = t.klPrior.item<double>();
     v.homoStyle = t.homo.item<double>();
+    v.styleTarget = t.styleTarget.item<double>();
+    v.contentKeep = t.contentKeep.item<double>();
     return v;
 }
 
 std::vector<double> toVector(const StylizerLosses& l)
 {
-    return { l.total, l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle };
+    return { l.total, l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle, l.styleTarget,
+        l.contentKeep };
 }
 
 StylizerLosses fromVector(const std::vector<double>& v)
@@ -130,34 +165,101 @@ StylizerLosses fromVector(const std::vector<double>& v)
     l.cycMotion = v[4];
     l.klPrior = v[5];
     l.homoStyle = v[6];
+    l.styleTarget = v[7];
+    l.contentKeep = v[8];
     return l;
 }
 
 void accumulate(StylizerLosses& sum, const StylizerLosses& v, double k)
 {
-    sum.total += k * v.total;
-    sum.recLatent += k * v.recLatent;
-    sum.recMotion += k * v.recMotion;
-    sum.cycLatent += k * v.cycLatent;
-    sum.cycMotion += k * v.cycMotion;
-    sum.klPrior += k * v.klPrior;
-    sum.homoStyle += k * v.homoStyle;
+    std::vector<double> a = toVector(sum);
+    const std::vector<double> b = toVector(v);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        a[i] += k * b[i];
+    sum = fromVector(a);
 }
 
-// One batch: crops for M1 and M2 (clip, first row) and the style label index of each item.
+// What the style target needs of a clip: its group (source, action and style; empty when it lacks a
+// label) and the group it falls into under another style.
+struct ClipLabels {
+    std::string source, action, style; // action: the mirrored side for a mirrored copy
+    bool labelled() const { return !action.empty() && !style.empty(); }
+    std::string group() const { return source + '|' + action + '|' + style; }
+    std::string groupAs(const std::string& otherStyle) const { return source + '|' + action + '|' + otherStyle; }
+};
+
+std::vector<ClipLabels> labelsOf(const std::vector<FeatureClip>& clips, const std::vector<std::string>& actions)
+{
+    std::vector<ClipLabels> out;
+    out.reserve(clips.size());
+    for (const FeatureClip& f : clips) {
+        ClipLabels l { f.entry->source, f.entry->content, f.entry->style };
+        if (f.mirrored && !l.action.empty())
+            l.action = mirroredLabel(l.action, actions);
+        out.push_back(std::move(l));
+    }
+    return out;
+}
+
+// The mean, over the clips of each group, of every channel's time mean and spread (normalised
+// features): how the same action looks in each style. The style target of a window of group
+// (a, p) restyled to q moves its own statistics by the difference between groups (a, q) and (a, p).
+struct GroupStatistics {
+    std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> groups; // mean, spread
+
+    static GroupStatistics of(const std::vector<NormClip>& clips, const std::vector<ClipLabels>& labels)
+    {
+        GroupStatistics g;
+        std::map<std::string, int> counts;
+        for (std::size_t i = 0; i < clips.size(); ++i) {
+            if (!labels[i].labelled() || clips[i].rows < 2)
+                continue;
+            auto& [mean, spread] = g.groups[labels[i].group()];
+            mean.resize(kFeatureDim, 0.0);
+            spread.resize(kFeatureDim, 0.0);
+            const NormClip& c = clips[i];
+            for (int ch = 0; ch < kFeatureDim; ++ch) {
+                double m = 0, q = 0;
+                for (int r = 0; r < c.rows; ++r)
+                    m += c.data[std::size_t(r) * kFeatureDim + std::size_t(ch)];
+                m /= c.rows;
+                for (int r = 0; r < c.rows; ++r) {
+                    const double d = c.data[std::size_t(r) * kFeatureDim + std::size_t(ch)] - m;
+                    q += d * d;
+                }
+                mean[std::size_t(ch)] += m;
+                spread[std::size_t(ch)] += std::sqrt(q / c.rows);
+            }
+            ++counts[labels[i].group()];
+        }
+        for (auto& [key, ms] : g.groups)
+            for (int ch = 0; ch < kFeatureDim; ++ch) {
+                ms.first[std::size_t(ch)] /= counts[key];
+                ms.second[std::size_t(ch)] /= counts[key];
+            }
+        return g;
+    }
+};
+
+// One batch: crops for M1 and M2 (clip, first row; rows a multiple of the latent's stride) and the
+// style label index of each item.
 struct BatchPlan {
     std::vector<std::pair<int, int>> first, second;
     std::vector<int> labels;
 };
 
-// Picks windows: clips weighted by how many windows they hold, partners of a pair from different
-// takes, M2 from a random copy (original or mirror) of M1's take at an independent offset.
+// Picks windows: clips weighted by how many windows they hold. Pair partners come from different
+// takes and, where the labels tell, the same source and another style. M2 is a window of another
+// action in M1's style (same source) where the labels tell, else of M1's take (the clip or its
+// mirror), at an independent offset.
 class Sampler
 {
 public:
-    Sampler(const std::vector<FeatureClip>& clips, int window)
+    Sampler(const std::vector<FeatureClip>& clips, const std::vector<ClipLabels>& labels, int window, int stride)
         : m_clips(clips)
+        , m_labels(labels)
         , m_window(window)
+        , m_stride(stride)
     {
         double acc = 0;
         for (std::size_t i = 0; i < clips.size(); ++i) {
@@ -167,6 +269,8 @@ public:
             acc += clips[i].rows - window + 1;
             m_cumulative.push_back(acc);
             m_takes[clips[i].entry].push_back(int(i));
+            if (labels[i].labelled())
+                m_byStyle[labels[i].source + '|' + labels[i].style].push_back(int(i));
         }
     }
     bool empty() const { return m_usable.empty(); }
@@ -182,12 +286,32 @@ public:
     }
     int pickStart(int clip, std::mt19937_64& rng) const
     {
-        return std::uniform_int_distribution<int>(0, m_clips[std::size_t(clip)].rows - m_window)(rng);
+        const int last = (m_clips[std::size_t(clip)].rows - m_window) / m_stride;
+        return m_stride * std::uniform_int_distribution<int>(0, last)(rng);
     }
-    int pickSameTake(int clip, std::mt19937_64& rng) const
+    // M2 of clip c: another action of the same style (and source) when labelled, else the same take.
+    int pickHomoStyle(int clip, std::mt19937_64& rng) const
     {
+        const ClipLabels& l = m_labels[std::size_t(clip)];
+        if (l.labelled()) {
+            const std::vector<int>& same = m_byStyle.at(l.source + '|' + l.style);
+            for (int tries = 0; tries < 32; ++tries) {
+                const int k = same[std::uniform_int_distribution<std::size_t>(0, same.size() - 1)(rng)];
+                if (m_labels[std::size_t(k)].action != l.action)
+                    return k;
+            }
+        }
         const std::vector<int>& copies = m_takes.at(m_clips[std::size_t(clip)].entry);
         return copies[std::uniform_int_distribution<std::size_t>(0, copies.size() - 1)(rng)];
+    }
+    bool goodPartner(int a, int b) const
+    {
+        if (m_clips[std::size_t(b)].entry == m_clips[std::size_t(a)].entry)
+            return false;
+        const ClipLabels &la = m_labels[std::size_t(a)], &lb = m_labels[std::size_t(b)];
+        if (!la.labelled() || !lb.labelled())
+            return true;
+        return la.source == lb.source && la.style != lb.style;
     }
 
     BatchPlan plan(int batch, std::mt19937_64& rng, const std::map<std::string, int>& labelIndex) const
@@ -196,11 +320,11 @@ public:
         for (int k = 0; k < batch / 2; ++k) {
             const int a = pickClip(rng);
             int b = pickClip(rng);
-            for (int tries = 0; tries < 32 && m_clips[std::size_t(b)].entry == m_clips[std::size_t(a)].entry; ++tries)
+            for (int tries = 0; tries < 64 && !goodPartner(a, b); ++tries)
                 b = pickClip(rng);
             for (int c : { a, b }) {
                 p.first.emplace_back(c, pickStart(c, rng));
-                const int same = pickSameTake(c, rng);
+                const int same = pickHomoStyle(c, rng);
                 p.second.emplace_back(same, pickStart(same, rng));
                 auto it = labelIndex.find(m_clips[std::size_t(c)].entry->style);
                 p.labels.push_back(it == labelIndex.end() ? -1 : it->second);
@@ -211,10 +335,12 @@ public:
 
 private:
     const std::vector<FeatureClip>& m_clips;
-    int m_window;
+    const std::vector<ClipLabels>& m_labels;
+    int m_window, m_stride;
     std::vector<int> m_usable;
     std::vector<double> m_cumulative;
     std::map<const ClipEntry*, std::vector<int>> m_takes;
+    std::map<std::string, std::vector<int>> m_byStyle;
 };
 
 torch::Tensor oneHot(const std::vector<int>& labels, int count)
@@ -227,11 +353,31 @@ torch::Tensor oneHot(const std::vector<int>& labels, int count)
     return t;
 }
 
+// The frozen autoencoder's codes of whole clips, computed once: a window's codes are then a slice
+// (windows start on a multiple of the autoencoder's stride). The clip is padded to that stride by
+// repeating its last row, as at inference.
+std::vector<torch::Tensor> latentsOf(Networks& ae, const std::vector<NormClip>& clips, int stride, bool bf16)
+{
+    torch::NoGradGuard frozen;
+    const AutocastScope autocast(bf16);
+    std::vector<torch::Tensor> out;
+    out.reserve(clips.size());
+    for (const NormClip& c : clips) {
+        const int rows = (c.rows + stride - 1) / stride * stride;
+        torch::Tensor x = torch::from_blob(const_cast<float*>(c.data.data()), { c.rows, kFeatureDim }).t().unsqueeze(0);
+        if (rows > c.rows)
+            x = torch::cat({ x, x.slice(2, c.rows - 1, c.rows).expand({ 1, kFeatureDim, rows - c.rows }) }, 2);
+        out.push_back(ae.encoder->forward(aeInput(x.contiguous()), false).z.to(torch::kFloat32)[0].contiguous());
+    }
+    return out;
+}
+
 std::string formatLosses(const StylizerLosses& l)
 {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "loss %.4f  rec z %.4f m %.4f  cyc z %.4f m %.4f  kl %.4f  hsa %.4f", l.total,
-        l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle);
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+        "loss %.4f  rec z %.4f m %.4f  cyc z %.4f m %.4f  kl %.4f  hsa %.4f  target %.4f  keep %.4f", l.total,
+        l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle, l.styleTarget, l.contentKeep);
     return buf;
 }
 
@@ -303,7 +449,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
 
         torch::manual_seed(o.seed);
         std::mt19937_64 rng(o.seed);
-        StylizerNets n(sizes, labels);
+        StylizerNets n(sizes, labels, o.design);
         n.featureSpace = o.featureSpace;
         std::vector<torch::Tensor> params;
         for (auto& p : n.namedParameters())
@@ -325,7 +471,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             if (!restored)
                 return restored.error();
             if ((*restored)->supervised() != n.supervised() || (*restored)->featureSpace != n.featureSpace
-                || (*restored)->parameterCount() != n.parameterCount())
+                || (*restored)->design != n.design || (*restored)->parameterCount() != n.parameterCount())
                 return makeError(
                     Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)", lastPath);
             copyParameters(n.namedParameters(), (*restored)->namedParameters());
@@ -345,7 +491,21 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
 
         const std::vector<NormClip> trainClips = normalise(data.train, norm);
         const std::vector<NormClip> valClips = normalise(data.val, norm);
-        const Sampler sampler(data.train, o.window);
+        const int stride = o.featureSpace ? 1 : 4; // feature rows per latent frame
+        const std::vector<ClipLabels> trainLabels = labelsOf(data.train, data.contentLabels);
+        const std::vector<ClipLabels> valLabels = labelsOf(data.val, data.contentLabels);
+        // The style target's statistics come from the training clips only, for validation too.
+        const GroupStatistics groups = GroupStatistics::of(trainClips, trainLabels);
+        const auto latentStart = std::chrono::steady_clock::now();
+        std::vector<torch::Tensor> trainLatents, valLatents;
+        if (!o.featureSpace) {
+            trainLatents = latentsOf(ae, trainClips, stride, o.bf16);
+            valLatents = latentsOf(ae, valClips, stride, o.bf16);
+            log("autoencoder codes of " + std::to_string(trainClips.size() + valClips.size()) + " clips cached in "
+                + formatDuration(std::chrono::duration<double>(std::chrono::steady_clock::now() - latentStart).count())
+                + "; " + std::to_string(groups.groups.size()) + " action-and-style groups for the style target");
+        }
+        const Sampler sampler(data.train, trainLabels, o.window, stride);
         if (sampler.empty())
             return makeError(Error::Kind::Usage, "no training clip has " + std::to_string(o.window) + " feature rows");
         if (sampler.takes() < 2)
@@ -353,7 +513,7 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
 
         // Validation: a fixed set of batches drawn once with its own seed, scored with the style means.
         std::vector<BatchPlan> valPlans;
-        const Sampler valSampler(data.val, o.window);
+        const Sampler valSampler(data.val, valLabels, o.window, stride);
         if (!valSampler.empty() && valSampler.takes() >= 2) {
             std::mt19937_64 valRng(o.seed ^ 0x5eedULL);
             const std::size_t windows = std::max<std::size_t>(valSampler.usable(), std::size_t(o.batch));
@@ -370,12 +530,51 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32")
             + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
                      : "")
-            + "; weights rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle) + " cyc "
-            + std::to_string(w.cycle) + " kl " + std::to_string(w.prior));
+            + "; design " + toString(o.design) + "; weights rec " + std::to_string(w.reconstruction) + " hsa "
+            + std::to_string(w.homoStyle) + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior)
+            + " target " + std::to_string(w.styleTarget) + " keep " + std::to_string(w.contentKeep));
 
-        auto batchOf = [&](const std::vector<NormClip>& clips, const BatchPlan& p) {
-            return std::make_tuple(makeBatch(clips, p.first, o.window), makeBatch(clips, p.second, o.window),
-                oneHot(p.labels, int(labels.size())));
+        // The style each item is restyled to in the swap: its pair partner's.
+        auto batchOf = [&](const std::vector<NormClip>& clips, const std::vector<torch::Tensor>& latents,
+                           const std::vector<ClipLabels>& clipLabels, const BatchPlan& p) {
+            Batch b;
+            b.m1 = makeBatch(clips, p.first, o.window);
+            b.m2 = makeBatch(clips, p.second, o.window);
+            b.label = oneHot(p.labels, int(labels.size()));
+            auto slices = [&](const std::vector<std::pair<int, int>>& crops) {
+                std::vector<torch::Tensor> z;
+                for (const auto& [clip, row] : crops)
+                    z.push_back(latents[std::size_t(clip)].slice(1, row / stride, (row + o.window) / stride));
+                return torch::stack(z);
+            };
+            b.z1 = o.featureSpace ? b.m1 : slices(p.first);
+            b.z2 = o.featureSpace ? b.m2 : slices(p.second);
+            const std::int64_t B = std::int64_t(p.first.size());
+            b.targetMean = torch::zeros({ B, kFeatureDim });
+            b.targetStd = torch::zeros({ B, kFeatureDim });
+            b.targetMask = torch::zeros({ B, 1 });
+            const torch::Tensor ownMean = b.m1.mean(2);
+            const torch::Tensor ownStd = (b.m1 - ownMean.unsqueeze(2)).pow(2).mean(2).add(1e-6).sqrt();
+            for (std::int64_t i = 0; i < B; ++i) {
+                const ClipLabels& self = clipLabels[std::size_t(p.first[std::size_t(i)].first)];
+                const ClipLabels& partner = clipLabels[std::size_t(p.first[std::size_t(i ^ 1)].first)];
+                if (!self.labelled() || !partner.labelled() || partner.style == self.style)
+                    continue;
+                const auto from = groups.groups.find(self.group());
+                const auto to = groups.groups.find(self.groupAs(partner.style));
+                if (from == groups.groups.end() || to == groups.groups.end())
+                    continue;
+                torch::Tensor shift = torch::empty({ kFeatureDim }), ratio = torch::empty({ kFeatureDim });
+                for (int ch = 0; ch < kFeatureDim; ++ch) {
+                    shift[ch] = float(to->second.first[std::size_t(ch)] - from->second.first[std::size_t(ch)]);
+                    const double a = from->second.second[std::size_t(ch)], c = to->second.second[std::size_t(ch)];
+                    ratio[ch] = float(std::clamp(a > 1e-4 ? c / a : 1.0, 0.25, 4.0));
+                }
+                b.targetMean[i] = ownMean[i] + shift;
+                b.targetStd[i] = ownStd[i] * ratio;
+                b.targetMask[i][0] = 1.0f;
+            }
+            return b;
         };
         auto validate = [&]() -> StylizerLosses {
             StylizerLosses sum;
@@ -387,8 +586,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             n.train(false);
             // With a group, rank r scores plans r, r + W, ...; the sums are added up over the ranks.
             for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valPlans.size(); i += std::size_t(world)) {
-                auto [m1, m2, l] = batchOf(valClips, valPlans[i]);
-                accumulate(sum, values(stylizerLoss(n, ae, m1, m2, l, w, false, false)), 1.0 / double(valPlans.size()));
+                const Batch b = batchOf(valClips, valLatents, valLabels, valPlans[i]);
+                accumulate(sum, values(stylizerLoss(n, ae, b, w, false, false)), 1.0 / double(valPlans.size()));
             }
             if (group) {
                 std::vector<double> v = toVector(sum);
@@ -426,7 +625,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             f.header["train.best_val"] = std::to_string(report.bestValLoss);
             f.header["train.seconds_total"] = std::to_string(seconds);
             f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle)
-                + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior);
+                + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior) + " target "
+                + std::to_string(w.styleTarget) + " keep " + std::to_string(w.contentKeep);
         };
 
         const auto start = std::chrono::steady_clock::now();
@@ -467,8 +667,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 slice(plan.second);
                 slice(plan.labels);
             }
-            auto [m1, m2, l] = batchOf(trainClips, plan);
-            const LossTensors loss = stylizerLoss(n, ae, m1, m2, l, w, true, o.bf16);
+            const Batch b = batchOf(trainClips, trainLatents, trainLabels, plan);
+            const LossTensors loss = stylizerLoss(n, ae, b, w, true, o.bf16);
             opt.zero_grad();
             loss.total.backward();
             StylizerLosses v = values(loss);

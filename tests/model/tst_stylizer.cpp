@@ -88,6 +88,8 @@ private slots:
     void strengthZeroAndOneDiffer();
     void fp16ModelFileRoundTrip();
     void clearErrors();
+    void rootAnchorStopsAPlantedFootSliding();
+    void rootAnchorLiftsAFootBelowTheFloor();
     void ikLocksAPlantedAnkle();
 };
 
@@ -397,6 +399,93 @@ void TestStylizer::clearErrors()
     QVERIFY(!mismatch.ok() && mismatch.error().message.find("different autoencoder") != std::string::npos);
 }
 
+namespace {
+// A clip on the model skeleton walking in place (generatedClip's joint rotations) whose root moves
+// by `drift` per frame.
+io::Clip driftingClip(int frames, const Eigen::Vector3d& drift, double height = 90)
+{
+    io::Clip clip;
+    const ModelSkeleton ms = bandaiSkeleton();
+    for (int j = 0; j < kJoints; ++j) {
+        io::Joint joint;
+        joint.name = ms.names[std::size_t(j)];
+        joint.parent = ms.parents[std::size_t(j)];
+        joint.offset = ms.offsets[std::size_t(j)];
+        clip.skeleton.joints.push_back(joint);
+    }
+    clip.resetTransforms(frames);
+    const io::Clip walk = generatedClip(frames, 0.0, false, 4);
+    for (int f = 0; f < frames; ++f) {
+        for (int j = 0; j < kJoints; ++j)
+            clip.rotation(f, j) = walk.rotation(f, j + 1);
+        clip.translation(f, 0) = Eigen::Vector3d(0, height, 0) + double(f) * drift;
+    }
+    return clip;
+}
+} // namespace
+
+void TestStylizer::rootAnchorStopsAPlantedFootSliding()
+{
+    // The body drifts 1 cm per frame along x while the left foot is planted in frames 10-29: the root
+    // must take the slide back, so the planted ankle's x and z stay where they were at frame 10; no
+    // joint angle may change, and outside the contact (and its 5 blend frames) the body keeps its
+    // own per-frame motion.
+    io::Clip clip = driftingClip(40, Eigen::Vector3d(1, 0, 0));
+    FootContacts contacts;
+    contacts.planted.assign(40, { false, false });
+    for (int f = 10; f < 30; ++f)
+        contacts.planted[std::size_t(f)][0] = true;
+    const io::Clip before = clip;
+    anchorRootToFeet(clip, contacts);
+    const Eigen::Vector3d held = io::forwardKinematics(clip, 10).positions[3];
+    for (int f = 10; f < 30; ++f) {
+        const Eigen::Vector3d a = io::forwardKinematics(clip, f).positions[3];
+        QVERIFY2(std::hypot(a.x() - held.x(), a.z() - held.z()) < 1e-9, qPrintable(QString("frame %1").arg(f)));
+    }
+    for (int f = 0; f < 40; ++f)
+        for (int j = 0; j < kJoints; ++j)
+            QVERIFY(clip.rotation(f, j).angularDistance(before.rotation(f, j)) < 1e-12);
+    for (int f : { 1, 2, 3, 36, 37, 38, 39 }) { // 1 cm per frame sideways, as before
+        const Eigen::Vector3d step = clip.translation(f, 0) - clip.translation(f - 1, 0);
+        QVERIFY2(std::hypot(step.x() - 1, step.z()) < 1e-9, qPrintable(QString("frame %1").arg(f)));
+    }
+}
+
+void TestStylizer::rootAnchorLiftsAFootBelowTheFloor()
+{
+    // A body standing on a floor at 0 (both feet planted at the start and the end) dips smoothly by
+    // up to 4 cm in frames 15-30 while its feet are in the air: the root is lifted so that no foot
+    // joint goes below the floor, and the root's height then changes by well under the dip's own
+    // per-frame rate (4 pi / 15 = 0.84 cm per frame at its steepest) plus the lift's 5-frame ramps.
+    io::Clip clip = driftingClip(50, Eigen::Vector3d::Zero());
+    auto lowestFoot = [](const io::Clip& c, int f) {
+        const io::GlobalPose g = io::forwardKinematics(c, f);
+        double low = 1e9;
+        for (int j : { 3, 4, 7, 8 })
+            low = std::min(low, g.positions[std::size_t(j)].y());
+        return low;
+    };
+    for (int f = 0; f < 50; ++f) // stand the clip on y = 0 first
+        clip.translation(f, 0).y() -= lowestFoot(clip, f);
+    FootContacts contacts;
+    contacts.planted.assign(50, { false, false });
+    for (int f = 0; f < 50; ++f)
+        contacts.planted[std::size_t(f)] = { f < 15 || f > 30, f < 15 || f > 30 };
+    for (int f = 15; f <= 30; ++f)
+        clip.translation(f, 0).y() -= 4.0 * std::sin(3.14159265358979 * (f - 15) / 15.0);
+    QVERIFY(lowestFoot(clip, 22) < -3.9);
+    const io::Clip before = clip;
+    anchorRootToFeet(clip, contacts);
+    auto lift = [&](int f) { return clip.translation(f, 0).y() - before.translation(f, 0).y(); };
+    for (int f = 0; f < 50; ++f)
+        QVERIFY2(lowestFoot(clip, f) > -1e-9, qPrintable(QString("frame %1: %2").arg(f).arg(lowestFoot(clip, f))));
+    for (int f = 1; f < 50; ++f)
+        QVERIFY2(std::abs(lift(f) - lift(f - 1)) < 4.0 * 3.14159265358979 / 15.0 + 4.0 / 11.0 + 1e-9,
+            qPrintable(QString("frame %1").arg(f)));
+    QCOMPARE(lift(0), 0.0); // nothing sinks at the start and the end
+    QCOMPARE(lift(49), 0.0);
+}
+
 void TestStylizer::ikLocksAPlantedAnkle()
 {
     // A clip on the model skeleton whose left foot is planted for frames 10-29 while the whole body
@@ -423,7 +512,7 @@ void TestStylizer::ikLocksAPlantedAnkle()
     for (int f = 10; f < 30; ++f)
         contacts.planted[std::size_t(f)][0] = true;
     const io::Clip before = clip;
-    cleanUpFeet(clip, contacts);
+    lockPlantedAnkles(clip, contacts);
     const io::GlobalPose lock = io::forwardKinematics(before, 10);
     int reachable = 0;
     for (int f = 10; f < 30; ++f) {
