@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace ms::cli {
 
@@ -58,6 +59,9 @@ constexpr const char* kHelp
       "                      codes (the autoencoder then only gives the normalisation)\n"
       "  --design D          the stylizer's networks: pose-keeping (default; no instance normalisation,\n"
       "                      held poses stay in the content code) or paper (as published)\n"
+      "  --weights R,H,C,K,T,P   the stylizer's loss weights: reconstruction, homo-style, cycle, prior KL,\n"
+      "                      style target, content keeping (default 1,1,0.1,0.1,1,1 supervised;\n"
+      "                      1,0.1,1,0.01,1,1 unsupervised)\n"
       "  --target T          what the classifier tells apart: style or content (with classifier)\n"
       "  --min-window N, --max-window N   the classifier's random crop lengths in rows, multiples of 8\n"
       "                      (default 32 and 160)\n"
@@ -112,7 +116,7 @@ int runTrain(const std::vector<std::string>& argv)
             "--distributed" },
         { "--data", "--out", "--steps", "--batch", "--lr", "--windows", "--validate-every", "--log-every", "--seed",
             "--threads", "--latent", "--hidden1", "--hidden2", "--max-minutes", "--cache", "--ae", "--window",
-            "--target", "--min-window", "--max-window", "--widths", "--dist-timeout", "--design" });
+            "--target", "--min-window", "--max-window", "--widths", "--dist-timeout", "--design", "--weights" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -131,7 +135,7 @@ int runTrain(const std::vector<std::string>& argv)
         return fail("train stylizer needs --ae MODEL (the autoencoder it works on)", kUsage);
     if (!stylizer
         && (args.has("--ae") || args.has("--unsupervised") || args.has("--window") || args.has("--without-latent")
-            || args.has("--design")))
+            || args.has("--design") || args.has("--weights")))
         return fail(
             "--ae, --unsupervised, --without-latent, --design and --window apply to 'train stylizer' only", kUsage);
     const bool classifier = what == "classifier";
@@ -209,6 +213,22 @@ int runTrain(const std::vector<std::string>& argv)
         return fail("--max-minutes needs a positive number", kUsage);
     if (o.learningRate > 0)
         so.learningRate = o.learningRate;
+    if (args.has("--weights")) {
+        std::vector<double> v;
+        std::stringstream in(args.value("--weights"));
+        for (std::string item; std::getline(in, item, ',');) {
+            double d = 0;
+            if (!parsePositive(item, d) && item != "0")
+                return fail("--weights expects six numbers of 0 or more, comma-separated", kUsage);
+            v.push_back(d);
+        }
+        if (v.size() != 6)
+            return fail("--weights expects six numbers (reconstruction, homo-style, cycle, prior KL, style target, "
+                        "content keeping), got "
+                    + std::to_string(v.size()),
+                kUsage);
+        so.weights = model::StylizerLossWeights { v[0], v[1], v[2], v[3], v[4], v[5] };
+    }
     so.maxMinutes = o.maxMinutes;
     if (args.has("--windows")) {
         o.windows.clear();

@@ -16,6 +16,9 @@ namespace {
 constexpr int kMinRun = 3; // contact runs shorter than this are dropped, gaps shorter are filled
 constexpr int kBlend = 5; // frames to blend a lock in and out
 constexpr double kContactProbability = 0.5;
+// A body travels where its root moves faster than this many leg lengths per second (about 10 cm/s
+// for an adult's 85 cm leg); below half of it, it stands, and a planted foot holds it entirely.
+constexpr double kMovingLegsPerSecond = 0.12;
 
 void debounce(std::vector<bool>& on)
 {
@@ -151,7 +154,8 @@ bool isBelow(const io::Skeleton& skeleton, int joint, int ancestor)
 
 } // namespace
 
-void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+void anchorRootToFeet(
+    io::Clip& clip, const FootContacts& contacts, const LegChains& legs, const std::vector<double>* contentSteps)
 {
     const int F = clip.frameCount;
     if (!legsFit(clip, legs) || int(contacts.planted.size()) != F || F < 2)
@@ -175,10 +179,25 @@ void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegCha
         lowest = std::min(lowest, low);
     }
     // Sideways: a planted foot's horizontal step is taken back by moving the whole body; in double
-    // support the two feet's steps are averaged. Translating the root changes no joint angle.
+    // support the two feet's steps are averaged. Translating the root changes no joint angle. While
+    // the body travels, only the part along its own step is taken, and that step stays within
+    // kPaceRange of the content's step (or at its own length without the content's): the path's
+    // direction stays the generated one, its length the content's within the paces the styles of the
+    // data travel at, and a foot's sideways slide is left to the IK.
+    std::vector<Eigen::Vector3d> steps(std::size_t(F), Eigen::Vector3d::Zero());
+    for (int f = 1; f < F; ++f) {
+        steps[std::size_t(f)] = clip.translation(f, root) - clip.translation(f - 1, root);
+        steps[std::size_t(f)].y() = 0;
+    }
+    double legLength = 0; // thigh and shin, the mean of both legs, in the clip's units
+    for (const auto& leg : legs)
+        legLength += 0.5
+            * (clip.skeleton.joints[std::size_t(leg[1])].offset.norm()
+                + clip.skeleton.joints[std::size_t(leg[2])].offset.norm());
+    const double movingStep = kMovingLegsPerSecond * legLength * clip.frameTime;
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
     for (int f = 1; f < F; ++f) {
-        Eigen::Vector3d step = Eigen::Vector3d::Zero();
+        Eigen::Vector3d slide = Eigen::Vector3d::Zero();
         double held = 0;
         for (int foot = 0; foot < 2; ++foot) {
             const double w
@@ -186,11 +205,28 @@ void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegCha
             Eigen::Vector3d d
                 = ankles[std::size_t(f)][std::size_t(foot)] - ankles[std::size_t(f - 1)][std::size_t(foot)];
             d.y() = 0;
-            step += w * d;
+            slide += w * d;
             held += w;
         }
-        if (held > 0)
-            shift -= step / std::max(1.0, held);
+        if (held > 0) {
+            const Eigen::Vector3d correction = -slide / std::max(1.0, held);
+            const Eigen::Vector3d& step = steps[std::size_t(f)];
+            const double length = step.norm();
+            const double moving = movingStep > 0 ? smoothstep(2 * length / movingStep - 1) : 0.0;
+            Eigen::Vector3d along = correction;
+            if (length > 0) {
+                const Eigen::Vector3d u = step / length;
+                // Without the content's steps the travelling body keeps its own pace.
+                double lo = length, hi = length;
+                if (contentSteps && std::size_t(f) < contentSteps->size()) {
+                    lo = std::min(length, kPaceRange[0] * (*contentSteps)[std::size_t(f)]);
+                    hi = std::max(length, kPaceRange[1] * (*contentSteps)[std::size_t(f)]);
+                }
+                const double pace = std::clamp(length + correction.dot(u), lo, hi);
+                along = (pace - length) * u;
+            }
+            shift += moving * along + (1 - moving) * correction;
+        }
         clip.translation(f, root) += shift;
     }
     // Down: no foot below the floor the clip stands on (its planted feet's level); the lift is
@@ -222,11 +258,12 @@ void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegCha
     }
 }
 
-void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs)
+void cleanUpFeet(
+    io::Clip& clip, const FootContacts& contacts, const LegChains& legs, const std::vector<double>* contentSteps)
 {
     if (!legsFit(clip, legs) || int(contacts.planted.size()) != clip.frameCount || clip.frameCount < 2)
         return;
-    anchorRootToFeet(clip, contacts, legs);
+    anchorRootToFeet(clip, contacts, legs, contentSteps);
     lockPlantedAnkles(clip, contacts, legs);
 }
 

@@ -20,6 +20,11 @@
 
 namespace ms::model {
 
+// How far a style may change a content's pace: a result travels at 0.6 to 1.6 times the content's
+// speed along the content's own path. Dataset-2's slowest style walks at about 0.6 of the normal
+// walk's pace (elderly, 65-74 against 112 cm/s) and its fastest at about 1.3 (active, 136-144).
+inline constexpr std::array<double, 2> kPaceRange { 0.6, 1.6 };
+
 // Per frame, per foot (left, right): is the foot planted.
 struct FootContacts {
     std::vector<std::array<bool, 2>> planted;
@@ -41,12 +46,17 @@ inline constexpr LegChains kModelLegs { { { 1, 2, 3 }, { 5, 6, 7 } } }; // the m
 
 // Locks planted feet in place, in place on `clip`: a clip on the model skeleton, or on any rig whose
 // legs are given (a stylized result brought back onto the user's skeleton).
-void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
+// contentSteps: the content's horizontal root step at each frame (clip units; frame f's step leads
+// from f - 1 to f), which bounds how much the clean-up may change a travelling body's pace; without
+// it a travelling body keeps its pace and only a standing one is held by its feet.
+void cleanUpFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs,
+    const std::vector<double>* contentSteps = nullptr);
 
 // The two parts of cleanUpFeet. anchorRootToFeet moves the root only (horizontally against planted
 // feet's slide, upwards where a foot sinks below the planted feet's floor, smoothed over 5 frames);
 // lockPlantedAnkles then holds each planted ankle with the legs' IK.
-void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
+void anchorRootToFeet(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs,
+    const std::vector<double>* contentSteps = nullptr);
 void lockPlantedAnkles(io::Clip& clip, const FootContacts& contacts, const LegChains& legs = kModelLegs);
 
 // Mean horizontal speed (cm/s) of the ankle and toe joints over the frames where the features'

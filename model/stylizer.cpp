@@ -28,7 +28,7 @@ namespace {
 // The root's velocity of a result (S, 2, T: x and z in each frame's heading, cm per row): the
 // content's own direction of travel at every frame, at the pace the regressor reads from the
 // generated pose. The pace is the ratio of the two speeds, each averaged over about a second, and
-// is held between half and twice the content's: a style changes how fast a walk goes, not where it
+// is held within kPaceRange of the content's: a style changes how fast a walk goes, not where it
 // goes, and a regressor's sideways drift cannot turn a straight walk into a loop. Where the content
 // hardly travels (below 10 cm/s) the ratio fades to 1, so that standing stays standing.
 torch::Tensor keepContentPath(const torch::Tensor& content, const torch::Tensor& regressed)
@@ -51,7 +51,7 @@ torch::Tensor keepContentPath(const torch::Tensor& content, const torch::Tensor&
         return torch::conv1d(speed, kernel);
     };
     const torch::Tensor own = smoothSpeed(content);
-    const torch::Tensor pace = (smoothSpeed(regressed) / own.clamp_min(1e-6)).clamp(0.5, 2.0);
+    const torch::Tensor pace = (smoothSpeed(regressed) / own.clamp_min(1e-6)).clamp(kPaceRange[0], kPaceRange[1]);
     const torch::Tensor moving = (own / kStillCmPerRow).clamp(0.0, 1.0);
     const torch::Tensor fade = moving * moving * (3 - 2 * moving); // smoothstep
     return content * (1 + fade * (pace - 1));
@@ -683,6 +683,13 @@ Result<std::vector<StylizedClip>> Stylizer::Impl::render(
     tm.globalMs = msSince(t);
     t = std::chrono::steady_clock::now();
 
+    // The content's horizontal root step into each frame (cm): the clean-up keeps a result's pace
+    // within kPaceRange of it.
+    std::vector<double> contentSteps(std::size_t(rows + 1), 0.0);
+    for (int f = 1; f <= rows; ++f)
+        contentSteps[std::size_t(f)]
+            = std::hypot(c.features.rows(f - 1, FeatureLayout::vel2), c.features.rows(f - 1, FeatureLayout::vel2 + 1));
+
     // Each sample's clip and clean-up on its own, two at a time (the networks' threads idle here).
     std::vector<StylizedClip> results(static_cast<std::size_t>(S));
     const float* generated = out.data_ptr<float>();
@@ -709,7 +716,7 @@ Result<std::vector<StylizedClip>> Stylizer::Impl::render(
                 for (int k = 0; k < 4; ++k)
                     predicted[std::size_t(f)][std::size_t(k)]
                         = pf.rows(std::min(f, rows - 1), FeatureLayout::contacts + k);
-            cleanUpFeet(r.clip, plantedFeet(r.clip, predicted));
+            cleanUpFeet(r.clip, plantedFeet(r.clip, predicted), kModelLegs, &contentSteps);
         }
         addEndSites(r.clip, p.contentSkeleton);
         // Back to the content's frame rate and frame count.

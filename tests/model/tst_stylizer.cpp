@@ -89,6 +89,7 @@ private slots:
     void fp16ModelFileRoundTrip();
     void clearErrors();
     void rootAnchorStopsAPlantedFootSliding();
+    void rootAnchorKeepsATravellingPath();
     void rootAnchorLiftsAFootBelowTheFloor();
     void ikLocksAPlantedAnkle();
 };
@@ -400,9 +401,9 @@ void TestStylizer::clearErrors()
 }
 
 namespace {
-// A clip on the model skeleton walking in place (generatedClip's joint rotations) whose root moves
-// by `drift` per frame.
-io::Clip driftingClip(int frames, const Eigen::Vector3d& drift, double height = 90)
+// A clip on the model skeleton walking in place (generatedClip's joint rotations; rigid: frame 0's
+// pose held throughout) whose root moves by `drift` per frame.
+io::Clip driftingClip(int frames, const Eigen::Vector3d& drift, bool rigid = false, double height = 90)
 {
     io::Clip clip;
     const ModelSkeleton ms = bandaiSkeleton();
@@ -417,7 +418,7 @@ io::Clip driftingClip(int frames, const Eigen::Vector3d& drift, double height = 
     const io::Clip walk = generatedClip(frames, 0.0, false, 4);
     for (int f = 0; f < frames; ++f) {
         for (int j = 0; j < kJoints; ++j)
-            clip.rotation(f, j) = walk.rotation(f, j + 1);
+            clip.rotation(f, j) = walk.rotation(rigid ? 0 : f, j + 1);
         clip.translation(f, 0) = Eigen::Vector3d(0, height, 0) + double(f) * drift;
     }
     return clip;
@@ -426,11 +427,12 @@ io::Clip driftingClip(int frames, const Eigen::Vector3d& drift, double height = 
 
 void TestStylizer::rootAnchorStopsAPlantedFootSliding()
 {
-    // The body drifts 1 cm per frame along x while the left foot is planted in frames 10-29: the root
-    // must take the slide back, so the planted ankle's x and z stay where they were at frame 10; no
-    // joint angle may change, and outside the contact (and its 5 blend frames) the body keeps its
-    // own per-frame motion.
-    io::Clip clip = driftingClip(40, Eigen::Vector3d(1, 0, 0));
+    // A standing body (its root creeps 0.1 cm per frame, 3 cm/s at 30 fps: below the 10 cm/s of
+    // travel) whose left foot is planted in frames 10-29: the root takes the slide back, so the
+    // planted ankle's x and z stay where they were at frame 10; no joint angle may change, and
+    // outside the contact (and its 5 blend frames) the body keeps its own per-frame motion.
+    io::Clip clip = driftingClip(40, Eigen::Vector3d(0.1, 0, 0), true);
+    clip.frameTime = 1.0 / 30;
     FootContacts contacts;
     contacts.planted.assign(40, { false, false });
     for (int f = 10; f < 30; ++f)
@@ -445,9 +447,40 @@ void TestStylizer::rootAnchorStopsAPlantedFootSliding()
     for (int f = 0; f < 40; ++f)
         for (int j = 0; j < kJoints; ++j)
             QVERIFY(clip.rotation(f, j).angularDistance(before.rotation(f, j)) < 1e-12);
-    for (int f : { 1, 2, 3, 36, 37, 38, 39 }) { // 1 cm per frame sideways, as before
+    for (int f : { 1, 2, 3, 36, 37, 38, 39 }) { // 0.1 cm per frame sideways, as before
         const Eigen::Vector3d step = clip.translation(f, 0) - clip.translation(f - 1, 0);
-        QVERIFY2(std::hypot(step.x() - 1, step.z()) < 1e-9, qPrintable(QString("frame %1").arg(f)));
+        QVERIFY2(std::hypot(step.x() - 0.1, step.z()) < 1e-9, qPrintable(QString("frame %1").arg(f)));
+    }
+}
+
+void TestStylizer::rootAnchorKeepsATravellingPath()
+{
+    // A body travelling 1 cm per frame (30 cm/s) diagonally whose left foot is planted in frames
+    // 10-29, restyled from a content that travelled 1 cm per frame too: the root may slow down for
+    // the foot but keeps its direction, and its step stays at kPaceRange[0] (0.6) of the content's;
+    // without the content's steps it keeps its own pace.
+    const Eigen::Vector3d drift = Eigen::Vector3d(0.8, 0, 0.6); // 1 cm per frame
+    io::Clip clip = driftingClip(40, drift, true);
+    clip.frameTime = 1.0 / 30;
+    FootContacts contacts;
+    contacts.planted.assign(40, { false, false });
+    for (int f = 10; f < 30; ++f)
+        contacts.planted[std::size_t(f)][0] = true;
+    const io::Clip before = clip;
+    const std::vector<double> contentSteps(40, 1.0);
+    anchorRootToFeet(clip, contacts, kModelLegs, &contentSteps);
+    io::Clip own = before;
+    anchorRootToFeet(own, contacts);
+    for (int f = 1; f < 40; ++f) {
+        Eigen::Vector3d step = own.translation(f, 0) - own.translation(f - 1, 0);
+        step.y() = 0;
+        QVERIFY2((step - drift).norm() < 1e-9, qPrintable(QString("frame %1").arg(f)));
+    }
+    for (int f = 11; f < 30; ++f) {
+        Eigen::Vector3d step = clip.translation(f, 0) - clip.translation(f - 1, 0);
+        step.y() = 0;
+        QVERIFY2((step - 0.6 * drift).norm() < 1e-9,
+            qPrintable(QString("frame %1: %2 %3").arg(f).arg(step.x()).arg(step.z())));
     }
 }
 
