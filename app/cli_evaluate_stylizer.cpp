@@ -113,25 +113,83 @@ std::optional<double> meanOf(const model::EvaluationRow* row, const std::string&
     return it->second->mean;
 }
 
-// The targets, checked on the in-domain rows: one line each, saying by how much.
+// The two judges of style and content accuracy: the shipped classifiers and the kinematic judge.
+struct Judge {
+    const char* name;
+    const char* suffix; // of the metric keys
+};
+constexpr Judge kJudges[] = { { "classifier", "" }, { "kinematic judge", "_kinematic" } };
+
+// The stylizer rows with the clean-up (the shipped defaults) that a quality target covers.
+constexpr const char* kStyleTargetRows[][2]
+    = { { "ours motion-based supervised", "0.95" }, { "ours label-based supervised", "0.93" } };
+constexpr const char* kContentTargetRows[] = { "ours motion-based supervised", "ours label-based supervised",
+    "ours motion-based unsupervised", "ours prior-based unsupervised" };
+constexpr double kContentTarget = 0.90, kPerActionTarget = 0.80;
+
+std::string verdict(double value, double target)
+{
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%s %.3f", value >= target ? "met by" : "missed by", std::abs(value - target));
+    return buf;
+}
+
+// The quality targets, checked on the in-domain rows: one line each, saying by how much.
 std::vector<std::string> targetLines(const model::EvaluationReport& r, const std::string& domain)
 {
     std::vector<std::string> out;
-    char buf[320];
+    char buf[400];
     const model::EvaluationRow* real = findRow(r, domain, "real");
-    const model::EvaluationRow* ms = findRow(r, domain, "ours motion-based supervised");
-    auto ratio = [&](const char* what, const char* key, double target) {
-        const std::optional<double> a = meanOf(ms, key), b = meanOf(real, key);
+    auto ratio = [&](const Judge& judge, const char* rowName, const std::string& key, const char* what, double target) {
+        const model::EvaluationRow* row = findRow(r, domain, rowName);
+        const std::optional<double> a = meanOf(row, key), b = meanOf(real, key);
         if (!a || !b || *b <= 0)
             return;
         const double q = *a / *b;
-        std::snprintf(buf, sizeof buf,
-            "- %s: motion-based supervised %.3f against real %.3f, %.3f of real (target %.2f): %s %.3f", what, *a, *b,
-            q, target, q >= target ? "met by" : "missed by", std::abs(q - target));
+        std::snprintf(buf, sizeof buf, "- %s, %s, %s: %.3f against real %.3f, %.3f of real (target %.2f): %s", what,
+            judge.name, rowName + 5, *a, *b, q, target, verdict(q, target).c_str());
         out.push_back(buf);
     };
-    ratio("Style accuracy", "style_accuracy", 0.95);
-    ratio("Content accuracy", "content_accuracy", 0.9);
+    for (const Judge& judge : kJudges) {
+        for (const auto& [rowName, target] : kStyleTargetRows)
+            ratio(judge, rowName, std::string("style_accuracy") + judge.suffix, "Style accuracy", std::atof(target));
+        for (const char* rowName : kContentTargetRows)
+            ratio(judge, rowName, std::string("content_accuracy") + judge.suffix, "Content accuracy", kContentTarget);
+    }
+    // Every action against real, per judge and row: the worst action and how many miss.
+    for (const Judge& judge : kJudges)
+        for (const char* rowName : kContentTargetRows) {
+            const model::EvaluationRow* row = findRow(r, domain, rowName);
+            if (!row || !real)
+                continue;
+            const std::string key = std::string("content_accuracy") + judge.suffix;
+            std::string worst;
+            double worstRatio = 1e9;
+            int actions = 0, below = 0;
+            for (const auto& [action, byKey] : real->perAction) {
+                const auto b = byKey.find(key);
+                const auto ra = row->perAction.find(action);
+                if (b == byKey.end() || !b->second || b->second->mean <= 0 || ra == row->perAction.end())
+                    continue;
+                const auto a = ra->second.find(key);
+                if (a == ra->second.end() || !a->second)
+                    continue;
+                const double q = a->second->mean / b->second->mean;
+                ++actions;
+                below += q < kPerActionTarget;
+                if (q < worstRatio) {
+                    worstRatio = q;
+                    worst = action;
+                }
+            }
+            if (!actions)
+                continue;
+            std::snprintf(buf, sizeof buf,
+                "- Every action >= %.2f of real, %s, %s: %d of %d actions below; the worst, %s, at %.3f of real: %s",
+                kPerActionTarget, judge.name, rowName + 5, below, actions, worst.c_str(), worstRatio,
+                verdict(worstRatio, kPerActionTarget).c_str());
+            out.push_back(buf);
+        }
     const std::optional<double> own = meanOf(real, "foot_skating_cm_s");
     for (const model::EvaluationRow& row : r.rows) {
         if (row.domain != domain || row.name.rfind("ours", 0) != 0 || row.name.find("no clean-up") != std::string::npos)
@@ -148,7 +206,8 @@ std::vector<std::string> targetLines(const model::EvaluationReport& r, const std
         const model::EvaluationRow* plain = findRow(r, domain, std::string("without latent ") + setting);
         if (!ours || !plain)
             continue;
-        for (const char* key : { "style_accuracy", "content_accuracy" }) {
+        for (const char* key :
+            { "style_accuracy", "style_accuracy_kinematic", "content_accuracy", "content_accuracy_kinematic" }) {
             const std::optional<double> a = meanOf(ours, key), b = meanOf(plain, key);
             if (!a || !b)
                 continue;
@@ -158,6 +217,59 @@ std::vector<std::string> targetLines(const model::EvaluationReport& r, const std
         }
     }
     return out;
+}
+
+// Content accuracy per action (rows: the domain's rows; columns: the actions), both judges, each cell
+// the accuracy as a fraction of the real row's on that action (the real row: its own accuracy).
+std::string perActionTable(const model::EvaluationReport& r, const std::string& domain)
+{
+    const model::EvaluationRow* real = findRow(r, domain, "real");
+    if (!real || real->perAction.empty())
+        return {};
+    std::ostringstream md;
+    char buf[64];
+    for (const Judge& judge : kJudges) {
+        const std::string key = std::string("content_accuracy") + judge.suffix;
+        bool any = false;
+        for (const auto& [action, byKey] : real->perAction)
+            any = any || (byKey.count(key) && byKey.at(key));
+        if (!any)
+            continue;
+        md << "\nContent accuracy per action, " << judge.name
+           << " (real: its accuracy; other rows: their accuracy as a fraction of real's):\n\n| row |";
+        for (const auto& [action, byKey] : real->perAction)
+            md << " " << action << " |";
+        md << "\n|---|";
+        for (std::size_t i = 0; i < real->perAction.size(); ++i)
+            md << "---|";
+        md << "\n";
+        for (const model::EvaluationRow& row : r.rows) {
+            if (row.domain != domain || row.name == "identity")
+                continue;
+            md << "| " << row.name << " |";
+            for (const auto& [action, byKey] : real->perAction) {
+                const auto b = byKey.find(key);
+                const auto ra = row.perAction.find(action);
+                std::optional<double> a;
+                if (ra != row.perAction.end())
+                    if (const auto it = ra->second.find(key); it != ra->second.end() && it->second)
+                        a = it->second->mean;
+                if (!a || b == byKey.end() || !b->second) {
+                    md << " – |";
+                    continue;
+                }
+                if (&row == real)
+                    std::snprintf(buf, sizeof buf, " %.3f |", *a);
+                else if (b->second->mean > 0)
+                    std::snprintf(buf, sizeof buf, " %.2f |", *a / b->second->mean);
+                else
+                    std::snprintf(buf, sizeof buf, " – |");
+                md << buf;
+            }
+            md << "\n";
+        }
+    }
+    return md.str();
 }
 
 std::string markdown(const model::EvaluationReport& r, const std::string& command)
@@ -173,6 +285,19 @@ std::string markdown(const model::EvaluationReport& r, const std::string& comman
     for (const auto& [role, file] : r.models)
         md << " " << role << " `" << file << "`;";
     md << "\n\n";
+    if (!r.judges.empty()) {
+        md << "The kinematic judge (`model/kinematic_judge.h`: logistic regression on per-joint height, speed, "
+              "angle and offset statistics, trained when the evaluation starts on the in-domain training split, "
+              "mirrors included, in windows of 160 rows) is the second judge of style and content accuracy. On "
+              "real motion:";
+        char buf[200];
+        for (const model::JudgeSummary& j : r.judges) {
+            std::snprintf(buf, sizeof buf, " %s %.3f on %d test windows (%.3f on its %d training windows);",
+                j.target.c_str(), j.testAccuracy, j.testWindows, j.trainAccuracy, j.trainWindows);
+            md << buf;
+        }
+        md << "\n\n";
+    }
     std::vector<std::string> domains;
     for (const model::EvaluationRow& row : r.rows)
         if (std::find(domains.begin(), domains.end(), row.domain) == domains.end())
@@ -180,8 +305,9 @@ std::string markdown(const model::EvaluationReport& r, const std::string& comman
     for (const std::string& d : domains) {
         const auto n = r.contents.find(d);
         md << "## " << d << " (" << (n == r.contents.end() ? 0 : n->second) << " contents)\n\n";
-        md << "| row | style acc | style FID | content acc | content FID | geodesic | diversity | foot skating |\n"
-           << "|---|---|---|---|---|---|---|---|\n";
+        md << "| row | style acc | style acc, kinematic | style FID | content acc | content acc, kinematic | content "
+              "FID | geodesic | diversity | foot skating |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|\n";
         for (const model::EvaluationRow& row : r.rows) {
             if (row.domain != d)
                 continue;
@@ -190,6 +316,7 @@ std::string markdown(const model::EvaluationReport& r, const std::string& comman
                 md << " | " << cell(row.metrics.at(key), decimalsOf(key));
             md << " |\n";
         }
+        md << perActionTable(r, d);
         const std::vector<std::string> targets = targetLines(r, d);
         if (!targets.empty() && d.find("zero shot") == std::string::npos) {
             md << "\nTargets:\n";
@@ -246,6 +373,36 @@ std::string json(const model::EvaluationReport& r)
                 w.null();
             }
         }
+        w.key("per_action").beginObject();
+        for (const auto& [action, byKey] : row.perAction) {
+            w.key(action).beginObject();
+            for (const auto& [key, v] : byKey) {
+                w.key(key);
+                if (v) {
+                    w.beginObject();
+                    w.key("mean").value(v->mean);
+                    w.key("ci95").value(v->ci95);
+                    w.endObject();
+                } else {
+                    w.null();
+                }
+            }
+            w.endObject();
+        }
+        w.endObject();
+        w.endObject();
+    }
+    w.endArray();
+    w.key("kinematic_judges").beginArray();
+    for (const model::JudgeSummary& j : r.judges) {
+        w.beginObject();
+        w.key("target").value(j.target);
+        w.key("train_windows").value(j.trainWindows);
+        w.key("train_accuracy").value(j.trainAccuracy);
+        w.key("test_windows").value(j.testWindows);
+        w.key("test_accuracy").value(j.testAccuracy);
+        w.key("iterations").value(j.iterations);
+        w.key("seconds").value(j.seconds);
         w.endObject();
     }
     w.endArray();

@@ -16,6 +16,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace ms::cli {
 
@@ -47,9 +48,15 @@ constexpr const char* kHelp
       "  --models DIR        the folder of ae.msm, gmr.msm and the stylizers (default: the shipped models)\n"
       "  --threads N         t-SNE threads (default 2; the style codes use one LibTorch thread)\n"
       "  --force             overwrite existing output files\n"
-      "  --json              print a JSON summary (counts, timings, KL divergence) on stdout\n"
+      "  --supervised-codes  also encode every clip with the shipped supervised stylizer (with its style\n"
+      "                      label) and report that stylizer's entanglement figure (its own t-SNE map)\n"
+      "  --json              print a JSON summary (counts, timings, KL divergence, entanglement) on stdout\n"
       "\n"
-      "Timings (style codes, neighbours, optimisation) and the skipped clips are reported on stderr.\n";
+      "Timings (style codes, neighbours, optimisation) and the skipped clips are reported on stderr, and so\n"
+      "is the style-code/action entanglement where the clips have Bandai-Namco style and action labels:\n"
+      "among a clip's 10 nearest neighbours of the same style (on the map, and in the code space), the\n"
+      "share that also have its action, against the share of its action among all clips of its style\n"
+      "(chance). Style codes that carry no action come down to chance.\n";
 
 double secondsSince(std::chrono::steady_clock::time_point t)
 {
@@ -108,6 +115,51 @@ Status writePlot(const std::filesystem::path& file, const std::vector<model::Sty
     return c.writePng(file);
 }
 
+// The entanglement figure of one stylizer's codes, on its map and in its code space.
+struct EntanglementFigure {
+    std::string stylizer; // "unsupervised", "supervised"
+    std::optional<model::ActionEntanglement> map, codes;
+};
+
+EntanglementFigure entanglementOf(
+    const std::string& stylizer, const std::vector<model::StyleMapClip>& clips, const Eigen::MatrixX2d& points)
+{
+    EntanglementFigure f;
+    f.stylizer = stylizer;
+    f.map = model::actionEntanglement(clips, points);
+    f.codes = model::actionEntanglement(clips, model::codeMatrix(clips).cast<double>());
+    return f;
+}
+
+void printEntanglement(const EntanglementFigure& f)
+{
+    if (!f.map || !f.codes) {
+        std::fprintf(stderr, "map: no entanglement figure for the %s codes (no clips with style and action labels)\n",
+            f.stylizer.c_str());
+        return;
+    }
+    std::fprintf(stderr,
+        "map: entanglement, %s codes: of a clip's %d nearest same-style neighbours, %.3f share its action on the "
+        "map, %.3f in the code space; chance %.3f (%d clips)\n",
+        f.stylizer.c_str(), f.map->k, f.map->share, f.codes->share, f.map->chance, f.map->clips);
+}
+
+void writeEntanglement(JsonWriter& j, const EntanglementFigure& f)
+{
+    j.key(f.stylizer);
+    if (!f.map || !f.codes) {
+        j.null();
+        return;
+    }
+    j.beginObject();
+    j.key("map").value(f.map->share);
+    j.key("codes").value(f.codes->share);
+    j.key("chance").value(f.map->chance);
+    j.key("clips").value(f.map->clips);
+    j.key("k").value(f.map->k);
+    j.endObject();
+}
+
 } // namespace
 
 int runMap(const std::vector<std::string>& rawArgs)
@@ -116,7 +168,8 @@ int runMap(const std::vector<std::string>& rawArgs)
     for (std::string& a : argv)
         if (a == "-o")
             a = "--out";
-    const Arguments args(argv, { "--help", "--labels", "--exact", "--barnes-hut", "--force", "--json" },
+    const Arguments args(argv,
+        { "--help", "--labels", "--exact", "--barnes-hut", "--force", "--json", "--supervised-codes" },
         { "--out", "--png", "--codes-out", "--codes", "--perplexity", "--iterations", "--init", "--seed", "--models",
             "--threads" });
     if (args.has("--help")) {
@@ -232,6 +285,39 @@ int runMap(const std::vector<std::string>& rawArgs)
             return fail(toDisplayString(st.error()));
     }
 
+    model::readActionLabels(clips);
+    std::vector<EntanglementFigure> figures { entanglementOf("unsupervised", clips, map->points) };
+    if (args.has("--supervised-codes")) {
+        if (!codesIn.empty())
+            return fail("--supervised-codes encodes clips: give folders, not --codes", kUsage);
+        std::vector<std::filesystem::path> files;
+        for (const model::StyleMapClip& c : clips)
+            files.push_back(c.file);
+        const std::filesystem::path modelsDir = args.value("--models", model::modelDirectory().string());
+        Result<model::Stylizer> supervised = model::Stylizer::loadShipped(true, 1, modelsDir);
+        if (!supervised)
+            return fail(toDisplayString(supervised.error()));
+        Result<model::StyleCodes> codes = model::styleCodes(*supervised, files);
+        if (!codes)
+            return fail(toDisplayString(codes.error()));
+        std::fprintf(stderr, "map: supervised codes of %zu clips (%zu without a label it knows)\n", codes->clips.size(),
+            codes->skipped.size());
+        EntanglementFigure f;
+        f.stylizer = "supervised";
+        if (codes->clips.size() >= 2) {
+            model::TsneOptions so = o;
+            if (!perplexityGiven)
+                so.perplexity = model::fittedPerplexity(int(codes->clips.size()), 30);
+            Result<model::TsneResult> smap = model::embedStyleCodes(codes->clips, so);
+            if (!smap)
+                return fail(toDisplayString(smap.error()));
+            f = entanglementOf("supervised", codes->clips, smap->points);
+        }
+        figures.push_back(f);
+    }
+    for (const EntanglementFigure& f : figures)
+        printEntanglement(f);
+
     std::fprintf(stderr,
         "map: %d clips (%zu skipped), %d-D style codes; t-SNE %s, perplexity %.4g, %d iterations, KL %.4f\n"
         "map: time: style codes %.2f s, neighbours and affinities %.2f s, optimisation %.2f s (t-SNE %.2f s, CPU "
@@ -253,6 +339,10 @@ int runMap(const std::vector<std::string>& rawArgs)
         j.key("optimise_seconds").value(map->optimiseSeconds);
         j.key("tsne_seconds").value(map->affinitySeconds + map->optimiseSeconds);
         j.key("tsne_cpu_seconds").value(tsneCpu);
+        j.key("entanglement").beginObject();
+        for (const EntanglementFigure& f : figures)
+            writeEntanglement(j, f);
+        j.endObject();
         j.endObject();
         std::printf("%s\n", j.str().c_str());
     }

@@ -18,6 +18,8 @@ add_library(ms_model STATIC
   foot_cleanup.cpp
   metrics.cpp
   evaluation.cpp
+  kinematic_judge.cpp
+  motion_measures.cpp
   synthetic_clip.cpp
   tsne.cpp
   style_map.cpp

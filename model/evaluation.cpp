@@ -5,6 +5,7 @@
 #include "model/classifier.h"
 #include "model/dataset.h"
 #include "model/foot_cleanup.h"
+#include "model/kinematic_judge.h"
 #include "model/stylizer.h"
 
 #include "io/clip_file.h"
@@ -89,6 +90,8 @@ double meanGeodesic(const std::vector<Eigen::Matrix3d>& a, const std::vector<Eig
 // What one row gathers during one repeat.
 struct RepeatTally {
     std::vector<int> stylePredicted, styleTarget, contentPredicted, contentTarget;
+    // The kinematic judge's predictions, beside the classifier's (-1: no judge).
+    std::vector<int> styleKinematic, contentKinematic;
     std::vector<Eigen::VectorXf> styleOut, styleRef, contentOut, contentRef;
     double geodesic = 0, skating = 0, diversity = 0;
     int geodesicCount = 0, skatingCount = 0, diversityCount = 0;
@@ -107,25 +110,47 @@ Eigen::MatrixXd stack(const std::vector<Eigen::VectorXf>& rows)
     return m;
 }
 
-// The metrics of one repeat from its tally (only those with data).
-void closeRepeat(const RepeatTally& t, RowValues& out)
+// The key of a per-action value in RowValues.
+std::string perActionKey(const std::string& key, const std::string& action)
 {
-    std::vector<int> sp, st;
-    for (std::size_t i = 0; i < t.styleTarget.size(); ++i)
-        if (t.styleTarget[i] >= 0) {
-            sp.push_back(t.stylePredicted[i]);
-            st.push_back(t.styleTarget[i]);
+    return key + "@" + action;
+}
+
+// The accuracy of `predicted` on the items whose target is known (>= 0) and, when `only` >= 0, is
+// `only`; nullopt without such items or without predictions (no judge).
+std::optional<double> accuracyWhere(const std::vector<int>& predicted, const std::vector<int>& target, int only = -1)
+{
+    std::vector<int> p, t;
+    for (std::size_t i = 0; i < target.size() && i < predicted.size(); ++i)
+        if (target[i] >= 0 && (only < 0 || target[i] == only)) {
+            p.push_back(predicted[i]);
+            t.push_back(target[i]);
         }
-    if (!st.empty())
-        out.values["style_accuracy"].push_back(accuracy(sp, st));
-    std::vector<int> cp, ct;
-    for (std::size_t i = 0; i < t.contentTarget.size(); ++i)
-        if (t.contentTarget[i] >= 0) {
-            cp.push_back(t.contentPredicted[i]);
-            ct.push_back(t.contentTarget[i]);
-        }
-    if (!ct.empty())
-        out.values["content_accuracy"].push_back(accuracy(cp, ct));
+    if (t.empty())
+        return std::nullopt;
+    return accuracy(p, t);
+}
+
+// The metrics of one repeat from its tally (only those with data). `actions`: the content labels.
+void closeRepeat(const RepeatTally& t, const std::vector<std::string>& actions, RowValues& out)
+{
+    auto put = [&](const std::string& key, const std::optional<double>& v) {
+        if (v)
+            out.values[key].push_back(*v);
+    };
+    put("style_accuracy", accuracyWhere(t.stylePredicted, t.styleTarget));
+    put("content_accuracy", accuracyWhere(t.contentPredicted, t.contentTarget));
+    if (!t.styleKinematic.empty() && t.styleKinematic.front() >= 0)
+        put("style_accuracy_kinematic", accuracyWhere(t.styleKinematic, t.styleTarget));
+    const bool contentJudge = !t.contentKinematic.empty() && t.contentKinematic.front() >= 0;
+    if (contentJudge)
+        put("content_accuracy_kinematic", accuracyWhere(t.contentKinematic, t.contentTarget));
+    for (std::size_t a = 0; a < actions.size(); ++a) {
+        put(perActionKey("content_accuracy", actions[a]), accuracyWhere(t.contentPredicted, t.contentTarget, int(a)));
+        if (contentJudge)
+            put(perActionKey("content_accuracy_kinematic", actions[a]),
+                accuracyWhere(t.contentKinematic, t.contentTarget, int(a)));
+    }
     if (t.styleOut.size() >= 2 && t.styleRef.size() >= 2)
         out.values["style_fid"].push_back(frechetDistance(stack(t.styleRef), stack(t.styleOut)));
     if (t.contentOut.size() >= 2 && t.contentRef.size() >= 2)
@@ -223,6 +248,49 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
     const std::vector<ClipEntry>& entries = *scanned;
     const std::vector<std::string> trainedOn = splitBar(supervised->file().get("train.sources"));
     const std::set<std::string> inDomain(trainedOn.begin(), trainedOn.end());
+
+    // The kinematic judges, trained now on the in-domain training split (the classifiers' split rule,
+    // features from the feature cache) with the classifiers' labels, and checked on its test split.
+    std::optional<KinematicJudge> styleJudge, contentJudge;
+    {
+        std::vector<FeatureClip> features;
+        std::vector<Split> splits;
+        for (const ClipEntry& e : entries) {
+            if (!inDomain.count(e.source) || e.split == Split::Val)
+                continue;
+            Result<FeatureClip> f = loadFeatures(e, defaultCacheDir());
+            if (!f) {
+                log("kinematic judges: skipped " + toDisplayString(f.error()));
+                continue;
+            }
+            if (f->rows >= kMinClassifierRows)
+                features.push_back(std::move(*f));
+        }
+        for (const MotionClassifier* neural : { &*styleCls, &*contentCls }) {
+            const ClassifierTarget target = neural->target();
+            std::vector<const FeatureClip*> train, test;
+            for (const FeatureClip& f : features)
+                if (neural->labelIndex(classifierLabel(*f.entry, target)) >= 0)
+                    (f.entry->split == Split::Train ? train : test).push_back(&f);
+            Result<KinematicJudge> judge = KinematicJudge::train(target, neural->labels(), train, test);
+            if (!judge) {
+                log(std::string("no kinematic ") + toString(target)
+                    + " judge (its rows are left empty): " + toDisplayString(judge.error()));
+                continue;
+            }
+            const KinematicJudgeReport& jr = judge->report();
+            char line[200];
+            std::snprintf(line, sizeof line,
+                "kinematic %s judge: %d training windows (%.3f right), %d test windows %.3f right, %d iterations, "
+                "%.1f s",
+                toString(target), jr.trainWindows, jr.trainAccuracy, jr.testWindows, jr.testAccuracy, jr.iterations,
+                jr.seconds);
+            log(line);
+            report.judges.push_back({ toString(target), jr.trainWindows, jr.testWindows, jr.trainAccuracy,
+                jr.testAccuracy, jr.iterations, jr.seconds });
+            (target == ClassifierTarget::Style ? styleJudge : contentJudge) = std::move(*judge);
+        }
+    }
     std::vector<TestClip> clips;
     for (const ClipEntry& e : entries) {
         if (e.split != Split::Test && !o.allSplits)
@@ -470,11 +538,14 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                     RepeatTally& t = tally[std::size_t(out.row)];
                     if (out.hasTarget) {
                         t.stylePredicted.push_back(sc->predicted[std::size_t(i)]);
+                        t.styleKinematic.push_back(styleJudge ? styleJudge->classify(out.rows.data(), out.count) : -1);
                         t.styleTarget.push_back(targetLabel);
                         t.styleOut.push_back(sc->embeddings.row(i).transpose());
                         t.styleRef.push_back(partnerEmb);
                     }
                     t.contentPredicted.push_back(cc->predicted[std::size_t(i)]);
+                    const int kinematicContent = contentJudge ? contentJudge->classify(out.rows.data(), out.count) : -1;
+                    t.contentKinematic.push_back(kinematicContent);
                     t.contentTarget.push_back(contentLabel);
                     t.contentOut.push_back(cc->embeddings.row(i).transpose());
                     t.contentRef.push_back(contentEmb);
@@ -486,10 +557,14 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                 // Real motions: the partners as outputs (style), the contents as themselves (content).
                 RepeatTally& real = tally[std::size_t(rowIndex.at("real"))];
                 real.stylePredicted.push_back(sc->predicted[std::size_t(n + 2)]);
+                real.styleKinematic.push_back(
+                    styleJudge ? styleJudge->classify(pf->rows.data(), int(pf->rows.rows())) : -1);
                 real.styleTarget.push_back(targetLabel);
                 real.styleOut.push_back(partnerEmb);
                 real.styleRef.push_back(partnerAgainEmb);
                 real.contentPredicted.push_back(cc->predicted[std::size_t(n)]);
+                real.contentKinematic.push_back(
+                    contentJudge ? contentJudge->classify(cf->rows.data(), int(cf->rows.rows())) : -1);
                 real.contentTarget.push_back(contentLabel);
                 real.contentOut.push_back(contentEmb);
                 real.contentRef.push_back(contentAgainEmb);
@@ -497,7 +572,7 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                 ++real.skatingCount;
             }
             for (std::size_t r = 0; r < rowNames.size(); ++r)
-                closeRepeat(tally[r], slot[domain][r]);
+                closeRepeat(tally[r], contentCls->labels(), slot[domain][r]);
         }
         return Ok {};
     };
@@ -557,6 +632,12 @@ Result<EvaluationReport> evaluateStylizers(const EvaluationOptions& o, const Log
                 else
                     row.metrics[key] = std::nullopt;
             }
+            for (const std::string& action : contentCls->labels())
+                for (const char* key : kPerActionKeys) {
+                    const auto it = values[domain][r].values.find(perActionKey(key, action));
+                    if (it != values[domain][r].values.end() && !it->second.empty())
+                        row.perAction[action][key] = meanCi95(it->second);
+                }
             report.rows.push_back(std::move(row));
         }
     report.seconds = elapsed();

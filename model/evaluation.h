@@ -8,8 +8,13 @@
 // restyles the content (motion-based: from the partner; label-based: from the target label;
 // prior-based: a prior draw, seeded), and each output is scored:
 //   style_accuracy     the style classifier's argmax against the target label
+//   style_accuracy_kinematic    the same by the second judge (model/kinematic_judge.h: logistic
+//                      regression on kinematic statistics, trained on the in-domain training split
+//                      when the evaluation starts)
 //   style_fid          Frechet distance of style-classifier embeddings: partners vs outputs
 //   content_accuracy   the content classifier's argmax against the content's action label
+//   content_accuracy_kinematic  the same by the second judge; both content accuracies are also
+//                      reported per action (EvaluationRow::perAction)
 //   content_fid        Frechet distance of content-classifier embeddings: contents vs outputs
 //   geodesic           mean angle (rad) between the local joint rotations of output and content
 //   diversity          (label- and prior-based) every `diversityEvery`-th content gets
@@ -38,8 +43,10 @@
 namespace ms::model {
 
 // The metric keys, in table order.
-inline constexpr const char* kMetricKeys[] = { "style_accuracy", "style_fid", "content_accuracy", "content_fid",
-    "geodesic", "diversity", "foot_skating_cm_s" };
+inline constexpr const char* kMetricKeys[] = { "style_accuracy", "style_accuracy_kinematic", "style_fid",
+    "content_accuracy", "content_accuracy_kinematic", "content_fid", "geodesic", "diversity", "foot_skating_cm_s" };
+// The keys reported per action (EvaluationRow::perAction).
+inline constexpr const char* kPerActionKeys[] = { "content_accuracy", "content_accuracy_kinematic" };
 
 struct EvaluationOptions {
     std::filesystem::path models; // the model folder (default: modelDirectory())
@@ -64,6 +71,18 @@ struct EvaluationRow {
     std::string name; // "real", "identity", "ours motion-based supervised", ...
     std::string domain; // "dataset-2 test", "dataset-1 test, zero shot", ...
     std::map<std::string, std::optional<MeanCi>> metrics; // every key of kMetricKeys; nullopt: n/a
+    // action -> key of kPerActionKeys -> the accuracy on that action's contents (every action the
+    // content classifier knows that the domain's contents have).
+    std::map<std::string, std::map<std::string, std::optional<MeanCi>>> perAction;
+};
+
+// The second judge of one target: what it was trained on and its accuracy on real test motion.
+struct JudgeSummary {
+    std::string target; // "style", "content"
+    int trainWindows = 0, testWindows = 0;
+    double trainAccuracy = 0, testAccuracy = 0;
+    int iterations = 0;
+    double seconds = 0;
 };
 
 struct EvaluationReport {
@@ -71,6 +90,7 @@ struct EvaluationReport {
     int repeats = 0;
     std::map<std::string, int> contents; // per domain
     std::map<std::string, std::string> models; // role -> file name
+    std::vector<JudgeSummary> judges; // the kinematic judges, style then content
     double seconds = 0;
 };
 

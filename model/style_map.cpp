@@ -73,12 +73,12 @@ Result<std::vector<std::filesystem::path>> styleMapFiles(const std::vector<std::
     return std::vector<std::filesystem::path>(out.begin(), out.end());
 }
 
-Result<std::vector<float>> styleCodeOf(const Stylizer& stylizer, const io::Clip& clip)
+Result<std::vector<float>> styleCodeOf(const Stylizer& stylizer, const io::Clip& clip, const std::string& label)
 {
     Result<ModelInput> onModel = toModelSkeleton(clip);
     if (!onModel)
         return onModel.error();
-    return stylizer.styleCode(onModel->clip);
+    return stylizer.styleCode(onModel->clip, label);
 }
 
 Result<StyleCodes> styleCodes(const Stylizer& stylizer, const std::vector<std::filesystem::path>& files,
@@ -97,21 +97,30 @@ Result<StyleCodes> styleCodes(const Stylizer& stylizer, const std::vector<std::f
         if (progress && i > 0 && i % progressEvery == 0 && !progress(StyleMapStage::Codes, i, total))
             return makeError(Error::Kind::Cancelled, "the style map was cancelled");
         const std::filesystem::path& f = files[std::size_t(i)];
+        Result<ClipEntry> e = describeClip(f);
+        StyleMapClip m;
+        m.file = f;
+        m.name = f.stem().string();
+        m.label = e ? e->style : std::string();
+        m.action = e ? e->content : std::string();
+        const auto& known = stylizer.labels();
+        if (stylizer.supervised() && std::find(known.begin(), known.end(), m.label) == known.end()) {
+            skip(makeError(Error::Kind::Usage,
+                     m.label.empty() ? std::string("no style label for the supervised stylizer")
+                                     : "style label '" + m.label + "' is not one of the supervised stylizer's"),
+                f);
+            continue;
+        }
         Result<io::Clip> clip = io::readClip(f);
         if (!clip) {
             skip(clip.error(), f);
             continue;
         }
-        Result<std::vector<float>> code = styleCodeOf(stylizer, *clip);
+        Result<std::vector<float>> code = styleCodeOf(stylizer, *clip, stylizer.supervised() ? m.label : std::string());
         if (!code) {
             skip(code.error(), f);
             continue;
         }
-        StyleMapClip m;
-        m.file = f;
-        m.name = f.stem().string();
-        Result<ClipEntry> e = describeClip(f);
-        m.label = e ? e->style : std::string();
         m.code = std::move(*code);
         out.clips.push_back(std::move(m));
     }
@@ -151,6 +160,58 @@ Result<TsneResult> embedStyleCodes(
     if (map && map->cancelled)
         return makeError(Error::Kind::Cancelled, "the style map was cancelled");
     return map;
+}
+
+std::optional<ActionEntanglement> actionEntanglement(
+    const std::vector<StyleMapClip>& clips, const Eigen::MatrixXd& points, int k)
+{
+    ActionEntanglement out;
+    out.k = k;
+    const int n = std::min(int(clips.size()), int(points.rows()));
+    double share = 0, chance = 0;
+    std::vector<std::pair<double, int>> byDistance;
+    for (int i = 0; i < n; ++i) {
+        const StyleMapClip& c = clips[std::size_t(i)];
+        if (c.label.empty() || c.action.empty())
+            continue;
+        byDistance.clear();
+        int sameAction = 0;
+        for (int j = 0; j < n; ++j) {
+            const StyleMapClip& o = clips[std::size_t(j)];
+            if (j == i || o.label != c.label || o.action.empty())
+                continue;
+            byDistance.emplace_back((points.row(i) - points.row(j)).squaredNorm(), j);
+            sameAction += o.action == c.action;
+        }
+        if (byDistance.empty())
+            continue;
+        const std::size_t m = std::min(byDistance.size(), std::size_t(std::max(1, k)));
+        std::partial_sort(byDistance.begin(), byDistance.begin() + std::ptrdiff_t(m), byDistance.end());
+        int near = 0;
+        for (std::size_t q = 0; q < m; ++q)
+            near += clips[std::size_t(byDistance[q].second)].action == c.action;
+        share += double(near) / double(m);
+        chance += double(sameAction) / double(byDistance.size());
+        ++out.clips;
+    }
+    if (!out.clips)
+        return std::nullopt;
+    out.share = share / out.clips;
+    out.chance = chance / out.clips;
+    return out;
+}
+
+void readActionLabels(std::vector<StyleMapClip>& clips)
+{
+    for (StyleMapClip& c : clips) {
+        if (!c.action.empty())
+            continue;
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(c.file, ec))
+            continue;
+        if (Result<ClipEntry> e = describeClip(c.file))
+            c.action = e->content;
+    }
 }
 
 std::string csvField(const std::string& s)

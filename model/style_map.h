@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct StyleMapClip {
     std::filesystem::path file;
     std::string name; // the file's stem
     std::string label; // the Bandai-Namco style label beside the clip; empty without one
+    std::string action; // its Bandai-Namco content (action) label; empty without one (not in the CSV files)
     std::vector<float> code; // the style code (StylizerSizes::style values)
 };
 
@@ -37,8 +39,9 @@ using StyleMapProgress = std::function<bool(StyleMapStage stage, int done, int t
 // taken as given), sorted, without duplicates. Error: an input that is neither file nor folder.
 Result<std::vector<std::filesystem::path>> styleMapFiles(const std::vector<std::filesystem::path>& inputs);
 
-// The style code of a clip on any mappable skeleton (retargeted onto the model's first).
-Result<std::vector<float>> styleCodeOf(const Stylizer& stylizer, const io::Clip& clip);
+// The style code of a clip on any mappable skeleton (retargeted onto the model's first). A supervised
+// stylizer also needs the clip's style label.
+Result<std::vector<float>> styleCodeOf(const Stylizer& stylizer, const io::Clip& clip, const std::string& label = {});
 
 struct StyleCodes {
     std::vector<StyleMapClip> clips; // in the files' order, without the skipped ones
@@ -47,7 +50,8 @@ struct StyleCodes {
 };
 
 // The codes of `files`, one clip at a time: a bad clip is skipped, never the end of the run. Progress
-// is reported every `progressEvery` clips and after the last.
+// is reported every `progressEvery` clips and after the last. A supervised stylizer encodes each clip
+// with its Bandai-Namco style label; a clip without a label it knows is skipped.
 Result<StyleCodes> styleCodes(const Stylizer& stylizer, const std::vector<std::filesystem::path>& files,
     const StyleMapProgress& progress = {}, int progressEvery = 25);
 
@@ -68,6 +72,26 @@ std::string styleMapCsv(const std::vector<StyleMapClip>& clips, const Eigen::Mat
 std::string styleCodesCsv(const std::vector<StyleMapClip>& clips);
 // Such a codes file back. Errors name the file and line.
 Result<std::vector<StyleMapClip>> readStyleCodes(const std::filesystem::path& file);
+
+// How much of the action the style codes carry. For every clip with a style and an action label,
+// its `k` nearest neighbours among the other clips of its style (Euclidean distance between rows of
+// `points`: map positions or the codes themselves); `share` is the fraction of those that also have
+// its action, averaged over the clips. `chance` is the same fraction over all the other clips of its
+// style (what neighbours drawn at random within the style would give), averaged likewise. Style
+// codes free of the action bring share down to chance. A clip whose style has no other clip is left
+// out; nullopt when no clip is left.
+struct ActionEntanglement {
+    double share = 0;
+    double chance = 0;
+    int clips = 0; // clips counted
+    int k = 0;
+};
+std::optional<ActionEntanglement> actionEntanglement(
+    const std::vector<StyleMapClip>& clips, const Eigen::MatrixXd& points, int k = 10);
+
+// The clips' action labels from the Bandai-Namco JSON files beside them, where there are such files
+// (a codes file does not carry them).
+void readActionLabels(std::vector<StyleMapClip>& clips);
 
 // RFC 4180 quoting where a field needs it.
 std::string csvField(const std::string& s);

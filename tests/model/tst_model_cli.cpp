@@ -266,8 +266,8 @@ void TestModelCli::trainResumeEvaluate()
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY2(r.err.contains("repeat 2/2") && r.err.contains("left"), qPrintable(r.err));
     const QJsonArray rows = QJsonDocument::fromJson(r.out.toUtf8()).object()["rows"].toArray();
-    const QStringList keys { "style_accuracy", "content_accuracy", "style_fid", "content_fid", "geodesic", "diversity",
-        "foot_skating_cm_s" };
+    const QStringList keys { "style_accuracy", "style_accuracy_kinematic", "content_accuracy",
+        "content_accuracy_kinematic", "style_fid", "content_fid", "geodesic", "diversity", "foot_skating_cm_s" };
     QMap<QString, QJsonObject> byName;
     for (const auto& v : rows) {
         const QJsonObject row = v.toObject();
@@ -302,9 +302,21 @@ void TestModelCli::trainResumeEvaluate()
     QCOMPARE(byName["identity"]["foot_skating_cm_s"].toObject()["mean"].toDouble(),
         byName["real"]["foot_skating_cm_s"].toObject()["mean"].toDouble());
     QVERIFY(byName["ours motion-based supervised"]["geodesic"].toObject()["mean"].toDouble() > 1e-3);
+    // The second judge: trained on the training split of the clips, both targets, reported per row and
+    // per action; the real motions judged by it too.
+    const QJsonArray judges = QJsonDocument::fromJson(r.out.toUtf8()).object()["kinematic_judges"].toArray();
+    QCOMPARE(judges.size(), 2);
+    QCOMPARE(judges[0].toObject()["target"].toString(), QString("style"));
+    QVERIFY(judges[1].toObject()["train_windows"].toInt() > 0);
+    QVERIFY(byName["real"]["style_accuracy_kinematic"].isObject());
+    QVERIFY(byName["ours prior-based unsupervised"]["style_accuracy_kinematic"].isNull());
+    const QJsonObject perAction = byName["real"]["per_action"].toObject();
+    QVERIFY2(perAction.contains("walk") && perAction.contains("run"), qPrintable(QJsonDocument(perAction).toJson()));
+    QVERIFY(perAction["walk"].toObject()["content_accuracy_kinematic"].isObject());
     std::ifstream md(dir / "results.md"), csvFile(dir / "results.csv");
     const std::string mdText((std::istreambuf_iterator<char>(md)), {});
-    QVERIFY(mdText.find("| row | style acc |") != std::string::npos);
+    QVERIFY(mdText.find("| row | style acc | style acc, kinematic |") != std::string::npos);
+    QVERIFY(mdText.find("Content accuracy per action, kinematic judge") != std::string::npos);
     QVERIFY(mdText.find("| ours prior-based unsupervised | – |") != std::string::npos);
     std::string csvHeader;
     std::getline(csvFile, csvHeader);
