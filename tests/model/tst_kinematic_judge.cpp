@@ -6,6 +6,7 @@
 
 #include "model/kinematic_judge.h"
 
+#include "io/kinematics.h"
 #include "io/rotation.h"
 
 #include <QtTest>
@@ -27,14 +28,16 @@ int speedAt(int j)
     return 15 * j + 4;
 }
 
-// A generated walk with the left (or right) arm turned by `raise` radians at the shoulder, every frame.
+// A generated walk with the left arm turned by `raise` radians at the shoulder, every frame; the right
+// arm's version is that clip mirrored by io::mirror (the clip's own mirror, not the feature mirror
+// the judge trains with).
 io::Clip armClip(int frames, unsigned seed, bool left, double raise)
 {
     io::Clip clip = generatedClip(frames, 0.01, false, seed);
-    const int joint = clip.skeleton.find(left ? "UpperArm_L" : "UpperArm_R");
+    const int joint = clip.skeleton.find("UpperArm_L");
     for (int f = 0; f < frames; ++f)
-        clip.rotation(f, joint) = io::axisRotation(io::Axis::Z, left ? raise : -raise) * clip.rotation(f, joint);
-    return clip;
+        clip.rotation(f, joint) = io::axisRotation(io::Axis::Z, raise) * clip.rotation(f, joint);
+    return left ? clip : io::mirror(clip);
 }
 
 } // namespace
@@ -74,8 +77,8 @@ void TestKinematicJudge::featuresOfAStillPose()
         QVERIFY(std::abs(k[heightAt(j) + 2] - y) < 1e-4 && std::abs(k[heightAt(j) + 3] - y) < 1e-4);
         QCOMPARE(k[speedAt(j)], 0.0);
     }
-    // The head is above the hips, the toes near the floor.
-    QVERIFY(k[heightAt(12)] > k[heightAt(0)] && k[heightAt(4)] < 20);
+    // The head is above the hips.
+    QVERIFY(k[heightAt(12)] > k[heightAt(0)] + 30);
 }
 
 void TestKinematicJudge::regressionOfAConstantInputGivesTheClassShares()

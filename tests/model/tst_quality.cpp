@@ -9,6 +9,8 @@
 //                content's at every second the content travels, the path 0.6-1.6x as long.
 // Every clip's figures are printed, then the test fails if any clip misses. Needs MS_DATA_TESTS=1 and
 // ../shared/data (CTest label "quality"; see tests/model/CMakeLists.txt for when it runs).
+// MS_QUALITY_CLIPS=N keeps N of each case's contents, evenly spread over the sorted list (a quick look
+// on a busy machine; the targets hold on every clip only without it).
 
 #include "test_utils.h"
 
@@ -149,6 +151,19 @@ HandPeaks peaksOf(const std::filesystem::path& f)
     return handPeakHeights(*t);
 }
 
+// `contents` thinned to MS_QUALITY_CLIPS of them, evenly spaced, when that is set.
+std::vector<Content> thinned(std::vector<Content> contents)
+{
+    const int keep = qEnvironmentVariableIntValue("MS_QUALITY_CLIPS");
+    if (keep <= 0 || std::size_t(keep) >= contents.size())
+        return contents;
+    std::vector<Content> out;
+    for (int i = 0; i < keep; ++i)
+        out.push_back(contents[std::size_t(i) * contents.size() / std::size_t(keep)]);
+    qInfo("MS_QUALITY_CLIPS: %d of %zu contents", keep, contents.size());
+    return out;
+}
+
 bool dataPresent()
 {
     return qgetenv("MS_DATA_TESTS") == "1"
@@ -171,10 +186,10 @@ void TestQuality::oneHandActionsKeepTheirHands()
     if (!dataPresent())
         QSKIP("Bandai-Namco data test: run with MS_DATA_TESTS=1 and ../shared/data");
     const std::vector<Content> contents
-        = testClips(test::sharedData() / "bandai-namco" / "dataset-2", [](const std::string& a) {
+        = thinned(testClips(test::sharedData() / "bandai-namco" / "dataset-2", [](const std::string& a) {
               return a == "wave-left-hand" || a == "wave-right-hand" || a == "raise-up-left-hand"
                   || a == "raise-up-right-hand";
-          });
+          }));
     QVERIFY(contents.size() >= 4);
     const auto results = stylizeAll(contents, test::outputDir("tst_quality") / "laterality");
     int checked = 0, missed = 0;
@@ -223,6 +238,7 @@ void TestQuality::pathsAreKept()
         else
             qInfo("path: no %s in assimp-testmodels, not checked", f.string().c_str());
     }
+    contents = thinned(contents);
     const auto results = stylizeAll(contents, test::outputDir("tst_quality") / "path");
     int checked = 0, missed = 0;
     std::map<std::string, int> missedBy;
