@@ -13,7 +13,7 @@
 //   std).
 // Model: multinomial logistic regression with an L2 penalty on the weights (not the biases) on
 // features standardised with the training set's mean and standard deviation, fitted by L-BFGS from
-// zero weights: deterministic, a few seconds on dataset-2.
+// zero weights: deterministic.
 // Training windows: every training clip and its mirror (the lateral actions' labels swapped, as the
 // neural classifiers' mirroredLabel does) cut into windows of `window` rows every `stride` rows (a
 // clip shorter than the window is one window), as the evaluation judges crops of that length.
