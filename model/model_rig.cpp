@@ -147,7 +147,9 @@ io::Clip toInputSkeleton(const ModelInput& input, const io::Clip& onModel, bool 
             { { map[io::BodySlot::LeftUpperLeg], map[io::BodySlot::LeftLowerLeg], map[io::BodySlot::LeftFoot] },
                 { map[io::BodySlot::RightUpperLeg], map[io::BodySlot::RightLowerLeg], map[io::BodySlot::RightFoot] } }
         };
-        cleanUpFeet(out, plantedByRule(sameRate, 1.0), legs); // the model skeleton is in cm
+        // The root was already carried by the feet on the model skeleton (cleanUpFeet there); here the
+        // legs only re-lock what the retargeting moved. The model skeleton is in cm.
+        lockPlantedAnkles(out, plantedByRule(sameRate, 1.0), legs);
     }
     out.sourceFormat = original.sourceFormat;
     out.declaredMetresPerUnit = original.declaredMetresPerUnit;

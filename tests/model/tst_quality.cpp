@@ -2,8 +2,12 @@
 // the three ways an animator asks for a style (a label, a walk of another style as the reference, a
 // prior draw), measured with model/motion_measures.h against the content:
 //   laterality   every one-hand test clip of dataset-2 (wave and raise-up, left and right; the split
-//                rule's test split): each hand's peak height within 10 cm of the content's (a one-hand
-//                action stays one-handed, and the raised hand stays raised);
+//                rule's test split): each hand's peak height between the content's and the mean peak
+//                of the real clips of the target style and action (an elderly wave is about 40 cm
+//                lower than a normal one), within 10 cm beyond either; for the prior, whose style
+//                has no name, between the content's and every real style's, within 10 cm. The real
+//                clips' figures come from the training split, not from the stylizer. A one-hand action
+//                stays one-handed, and the raised hand stays raised;
 //   path         the walks of dataset-2's and dataset-1's test splits and CMU 01_01-01_03 (those of
 //                them Debian's assimp-testmodels has): the heading of travel within 20 degrees of the
 //                content's at every second the content travels, the path 0.6-1.6x as long.
@@ -25,6 +29,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 
 using namespace ms;
 using namespace ms::model;
@@ -151,6 +156,56 @@ HandPeaks peaksOf(const std::filesystem::path& f)
     return handPeakHeights(*t);
 }
 
+// How high real clips raise each hand, per action and style: the mean peaks of dataset-2's training
+// clips of the one-hand actions.
+struct StylePeaks {
+    std::map<std::string, std::map<std::string, HandPeaks>> mean; // action -> style -> mean peaks
+
+    // The lowest and highest of the content's peaks and the real peaks of `styles` of its action.
+    std::pair<HandPeaks, HandPeaks> range(
+        const std::string& action, const HandPeaks& content, const std::vector<std::string>& styles) const
+    {
+        HandPeaks lo = content, hi = content;
+        for (const std::string& style : styles) {
+            const HandPeaks& p = mean.at(action).at(style);
+            lo = { std::min(lo.left, p.left), std::min(lo.right, p.right) };
+            hi = { std::max(hi.left, p.left), std::max(hi.right, p.right) };
+        }
+        return { lo, hi };
+    }
+    std::vector<std::string> styles(const std::string& action) const
+    {
+        std::vector<std::string> out;
+        for (const auto& [style, p] : mean.at(action))
+            out.push_back(style);
+        return out;
+    }
+};
+
+StylePeaks realStylePeaks(const std::filesystem::path& folder, const std::set<std::string>& actions)
+{
+    StylePeaks out;
+    std::map<std::string, std::map<std::string, int>> count;
+    Result<std::vector<ClipEntry>> entries = scanInputs({ folder });
+    if (!entries)
+        qFatal("%s", entries.error().message.c_str());
+    for (const ClipEntry& e : *entries) {
+        if (e.split != Split::Train || !actions.count(e.content) || e.style.empty())
+            continue;
+        const HandPeaks p = peaksOf(e.file);
+        HandPeaks& m = out.mean[e.content][e.style];
+        m.left += p.left;
+        m.right += p.right;
+        ++count[e.content][e.style];
+    }
+    for (auto& [action, styles] : out.mean)
+        for (auto& [style, m] : styles) {
+            m.left /= count[action][style];
+            m.right /= count[action][style];
+        }
+    return out;
+}
+
 // `contents` thinned to MS_QUALITY_CLIPS of them, evenly spaced, when that is set.
 std::vector<Content> thinned(std::vector<Content> contents)
 {
@@ -192,6 +247,8 @@ void TestQuality::oneHandActionsKeepTheirHands()
           }));
     QVERIFY(contents.size() >= 4);
     const auto results = stylizeAll(contents, test::outputDir("tst_quality") / "laterality");
+    const StylePeaks real = realStylePeaks(test::sharedData() / "bandai-namco" / "dataset-2",
+        { "wave-left-hand", "wave-right-hand", "raise-up-left-hand", "raise-up-right-hand" });
     int checked = 0, missed = 0;
     std::map<std::string, int> missedBy;
     for (const Content& c : contents) {
@@ -199,12 +256,22 @@ void TestQuality::oneHandActionsKeepTheirHands()
         const HandPeaks want = peaksOf(c.file);
         for (const auto& [setting, files] : results) {
             const HandPeaks got = peaksOf(files.at(c.name));
+            // Where each hand may peak: between the content and the real clips of the target style
+            // (for the prior, of every style), widened by the tolerance.
+            const auto [lo, hi] = real.range(c.action, want,
+                setting == "prior" ? real.styles(c.action) : std::vector<std::string> { targetStyleFor(c) });
             const double raised = left ? got.left - want.left : got.right - want.right;
             const double other = left ? got.right - want.right : got.left - want.left;
-            const bool ok = std::abs(raised) <= kHandPeakToleranceCm && std::abs(other) <= kHandPeakToleranceCm;
-            qInfo("laterality %s %-9s raised hand %6.1f -> %6.1f cm (%+6.1f), other hand %6.1f -> %6.1f cm (%+6.1f)%s",
+            const double raisedLo = (left ? lo.left - want.left : lo.right - want.right) - kHandPeakToleranceCm;
+            const double raisedHi = (left ? hi.left - want.left : hi.right - want.right) + kHandPeakToleranceCm;
+            const double otherLo = (left ? lo.right - want.right : lo.left - want.left) - kHandPeakToleranceCm;
+            const double otherHi = (left ? hi.right - want.right : hi.left - want.left) + kHandPeakToleranceCm;
+            const bool ok = raised >= raisedLo && raised <= raisedHi && other >= otherLo && other <= otherHi;
+            qInfo("laterality %s %-9s raised hand %6.1f -> %6.1f cm (%+6.1f, allowed %+.1f to %+.1f), other hand "
+                  "%6.1f -> %6.1f cm (%+6.1f, allowed %+.1f to %+.1f)%s",
                 c.name.c_str(), setting.c_str(), left ? want.left : want.right, left ? got.left : got.right, raised,
-                left ? want.right : want.left, left ? got.right : got.left, other, ok ? "" : "  MISSED");
+                raisedLo, raisedHi, left ? want.right : want.left, left ? got.right : got.left, other, otherLo, otherHi,
+                ok ? "" : "  MISSED");
             ++checked;
             if (!ok) {
                 ++missed;
@@ -212,7 +279,7 @@ void TestQuality::oneHandActionsKeepTheirHands()
             }
         }
     }
-    QString summary = QString("%1 of %2 results keep both hands within %3 cm")
+    QString summary = QString("%1 of %2 results keep both hands within %3 cm of the real styles' heights")
                           .arg(checked - missed)
                           .arg(checked)
                           .arg(kHandPeakToleranceCm);
