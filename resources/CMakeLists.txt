@@ -8,6 +8,24 @@ install(FILES models/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME models
 # Slurm job scripts: the array job of `stylize --batch --shard` and `train --distributed` (README).
 install(PROGRAMS slurm/stylize-array.sbatch slurm/train.sbatch DESTINATION ${CMAKE_INSTALL_DATADIR}/motionstyle/slurm)
 
+# The Blender add-on, packed as the zip that Blender's Preferences > Add-ons > Install takes, and the
+# import script that loads the add-on's import repairs from the zip beside it (README, "Blender").
+# The build tree gets both in share/motionstyle/blender as well.
+set(ms_blender_dir "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/motionstyle/blender")
+set(ms_blender_files __init__.py bvh_axes.py fixes.py stylize.py transfer.py)
+list(TRANSFORM ms_blender_files PREPEND motionstyle_blender/)
+list(TRANSFORM ms_blender_files PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/blender/" OUTPUT_VARIABLE ms_blender_sources)
+add_custom_command(OUTPUT "${ms_blender_dir}/motionstyle_blender.zip"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${ms_blender_dir}"
+  COMMAND ${CMAKE_COMMAND} -E tar cf "${ms_blender_dir}/motionstyle_blender.zip" --format=zip --mtime=2000-01-01
+          ${ms_blender_files}
+  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/blender"
+  DEPENDS ${ms_blender_sources} COMMENT "Packing the Blender add-on" VERBATIM)
+add_custom_target(ms_blender_addon ALL DEPENDS "${ms_blender_dir}/motionstyle_blender.zip")
+configure_file(blender/import_motionstyle.py "${ms_blender_dir}/import_motionstyle.py" COPYONLY)
+install(FILES "${ms_blender_dir}/motionstyle_blender.zip" blender/import_motionstyle.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/motionstyle/blender)
+
 # Desktop integration: a menu entry, the clip types a file manager opens with the studio, the icon.
 install(FILES desktop/motionstyle-studio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES desktop/motionstyle-mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages RENAME motionstyle.xml)

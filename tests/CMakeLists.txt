@@ -69,6 +69,8 @@ ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp
 # Blender (Debian's blender package) imports our BVH/glTF/FBX exports; skipped where it is absent.
 ms_add_qtest(NAME tst_blender_interop SOURCES io/tst_blender_interop.cpp LIBS ms_io LABELS interop)
 target_compile_definitions(tst_blender_interop PRIVATE MS_TESTS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
+# The MotionStyle add-on for Blender (resources/blender) driving the command line from Blender.
+add_subdirectory(blender)
 
 # --- the Debian package: built, installed with apt, run from /usr, removed (needs root and X) -----
 if(MS_BUILD_STUDIO)

@@ -1,0 +1,6 @@
+# The Blender add-on (resources/blender) in headless Blender, with the command line and the packed
+# zip of this build; skipped where blender is not installed.
+ms_add_qtest(NAME tst_blender_addon SOURCES tst_blender_addon.cpp LIBS ms_io LABELS interop)
+target_compile_definitions(tst_blender_addon PRIVATE MS_TESTS_SOURCE="${PROJECT_SOURCE_DIR}/tests"
+  MS_CLI="$<TARGET_FILE:motionstyle>" MS_BLENDER_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/motionstyle/blender")
+add_dependencies(tst_blender_addon motionstyle ms_blender_addon)
