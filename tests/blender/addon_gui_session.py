@@ -5,10 +5,11 @@
 #       ADDON.zip MOTIONSTYLE CONTENT.bvh OUT.json [SCREENSHOT.png]
 #
 # Installs the zip, imports CONTENT, then, from the window's event loop:
-#   - presses the sidebar's Stylize button's operator (INVOKE_DEFAULT, as the button does, label
-#     'elderly', 2 samples): it must return at once with the command line running, while Blender
-#     keeps handling events; then a simulated Esc key press: the child must be killed and the scene
-#     left as it was. OUT.json gets what was seen.
+#   - starts the operator as the sidebar's Stylize button does (INVOKE_DEFAULT; label 'elderly', 16
+#     samples, so that the command line runs long enough): it must return at once, with the command
+#     line running and Blender's event loop going on (a timer ticks); a second later, a simulated Esc
+#     key press over the 3D view: the child must be gone and the scene as it was. OUT.json gets
+#     what was seen.
 #   - with SCREENSHOT: runs the operator to its end instead, opens the sidebar on the MotionStyle
 #     tab, frames the content and its two samples, and saves the window's picture.
 # Blender quits by itself; a failure is written to OUT.json as "error".
@@ -16,7 +17,6 @@
 import json
 import os
 import sys
-import time
 import traceback
 
 import addon_utils
@@ -75,25 +75,27 @@ def start_and_escape():
     from motionstyle_blender import stylize
     window, area, region = view3d()
     with bpy.context.temp_override(window=window, area=area, region=region):
-        result = bpy.ops.motionstyle.stylize("INVOKE_DEFAULT", label="elderly", samples=2, seed=1)
+        # 16 samples, so that the command line still runs when the Esc key comes (seconds later on a
+        # loaded machine).
+        result = bpy.ops.motionstyle.stylize("INVOKE_DEFAULT", label="elderly", samples=16, seed=1)
     jobs = list(stylize.running_jobs)
     out["invoke"] = {"result": sorted(result), "jobs": len(jobs)}
     out["pid"] = jobs[0].process.pid if jobs else None
-    out["invoked_at"] = time.monotonic()
-    bpy.app.timers.register(guarded(press_escape), first_interval=1.5)
+    out["ticks_at_invoke"] = out.get("ticks", 0)
+    bpy.app.timers.register(guarded(press_escape), first_interval=1.0)
     return None
 
 
 def press_escape():
     from motionstyle_blender import stylize
     out["running_before_escape"] = [j.running() for j in stylize.running_jobs]
-    out["ticks_while_running"] = out.get("ticks", 0)
+    out["ticks_before_escape"] = out.get("ticks", 0)
     window, area, region = view3d()
     window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=region.x + region.width // 2,
                           y=region.y + region.height // 2)
     window.event_simulate(type="ESC", value="PRESS")
     window.event_simulate(type="ESC", value="RELEASE")
-    bpy.app.timers.register(guarded(after_escape), first_interval=1.0)
+    bpy.app.timers.register(guarded(after_escape), first_interval=2.0)
     return None
 
 

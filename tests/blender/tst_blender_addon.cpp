@@ -189,7 +189,9 @@ void TestBlenderAddon::badReferenceIsAReportAndAddsNothing()
     const QString raised = m_out["broken"]["raised"].toString();
     qInfo("%s", qPrintable(raised));
     QVERIFY2(raised.startsWith("Error: MotionStyle: "), qPrintable(raised));
-    QVERIFY2(raised.contains(QString::fromStdString(m_broken.filename().string()) + ":4"), qPrintable(raised));
+    // The file ends inside OFFSET's numbers: line 5, column 1, after the last newline.
+    QVERIFY2(raised.contains(QString::fromStdString(m_broken.filename().string()) + ":5:1: "), qPrintable(raised));
+    QVERIFY2(raised.contains("OFFSET"), qPrintable(raised));
     QVERIFY2(!raised.contains("Traceback"), qPrintable(raised));
     QCOMPARE(m_out["broken"]["after"].toObject(), m_out["before"].toObject());
 }
@@ -229,13 +231,15 @@ void TestBlenderAddon::samplesComeBackAsActionsOnCopies()
     armatures.sort();
     actions.sort();
     QCOMPARE(actions, QStringList({ "01_01 · elderly · seed 1", "01_01 · elderly · seed 2" }));
-    QCOMPARE(armatures, actions); // each copy is named after its action
+    QCOMPARE(armatures, actions); // each copy (object and armature data) is named after its action
     // The scene keeps its rate, range and frame (the importer changes them).
     const QJsonObject after = m_out["run"]["after"].toObject();
     for (const char* key : { "fps", "range", "frame" })
         QCOMPARE(after[key], m_out["before"][key]);
     QCOMPARE(after["actions"].toArray().size(), m_out["before"]["actions"].toArray().size() + 2);
     QCOMPARE(after["armatures"].toArray().size(), m_out["before"]["armatures"].toArray().size() + 2);
+    for (const QString& name : actions)
+        QVERIFY2(after["armatures"].toArray().contains(name), qPrintable(name));
 }
 
 void TestBlenderAddon::contentIsExportedAsItPlays()

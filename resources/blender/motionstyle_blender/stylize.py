@@ -352,7 +352,7 @@ class MOTIONSTYLE_OT_stylize(bpy.types.Operator):
             self._end_modal(context)
             self.report({"WARNING"}, "MotionStyle: cancelled")
             return {"CANCELLED"}
-        if event.type != "TIMER" or event.timer != self.timer:
+        if event.type != "TIMER":
             return {"PASS_THROUGH"}
         if self.job.running():
             self._status(context)

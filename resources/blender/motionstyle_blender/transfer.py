@@ -46,6 +46,7 @@ def copy_armature(original, name, offset):
     copy = original.copy()
     copy.data = original.data.copy()
     copy.name = name
+    copy.data.name = name
     copy.animation_data_clear()
     copy.matrix_world = original.matrix_world.copy()
     copy.matrix_world.translation = original.matrix_world.translation + offset
