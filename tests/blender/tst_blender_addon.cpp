@@ -115,8 +115,10 @@ private slots:
     void samplesComeBackAsActionsOnCopies();
     void contentIsExportedAsItPlays();
     void samplesMatchTheCommandLinesFiles();
+    void escapeInTheWindowKillsTheCommandLine();
 
 private:
+    QProcessEnvironment blenderEnvironment(const std::string& tag) const;
     QJsonObject m_session; // what addon_session.py wrote
     const QJsonObject& m_out = m_session; // read through const operator[] (values, not references)
     std::filesystem::path m_dir, m_work, m_broken;
@@ -131,7 +133,7 @@ void TestBlenderAddon::initTestCase()
         QSKIP("blender is not on PATH (.ci/install-deps installs it): no add-on check");
     QVERIFY2(std::filesystem::exists(addonZip()), "the add-on's zip is not built (target ms_blender_addon)");
     m_dir = ms::test::outputDir("blender_addon");
-    for (const char* sub : { "user-scripts", "user-config", "work", "expected" })
+    for (const char* sub : { "user-scripts", "user-config", "user-scripts-gui", "user-config-gui", "work", "expected" })
         std::filesystem::remove_all(m_dir / sub);
     m_work = m_dir / "work";
     m_broken = m_dir / "broken-reference.bvh";
@@ -148,11 +150,7 @@ void TestBlenderAddon::initTestCase()
 
     QProcess process;
     process.setProcessChannelMode(QProcess::MergedChannels);
-    // The add-on goes to a user folder of the test's own, never the user's.
-    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("BLENDER_USER_SCRIPTS", QString::fromStdString((m_dir / "user-scripts").string()));
-    env.insert("BLENDER_USER_CONFIG", QString::fromStdString((m_dir / "user-config").string()));
-    process.setProcessEnvironment(env);
+    process.setProcessEnvironment(blenderEnvironment(""));
     process.start(blender,
         { "-b", "--factory-startup", "--python-exit-code", "1", "--python", MS_TESTS_SOURCE "/blender/addon_session.py",
             "--", QString::fromStdString(addonZip().string()), MS_CLI, QString::fromStdString(contentPath.string()),
@@ -168,7 +166,17 @@ void TestBlenderAddon::initTestCase()
     QFile f(QString::fromStdString(outFile.string()));
     QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable("Blender wrote no results; its output:\n" + m_log));
     m_session = QJsonDocument::fromJson(f.readAll()).object();
-    qInfo("the operator took %.1f s for 2 samples of %d frames", m_out["run"]["seconds"].toDouble(), m_content.frameCount);
+    qInfo("the operator took %.1f s for 2 samples of %d frames", m_out["run"]["seconds"].toDouble(),
+        m_content.frameCount);
+}
+
+// The add-on goes to user folders of the test's own, never the user's.
+QProcessEnvironment TestBlenderAddon::blenderEnvironment(const std::string& tag) const
+{
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("BLENDER_USER_SCRIPTS", QString::fromStdString((m_dir / ("user-scripts" + tag)).string()));
+    env.insert("BLENDER_USER_CONFIG", QString::fromStdString((m_dir / ("user-config" + tag)).string()));
+    return env;
 }
 
 void TestBlenderAddon::installsFromTheZip()
@@ -253,8 +261,8 @@ void TestBlenderAddon::contentIsExportedAsItPlays()
     const QJsonObject blender = m_out["positions"][m_out["content"]["object"].toString()].toObject();
     QString where;
     const double vsBlender = worstDistance(exported, blender, 1, toBlender, &where);
-    qInfo("exported clip against the armature in Blender: %.3g (%.3g of the height, %s)", vsBlender,
-        vsBlender / height, qPrintable(where));
+    qInfo("exported clip against the armature in Blender: %.3g (%.3g of the height, %s)", vsBlender, vsBlender / height,
+        qPrintable(where));
     QVERIFY(vsBlender <= 1e-4 * height);
     const double vsSource = worstDistance(m_content, blender, 1, toBlender, &where);
     qInfo("01_01.bvh against the armature in Blender: %.3g (%s)", vsSource, qPrintable(where));
@@ -295,6 +303,43 @@ void TestBlenderAddon::samplesMatchTheCommandLinesFiles()
     }
     qInfo("samples against the content: up to %.3g", apart);
     QVERIFY(apart > 0.05 * height);
+}
+
+// In Blender's window (Xvfb under ctest): the operator started as the sidebar's button starts it
+// returns at once while the command line runs and the event loop goes on; Esc kills the child.
+void TestBlenderAddon::escapeInTheWindowKillsTheCommandLine()
+{
+    if (qEnvironmentVariableIsEmpty("DISPLAY"))
+        QSKIP("no X display (run ctest under .ci/with-xvfb): the Esc key is checked in Blender's window");
+    const auto outFile = m_dir / "gui-session.json";
+    std::filesystem::remove(outFile);
+    QProcess process;
+    process.setProcessChannelMode(QProcess::MergedChannels);
+    process.setProcessEnvironment(blenderEnvironment("-gui"));
+    process.start(QStandardPaths::findExecutable("blender"),
+        { "--factory-startup", "--enable-event-simulate", "--python", MS_TESTS_SOURCE "/blender/addon_gui_session.py",
+            "--", QString::fromStdString(addonZip().string()), MS_CLI,
+            QString::fromStdString((ms::test::assimpModels() / "BVH/01_01.bvh").string()),
+            QString::fromStdString(outFile.string()) });
+    QVERIFY2(process.waitForStarted(10000), qPrintable(process.errorString()));
+    const bool finished = process.waitForFinished(480000);
+    const QString log = QString::fromUtf8(process.readAll());
+    if (!finished)
+        process.kill();
+    QVERIFY2(finished, "Blender did not finish within 480 s");
+    QFile f(QString::fromStdString(outFile.string()));
+    QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable("Blender wrote no results; its output:\n" + log));
+    const QJsonObject gui = QJsonDocument::fromJson(f.readAll()).object();
+    QVERIFY2(!gui.contains("error"), qPrintable(gui["error"].toString()));
+    QCOMPARE(names(gui["invoke"]["result"]), QString("RUNNING_MODAL"));
+    QCOMPARE(gui["invoke"]["jobs"].toInt(), 1);
+    QCOMPARE(gui["running_before_escape"].toArray(), QJsonArray({ true }));
+    QVERIFY2(gui["ticks_before_escape"].toInt() > gui["ticks_at_invoke"].toInt(),
+        "Blender's event loop stood still while the command line ran");
+    QVERIFY(!gui["alive_after_escape"].toBool());
+    QCOMPARE(gui["jobs_after_escape"].toInt(), 0);
+    QCOMPARE(gui["after"].toObject(), gui["before"].toObject());
+    QVERIFY2(!log.contains("Traceback"), qPrintable(log));
 }
 
 QTEST_GUILESS_MAIN(TestBlenderAddon)
