@@ -1,6 +1,7 @@
 # Qt Test suites. Labels: unit (no display, no shared data), gui (needs an X server: run ctest under
 # xvfb-run), data (reads ../shared/data; registered only where that folder exists), interop (runs
-# Blender headless on our exports; skips itself where blender is not installed), install (builds the
+# Blender headless on our exports and with the add-on, its window under an X server when there is one;
+# skips itself where blender is not installed), install (builds the
 # Debian package and installs it with apt: needs root and an X server).
 
 set(MS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Bandai-Namco data for the 'data' tests")

@@ -127,7 +127,8 @@ def stylize_for_screenshot():
         result = bpy.ops.motionstyle.stylize("EXEC_DEFAULT", label="elderly", samples=2, seed=1)
     out["result"] = sorted(result)
     scene = bpy.context.scene
-    scene.motionstyle.label = "elderly"
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        scene.motionstyle.label = "elderly"  # a dynamic enum: its items need a context
     scene.frame_set(1180)
     space = area.spaces.active
     space.show_region_ui = True

@@ -8,7 +8,8 @@
 # defaults (which needs the add-on's repair on Debian 12), then:
 #   1. the operator with a broken reference file: what it raised, the scene after;
 #   2. a job started and cancelled while the command line runs: the child's end, the scene after;
-#   3. the operator with label='elderly', samples=2, seed=1, keeping its files in WORK_FOLDER: the new
+#   3. the operator as a button invokes it, label='elderly', samples=2, seed=1, keeping its files in
+#      WORK_FOLDER (in background mode it runs to its end before it returns): the new
 #      armatures and actions, and every bone's world head position, evaluated by Blender, at some
 #      frames of the range, for the content and each new armature.
 # OUT.json gets all of it. Any failure of the script itself ends in an exception, so that
@@ -89,9 +90,10 @@ def main():
     out["cancel"] = {"was_running": running, "returncode": job.process.returncode, "alive": alive,
                      "folder_left": os.path.exists(job.folder), "after": scene_state()}
 
-    # 3. Two elderly samples.
+    # 3. Two elderly samples, started as the sidebar's button starts the operator (INVOKE_DEFAULT):
+    # under blender -b it must run to its end before it returns.
     started = time.monotonic()
-    result = bpy.ops.motionstyle.stylize(label="elderly", samples=2, seed=1, work_folder=work)
+    result = bpy.ops.motionstyle.stylize("INVOKE_DEFAULT", label="elderly", samples=2, seed=1, work_folder=work)
     out["run"] = {"result": sorted(result), "seconds": time.monotonic() - started, "after": scene_state()}
     first, last = (int(round(f)) for f in action.frame_range)
     frames = sorted(set(list(range(first, last + 1, 16)) + [last]))
