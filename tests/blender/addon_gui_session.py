@@ -63,6 +63,8 @@ def setup():
     addon_utils.enable("motionstyle_blender", default_set=True, handle_error=None)
     bpy.context.preferences.addons["motionstyle_blender"].preferences.executable = program
     bpy.context.preferences.view.show_splash = False
+    import motionstyle_blender
+    motionstyle_blender.style_labels(bpy.context)  # starts asking for the labels
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
     window, area, region = view3d()
@@ -127,8 +129,12 @@ def stylize_for_screenshot():
         result = bpy.ops.motionstyle.stylize("EXEC_DEFAULT", label="elderly", samples=2, seed=1)
     out["result"] = sorted(result)
     scene = bpy.context.scene
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        scene.motionstyle.label = "elderly"  # a dynamic enum: its items need a context
+    # The label is a dynamic enum, which a timer cannot set by name: its stored index instead, once
+    # the add-on's thread has the labels.
+    import motionstyle_blender
+    if motionstyle_blender._labels["thread"]:
+        motionstyle_blender._labels["thread"].join()
+    scene.motionstyle["label"] = motionstyle_blender.style_labels(bpy.context).index("elderly")
     scene.frame_set(1180)
     space = area.spaces.active
     space.show_region_ui = True

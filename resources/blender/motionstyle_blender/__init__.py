@@ -13,28 +13,37 @@ bl_info = {
 
 import json
 import subprocess
+import threading
 
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
 from . import fixes, stylize
 
-_labels = {"program": None, "items": []}
+_labels = {"program": None, "items": [], "thread": None}
+
+
+def _ask_labels(program):
+    try:
+        done = subprocess.run([program, "styles", "--json"], capture_output=True, text=True, timeout=600)
+        items = json.loads(done.stdout)["labels"] if done.returncode == 0 else []
+    except (OSError, ValueError, KeyError, subprocess.TimeoutExpired):
+        items = []
+    if _labels["program"] == program:
+        _labels["items"] = items
 
 
 def style_labels(context):
-    """`motionstyle styles`, asked once per program path."""
+    """The labels of `motionstyle styles`, asked once per program path in a thread of their own (the
+    program loads a model first), so that drawing the sidebar never waits: [] until they are known."""
     try:
         program = stylize.executable(context)
     except stylize.JobError:
         return []
     if _labels["program"] != program:
-        _labels["program"] = program
-        try:
-            done = subprocess.run([program, "styles", "--json"], capture_output=True, text=True, timeout=60)
-            _labels["items"] = json.loads(done.stdout)["labels"] if done.returncode == 0 else []
-        except (OSError, ValueError, KeyError, subprocess.TimeoutExpired):
-            _labels["items"] = []
+        _labels.update(program=program, items=[])
+        _labels["thread"] = threading.Thread(target=_ask_labels, args=(program,), daemon=True)
+        _labels["thread"].start()
     return _labels["items"]
 
 
@@ -44,7 +53,7 @@ _enum_items = {}
 
 def _label_items(self, context):
     items = [(l, l, "the supervised model's '%s' style" % l) for l in style_labels(context)]
-    _enum_items["label"] = items or [("", "(no labels: motionstyle not found)", "")]
+    _enum_items["label"] = items or [("", "(asking motionstyle for its labels)", "")]
     return _enum_items["label"]
 
 
