@@ -67,6 +67,7 @@ for f in /usr/bin/motionstyle /usr/bin/motionstyle-studio /usr/libexec/motionsty
          /usr/share/mime/packages/motionstyle.xml /usr/share/icons/hicolor/48x48/apps/motionstyle-studio.png \
          /usr/share/icons/hicolor/scalable/apps/motionstyle-studio.svg /usr/share/doc/motionstyle/copyright \
          /usr/share/motionstyle/slurm/stylize-array.sbatch \
+         /usr/share/motionstyle/blender/motionstyle_blender.zip /usr/share/motionstyle/blender/import_motionstyle.py \
          /usr/share/man/man1/motionstyle.1.gz /usr/share/man/man1/motionstyle-studio.1.gz; do
   [ -f "$f" ] || fail "$f was not installed"
 done
