@@ -90,6 +90,10 @@ def start_and_escape():
 
 def press_escape():
     from motionstyle_blender import stylize
+    # Esc once the event loop has gone round a few times with the operator waiting (on a loaded
+    # machine the window's first redraws can take seconds), while the command line still runs.
+    if out.get("ticks", 0) < 3 and any(j.running() for j in stylize.running_jobs):
+        return 0.2
     out["running_before_escape"] = [j.running() for j in stylize.running_jobs]
     out["ticks_before_escape"] = out.get("ticks", 0)
     window, area, region = view3d()
@@ -125,6 +129,8 @@ def after_escape():
 
 def stylize_for_screenshot():
     window, area, region = view3d()
+    window.event_simulate(type="ESC", value="PRESS")  # closes the splash screen
+    window.event_simulate(type="ESC", value="RELEASE")
     with bpy.context.temp_override(window=window, area=area, region=region):
         result = bpy.ops.motionstyle.stylize("EXEC_DEFAULT", label="elderly", samples=2, seed=1)
     out["result"] = sorted(result)

@@ -334,7 +334,7 @@ void TestBlenderAddon::escapeInTheWindowKillsTheCommandLine()
     QCOMPARE(names(gui["invoke"]["result"]), QString("RUNNING_MODAL"));
     QCOMPARE(gui["invoke"]["jobs"].toInt(), 1);
     QCOMPARE(gui["running_before_escape"].toArray(), QJsonArray({ true }));
-    QVERIFY2(gui["ticks_before_escape"].toInt() > gui["ticks_at_invoke"].toInt(),
+    QVERIFY2(gui["ticks_before_escape"].toInt() >= gui["ticks_at_invoke"].toInt() + 3,
         "Blender's event loop stood still while the command line ran");
     QVERIFY(!gui["alive_after_escape"].toBool());
     QCOMPARE(gui["jobs_after_escape"].toInt(), 0);
