@@ -168,6 +168,12 @@ def open_tab():
                           y=sidebar.y + sidebar.height // 2)
     for _ in range(3):
         window.event_simulate(type="WHEELDOWNMOUSE", value="PRESS", ctrl=True)
+    # And a click on the tab itself, the fourth of the strip at the region's right edge (measured on
+    # Blender 3.4's default theme at 1920x1080).
+    x, y = sidebar.x + sidebar.width - 8, sidebar.y + sidebar.height - 178
+    window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=x, y=y)
+    window.event_simulate(type="LEFTMOUSE", value="PRESS", x=x, y=y)
+    window.event_simulate(type="LEFTMOUSE", value="RELEASE", x=x, y=y)
     bpy.app.timers.register(guarded(take_screenshot), first_interval=2.0)
     return None
 
