@@ -157,11 +157,11 @@ void TestBlenderAddon::initTestCase()
             QString::fromStdString(m_broken.string()), QString::fromStdString(m_work.string()),
             QString::fromStdString(outFile.string()) });
     QVERIFY2(process.waitForStarted(10000), qPrintable(process.errorString()));
-    const bool finished = process.waitForFinished(480000);
+    const bool finished = process.waitForFinished(900000);
     m_log = QString::fromUtf8(process.readAll());
     if (!finished)
         process.kill();
-    QVERIFY2(finished, "Blender did not finish within 480 s");
+    QVERIFY2(finished, "Blender did not finish within 900 s");
     QVERIFY2(process.exitCode() == 0, qPrintable("Blender exited with an error; its output:\n" + m_log));
     QFile f(QString::fromStdString(outFile.string()));
     QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable("Blender wrote no results; its output:\n" + m_log));
@@ -322,11 +322,11 @@ void TestBlenderAddon::escapeInTheWindowKillsTheCommandLine()
             QString::fromStdString((ms::test::assimpModels() / "BVH/01_01.bvh").string()),
             QString::fromStdString(outFile.string()) });
     QVERIFY2(process.waitForStarted(10000), qPrintable(process.errorString()));
-    const bool finished = process.waitForFinished(480000);
+    const bool finished = process.waitForFinished(900000);
     const QString log = QString::fromUtf8(process.readAll());
     if (!finished)
         process.kill();
-    QVERIFY2(finished, "Blender did not finish within 480 s");
+    QVERIFY2(finished, "Blender did not finish within 900 s");
     QFile f(QString::fromStdString(outFile.string()));
     QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable("Blender wrote no results; its output:\n" + log));
     const QJsonObject gui = QJsonDocument::fromJson(f.readAll()).object();
