@@ -1,6 +1,7 @@
 # Qt Test suites. Labels: unit (no display, no shared data), gui (needs an X server: run ctest under
 # xvfb-run), data (reads ../shared/data; registered only where that folder exists), interop (runs
-# Blender headless on our exports; skips itself where blender is not installed), install (builds the
+# Blender headless on our exports and with the add-on, its window under an X server when there is one;
+# skips itself where blender is not installed), install (builds the
 # Debian package and installs it with apt: needs root and an X server).
 
 set(MS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Bandai-Namco data for the 'data' tests")
@@ -69,6 +70,8 @@ ms_add_qtest(NAME tst_assimp SOURCES io/tst_assimp.cpp LIBS ms_io assimp::assimp
 # Blender (Debian's blender package) imports our BVH/glTF/FBX exports; skipped where it is absent.
 ms_add_qtest(NAME tst_blender_interop SOURCES io/tst_blender_interop.cpp LIBS ms_io LABELS interop)
 target_compile_definitions(tst_blender_interop PRIVATE MS_TESTS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
+# The MotionStyle add-on for Blender (resources/blender) driving the command line from Blender.
+add_subdirectory(blender)
 
 # --- the Debian package: built, installed with apt, run from /usr, removed (needs root and X) -----
 if(MS_BUILD_STUDIO)
