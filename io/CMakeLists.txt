@@ -11,6 +11,7 @@ add_library(ms_io STATIC
   bvh_reader.cpp
   bvh_writer.cpp
   clip_file.cpp
+  frame_grid.cpp
   assimp_import.cpp
   assimp_contained.cpp
   assimp_export.cpp

@@ -468,7 +468,8 @@ void removeAll(const std::filesystem::path& dir)
 
 } // namespace
 
-Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, const std::string& formatId)
+Status exportWithAssimp(
+    const Clip& clip, const std::filesystem::path& file, const std::string& formatId, WriteMode mode)
 {
     ExportTarget target;
     if (formatId == "gltf2" || formatId == "glb2") {
@@ -539,15 +540,26 @@ Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, con
     for (const auto& entry : std::filesystem::directory_iterator(staging, ec))
         if (entry.path() != staged)
             companions.push_back(entry.path());
+    std::vector<std::filesystem::path> placed; // the companions this call created, removed if the main file fails
+    const auto undo = [&] {
+        if (mode == WriteMode::CreateNew)
+            for (const std::filesystem::path& p : placed)
+                std::filesystem::remove(p, ec);
+        removeAll(staging);
+    };
     for (const std::filesystem::path& p : companions) {
-        const Status moved = replaceFile(p, folder / p.filename());
+        const Status moved = replaceFile(p, folder / p.filename(), mode);
         if (!moved) {
-            removeAll(staging);
+            undo();
             return moved;
         }
+        placed.push_back(folder / p.filename());
     }
-    Status moved = replaceFile(staged, file);
-    removeAll(staging);
+    Status moved = replaceFile(staged, file, mode);
+    if (!moved)
+        undo();
+    else
+        removeAll(staging);
     return moved;
 }
 

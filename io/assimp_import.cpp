@@ -15,6 +15,9 @@
 
 #include "io/assimp_io.h"
 #include "io/assimp_scene.h"
+#include "io/clip_values.h"
+#include "io/frame_grid.h"
+#include "io/limits.h"
 #include "io/rotation.h"
 
 #include <assimp/Importer.hpp>
@@ -428,45 +431,6 @@ std::string numberText(double v)
     return buf;
 }
 
-// Frame rate from key times in seconds (glTF and Collada have no frame rate, only times): the step of
-// the grid all keys sit on. nullopt when the keys are not on a regular grid.
-std::optional<double> inferFrameRate(std::vector<double> times)
-{
-    std::sort(times.begin(), times.end());
-    std::vector<double> distinct;
-    for (double t : times)
-        if (distinct.empty() || t - distinct.back() > 1e-5) // float times of one frame differ by ~1e-6 s
-            distinct.push_back(t);
-    if (distinct.size() < 2)
-        return std::nullopt;
-    // Float times carry an absolute error (3.8e-6 s at 37 s), so the step from one pair of neighbours is
-    // off by up to 1e-3 of itself, and extrapolated over thousands of frames that misses the grid. The
-    // step is refined instead as the keys are walked in order: each key's frame index follows from the
-    // step so far (it is at most a few frames past the previous key), and the step is then re-measured
-    // over the whole distance to it, whose error shrinks as the distance grows.
-    double step = distinct.back() - distinct.front();
-    for (std::size_t i = 1; i < distinct.size(); ++i)
-        step = std::min(step, distinct[i] - distinct[i - 1]);
-    const double t0 = distinct.front();
-    double steps = 0;
-    for (std::size_t i = 1; i < distinct.size(); ++i) {
-        const double k = (distinct[i] - t0) / step;
-        const double whole = std::round(k);
-        if (!(whole >= 1) || whole > 1e7 || std::abs(k - whole) > 0.05)
-            return std::nullopt;
-        step = (distinct[i] - t0) / whole;
-        steps = whole;
-    }
-    const double span = distinct.back() - t0;
-    const double fps = steps / span;
-    // A whole rate (24, 30 ...) when it puts the last key within 1% of a frame of where it is: float times
-    // make 24 come out 23.99999, and 120 over 37 s 120.000004.
-    const double whole = std::round(fps);
-    if (whole > 0 && std::abs(span * whole - steps) < 0.01)
-        return whole;
-    return fps;
-}
-
 // The channel list our exporter records in a node's metadata (kChannelOrderKey); nullopt when absent or
 // not a valid BVH channel list (unknown name, a channel twice, more than six).
 std::optional<std::vector<Channel>> recordedChannels(const aiNode* node)
@@ -771,10 +735,12 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
                 keySeconds.push_back(k.time / tps);
         }
     double fps = options.fps;
+    bool gridFromKeys = false;
     if (fps <= 0) {
         if (timeInMilliseconds || ticksAreAClock) {
-            if (const auto inferred = inferFrameRate(std::move(keySeconds))) {
-                fps = *inferred;
+            if (const auto inferred = inferFrameGrid(std::move(keySeconds))) {
+                fps = inferred->fps;
+                gridFromKeys = true;
             } else {
                 fps = 30.0;
                 warnings.push_back("the keys are not on a regular frame grid; sampled at 30 fps");
@@ -786,13 +752,18 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
     // Frames that fit in the duration. Key times and rates stored as floats (glTF and Collada times, an
     // FBX custom frame rate) make a whole number of frames come out up to ~1e-4 frames short, hence a
     // tolerance wider than 1e-6; a last frame at most 1e-3 frames past the end just holds the last key.
-    const double epsilon = 1e-3;
+    // A grid found from the keys holds every key within kKeyGridTolerance of a frame, the last one too.
+    const double epsilon = gridFromKeys ? kKeyGridTolerance : 1e-3;
     const double frameSpan = (end - start) / tps * fps;
     if (!std::isfinite(frameSpan) || frameSpan < 0
         || (frameSpan + 1.0) * double(std::max(J, 1)) > double(kMaxClipTransforms))
         return makeError(Error::Kind::Unsupported,
             "animation is too long to sample (" + numberText(frameSpan + 1) + " frames at " + numberText(fps) + " fps, "
                 + std::to_string(J) + " joints)",
+            file);
+    if (fps > 1.0 / limits::kMinFrameTime)
+        return makeError(Error::Kind::Unsupported,
+            "the animation's frame rate, " + numberText(fps) + " fps, is over 10,000 fps, which no recording has",
             file);
     const int frames = int(std::floor(frameSpan + epsilon)) + 1;
     const double ticksPerFrame = tps / fps;
@@ -873,6 +844,10 @@ Result<Clip> clipFromScene(const aiScene& scene, const AssimpImportOptions& opti
                 "the animation of '" + clip.skeleton.joints[i % std::size_t(J)].name
                     + "' overflows (scale or translation too large)",
                 file);
+
+    // Finite values that no motion holds (an FBX stores doubles: 1e300 is finite) are refused too.
+    if (const std::string problem = clipValueProblem(clip); !problem.empty())
+        return makeError(Error::Kind::Parse, "the animation holds a value no motion holds: " + problem, file);
 
     std::vector<char> hasChildren(J, 0);
     for (const Joint& joint : clip.skeleton.joints)

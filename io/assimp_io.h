@@ -4,6 +4,7 @@
 
 #include "io/clip.h"
 #include "io/error.h"
+#include "io/file_io.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -36,6 +37,7 @@ Result<Clip> importWithAssimp(const std::filesystem::path& file, const AssimpImp
 // "gltf2", "glb2" (exact, with a skin over the joints so that other tools see an armature) or
 // "fbx"/"fbxa" (ASCII FBX, which Assimp reads back but Blender refuses; writeClip writes .fbx as
 // binary FBX with io/fbx_writer.h instead).
-Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, const std::string& formatId);
+Status exportWithAssimp(const Clip& clip, const std::filesystem::path& file, const std::string& formatId,
+    WriteMode mode = WriteMode::Replace);
 
 } // namespace ms::io

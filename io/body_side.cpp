@@ -31,7 +31,7 @@ SideMarker findSideMarker(const std::string& name)
             continue;
         const bool startsWord = i == 0 || isSep(name[i - 1]);
         const bool endsWord = i + 1 == n || isSep(name[i + 1])
-            || (i == 0 && (c == 'L' || c == 'R') && std::isupper(static_cast<unsigned char>(name[1])));
+            || (i == 0 && std::isupper(static_cast<unsigned char>(name[1]))); // "LHipJoint", DAZ's "lShin"
         if (startsWord && endsWord)
             return { side, i, 1 };
     }

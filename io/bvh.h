@@ -5,6 +5,7 @@
 
 #include "io/clip.h"
 #include "io/error.h"
+#include "io/file_io.h"
 
 #include <filesystem>
 #include <string>
@@ -50,6 +51,7 @@ std::string formatBvh(const Clip& clip, const BvhWriteOptions& options = {});
 
 // Writes formatBvh() to a file (through a temporary file renamed into place, so a failed write
 // never leaves half a file behind).
-Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options = {});
+Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options = {},
+    WriteMode mode = WriteMode::Replace);
 
 } // namespace ms::io

@@ -4,6 +4,7 @@
 
 #include "io/bvh.h"
 #include "io/file_io.h"
+#include "io/limits.h"
 
 #include <algorithm>
 #include <charconv>
@@ -165,6 +166,13 @@ private:
         if (!std::isfinite(out)) {
             m_p = start;
             error = errorHere("expected " + std::string(what) + " (a finite number), found " + describe(peekToken()));
+            return false;
+        }
+        if (std::abs(out) > limits::kMaxClipValue) {
+            m_p = start;
+            error = errorHere("expected " + std::string(what) + ", found "
+                + std::string(start, std::size_t(std::min<std::ptrdiff_t>(ptr - start, 24)))
+                + ", beyond +-1e8: no motion holds that");
             return false;
         }
         m_p = ptr;
@@ -356,6 +364,11 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                 + " s is longer than 1 s (under 1 fps); BVH frame times are in seconds, e.g. "
                 + "0.0083333 for 120 fps",
             m_name, timeLine, timeCol);
+    if (frameTime > 0 && frameTime < limits::kMinFrameTime)
+        return makeError(Error::Kind::Parse,
+            "Frame Time " + std::string(timeToken) + " s is shorter than 0.0001 s (over 10,000 fps); BVH frame "
+                + "times are in seconds, e.g. 0.0083333 for 120 fps",
+            m_name, timeLine, timeCol);
     if (frameTime == 0) {
         m_warnings.push_back("Frame Time is " + std::to_string(frameTime) + "; assumed "
             + std::to_string(1.0 / m_options.fallbackFrameTime) + " fps");
@@ -408,7 +421,7 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
                 // Fast path for a plain number; anything else goes through number() for its message.
                 double v;
                 const auto [ptr, ec] = std::from_chars(m_p, m_end, v);
-                if (ec == std::errc() && (ptr == m_end || isSpace(*ptr)) && std::isfinite(v))
+                if (ec == std::errc() && (ptr == m_end || isSpace(*ptr)) && std::abs(v) <= limits::kMaxClipValue)
                     m_p = ptr;
                 else if (!number(v, error, "a channel value"))
                     return error;

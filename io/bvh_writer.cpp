@@ -1,4 +1,5 @@
 #include "io/bvh.h"
+#include "io/clip_values.h"
 #include "io/file_io.h"
 
 #include <charconv>
@@ -186,11 +187,14 @@ std::string formatBvh(const Clip& original, const BvhWriteOptions& options)
     return w.take();
 }
 
-Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options)
+Status writeBvh(const Clip& clip, const std::filesystem::path& file, const BvhWriteOptions& options, WriteMode mode)
 {
     if (const std::string problem = clip.skeleton.validate(); !problem.empty())
         return makeError(Error::Kind::Unsupported, "cannot write BVH: " + problem, file);
-    return writeFileAtomically(file, formatBvh(clip, options));
+    // No "nan" or "inf" ever reaches a file, nor a value our reader would refuse.
+    if (const std::string problem = clipValueProblem(clip); !problem.empty())
+        return makeError(Error::Kind::Model, "cannot write BVH: " + problem, file);
+    return writeFileAtomically(file, formatBvh(clip, options), mode);
 }
 
 } // namespace ms::io

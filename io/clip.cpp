@@ -1,8 +1,11 @@
 #include "io/clip.h"
+#include "io/clip_values.h"
+#include "io/limits.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 namespace ms::io {
 
@@ -228,6 +231,48 @@ ChannelMatrix channelMatrix(const Clip& clip)
     for (int f = 0; f < clip.frameCount; ++f)
         channelRowFromTransforms(clip, f, f > 0 ? out.row(f - 1).data() : nullptr, out.row(f).data());
     return out;
+}
+
+std::string clipValueProblem(const Clip& clip)
+{
+    const Skeleton& sk = clip.skeleton;
+    const auto invalid = [](double v) { return !(std::abs(v) <= limits::kMaxClipValue); }; // nan fails too
+    const auto shown = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", v);
+        return std::string(buf);
+    };
+    const auto where = [&](int joint, Eigen::Index frame) {
+        const std::string& name = sk.joints[std::size_t(joint)].name;
+        return "joint '" + (name.empty() ? "#" + std::to_string(joint) : name) + "'"
+            + (frame >= 0 ? ", frame " + std::to_string(frame + 1) : std::string());
+    };
+    const std::string limit = " (not finite or beyond +-1e8, which no motion holds)";
+    for (int j = 0; j < sk.size(); ++j)
+        for (int k = 0; k < 3; ++k)
+            if (invalid(sk.joints[std::size_t(j)].offset[k]))
+                return where(j, -1) + ": offset " + shown(sk.joints[std::size_t(j)].offset[k]) + limit;
+    const std::size_t J = std::size_t(std::max(1, sk.size()));
+    for (std::size_t i = 0; i < clip.translations.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+            if (invalid(clip.translations[i][k]))
+                return where(int(i % J), Eigen::Index(i / J)) + ": position " + shown(clip.translations[i][k]) + limit;
+    for (std::size_t i = 0; i < clip.rotations.size(); ++i)
+        if (!clip.rotations[i].coeffs().allFinite() || clip.rotations[i].norm() < 1e-12)
+            return where(int(i % J), Eigen::Index(i / J)) + ": the rotation is not a finite, non-zero quaternion";
+    if (clip.sourceChannels.size() > 0) {
+        const std::vector<int> first = sk.channelOffsets();
+        for (Eigen::Index f = 0; f < clip.sourceChannels.rows(); ++f)
+            for (Eigen::Index c = 0; c < clip.sourceChannels.cols(); ++c) {
+                if (!invalid(clip.sourceChannels(f, c)))
+                    continue;
+                int joint = 0;
+                while (joint + 1 < sk.size() && first[std::size_t(joint + 1)] <= c)
+                    ++joint;
+                return where(joint, f) + ": channel value " + shown(clip.sourceChannels(f, c)) + limit;
+            }
+    }
+    return {};
 }
 
 } // namespace ms::io

@@ -3,9 +3,12 @@
 #include "io/assimp_io.h"
 #include "io/bvh.h"
 #include "io/fbx_writer.h"
+#include "io/kinematics.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 
 namespace ms::io {
 
@@ -44,10 +47,51 @@ std::vector<std::string> readableExtensions()
     return { ".bvh", ".fbx", ".gltf", ".glb", ".dae", ".x", ".ase", ".smd", ".md5mesh" };
 }
 
-Result<Clip> readClip(const std::filesystem::path& file)
+namespace {
+
+// No body moves faster than about 7 of its heights a second (a sprint); 20 a second between two frames is
+// a cut, a teleport or a broken frame, which stylizing or retargeting would smear over the frames around.
+constexpr double kMaxRootHeightsPerSecond = 20;
+
+// A warning for the largest jump of a root between two frames beyond kMaxRootHeightsPerSecond.
+void warnAboutRootJumps(Clip& clip)
 {
-    if (file.empty())
-        return makeError(Error::Kind::Usage, "the file name is empty");
+    const double skeletal = skeletonHeight(clip.skeleton);
+    const double height = skeletal > 0 ? skeletal : standingHeight(clip);
+    if (!(height > 0) || clip.frameCount < 2)
+        return;
+    const double limit = kMaxRootHeightsPerSecond * height * clip.frameTime; // file units per frame
+    double worst = 0;
+    int worstFrame = -1, jumps = 0;
+    for (int j : clip.skeleton.roots()) {
+        if (clip.skeleton.joints[std::size_t(j)].isEndSite)
+            continue;
+        for (int f = 1; f < clip.frameCount; ++f) {
+            const double step = (clip.translation(f, j) - clip.translation(f - 1, j)).norm();
+            if (step <= limit)
+                continue;
+            ++jumps;
+            if (step > worst) {
+                worst = step;
+                worstFrame = f;
+            }
+        }
+    }
+    if (jumps == 0)
+        return;
+    const ClipUnit unit = clipUnit(clip, height);
+    char distance[96];
+    if (unit.declared || unit.unit != LengthUnit::Unknown)
+        std::snprintf(distance, sizeof distance, "%.3g m", worst * unit.metresPerUnit);
+    else
+        std::snprintf(distance, sizeof distance, "%.4g file units (%.3g body heights)", worst, worst / height);
+    clip.warnings.push_back("the root jumps " + std::string(distance) + " between frames " + std::to_string(worstFrame)
+        + " and " + std::to_string(worstFrame + 1) + ", faster than any body moves"
+        + (jumps > 1 ? " (" + std::to_string(jumps) + " such jumps)" : std::string()));
+}
+
+Result<Clip> readByFormat(const std::filesystem::path& file)
+{
     if (formatFromPath(file) == ClipFormat::Bvh)
         return readBvh(file);
     // Only formats that can hold a skeleton and its animation go to Assimp: its readers of mesh-only
@@ -68,18 +112,33 @@ Result<Clip> readClip(const std::filesystem::path& file)
     return importWithAssimp(file);
 }
 
+} // namespace
+
+Result<Clip> readClip(const std::filesystem::path& file)
+{
+    if (file.empty())
+        return makeError(Error::Kind::Usage, "the file name is empty");
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        return makeError(Error::Kind::Io, "is a folder, not a clip file", file);
+    Result<Clip> clip = readByFormat(file);
+    if (clip)
+        warnAboutRootJumps(*clip);
+    return clip;
+}
+
 std::vector<std::string> writableExtensions()
 {
     return { ".bvh", ".gltf", ".glb", ".fbx" };
 }
 
-Status writeClip(const Clip& clip, const std::filesystem::path& file)
+Status writeClip(const Clip& clip, const std::filesystem::path& file, WriteMode mode)
 {
     switch (formatFromPath(file)) {
-    case ClipFormat::Bvh: return writeBvh(clip, file);
-    case ClipFormat::Gltf: return exportWithAssimp(clip, file, "gltf2");
-    case ClipFormat::Glb: return exportWithAssimp(clip, file, "glb2");
-    case ClipFormat::Fbx: return writeFbx(clip, file);
+    case ClipFormat::Bvh: return writeBvh(clip, file, {}, mode);
+    case ClipFormat::Gltf: return exportWithAssimp(clip, file, "gltf2", mode);
+    case ClipFormat::Glb: return exportWithAssimp(clip, file, "glb2", mode);
+    case ClipFormat::Fbx: return writeFbx(clip, file, mode);
     case ClipFormat::Collada:
     case ClipFormat::Other: break;
     }

@@ -3,6 +3,7 @@
 
 #include "io/clip.h"
 #include "io/error.h"
+#include "io/file_io.h"
 
 #include <filesystem>
 #include <string>
@@ -26,7 +27,8 @@ std::vector<std::string> readableExtensions();
 // Writes BVH with our writer, glTF/GLB through Assimp's exporter (with a skin), FBX as binary FBX
 // with our writer (io/fbx_writer.h). Other formats are refused
 // with a message listing the ones that carry skeletal animation.
-Status writeClip(const Clip& clip, const std::filesystem::path& file);
+// `mode` says what happens where the name exists (io/file_io.h).
+Status writeClip(const Clip& clip, const std::filesystem::path& file, WriteMode mode = WriteMode::Replace);
 
 // The extensions writeClip accepts, for help texts and file dialogs.
 std::vector<std::string> writableExtensions();

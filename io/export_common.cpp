@@ -1,5 +1,7 @@
 #include "io/export_common.h"
 
+#include "io/clip_values.h"
+
 #include <cmath>
 #include <unordered_set>
 
@@ -61,14 +63,7 @@ std::string exportProblem(const Clip& clip)
         return "the clip's transforms do not match its frame and joint counts";
     if (std::string problem = sk.validate(); !problem.empty())
         return problem;
-    for (const Joint& joint : sk.joints)
-        if (!joint.offset.allFinite())
-            return "joint '" + joint.name + "' has a non-finite offset";
-    for (std::size_t i = 0; i < n; ++i)
-        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite()
-            || clip.rotations[i].norm() < 1e-12)
-            return "frame " + std::to_string(i / std::size_t(sk.size())) + " holds a non-finite transform";
-    return {};
+    return clipValueProblem(clip);
 }
 
 } // namespace ms::io::detail

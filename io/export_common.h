@@ -23,8 +23,8 @@ ClipUnit exportUnit(const Clip& clip);
 // recorded in exported files under kChannelOrderKey (io/assimp_scene.h).
 std::string channelList(const Joint& joint);
 
-// Why a clip cannot be exported (no joints, no frames, transforms that do not match or are not
-// finite); empty when it can.
+// Why a clip cannot be exported (no joints, no frames, transforms that do not match, values that are
+// not finite or beyond limits::kMaxClipValue); empty when it can.
 std::string exportProblem(const Clip& clip);
 
 } // namespace ms::io::detail

@@ -412,7 +412,7 @@ std::string formatFbx(const Clip& clip)
     return out;
 }
 
-Status writeFbx(const Clip& clip, const std::filesystem::path& file)
+Status writeFbx(const Clip& clip, const std::filesystem::path& file, WriteMode mode)
 {
     if (std::string problem = detail::exportProblem(clip); !problem.empty())
         return makeError(Error::Kind::Model, "cannot export: " + problem, file);
@@ -421,7 +421,7 @@ Status writeFbx(const Clip& clip, const std::filesystem::path& file)
     if (estimate > double(std::numeric_limits<std::uint32_t>::max()))
         return makeError(
             Error::Kind::Unsupported, "cannot export: the clip is too long for one FBX file (over 4 GiB)", file);
-    return writeFileAtomically(file, formatFbx(clip));
+    return writeFileAtomically(file, formatFbx(clip), mode);
 }
 
 } // namespace ms::io

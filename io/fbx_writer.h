@@ -20,6 +20,7 @@
 
 #include "io/clip.h"
 #include "io/error.h"
+#include "io/file_io.h"
 
 #include <filesystem>
 #include <string>
@@ -31,6 +32,6 @@ std::string formatFbx(const Clip& clip);
 
 // Writes formatFbx() through a temporary file renamed into place. Refuses an empty or invalid clip,
 // and one whose file would pass the 4 GiB that FBX 7.4's 32-bit offsets reach.
-Status writeFbx(const Clip& clip, const std::filesystem::path& file);
+Status writeFbx(const Clip& clip, const std::filesystem::path& file, WriteMode mode = WriteMode::Replace);
 
 } // namespace ms::io

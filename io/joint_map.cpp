@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 namespace ms::io {
@@ -56,6 +57,14 @@ std::string coreName(const std::string& raw, NameSide& side)
     std::string name = raw;
     if (const std::size_t cut = name.find_last_of(":|"); cut != std::string::npos)
         name = name.substr(cut + 1);
+    // Rig prefixes that end in a separator, before the side marker after them is looked for: VRoid's
+    // "J_Bip_C_Hips" and "J_Bip_L_UpperLeg", iClone's "CC_Base_L_Thigh", "B_Hip_Left" (BCN_Epileptic.X).
+    for (std::string_view prefix : { "J_Bip_C_", "J_Bip_", "CC_Base_", "B_" }) {
+        if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0) {
+            name.erase(0, prefix.size());
+            break;
+        }
+    }
     const SideMarker marker = findSideMarker(name);
     side = marker.side;
     if (marker.side != NameSide::None)
@@ -74,6 +83,18 @@ std::string coreName(const std::string& raw, NameSide& side)
     }
     while (!core.empty() && std::isdigit(static_cast<unsigned char>(core.back())))
         core.pop_back();
+    return core;
+}
+
+// The core without a trailing "Bend", "Twist", "Lower" or "Upper": DAZ splits long bones into halves
+// ("lShldrBend", "lShldrTwist") and the torso into pairs ("abdomenLower", "chestUpper", "neckLower"),
+// iClone and Unreal add twist bones ("NeckTwist01", "upperarm_twist_01_l"). The halves then name the
+// same part, and the shallowest of them plays the slot.
+std::string withoutPartSuffix(const std::string& core)
+{
+    for (std::string_view suffix : { "bend", "twist", "lower", "upper" })
+        if (core.size() > suffix.size() && core.compare(core.size() - suffix.size(), suffix.size(), suffix) == 0)
+            return core.substr(0, core.size() - suffix.size());
     return core;
 }
 
@@ -131,13 +152,37 @@ NameInfo classify(const std::string& raw)
         { "toes", NameClass::Toes },
         { "toebase", NameClass::Toes },
         { "ball", NameClass::Toes },
+        { "shldr", NameClass::Shoulder }, // DAZ: lCollar is the clavicle, lShldrBend the upper arm
+        // The German names of 3ds Max's Biped (umlauts and sharp s dropped, as they are when the
+        // name is read as bytes, or replaced by an underscore, or spelt out).
+        { "becken", NameClass::Hips },
+        { "wirbelsule", NameClass::SpineChain },
+        { "wirbelsaule", NameClass::SpineChain },
+        { "wirbelsaeule", NameClass::SpineChain },
+        { "hals", NameClass::Neck },
+        { "kopf", NameClass::Head },
+        { "schlsselbein", NameClass::Clavicle },
+        { "schlusselbein", NameClass::Clavicle },
+        { "schluesselbein", NameClass::Clavicle },
+        { "oberarm", NameClass::UpperArm },
+        { "unterarm", NameClass::LowerArm },
+        { "oberschenkel", NameClass::UpperLeg },
+        { "unterschenkel", NameClass::LowerLeg },
+        { "fu", NameClass::Foot },
+        { "fus", NameClass::Foot },
+        { "fuss", NameClass::Foot },
+        { "zeh", NameClass::Toes },
+        { "zehe", NameClass::Toes },
     };
-    for (const Entry& e : table) {
-        if (core != e.name)
-            continue;
-        info.cls = e.cls;
-        break;
-    }
+    const auto lookUp = [&](const std::string& name) {
+        for (const Entry& e : table)
+            if (name == e.name)
+                return e.cls;
+        return NameClass::None;
+    };
+    info.cls = lookUp(core);
+    if (info.cls == NameClass::None)
+        info.cls = lookUp(withoutPartSuffix(core));
     // "LeftHip" is the thigh (100STYLE, SMPL); "Hips" with a side is nothing we know.
     if (core == "hip")
         info.cls = info.side == NameSide::None ? NameClass::Hips : NameClass::UpperLeg;
@@ -226,6 +271,16 @@ std::string schemeOf(const Skeleton& sk)
         return "Rigify";
     if (has("L_Hip") || has("L_Knee"))
         return "SMPL";
+    if (has("ThighBend") || has("ShldrBend") || has("lShldr"))
+        return "DAZ Genesis";
+    if (has("upperleg01") || has("lowerarm01"))
+        return "MakeHuman";
+    if (has("J_Bip_"))
+        return "VRoid";
+    if (has("CC_Base_"))
+        return "iClone";
+    if (has("LeftUpperLeg") || has("LeftLowerArm"))
+        return "Mecanim";
     return "names";
 }
 
@@ -253,11 +308,11 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
         std::vector<int> clavicles = named(NameClass::Clavicle, side);
         std::vector<int> upperArms = named(NameClass::UpperArm, side);
         const std::vector<int> shoulders = named(NameClass::Shoulder, side);
-        if (!clavicles.empty())
-            upperArms.insert(upperArms.end(), shoulders.begin(), shoulders.end());
-        else if (!upperArms.empty())
+        // A "shoulder" is the clavicle or the upper arm, whichever is not named; with both named it is
+        // neither (MakeHuman's shoulder01 sits between clavicle and upperarm01).
+        if (clavicles.empty() && !upperArms.empty())
             clavicles = shoulders;
-        else
+        else if (upperArms.empty())
             upperArms = shoulders;
         set(BodySlot::LeftShoulder, BodySlot::RightShoulder, clavicles);
         set(BodySlot::LeftUpperArm, BodySlot::RightUpperArm, upperArms);
@@ -286,6 +341,20 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
     }
     map[BodySlot::Head] = shallowest(named(NameClass::Head, NameSide::None), tree);
     map[BodySlot::Neck] = shallowest(named(NameClass::Neck, NameSide::None), tree);
+    // No head named: the joint that holds the eyes or the jaw is the head (BCN_Epileptic.X hangs its
+    // face off B_Neck), and then no neck is named apart from it.
+    if (map[BodySlot::Head] < 0) {
+        std::vector<int> faceHolders;
+        for (int j = 0; j < sk.size(); ++j) {
+            NameSide side = NameSide::None;
+            const std::string core = coreName(sk.joints[std::size_t(j)].name, side);
+            if ((core == "eye" || core == "jaw") && sk.joints[std::size_t(j)].parent >= 0)
+                faceHolders.push_back(sk.joints[std::size_t(j)].parent);
+        }
+        map[BodySlot::Head] = shallowest(faceHolders, tree);
+        if (map[BodySlot::Head] >= 0 && map[BodySlot::Neck] == map[BodySlot::Head])
+            map[BodySlot::Neck] = -1;
+    }
     // Rigify's metarig names no neck or head: its spine bones are numbered, spine.004 (and .005) being
     // the neck and spine.006 the head. Without this the chain had no top and a Rigify skeleton fell
     // through to the geometry. Only when nothing else is named neck or head.
@@ -311,8 +380,14 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
 
     // The spine chain: the joints between the hips and the neck (or head), by name when they are named
     // (Rigify's neck is "spine.004"), else all of them; the chest is where the arms branch off.
-    const int hips = map[BodySlot::Hips];
     const int top = map[BodySlot::Neck] >= 0 ? map[BodySlot::Neck] : map[BodySlot::Head];
+    // Hips found where the legs meet may sit beside the spine rather than above it (BCN_Epileptic.X:
+    // B_LowerPelvis holds the legs, its parent both it and the spine): then the hips are the joint above
+    // both.
+    if (map[BodySlot::Hips] >= 0 && top >= 0 && named(NameClass::Hips, NameSide::None).empty()
+        && !tree.isAncestor(map[BodySlot::Hips], top))
+        map[BodySlot::Hips] = tree.commonAncestor(map[BodySlot::Hips], top);
+    const int hips = map[BodySlot::Hips];
     if (hips >= 0 && top >= 0) {
         std::vector<int> path = tree.pathDown(hips, top);
         if (!path.empty())
@@ -454,24 +529,34 @@ JointMap mapByGeometry(const Skeleton& sk, const Tree& tree)
                 c.begin(), c.end(), [&](int a, int b) { return highY[std::size_t(a)] < highY[std::size_t(b)]; });
             spine.push_back(k);
         }
-        // The arms: the two branches off the spine that reach farthest to either side.
+        // The arms: the two branches off the spine that reach farthest to either side. Each joint's
+        // reach over its whole subtree (end sites included) comes from one pass up the tree, parents
+        // being before children: asking every joint of the skeleton for every branch took 8 s on a
+        // skeleton of 60,000 joints.
+        std::vector<double> mostLeft(static_cast<std::size_t>(J)), mostRight(static_cast<std::size_t>(J));
+        for (int d = 0; d < J; ++d)
+            mostLeft[std::size_t(d)] = mostRight[std::size_t(d)] = lateral(d);
+        for (int d = J - 1; d >= 0; --d) {
+            const int parent = sk.joints[std::size_t(d)].parent;
+            if (parent < 0)
+                continue;
+            mostLeft[std::size_t(parent)] = std::max(mostLeft[std::size_t(parent)], mostLeft[std::size_t(d)]);
+            mostRight[std::size_t(parent)] = std::min(mostRight[std::size_t(parent)], mostRight[std::size_t(d)]);
+        }
+        const std::set<int> onSpine(spine.begin(), spine.end());
         int leftArm = -1, rightArm = -1;
         double leftReach = 0, rightReach = 0;
         for (int k : spine) {
             for (int c : tree.children[std::size_t(k)]) {
-                if (std::find(spine.begin(), spine.end(), c) != spine.end())
+                if (onSpine.count(c))
                     continue;
-                for (int d = 0; d < J; ++d) {
-                    if (!tree.isAncestor(c, d))
-                        continue;
-                    const double reach = lateral(d);
-                    if (reach > leftReach) {
-                        leftReach = reach;
-                        leftArm = c;
-                    } else if (-reach > rightReach) {
-                        rightReach = -reach;
-                        rightArm = c;
-                    }
+                if (mostLeft[std::size_t(c)] > leftReach) {
+                    leftReach = mostLeft[std::size_t(c)];
+                    leftArm = c;
+                }
+                if (-mostRight[std::size_t(c)] > rightReach) {
+                    rightReach = -mostRight[std::size_t(c)];
+                    rightArm = c;
                 }
             }
         }

@@ -1,6 +1,7 @@
 #include "io/kinematics.h"
 
 #include "io/body_side.h"
+#include "io/limits.h"
 
 #include <algorithm>
 #include <cassert>
@@ -60,6 +61,11 @@ Result<Clip> resampleWithinLimits(const Clip& clip, double fps)
         std::snprintf(buf, sizeof buf,
             "resampling to %.6g fps makes %.4g frames x %d joints, more than a clip may hold (%lld)", fps, frames,
             clip.skeleton.size(), static_cast<long long>(kMaxClipTransforms));
+        return makeError(Error::Kind::Unsupported, buf, clip.sourcePath);
+    }
+    if (fps > 1.0 / limits::kMinFrameTime) {
+        char buf[120];
+        std::snprintf(buf, sizeof buf, "resampling to %.6g fps is over the 10,000 fps a clip may have", fps);
         return makeError(Error::Kind::Unsupported, buf, clip.sourcePath);
     }
     return resample(clip, fps);

@@ -378,6 +378,7 @@ private slots:
     void foreignFbxGetsFbxRotationOrder();
     void gltfExportHasASkin();
     void binaryFbxHasLimbNodesAndItsUnit();
+    void writersRefuseValuesNoMotionHolds();
 };
 
 void TestAssimp::missingFileIsNamed()
@@ -826,6 +827,13 @@ void TestAssimp::longGltfKeepsItsFrameGrid_data()
     QTest::newRow("3070 at 100") << 3070 << 100.0;
     QTest::newRow("4511 at 120") << 4511 << 120.0;
     QTest::newRow("20000 at 60") << 20000 << 60.0;
+    // A BVH's rounded Frame Time: 0.008333 s is 120.0048 fps and 0.016667 s 59.9988 fps. The rate must
+    // stay what the file holds (Blender reads 140 keys), not snap to 120 or 60 and lose the last frame.
+    QTest::newRow("140 at 1/0.008333") << 140 << 1 / 0.008333;
+    QTest::newRow("150 at 1/0.008333") << 150 << 1 / 0.008333;
+    QTest::newRow("189 at 1/0.008333") << 189 << 1 / 0.008333;
+    QTest::newRow("140 at 1/0.016667") << 140 << 1 / 0.016667;
+    QTest::newRow("4511 at 1/0.008333") << 4511 << 1 / 0.008333;
 }
 
 void TestAssimp::longGltfKeepsItsFrameGrid()
@@ -855,7 +863,10 @@ void TestAssimp::longGltfKeepsItsFrameGrid()
     QVERIFY(exportWithAssimp(clip, file, "glb2"));
     const Clip back = importOrFail(file);
     QCOMPARE(back.frameCount, frames);
-    QCOMPARE(back.fps(), fps);
+    if (fps == std::round(fps))
+        QCOMPARE(back.fps(), fps);
+    else // float key times: the rate within their precision (1e-7 of it), far from the whole rate
+        QVERIFY2(std::abs(back.fps() / fps - 1) < 1e-6, QByteArray::number(back.fps(), 'g', 10));
     for (const std::string& w : back.warnings)
         QVERIFY2(!contains(w, "frame grid"), w.c_str());
     GlobalPose a, b;
@@ -1417,6 +1428,33 @@ void TestAssimp::binaryFbxHasLimbNodesAndItsUnit()
     QVERIFY(!refused);
     QVERIFY2(contains(display(refused.error()), "no joints"), display(refused.error()).c_str());
     QVERIFY(!std::filesystem::exists(empty));
+}
+
+void TestAssimp::writersRefuseValuesNoMotionHolds()
+{
+    // No writer may write a number that is not finite (a stylized clip wrote 861 "nan" to a BVH), nor one
+    // past the clip value limit that readers refuse: the file would not read back. Each refuses naming
+    // the joint and the 1-based frame, and leaves no file.
+    Clip clip = readBvh(sample("BVH/01_01.bvh")).value();
+    clip.sourceChannels.resize(0, 0); // as a stylized clip: derived from the transforms
+    const int joint = clip.skeleton.find("LeftArm");
+    QVERIFY(joint >= 0);
+    for (const double bad : { std::nan(""), HUGE_VAL, 1e39 }) {
+        Clip broken = clip;
+        if (bad == 1e39)
+            broken.translation(41, 0).x() = bad; // the root, frame 42
+        else
+            broken.rotation(41, joint).coeffs().setConstant(bad);
+        const std::string where = bad == 1e39 ? "joint 'Hips', frame 42" : "joint 'LeftArm', frame 42";
+        for (const char* name : { "nan.bvh", "nan.glb", "nan.gltf", "nan.fbx" }) {
+            const auto file = ms::test::outputDir("assimp") / name;
+            std::filesystem::remove(file);
+            const Status written = writeClip(broken, file);
+            QVERIFY2(!written, name);
+            QVERIFY2(contains(written.error().message, where), display(written.error()).c_str());
+            QVERIFY(!std::filesystem::exists(file));
+        }
+    }
 }
 
 #include "tst_assimp.moc"

@@ -168,6 +168,16 @@ void TestBvhReader::rejectsMalformed_data()
                                << "expected a channel value (a finite number), found 'nan'" << 19;
     QTest::addRow("infinite value") << withLine(19, "0 90 -inf 0 0 0 10 20 30") << "found '-inf'" << 19;
     QTest::addRow("out of range value") << withLine(19, "0 90 1e999 0 0 0 10 20 30") << "(out of range)" << 19;
+    // Finite values that no motion holds: a root 1e39 units away overflowed the stylizer's floats into
+    // nan, one at 1e300 its squares; the limit is 1e8 (1,000 km in centimetres, 280,000 turns).
+    QTest::addRow("value past the limit")
+        << withLine(19, "0 90 1e39 0 0 0 10 20 30") << "found 1e39, beyond +-1e8: no motion holds that" << 19;
+    QTest::addRow("negative value past the limit")
+        << withLine(20, "1 90 0 5 0 0 15 25 -1e300") << "found -1e300, beyond +-1e8" << 20;
+    QTest::addRow("OFFSET past the limit") << withLine(4, "\tOFFSET 0 2e8 0") << "found 2e8, beyond +-1e8" << 4;
+    // A Frame Time that no recording has: 1e-300 s made the rate 1e300 fps.
+    QTest::addRow("Frame Time far too short")
+        << withLine(18, "Frame Time: 1e-300") << "Frame Time 1e-300 s is shorter than 0.0001 s (over 10,000 fps)" << 18;
     QTest::addRow("hex value") << withLine(19, "0 90 0x5 0 0 0 10 20 30") << "expected a channel value, found '0x5'"
                                << 19;
     QTest::addRow("comma decimal") << withLine(19, "0 90,5 0 0 0 0 10 20 30") << "found '90,5'" << 19;

@@ -399,6 +399,163 @@ Case turned(Case c)
     return c;
 }
 
+// DAZ Genesis 8 (cm, A-pose): a leading l/r before a capital, Bend/Twist halves of the long bones,
+// Lower/Upper halves of the abdomen, chest and neck, metatarsals between the foot and the toes.
+Case dazGenesis8()
+{
+    SkeletonBuilder b;
+    b.add("hip", "", { 0, 105, 0 });
+    b.add("pelvis", "hip", { 0, -2, 0 });
+    b.pair("?ThighBend", "pelvis", { 8, -5, 0 });
+    b.pair("?ThighTwist", "?ThighBend", { 0, -20, 0 });
+    b.pair("?Shin", "?ThighTwist", { 0, -25, 0 });
+    b.pair("?Foot", "?Shin", { 0, -42, 0 });
+    b.pair("?Metatarsals", "?Foot", { 0, -5, 5 });
+    b.pair("?Toe", "?Metatarsals", { 0, -2, 8 });
+    b.add("abdomenLower", "hip", { 0, 5, 0 });
+    b.add("abdomenUpper", "abdomenLower", { 0, 8, 0 });
+    b.add("chestLower", "abdomenUpper", { 0, 10, 0 });
+    b.add("chestUpper", "chestLower", { 0, 10, 0 });
+    b.add("neckLower", "chestUpper", { 0, 12, 0 });
+    b.add("neckUpper", "neckLower", { 0, 4, 0 });
+    b.add("head", "neckUpper", { 0, 6, 0 });
+    b.pair("?Collar", "chestUpper", { 3, 8, 0 });
+    b.pair("?ShldrBend", "?Collar", armOffset(12, 40));
+    b.pair("?ShldrTwist", "?ShldrBend", armOffset(12, 40));
+    b.pair("?ForearmBend", "?ShldrTwist", armOffset(14, 40));
+    b.pair("?ForearmTwist", "?ForearmBend", armOffset(12, 40));
+    b.pair("?Hand", "?ForearmTwist", armOffset(12, 40));
+    return { b.skeleton(),
+        { "hip", "lThighBend", "lShin", "lFoot", "lToe", "rThighBend", "rShin", "rFoot", "rToe", "abdomenLower",
+            "chestUpper", "neckLower", "head", "lCollar", "lShldrBend", "lForearmBend", "lHand", "rCollar",
+            "rShldrBend", "rForearmBend", "rHand" },
+        "DAZ Genesis" };
+}
+
+// MakeHuman's default skeleton (decimetres, T-pose): numbered spine05 (lowest) to spine01, neck01-03,
+// .L/.R suffixes, a shoulder01 bone between the clavicle and the upper arm, wrist for the hand, and an
+// unnamed root where the legs (below sided pelvis bones) meet.
+Case makeHuman()
+{
+    SkeletonBuilder b;
+    b.add("root", "", { 0, 10, 0 });
+    b.add("spine05", "root", { 0, 0.5, 0 });
+    b.add("spine04", "spine05", { 0, 0.8, 0 });
+    b.add("spine03", "spine04", { 0, 0.8, 0 });
+    b.add("spine02", "spine03", { 0, 0.9, 0 });
+    b.add("spine01", "spine02", { 0, 0.9, 0 });
+    b.add("neck01", "spine01", { 0, 1.2, 0 });
+    b.add("neck02", "neck01", { 0, 0.3, 0 });
+    b.add("neck03", "neck02", { 0, 0.3, 0 });
+    b.add("head", "neck03", { 0, 0.4, 0 });
+    b.pair("clavicle.^", "spine01", { 0.3, 0.8, 0 });
+    b.pair("shoulder01.^", "clavicle.^", { 1.3, 0, 0 });
+    b.pair("upperarm01.^", "shoulder01.^", { 0.4, 0, 0 });
+    b.pair("upperarm02.^", "upperarm01.^", { 1.4, 0, 0 });
+    b.pair("lowerarm01.^", "upperarm02.^", { 1.3, 0, 0 });
+    b.pair("lowerarm02.^", "lowerarm01.^", { 1.3, 0, 0 });
+    b.pair("wrist.^", "lowerarm02.^", { 0.1, 0, 0 });
+    b.pair("pelvis.^", "root", { 0.9, -0.4, 0 });
+    b.pair("upperleg01.^", "pelvis.^", { 0, -0.4, 0 });
+    b.pair("upperleg02.^", "upperleg01.^", { 0, -2, 0 });
+    b.pair("lowerleg01.^", "upperleg02.^", { 0, -2.2, 0 });
+    b.pair("lowerleg02.^", "lowerleg01.^", { 0, -2, 0 });
+    b.pair("foot.^", "lowerleg02.^", { 0, -0.3, 0 });
+    b.pair("toe1-1.^", "foot.^", { 0, -0.5, 1 });
+    return { b.skeleton(),
+        { "root", "upperleg01.L", "lowerleg01.L", "foot.L", "toe1-1.L", "upperleg01.R", "lowerleg01.R", "foot.R",
+            "toe1-1.R", "spine05", "spine01", "neck01", "head", "clavicle.L", "upperarm01.L", "lowerarm01.L", "wrist.L",
+            "clavicle.R", "upperarm01.R", "lowerarm01.R", "wrist.R" },
+        "MakeHuman" };
+}
+
+// A VRoid Studio VRM (metres): J_Bip_C_ for the centre, J_Bip_L_/J_Bip_R_ for the sides, Mecanim's
+// bone names after them, and secondary (hair) bones.
+Case vroid()
+{
+    SkeletonBuilder b;
+    b.add("Root", "", { 0, 0, 0 });
+    b.add("J_Bip_C_Hips", "Root", { 0, 0.95, 0 });
+    b.add("J_Bip_C_Spine", "J_Bip_C_Hips", { 0, 0.06, 0 });
+    b.add("J_Bip_C_Chest", "J_Bip_C_Spine", { 0, 0.1, 0 });
+    b.add("J_Bip_C_UpperChest", "J_Bip_C_Chest", { 0, 0.1, 0 });
+    b.add("J_Bip_C_Neck", "J_Bip_C_UpperChest", { 0, 0.12, 0 });
+    b.add("J_Bip_C_Head", "J_Bip_C_Neck", { 0, 0.08, 0 });
+    b.add("J_Sec_Hair1_01", "J_Bip_C_Head", { 0, 0.1, -0.05 });
+    b.pair("J_Bip_^_Shoulder", "J_Bip_C_UpperChest", { 0.02, 0.08, 0 });
+    b.pair("J_Bip_^_UpperArm", "J_Bip_^_Shoulder", { 0.08, 0, 0 });
+    b.pair("J_Bip_^_LowerArm", "J_Bip_^_UpperArm", { 0.22, 0, 0 });
+    b.pair("J_Bip_^_Hand", "J_Bip_^_LowerArm", { 0.22, 0, 0 });
+    b.pair("J_Bip_^_UpperLeg", "J_Bip_C_Hips", { 0.08, -0.05, 0 });
+    b.pair("J_Bip_^_LowerLeg", "J_Bip_^_UpperLeg", { 0, -0.4, 0 });
+    b.pair("J_Bip_^_Foot", "J_Bip_^_LowerLeg", { 0, -0.4, 0 });
+    b.pair("J_Bip_^_ToeBase", "J_Bip_^_Foot", { 0, -0.05, 0.1 });
+    return { b.skeleton(),
+        { "J_Bip_C_Hips", "J_Bip_L_UpperLeg", "J_Bip_L_LowerLeg", "J_Bip_L_Foot", "J_Bip_L_ToeBase", "J_Bip_R_UpperLeg",
+            "J_Bip_R_LowerLeg", "J_Bip_R_Foot", "J_Bip_R_ToeBase", "J_Bip_C_Spine", "J_Bip_C_UpperChest",
+            "J_Bip_C_Neck", "J_Bip_C_Head", "J_Bip_L_Shoulder", "J_Bip_L_UpperArm", "J_Bip_L_LowerArm", "J_Bip_L_Hand",
+            "J_Bip_R_Shoulder", "J_Bip_R_UpperArm", "J_Bip_R_LowerArm", "J_Bip_R_Hand" },
+        "VRoid" };
+}
+
+// Unity's Mecanim humanoid bone names, which VRM uses for its humanoid bones too (metres).
+Case mecanim()
+{
+    SkeletonBuilder b;
+    b.add("Hips", "", { 0, 0.95, 0 });
+    b.add("Spine", "Hips", { 0, 0.06, 0 });
+    b.add("Chest", "Spine", { 0, 0.1, 0 });
+    b.add("UpperChest", "Chest", { 0, 0.1, 0 });
+    b.add("Neck", "UpperChest", { 0, 0.12, 0 });
+    b.add("Head", "Neck", { 0, 0.08, 0 });
+    b.pair("%Shoulder", "UpperChest", { 0.02, 0.08, 0 });
+    b.pair("%UpperArm", "%Shoulder", { 0.08, 0, 0 });
+    b.pair("%LowerArm", "%UpperArm", { 0.22, 0, 0 });
+    b.pair("%Hand", "%LowerArm", { 0.22, 0, 0 });
+    b.pair("%UpperLeg", "Hips", { 0.08, -0.05, 0 });
+    b.pair("%LowerLeg", "%UpperLeg", { 0, -0.4, 0 });
+    b.pair("%Foot", "%LowerLeg", { 0, -0.4, 0 });
+    b.pair("%Toes", "%Foot", { 0, -0.05, 0.1 });
+    return { b.skeleton(),
+        { "Hips", "LeftUpperLeg", "LeftLowerLeg", "LeftFoot", "LeftToes", "RightUpperLeg", "RightLowerLeg", "RightFoot",
+            "RightToes", "Spine", "UpperChest", "Neck", "Head", "LeftShoulder", "LeftUpperArm", "LeftLowerArm",
+            "LeftHand", "RightShoulder", "RightUpperArm", "RightLowerArm", "RightHand" },
+        "Mecanim" };
+}
+
+// Reallusion iClone / Character Creator 3-4 (cm): CC_Base_ prefix, _L_/_R_ in the middle, Hip above
+// Pelvis, Waist and Spine01-02, NeckTwist01-02 for the neck, twist bones beside the limbs.
+Case iclone()
+{
+    SkeletonBuilder b;
+    b.add("CC_Base_BoneRoot", "", { 0, 0, 0 });
+    b.add("CC_Base_Hip", "CC_Base_BoneRoot", { 0, 100, 0 });
+    b.add("CC_Base_Pelvis", "CC_Base_Hip", { 0, -2, 0 });
+    b.pair("CC_Base_^_Thigh", "CC_Base_Pelvis", { 9, -5, 0 });
+    b.pair("CC_Base_^_ThighTwist01", "CC_Base_^_Thigh", { 0, -20, 0 });
+    b.pair("CC_Base_^_Calf", "CC_Base_^_Thigh", { 0, -42, 0 });
+    b.pair("CC_Base_^_CalfTwist01", "CC_Base_^_Calf", { 0, -20, 0 });
+    b.pair("CC_Base_^_Foot", "CC_Base_^_Calf", { 0, -40, 0 });
+    b.pair("CC_Base_^_ToeBase", "CC_Base_^_Foot", { 0, -6, 12 });
+    b.add("CC_Base_Waist", "CC_Base_Hip", { 0, 5, 0 });
+    b.add("CC_Base_Spine01", "CC_Base_Waist", { 0, 10, 0 });
+    b.add("CC_Base_Spine02", "CC_Base_Spine01", { 0, 12, 0 });
+    b.add("CC_Base_NeckTwist01", "CC_Base_Spine02", { 0, 20, 0 });
+    b.add("CC_Base_NeckTwist02", "CC_Base_NeckTwist01", { 0, 4, 0 });
+    b.add("CC_Base_Head", "CC_Base_NeckTwist02", { 0, 6, 0 });
+    b.pair("CC_Base_^_Clavicle", "CC_Base_Spine02", { 3, 16, 0 });
+    b.pair("CC_Base_^_Upperarm", "CC_Base_^_Clavicle", armOffset(14, 30));
+    b.pair("CC_Base_^_UpperarmTwist01", "CC_Base_^_Upperarm", armOffset(7, 30));
+    b.pair("CC_Base_^_Forearm", "CC_Base_^_Upperarm", armOffset(28, 30));
+    b.pair("CC_Base_^_Hand", "CC_Base_^_Forearm", armOffset(26, 30));
+    return { b.skeleton(),
+        { "CC_Base_Hip", "CC_Base_L_Thigh", "CC_Base_L_Calf", "CC_Base_L_Foot", "CC_Base_L_ToeBase", "CC_Base_R_Thigh",
+            "CC_Base_R_Calf", "CC_Base_R_Foot", "CC_Base_R_ToeBase", "CC_Base_Waist", "CC_Base_Spine02",
+            "CC_Base_NeckTwist01", "CC_Base_Head", "CC_Base_L_Clavicle", "CC_Base_L_Upperarm", "CC_Base_L_Forearm",
+            "CC_Base_L_Hand", "CC_Base_R_Clavicle", "CC_Base_R_Upperarm", "CC_Base_R_Forearm", "CC_Base_R_Hand" },
+        "iClone" };
+}
+
 Case makeCase(const QString& name)
 {
     if (name == "CMU")
@@ -450,6 +607,16 @@ Case makeCase(const QString& name)
         return turned(mirrored(renamed(unreal())));
     if (name == "CMU-21")
         return cmu21();
+    if (name == "DAZ Genesis 8")
+        return dazGenesis8();
+    if (name == "MakeHuman")
+        return makeHuman();
+    if (name == "VRoid")
+        return vroid();
+    if (name == "Mecanim")
+        return mecanim();
+    if (name == "iClone")
+        return iclone();
     if (name == "Mixamo with unnamed hands") {
         // The names leave the hands open; the geometry agrees with every slot they found, so it is used.
         Case c = mixamo("");
@@ -517,6 +684,8 @@ private slots:
     void detectsEveryScheme_data();
     void detectsEveryScheme();
     void realCmuFileMapsEverySlot();
+    void humanoidSampleFilesAreMapped_data();
+    void humanoidSampleFilesAreMapped();
     void nonHumanFbxIsRefusedNamingTheSlots_data();
     void nonHumanFbxIsRefusedNamingTheSlots();
     void missingHandsAreNamed();
@@ -548,7 +717,8 @@ void TestJointMap::detectsEveryScheme_data()
              "100STYLE", "Rokoko", "LAFAN1", "Unreal", "Rigify", "Rigify DEF- bones", "3ds Max Biped", "SMPL",
              "SMPL-X names", "joint0..N, T-pose with fingers", "joint0..N, A-pose with twist and ik bones",
              "joint0..N, SMPL proportions", "joint0..N, mirrored", "joint0..N, facing +X",
-             "joint0..N, A-pose mirrored and facing +X", "CMU-21", "Mixamo with unnamed hands" })
+             "joint0..N, A-pose mirrored and facing +X", "CMU-21", "Mixamo with unnamed hands", "DAZ Genesis 8",
+             "MakeHuman", "VRoid", "Mecanim", "iClone" })
         QTest::newRow(name) << QString(name);
 }
 
@@ -581,6 +751,50 @@ void TestJointMap::realCmuFileMapsEverySlot()
     // The file is the cgspeed conversion: the same names as cmuSkeleton().
     const QString wrong = mismatches(*map, clip->skeleton, cmu().expected);
     QVERIFY2(wrong.isEmpty(), qPrintable(wrong));
+}
+
+void TestJointMap::humanoidSampleFilesAreMapped_data()
+{
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QStringList>("expected"); // slot=joint pairs that must hold
+    // BCN_Epileptic.X: B_ prefix, _Left/_Right suffixes, Hip for the thigh, Ankle for the foot, no head
+    // joint (the face hangs off B_Neck), and a pelvis named with "_L" that is no side.
+    QTest::newRow("BCN_Epileptic.X") << "X/BCN_Epileptic.X"
+                                     << QStringList { "Hips=B_Root_Pelvis_L", "LeftUpperLeg=B_Hip_Left",
+                                            "LeftLowerLeg=B_Knee_Left", "LeftFoot=B_Ankle_Left", "LeftToes=B_Toe_Left",
+                                            "Spine=B_Spine1", "Chest=B_Spine4", "Head=B_Neck",
+                                            "LeftShoulder=B_Clavicle_Left", "LeftUpperArm=B_UpperArm_Left",
+                                            "RightLowerArm=B_ForeArm_Right", "RightHand=B_Hand_Right" };
+    // MotionCaptureROM.ase: a 3ds Max Biped with German names (Becken, Wirbelsaeule, Hals, Kopf,
+    // Schluesselbein, Oberarm, Unterarm, Oberschenkel, Unterschenkel, Fuss, Zeh).
+    QTest::newRow("MotionCaptureROM.ase")
+        << "ASE/MotionCaptureROM.ase"
+        << QStringList { "Hips=Bip01 Becken", "Spine=Bip01 Wirbels_ule", "Neck=Bip01 Hals", "Head=Bip01 Kopf",
+               "LeftUpperLeg=Bip01 L Oberschenkel", "LeftLowerLeg=Bip01 L Unterschenkel", "LeftFoot=Bip01 L Fu_",
+               "LeftToes=Bip01 L Zeh0", "RightShoulder=Bip01 R Schl_sselbein", "RightUpperArm=Bip01 R Oberarm",
+               "RightLowerArm=Bip01 R Unterarm", "RightHand=Bip01 R Hand" };
+}
+
+void TestJointMap::humanoidSampleFilesAreMapped()
+{
+    QFETCH(QString, file);
+    QFETCH(QStringList, expected);
+    const std::filesystem::path path = ms::test::assimpModels() / file.toStdString();
+    if (!std::filesystem::exists(path))
+        QSKIP("assimp-testmodels is not installed");
+    Result<Clip> clip = readClip(path);
+    QVERIFY2(clip.ok(), clip.ok() ? "" : qPrintable(text(clip.error())));
+    Result<JointMap> map = detectJointMap(clip->skeleton);
+    QVERIFY2(map.ok(), map.ok() ? "" : qPrintable(text(map.error())));
+    for (const QString& pair : expected) {
+        const QStringList parts = pair.split('=');
+        const std::optional<BodySlot> slot = bodySlotFromName(parts[0].toStdString());
+        QVERIFY(slot);
+        const int j = (*map)[*slot];
+        QVERIFY2(j >= 0, qPrintable(parts[0] + " is not mapped"));
+        QCOMPARE(QString::fromStdString(clip->skeleton.joints[std::size_t(j)].name), parts[1]);
+    }
+    QCOMPARE(QString::fromStdString(checkJointMap(*map, clip->skeleton)), QString());
 }
 
 void TestJointMap::nonHumanFbxIsRefusedNamingTheSlots_data()
