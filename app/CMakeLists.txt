@@ -28,13 +28,6 @@ if(MS_BUILD_STUDIO)
   install(TARGETS motionstyle-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# A build-tree `evaluate stylizer` finds the Bandai-Namco folders beside the checkout when they are
-# there (they are never copied into the repository).
-set(MS_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bandai-namco" CACHE PATH
-    "Default data folder of 'motionstyle evaluate stylizer'")
-set_source_files_properties(cli_evaluate_stylizer.cpp PROPERTIES
-  COMPILE_DEFINITIONS "MS_DEFAULT_DATA_DIR=\"${MS_DEFAULT_DATA_DIR}\"")
-
 # --- Man pages -------------------------------------------------------------------------------------
 # help2man writes them from the programs' own --help, and app/man/help_sections.cmake adds every
 # command's --help and the models' licence (resources/licence-models.txt), so they never drift from

@@ -51,8 +51,14 @@ std::vector<std::string> dataFolders(const Arguments& args);
 
 // Parses a positive finite number; false on anything else.
 bool parsePositive(const std::string& text, double& out);
-// Parses a positive whole number that fits an int (counts, seeds, threads, frame numbers); false on
-// anything else.
+// Parses a positive whole number that fits an int (counts, threads, frame numbers); false on anything
+// else.
 bool parseCount(const std::string& text, int& out);
+
+// Parses the seed of a run of `samples` samples: a whole number from 0 to ms::limits::kMaxSeed -
+// (samples - 1), since sample k uses seed + k and every seed a result's name shows must be accepted
+// back. False on anything else; seedRule() is the message that says the range.
+bool parseSeed(const std::string& text, int samples, unsigned long long& out);
+std::string seedRule(const std::string& flag, int samples);
 
 } // namespace ms::cli

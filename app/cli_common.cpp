@@ -2,6 +2,8 @@
 
 #include "cli.h"
 
+#include "io/limits.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +110,23 @@ bool parseCount(const std::string& text, int& out)
         return false;
     out = int(d);
     return true;
+}
+
+bool parseSeed(const std::string& text, int samples, unsigned long long& out)
+{
+    long long value = -1;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || ptr != end || value < 0 || value > limits::kMaxSeed - (samples - 1))
+        return false;
+    out = static_cast<unsigned long long>(value);
+    return true;
+}
+
+std::string seedRule(const std::string& flag, int samples)
+{
+    return flag + " needs an integer from 0 to " + std::to_string(limits::kMaxSeed - (samples - 1))
+        + (samples > 1 ? " with " + std::to_string(samples) + " samples (sample k uses the seed + k)" : std::string());
 }
 
 } // namespace ms::cli

@@ -1,18 +1,20 @@
-// motionstyle convert IN OUT [--fps N] [--mirror]
+// motionstyle convert IN OUT [--fps N] [--mirror] [--force]
 
 #include "cli.h"
 
 #include "io/clip_file.h"
+#include "io/file_io.h"
 #include "io/kinematics.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace ms::cli {
 
 namespace {
 constexpr const char* kHelp
-    = "usage: motionstyle convert IN OUT [--fps N] [--mirror]\n"
+    = "usage: motionstyle convert IN OUT [--fps N] [--mirror] [--force]\n"
       "\n"
       "Reads IN (BVH, FBX, glTF, Collada) and writes OUT; the format follows OUT's extension:\n"
       ".bvh (exact: an unedited BVH is written back channel for channel; an edited clip gets 3 or 6\n"
@@ -21,12 +23,14 @@ constexpr const char* kHelp
       "\n"
       "  --fps N    resample to N frames per second (slerp) over the same duration; refused when the\n"
       "             result would have more than 10 million joint transforms (frames x joints)\n"
-      "  --mirror   swap left and right (joints paired by name: Left/Right, _L/_R, ...)\n";
+      "  --mirror   swap left and right (joints paired by name: Left/Right, _L/_R, ...)\n"
+      "  --force    overwrite OUT when it exists (without it, an existing OUT is an error, also when\n"
+      "             another program creates it while this one works); OUT is never IN\n";
 } // namespace
 
 int runConvert(const std::vector<std::string>& argv)
 {
-    const Arguments args(argv, { "--mirror", "--help" }, { "--fps" });
+    const Arguments args(argv, { "--mirror", "--force", "--help" }, { "--fps" });
     if (args.has("--help")) {
         std::fputs(kHelp, stdout);
         return kOk;
@@ -44,6 +48,12 @@ int runConvert(const std::vector<std::string>& argv)
     const std::string in = args.positionals()[0], out = args.positionals()[1];
     if (io::formatFromPath(out) == io::ClipFormat::Other || io::formatFromPath(out) == io::ClipFormat::Collada)
         return fail(out + ": cannot write this format; use .bvh, .gltf, .glb or .fbx", kUsage);
+    std::error_code ec;
+    if (std::filesystem::equivalent(in, out, ec)) // also through another spelling or a link
+        return fail(out + " is the input; write the result to another file", kUsage);
+    const bool force = args.has("--force");
+    if (!force && io::nameExists(out))
+        return fail(out + " exists; pass --force to overwrite it");
     Result<io::Clip> loaded = io::readClip(in);
     if (!loaded)
         return fail(toDisplayString(loaded.error()));
@@ -58,7 +68,9 @@ int runConvert(const std::vector<std::string>& argv)
     }
     if (args.has("--mirror"))
         clip = io::mirror(clip);
-    if (const Status written = io::writeClip(clip, out); !written)
+    io::removeLeftoverTemporaries(out); // what a killed run of this command left
+    if (const Status written = io::writeClip(clip, out, force ? io::WriteMode::Replace : io::WriteMode::CreateNew);
+        !written)
         return fail(toDisplayString(written.error()));
     return kOk;
 }

@@ -16,10 +16,6 @@
 #include <ctime>
 #include <sstream>
 
-#ifndef MS_DEFAULT_DATA_DIR
-#define MS_DEFAULT_DATA_DIR ""
-#endif
-
 namespace ms::cli {
 
 namespace {
@@ -39,8 +35,8 @@ constexpr const char* kHelp
       "\n"
       "  --models DIR      the model folder (default: the shipped models)\n"
       "  --model FILE      a stylizer to score in place of the shipped one of its kind (repeatable)\n"
-      "  --data DIR...     dataset folders (default: $MOTIONSTYLE_DATA, folders separated by ':', else the\n"
-      "                    Bandai-Namco folders the build was configured with)\n"
+      "  --data DIR...     dataset folders, e.g. the Bandai-Namco dataset-1 and dataset-2 folders\n"
+      "                    (default: $MOTIONSTYLE_DATA, folders separated by ':'; one of the two is needed)\n"
       "  --repeats N       repeats (default 30)\n"
       "  --seed N          seed of the crops, partners and style draws (default 1)\n"
       "  --crop N          crop length in frames (default 160)\n"
@@ -58,6 +54,8 @@ extern "C" void onEvaluateSignal(int)
     g_stop = true;
 }
 
+// The folders MOTIONSTYLE_DATA names. Nothing is compiled in: an installed program cannot know where
+// the data of the machine it was built on went.
 std::vector<std::string> defaultDataFolders()
 {
     std::vector<std::string> out;
@@ -67,16 +65,7 @@ std::vector<std::string> defaultDataFolders()
         while (std::getline(in, item, ':'))
             if (!item.empty())
                 out.push_back(item);
-        return out;
     }
-    const std::filesystem::path root = MS_DEFAULT_DATA_DIR;
-    std::error_code ec;
-    if (root.empty() || !std::filesystem::is_directory(root, ec))
-        return out;
-    for (const auto& e : std::filesystem::directory_iterator(root, ec))
-        if (e.is_directory(ec))
-            out.push_back(e.path().string());
-    std::sort(out.begin(), out.end());
     return out;
 }
 
@@ -297,12 +286,19 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
     // Every --data value and every positional (argv[0], "stylizer", is already dropped).
     std::vector<std::string> data = args.values("--data");
     data.insert(data.end(), args.positionals().begin(), args.positionals().end());
-    if (data.empty())
+    const bool fromEnvironment = data.empty();
+    if (fromEnvironment)
         data = defaultDataFolders();
     if (data.empty())
-        return fail("no data: give --data DIR (the Bandai-Namco dataset folders) or set MOTIONSTYLE_DATA", kUsage);
-    for (const std::string& d : data)
+        return fail("no data to evaluate on: give --data DIR... (e.g. the Bandai-Namco dataset-1 and dataset-2 "
+                    "folders) or set MOTIONSTYLE_DATA to them, separated by ':'",
+            kUsage);
+    for (const std::string& d : data) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(d, ec))
+            return fail(d + ": no such data folder" + (fromEnvironment ? " (named by MOTIONSTYLE_DATA)" : ""));
         o.data.emplace_back(d);
+    }
     o.stop = &g_stop;
     std::signal(SIGINT, onEvaluateSignal);
     std::signal(SIGTERM, onEvaluateSignal);

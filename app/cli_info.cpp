@@ -38,6 +38,29 @@ std::string rotationLabel(const io::Joint& joint)
     return label.empty() ? "none" : label;
 }
 
+// At most this many names on a line of the text output (a skeleton may have 60,000 joints, one line
+// 400 KB); --json lists them all.
+constexpr std::size_t kMaxNamesShown = 40;
+
+// " a b c", or the first kMaxNamesShown of the names and how many there are.
+void printNames(const std::vector<std::string>& names)
+{
+    for (std::size_t i = 0; i < names.size() && i < kMaxNamesShown; ++i)
+        std::printf(" %s", names[i].c_str());
+    if (names.size() > kMaxNamesShown)
+        std::printf(" ... %zu more (%zu in all)", names.size() - kMaxNamesShown, names.size());
+}
+
+// "by rest-pose geometry", "by joint names" or "CMU names": how the body map was found.
+std::string schemeText(const std::string& scheme)
+{
+    if (scheme == "geometry")
+        return "by rest-pose geometry";
+    if (scheme == "names")
+        return "by joint names";
+    return scheme + " names";
+}
+
 // The output is the result: a pipeline must learn when it was not written (a full disk, a closed pipe).
 int finishOutput()
 {
@@ -156,8 +179,7 @@ int runInfo(const std::vector<std::string>& argv)
     std::printf("format:     %s\n", clip.sourceFormat.c_str());
     std::printf("joints:     %zu (+%d end sites)\n", names.size(), endSites);
     std::printf("roots:     ");
-    for (const std::string& r : roots)
-        std::printf(" %s", r.c_str());
+    printNames(roots);
     std::printf("\nrotations: ");
     for (const auto& [order, count] : orders)
         std::printf(" %s on %d joint%s", order.c_str(), count, count == 1 ? "" : "s");
@@ -179,13 +201,11 @@ int runInfo(const std::vector<std::string>& argv)
         std::printf("height:     %.4g %s = %.2f m%s\n", height, std::string(io::toString(unit)).c_str(),
             height * clipUnit.metresPerUnit, clipUnit.declared ? " (unit declared by the file)" : "");
     std::printf("joint names:");
-    for (const std::string& n : names)
-        std::printf(" %s", n.c_str());
+    printNames(names);
     std::printf("\n");
     if (bodyMap)
         std::printf("body map:   %s, %d of %d body slots (hips %s, left hand %s)\n",
-            (bodyMap->scheme == "geometry" ? std::string("by rest-pose geometry") : bodyMap->scheme + " names").c_str(),
-            bodyMap->mappedCount(), io::kBodySlotCount,
+            schemeText(bodyMap->scheme).c_str(), bodyMap->mappedCount(), io::kBodySlotCount,
             sk.joints[std::size_t((*bodyMap)[io::BodySlot::Hips])].name.c_str(),
             sk.joints[std::size_t((*bodyMap)[io::BodySlot::LeftHand])].name.c_str());
     else

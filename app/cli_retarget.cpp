@@ -84,7 +84,7 @@ int runRetarget(const std::vector<std::string>& rawArgs)
     double fps = 0;
     if (args.has("--fps") && !parsePositive(args.value("--fps"), fps))
         return fail("--fps needs a positive number", kUsage);
-    if (!out.empty() && !args.has("--force") && std::filesystem::exists(out))
+    if (!out.empty() && !args.has("--force") && io::nameExists(out))
         return fail(out + " exists; pass --force to overwrite it");
 
     const std::string inPath = args.positionals()[0];
@@ -130,7 +130,10 @@ int runRetarget(const std::vector<std::string>& rawArgs)
             return fail(toDisplayString(resampled.error()));
         result = std::move(*resampled);
     }
-    if (Status written = io::writeClip(result, out); !written)
+    // Created exclusively without --force: a file another program makes meanwhile is not replaced.
+    if (Status written
+        = io::writeClip(result, out, args.has("--force") ? io::WriteMode::Replace : io::WriteMode::CreateNew);
+        !written)
         return fail(toDisplayString(written.error()));
     std::printf("%s  (%d frames at %.6g fps on %s's %d joints; %s mapped %d of %d body slots, %s; scale %.4g)\n",
         out.c_str(), result.frameCount, result.fps(), toPath == "model" ? "the model" : toPath.c_str(),

@@ -10,6 +10,7 @@
 #include "model/stylizer.h"
 
 #include "io/clip_file.h"
+#include "io/file_io.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -38,7 +39,8 @@ constexpr const char* kHelp
       "\n"
       "  -o, --out DIR     output folder (created when missing)\n"
       "  --samples N       how many results (default 1, at most 64)\n"
-      "  --seed S          random seed (default 1): sample i uses S + i, so results are reproducible\n"
+      "  --seed S          random seed (default 1): sample i uses S + i, so results are reproducible;\n"
+      "                    every seed is from 0 to 2147483647, so S is at most 2147483647 - (N - 1)\n"
       "  --strength W      0 keeps the content's own style, 1 (default) applies the target fully\n"
       "  --towards REF|label:NAME|prior   interpolate from the style source towards a second one ...\n"
       "  --mix W           ... by W (0 to 1, default 0.5)\n"
@@ -52,7 +54,8 @@ constexpr const char* kHelp
       "  --map FILE        the content's joint map (JSON, see 'motionstyle retarget --save-map')\n"
       "  --model-skeleton  write the results on the model's 21-joint skeleton at the content's rate\n"
       "  --format F        bvh, gltf, glb or fbx instead of the content's format\n"
-      "  --force           overwrite existing output files\n"
+      "  --force           overwrite existing output files (without it, a run never replaces a file,\n"
+      "                    also one that another run creates while this one works)\n"
       "  --threads N       LibTorch threads (default 2)\n"
       "  --json            print one JSON object listing the files (one clip only)\n"
       "\n"
@@ -128,19 +131,24 @@ int runStylize(const std::vector<std::string>& rawArgs)
         return runStylizeBatch(args, argv, request);
 
     const std::string contentPath = args.positionals()[0];
+    // The output folder first: a folder that cannot be written is found before the models load.
+    if (const Status writable = io::checkWritableFolder(outDir); !writable)
+        return fail(toDisplayString(writable.error()));
     StylizeSetup setup;
     if (const int code = loadStylizeSetup(request, setup); code != kOk)
         return code;
-    // Names first, so that nothing is computed when a file would be overwritten.
+    // Names next, so that nothing is computed when a file would be overwritten. Without --force the
+    // files are also created exclusively, so that a run started meanwhile into the same folder cannot
+    // have its results replaced by this one's (it fails instead).
+    const bool force = args.has("--force");
     const std::vector<std::filesystem::path> outputs = stylizeOutputs(setup, contentPath, outDir);
     for (const std::filesystem::path& p : outputs)
-        if (!args.has("--force") && std::filesystem::exists(p))
+        if (!force && io::nameExists(p))
             return fail(p.string() + " exists; pass --force to overwrite it");
-    std::error_code ec;
-    std::filesystem::create_directories(outDir, ec);
-    if (ec)
-        return fail(outDir + ": cannot create the folder: " + ec.message());
-    Result<StylizedFiles> done = stylizeClip(setup, contentPath, outputs);
+    for (const std::filesystem::path& p : outputs)
+        io::removeLeftoverTemporaries(p); // what a killed run left, as the batch does
+    Result<StylizedFiles> done
+        = stylizeClip(setup, contentPath, outputs, force ? io::WriteMode::Replace : io::WriteMode::CreateNew);
     if (!done)
         return fail(done.error().message);
     const std::vector<model::StylizedClip>& results = done->results;

@@ -211,8 +211,9 @@ bool allExist(const std::vector<fs::path>& files)
     return true;
 }
 
-// Temporaries a stopped run left ("NAME.tmpDIGITS"), by the NAME they were for, per output folder. A
-// process only removes those of the clips it stylizes itself, which no other shard or worker writes.
+// Temporaries a stopped run left (io::leftoverTemporaryTarget), by the name they were for, per output
+// folder (scanned once: a folder may hold thousands of results). A process only removes those of the
+// clips it stylizes itself, which no other shard or worker writes.
 class LeftoverTemporaries
 {
 public:
@@ -221,15 +222,9 @@ public:
         const fs::path folder = output.parent_path();
         if (m_scanned.insert(folder).second) {
             std::error_code ec;
-            for (const auto& e : fs::directory_iterator(folder, ec)) {
-                const std::string name = e.path().filename().string();
-                const auto tmp = name.rfind(".tmp");
-                if (tmp == std::string::npos || tmp + 4 == name.size()
-                    || !std::all_of(name.begin() + std::ptrdiff_t(tmp + 4), name.end(),
-                        [](unsigned char c) { return std::isdigit(c) != 0; }))
-                    continue;
-                m_byTarget[folder / name.substr(0, tmp)].push_back(e.path());
-            }
+            for (const auto& e : fs::directory_iterator(folder, ec))
+                if (const fs::path target = io::leftoverTemporaryTarget(e.path()); !target.empty())
+                    m_byTarget[target].push_back(e.path());
         }
         const auto it = m_byTarget.find(output);
         if (it == m_byTarget.end())
@@ -263,7 +258,8 @@ ClipOutcome processClip(const StylizeSetup& setup, const BatchClip& clip, bool f
         return { ClipStatus::Failed, clip.outDir.string() + ": cannot create the folder: " + ec.message() };
     for (const fs::path& o : outputs)
         leftovers.removeFor(o);
-    Result<StylizedFiles> done = stylizeClip(setup, clip.path, outputs);
+    // Replace: a clip with some of its files missing is redone whole, its other files replaced.
+    Result<StylizedFiles> done = stylizeClip(setup, clip.path, outputs, io::WriteMode::Replace);
     if (!done)
         return { ClipStatus::Failed, oneLine(done.error().message) };
     return { ClipStatus::Stylized, {} };
@@ -462,10 +458,29 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         return fail(toDisplayString(all.error()));
     if (all->empty())
         return fail(listOrDir + ": no BVH, FBX, glTF or GLB clips to stylize");
+    // Clips whose results would have the same names (clip.bvh, clip.fbx and clip.glb with --format bvh,
+    // or walk.dae beside walk.bvh): the first in order is stylized, the others are failures with the
+    // reason, in every shard alike, instead of "already done".
+    std::vector<std::optional<std::string>> collisions(all->size());
+    {
+        std::map<std::pair<fs::path, std::string>, std::size_t> first;
+        for (std::size_t i = 0; i < all->size(); ++i) {
+            const BatchClip& c = (*all)[i];
+            const auto key
+                = std::make_pair(c.outDir, model::resultStem(c.path, "", 0) + resultExtensionFor(request, c.path));
+            const auto [at, fresh] = first.emplace(key, i);
+            if (!fresh)
+                collisions[i] = "its results would have the same names as those of " + (*all)[at->second].path.string()
+                    + "; rename one of the two clips (or give --format another format)";
+        }
+    }
     std::vector<BatchClip> clips;
+    std::vector<std::optional<std::string>> clipCollisions;
     for (std::size_t i = 0; i < all->size(); ++i)
-        if (int(i % std::size_t(shard.count)) == shard.index)
+        if (int(i % std::size_t(shard.count)) == shard.index) {
             clips.push_back((*all)[i]);
+            clipCollisions.push_back(collisions[i]);
+        }
 
     if (worker) {
         StylizeSetup setup;
@@ -474,10 +489,8 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         return runWorker(setup, clips, force);
     }
 
-    std::error_code ec;
-    fs::create_directories(outDir, ec);
-    if (ec)
-        return fail(outDir.string() + ": cannot create the folder: " + ec.message());
+    if (const Status writable = io::checkWritableFolder(outDir); !writable)
+        return fail(toDisplayString(writable.error()));
     // One file per shard, so that the tasks of an array job never write the same file.
     const fs::path failedFile
         = outDir / (args.has("--shard") ? "failed-" + std::to_string(shard.index) + ".csv" : std::string("failed.csv"));
@@ -496,6 +509,11 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         Progress progress(int(clips.size()));
         LeftoverTemporaries leftovers;
         for (std::size_t i = 0; i < clips.size(); ++i) {
+            if (clipCollisions[i]) {
+                failures[i] = clipCollisions[i];
+                progress.add(ClipStatus::Failed);
+                continue;
+            }
             const ClipOutcome o = processClip(setup, clips[i], force, leftovers);
             if (o.status == ClipStatus::Failed)
                 failures[i] = o.reason;
@@ -536,7 +554,14 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
     }
     Progress progress(int(clips.size()));
     std::size_t next = 0;
+    auto skipCollisions = [&] {
+        for (; next < clips.size() && clipCollisions[next]; ++next) {
+            failures[next] = clipCollisions[next];
+            progress.add(ClipStatus::Failed);
+        }
+    };
     auto feed = [&](Worker& w) {
+        skipCollisions();
         if (next < clips.size()) {
             if (!sendIndex(w, int(next)))
                 w.outstanding = int(next); // its answer never comes: counted when its pipe closes
@@ -614,7 +639,8 @@ int runStylizeBatch(const Arguments& args, const std::vector<std::string>& raw, 
         }
     }
     for (; next < clips.size(); ++next) // every worker stopped before the end
-        failClip(int(next), "not stylized: every worker process stopped");
+        failClip(
+            int(next), clipCollisions[next] ? *clipCollisions[next] : "not stylized: every worker process stopped");
     if (!writeFailed(failedFile, clips, failures))
         return kFailed;
     progress.summary(failedFile.string(), launched);

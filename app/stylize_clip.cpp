@@ -48,16 +48,11 @@ int parseStylizeRequest(const Arguments& args, std::vector<std::string> refs, St
         return fail("stylize needs exactly one style source: --reference REF, --label NAME or --prior", kUsage);
     model::StylizeOptions& o = r.options;
     o.cleanup = !args.has("--no-cleanup");
-    int seed = 1;
     if (args.has("--samples") && (!parseCount(args.value("--samples"), o.samples) || o.samples > 64))
         return fail("--samples needs an integer from 1 to 64", kUsage);
-    if (args.has("--seed")) {
-        if (args.value("--seed") == "0")
-            seed = 0;
-        else if (!parseCount(args.value("--seed"), seed))
-            return fail("--seed needs a non-negative integer", kUsage);
-    }
-    o.seed = static_cast<unsigned long long>(seed);
+    o.seed = 1;
+    if (args.has("--seed") && !parseSeed(args.value("--seed"), o.samples, o.seed))
+        return fail(seedRule("--seed", o.samples), kUsage);
     if (args.has("--strength") && !parseUnit(args.value("--strength"), o.strength))
         return fail("--strength needs a number from 0 to 1", kUsage);
     if (args.has("--threads") && !parseCount(args.value("--threads"), r.threads))
@@ -67,10 +62,10 @@ int parseStylizeRequest(const Arguments& args, std::vector<std::string> refs, St
     if (args.has("--towards-seed") && !args.has("--towards"))
         return fail("--towards-seed needs --towards", kUsage);
     if (args.has("--towards-seed")) {
-        int towardsSeed = 0;
-        if (args.value("--towards-seed") != "0" && !parseCount(args.value("--towards-seed"), towardsSeed))
-            return fail("--towards-seed needs a non-negative integer", kUsage);
-        o.towardsSeed = static_cast<unsigned long long>(towardsSeed);
+        unsigned long long towardsSeed = 0;
+        if (!parseSeed(args.value("--towards-seed"), o.samples, towardsSeed))
+            return fail(seedRule("--towards-seed", o.samples), kUsage);
+        o.towardsSeed = towardsSeed;
     }
     o.towardsWeight = 0.5;
     if (args.has("--mix") && !parseUnit(args.value("--mix"), o.towardsWeight))
@@ -107,6 +102,20 @@ int loadStylizeSetup(const StylizeRequest& r, StylizeSetup& out)
     Result<model::NamedStyleSource> style = loadSource(r.kind, r.refs, r.label);
     if (!style)
         return fail(toDisplayString(style.error()));
+    // A reference too short for the style encoder is named here, before any content is read (the
+    // stylizer's own message would come with the content's name).
+    if (r.kind == "reference") {
+        std::vector<std::filesystem::path> files;
+        for (const std::string& ref : r.refs)
+            for (const std::filesystem::path& f : model::clipFilesOf(ref))
+                files.push_back(f);
+        const std::vector<io::Clip>& clips = style->source.references;
+        for (std::size_t i = 0; i < files.size() && i < clips.size(); ++i)
+            if (clips[i].frameCount < model::kMinReferenceFrames)
+                return fail(files[i].string() + ": a style reference needs at least "
+                    + std::to_string(model::kMinReferenceFrames) + " frames; this one has "
+                    + std::to_string(clips[i].frameCount));
+    }
     out.style = std::move(*style);
     out.name = out.style.name;
     if (!r.towards.empty()) {
@@ -124,14 +133,16 @@ int loadStylizeSetup(const StylizeRequest& r, StylizeSetup& out)
     return kOk;
 }
 
+std::string resultExtensionFor(const StylizeRequest& r, const std::filesystem::path& content)
+{
+    return !r.format.empty() ? r.format : r.modelSkeleton ? std::string(".bvh") : model::resultExtension(content);
+}
+
 std::vector<std::filesystem::path> stylizeOutputs(
     const StylizeSetup& setup, const std::filesystem::path& content, const std::filesystem::path& outDir)
 {
-    // The content's format where we write it, else BVH; the model skeleton only in BVH.
     const StylizeRequest& r = setup.request;
-    const std::string extension = !r.format.empty() ? r.format
-        : r.modelSkeleton                           ? std::string(".bvh")
-                                                    : model::resultExtension(content);
+    const std::string extension = resultExtensionFor(r, content);
     std::vector<std::filesystem::path> outputs;
     for (int i = 0; i < r.options.samples; ++i)
         outputs.push_back(
@@ -140,7 +151,7 @@ std::vector<std::filesystem::path> stylizeOutputs(
 }
 
 Result<StylizedFiles> stylizeClip(const StylizeSetup& setup, const std::filesystem::path& contentPath,
-    const std::vector<std::filesystem::path>& outputs)
+    const std::vector<std::filesystem::path>& outputs, io::WriteMode mode)
 {
     const StylizeRequest& r = setup.request;
     Result<io::Clip> content = io::readClip(contentPath);
@@ -157,16 +168,23 @@ Result<StylizedFiles> stylizeClip(const StylizeSetup& setup, const std::filesyst
     model::StylizeOptions o = r.options;
     o.contentLabel = model::contentLabelFor(contentPath, *setup.stylizer);
     Result<std::vector<model::StylizedClip>> results = setup.stylizer->stylize(input->clip, setup.style.source, o);
-    if (!results)
-        return clipError(contentPath, results.error().message);
+    if (!results) // a reference's own fault is the reference's (its length is checked per clip)
+        return clipError(results.error().message.find("style reference") != std::string::npos && !r.refs.empty()
+                ? std::filesystem::path(r.refs.front())
+                : contentPath,
+            results.error().message);
     StylizedFiles out;
     for (std::size_t i = 0; i < results->size() && i < outputs.size(); ++i) {
         io::Clip& result = (*results)[i].clip;
         if (!r.modelSkeleton)
             result = model::toInputSkeleton(*input, result, o.cleanup);
         // io's writers go through a temporary sibling that is synced before it is renamed into place.
-        if (Status st = io::writeClip(result, outputs[i]); !st)
+        if (Status st = io::writeClip(result, outputs[i], mode); !st) {
+            std::error_code ec;
+            for (std::size_t k = 0; k < i; ++k) // no part of a set stays behind (a full disk, a name taken)
+                std::filesystem::remove(outputs[k], ec);
             return makeError(st.error().kind, toDisplayString(st.error()));
+        }
     }
     out.results = std::move(*results);
     out.contentFrames = content->frameCount;

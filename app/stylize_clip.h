@@ -7,6 +7,8 @@
 #include "model/style_sources.h"
 #include "model/stylizer.h"
 
+#include "io/file_io.h"
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -48,6 +50,10 @@ int loadStylizeSetup(const StylizeRequest& request, StylizeSetup& out);
 std::vector<std::filesystem::path> stylizeOutputs(
     const StylizeSetup& setup, const std::filesystem::path& content, const std::filesystem::path& outDir);
 
+// The extension of `content`'s results: --format's, else the content's own where io writes it, else
+// .bvh (always .bvh on the model's skeleton).
+std::string resultExtensionFor(const StylizeRequest& request, const std::filesystem::path& content);
+
 struct StylizedFiles {
     std::vector<model::StylizedClip> results; // per sample: style, seed and the clip as written
     int contentFrames = 0;
@@ -56,10 +62,12 @@ struct StylizedFiles {
 };
 
 // Reads, maps and stylizes `content`, and writes results[i] to outputs[i] (the folders must exist;
-// every file through a temporary sibling, synced and renamed into place). The error is one line
-// naming the file, as the command prints it.
-Result<StylizedFiles> stylizeClip(
-    const StylizeSetup& setup, const std::filesystem::path& content, const std::vector<std::filesystem::path>& outputs);
+// every file through a temporary sibling, synced and renamed into place; with CreateNew, a name that
+// exists by then, made by another process, is an error). When a write fails, the results this call
+// already wrote are removed: a folder never holds part of a run's set. The error is one line naming the
+// file, as the command prints it.
+Result<StylizedFiles> stylizeClip(const StylizeSetup& setup, const std::filesystem::path& content,
+    const std::vector<std::filesystem::path>& outputs, io::WriteMode mode);
 
 // stylize --batch (cli_stylize_batch.cpp); `argv` is what `args` was scanned from, for the workers.
 int runStylizeBatch(const Arguments& args, const std::vector<std::string>& argv, const StylizeRequest& request);

@@ -12,6 +12,8 @@
 #include <QTest>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include <signal.h>
 #include <sys/resource.h>
@@ -57,6 +59,47 @@ std::filesystem::path firstBandaiClip()
     return files.empty() ? std::filesystem::path() : files.front();
 }
 
+// The first `frames` frames of CMU 01_01 with its Frame Time line replaced; `edit` may change any data
+// line (0-based frame, the line's text) before it is written. Returns the file's line of frame 0.
+int writeCmuCut(const std::filesystem::path& to, int frames, const std::string& frameTime,
+    const std::function<void(int, std::string&)>& edit = {})
+{
+    QFile in(model("BVH/01_01.bvh"));
+    if (!in.open(QIODevice::ReadOnly))
+        qFatal("cannot read 01_01.bvh");
+    const QList<QByteArray> lines = in.readAll().split('\n');
+    std::string out;
+    int line = 0, data = -1, firstDataLine = 0;
+    for (QByteArray l : lines) {
+        if (l.endsWith('\r'))
+            l.chop(1);
+        std::string text = l.toStdString();
+        if (data >= 0) {
+            if (data >= frames)
+                break;
+            if (edit)
+                edit(data, text);
+            ++data;
+        } else if (text.rfind("Frames:", 0) == 0) {
+            text = "Frames: " + std::to_string(frames);
+        } else if (text.rfind("Frame Time:", 0) == 0) {
+            text = "Frame Time: " + frameTime;
+            data = 0;
+            firstDataLine = line + 2;
+        }
+        out += text + "\n";
+        ++line;
+    }
+    std::ofstream(to, std::ios::binary) << out;
+    return firstDataLine;
+}
+
+std::string readBytes(const QString& file)
+{
+    QFile f(file);
+    return f.open(QIODevice::ReadOnly) ? f.readAll().toStdString() : std::string();
+}
+
 } // namespace
 
 class TestCli : public QObject
@@ -85,6 +128,15 @@ private slots:
     void fbxUnitIsTheFilesNotAGuess();
     void infoLoadsNeitherLibTorchNorQt5();
     void versionIsTheProjects();
+    void gltfKeepsEveryFrameOfARoundedFrameTime_data();
+    void gltfKeepsEveryFrameOfARoundedFrameTime();
+    void valuesNoMotionHoldsAreRefusedAtTheirLine();
+    void convertNeverOverwritesWithoutForce();
+    void convertRefusesToRewriteItsInput();
+    void folderIsNamedAsAFolder();
+    void bodyMapSchemeIsSaidOnce();
+    void rootJumpIsWarned();
+    void infoOnAHugeSkeletonIsShort();
     void bandaiClipInfo();
     void bandaiConvertRoundTrip();
     void bandaiHeightIsTheSkeletons();
@@ -513,6 +565,223 @@ void TestCli::infoLoadsNeitherLibTorchNorQt5()
     QVERIFY2(!libs.contains("libtorch"), libs.constData());
     QVERIFY2(!libs.contains("libQt5"), libs.constData());
     QVERIFY2(libs.count('\n') < 150, qPrintable(QString::number(libs.count('\n'))));
+}
+
+void TestCli::gltfKeepsEveryFrameOfARoundedFrameTime_data()
+{
+    QTest::addColumn<int>("frames");
+    QTest::addColumn<QString>("frameTime");
+    // CMU's Frame Time rounded to 0.008333 s (120.0048 fps) and 0.016667 s (59.9988 fps): the GLB holds
+    // every key, and Blender reads them all; the rate read back is the file's, not 120 or 60.
+    QTest::addRow("140 at 0.008333") << 140 << "0.008333";
+    QTest::addRow("150 at 0.008333") << 150 << "0.008333";
+    QTest::addRow("189 at 0.008333") << 189 << "0.008333";
+    QTest::addRow("140 at 0.016667") << 140 << "0.016667";
+}
+
+void TestCli::gltfKeepsEveryFrameOfARoundedFrameTime()
+{
+    QFETCH(int, frames);
+    QFETCH(QString, frameTime);
+    const std::string stem = "rounded_" + std::to_string(frames) + "_" + frameTime.toStdString();
+    const QString bvh = output((stem + ".bvh").c_str()), glb = output((stem + ".glb").c_str());
+    writeCmuCut(bvh.toStdString(), frames, frameTime.toStdString());
+    QFile::remove(glb);
+    const Run c = motionstyle({ "convert", bvh, glb });
+    QVERIFY2(c.exitCode == 0, c.err.constData());
+    const QJsonObject info = infoJson(glb);
+    QCOMPARE(info["frames"].toInt(), frames);
+    const double fps = 1 / frameTime.toDouble();
+    QVERIFY2(std::abs(info["fps"].toDouble() / fps - 1) < 1e-6, QByteArray::number(info["fps"].toDouble(), 'g', 10));
+}
+
+void TestCli::valuesNoMotionHoldsAreRefusedAtTheirLine()
+{
+    // A finite number that no motion holds (a root 1e39 units away overflows the stylizer's floats, 1e300
+    // overflows its squares) is refused when read, naming its line, by every command.
+    for (const char* value : { "1e39", "-1e300", "3e9" }) {
+        const QString bvh = output("huge_value.bvh");
+        const int firstLine = writeCmuCut(bvh.toStdString(), 40, "0.008333", [&](int frame, std::string& text) {
+            if (frame == 7)
+                text = value + text.substr(text.find(' ')); // the root's Xposition
+        });
+        const std::string where = bvh.toStdString() + ":" + std::to_string(firstLine + 7) + ":1:";
+        const Run info = motionstyle({ "info", bvh });
+        QCOMPARE(info.exitCode, 1);
+        QVERIFY2(info.err.contains(where.c_str()) && info.err.contains(value), info.err.constData());
+        for (const char* ext : { ".bvh", ".glb", ".fbx" }) {
+            const QString out = output((std::string("huge_value_out") + ext).c_str());
+            QFile::remove(out);
+            const Run convert = motionstyle({ "convert", bvh, out });
+            QCOMPARE(convert.exitCode, 1);
+            QVERIFY2(convert.err.contains(where.c_str()), convert.err.constData());
+            QVERIFY(!QFile::exists(out));
+        }
+    }
+    // The same for an OFFSET.
+    const QString offset = output("huge_offset.bvh");
+    QFile f(offset);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n\tEnd Site\n\t{\n"
+            "\t\tOFFSET 0 1e200 0\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n");
+    f.close();
+    const Run r = motionstyle({ "info", offset });
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("huge_offset.bvh:8:"), r.err.constData());
+}
+
+void TestCli::convertNeverOverwritesWithoutForce()
+{
+    const QString in = model("BVH/01_01.bvh");
+    for (const char* name : { "kept.bvh", "kept.glb", "kept.fbx" }) {
+        const QString out = output(name);
+        QFile::remove(out);
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("precious");
+        f.close();
+        const Run refused = motionstyle({ "convert", in, out });
+        QCOMPARE(refused.exitCode, 1);
+        QVERIFY2(refused.err.contains("exists; pass --force to overwrite it"), refused.err.constData());
+        QCOMPARE(readBytes(out), std::string("precious"));
+        const Run forced = motionstyle({ "convert", in, out, "--force" });
+        QVERIFY2(forced.exitCode == 0, forced.err.constData());
+        QVERIFY(readBytes(out) != "precious");
+        QVERIFY(QFile::remove(out));
+    }
+    // A dangling symbolic link is a name that exists too.
+    const std::filesystem::path link = ms::test::outputDir("cli") / "dangling.bvh";
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink("no_such_target.bvh", link);
+    const Run r = motionstyle({ "convert", in, QString::fromStdString(link.string()) });
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(std::filesystem::is_symlink(link));
+    std::filesystem::remove(link);
+}
+
+void TestCli::convertRefusesToRewriteItsInput()
+{
+    const QString clip = output("own_input.bvh");
+    QFile::remove(clip);
+    QVERIFY(QFile::copy(model("BVH/01_01.bvh"), clip));
+    const std::string before = readBytes(clip);
+    const std::filesystem::path dir = ms::test::outputDir("cli");
+    const std::filesystem::path alias = dir / "own_input_link.bvh";
+    std::filesystem::remove(alias);
+    std::filesystem::create_symlink("own_input.bvh", alias);
+    for (const QString& out : { clip, QString::fromStdString((dir / ".." / "cli" / "own_input.bvh").string()),
+             QString::fromStdString(alias.string()) }) {
+        for (const bool force : { false, true }) {
+            QStringList args { "convert", clip, out, "--fps", "30" };
+            if (force)
+                args << "--force";
+            const Run r = motionstyle(args);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains("is the input"), r.err.constData());
+            QCOMPARE(readBytes(clip), before);
+        }
+    }
+    std::filesystem::remove(alias);
+}
+
+void TestCli::folderIsNamedAsAFolder()
+{
+    const QString dir = QString::fromStdString(ms::test::outputDir("cli").string());
+    for (const QString& folder : { dir, dir + "/" }) {
+        const Run r = motionstyle({ "info", folder });
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("is a folder"), r.err.constData());
+        QVERIFY2(!r.err.contains("extension"), r.err.constData());
+    }
+}
+
+void TestCli::bodyMapSchemeIsSaidOnce()
+{
+    // Plain names of no rig family: the body map says it was found by names, once ("names names").
+    const QString file = output("plain_names.bvh");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    std::string s = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+                    "Xrotation Yrotation\n";
+    const auto chain = [&](const std::vector<std::pair<std::string, std::string>>& joints) {
+        for (const auto& [name, offset] : joints)
+            s += " JOINT " + name + "\n {\n OFFSET " + offset + "\n CHANNELS 3 Zrotation Xrotation Yrotation\n";
+        s += " End Site\n {\n OFFSET 0 -1 0\n }\n";
+        for (std::size_t i = 0; i < joints.size(); ++i)
+            s += " }\n";
+    };
+    chain({ { "Left_Thigh", "10 0 0" }, { "Left_Shin", "0 -40 0" }, { "Left_Foot", "0 -40 0" } });
+    chain({ { "Right_Thigh", "-10 0 0" }, { "Right_Shin", "0 -40 0" }, { "Right_Foot", "0 -40 0" } });
+    s += " JOINT Spine\n {\n OFFSET 0 10 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n";
+    s += " JOINT Chest\n {\n OFFSET 0 20 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n";
+    chain({ { "Neck", "0 20 0" }, { "Head", "0 10 0" } });
+    chain({ { "Left_Arm", "15 15 0" }, { "Left_Forearm", "25 0 0" }, { "Left_Hand", "25 0 0" } });
+    chain({ { "Right_Arm", "-15 15 0" }, { "Right_Forearm", "-25 0 0" }, { "Right_Hand", "-25 0 0" } });
+    s += " }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.0333333\n";
+    for (int c = 0; c < 6 + 3 * 16; ++c)
+        s += c == 1 ? "90 " : "0 ";
+    s += "\n";
+    f.write(s.c_str());
+    f.close();
+    const Run r = motionstyle({ "info", file });
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("body map:   by joint names, 17 of 21 body slots"), r.out.constData());
+    QVERIFY2(!r.out.contains("names names"), r.out.constData());
+}
+
+void TestCli::rootJumpIsWarned()
+{
+    // 01_01 is in CMU units (the ASF unit, 1/0.45 inch = 0.05644 m): 900 units are 50.8 m, added to the
+    // root's Xposition from frame 21 on (1-based), one jump between frames 20 and 21 that no body makes.
+    const QString bvh = output("root_jump.bvh");
+    writeCmuCut(bvh.toStdString(), 60, "0.008333", [](int frame, std::string& text) {
+        if (frame < 20)
+            return;
+        const std::size_t space = text.find(' ');
+        text = QByteArray::number(std::stod(text.substr(0, space)) + 900, 'g', 10).toStdString() + text.substr(space);
+    });
+    const Run r = motionstyle({ "info", bvh });
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.contains("warning:    the root jumps 50.8 m between frames 20 and 21"), r.out.constData());
+    const Run plain = motionstyle({ "info", model("BVH/01_01.bvh") });
+    QVERIFY2(!plain.out.contains("jumps"), plain.out.constData());
+}
+
+void TestCli::infoOnAHugeSkeletonIsShort()
+{
+    // About 60,000 joints: a body with legs, a spine and a head, and 300 chains of 200 joints off its
+    // chest (BVH nesting stops at 256), named so that only the geometry can map it. The body-map search
+    // walked every joint for every branch of the spine (8 s), and the joint names were one 400 KB line:
+    // the list is shortened with a count.
+    const QString file = output("huge_skeleton.bvh");
+    std::string s = "HIERARCHY\nROOT r\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+                    "Xrotation Yrotation\n";
+    int joints = 1;
+    const auto chain = [&](const std::string& prefix, const std::vector<std::string>& offsets, bool close) {
+        for (std::size_t i = 0; i < offsets.size(); ++i, ++joints)
+            s += "JOINT " + prefix + std::to_string(i) + "\n{\nOFFSET " + offsets[i] + "\n";
+        s += "End Site\n{\nOFFSET 0 -1 1\n}\n";
+        for (std::size_t i = 0; close && i < offsets.size(); ++i)
+            s += "}\n";
+    };
+    chain("a", { "10 0 0", "0 -40 0", "0 -40 0" }, true);
+    chain("b", { "-10 0 0", "0 -40 0", "0 -40 0" }, true);
+    s += "JOINT s0\n{\nOFFSET 0 10 0\nJOINT s1\n{\nOFFSET 0 20 0\n";
+    joints += 2;
+    chain("n", { "0 20 0", "0 10 0" }, true);
+    for (int c = 0; c < 300; ++c)
+        chain("c" + std::to_string(c) + "_", std::vector<std::string>(200, c % 2 ? "1 0 0" : "-1 0 0"), true);
+    s += "}\n}\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n0 90 0 0 0 0\n1 90 0 0 0 0\n";
+    std::ofstream(file.toStdString(), std::ios::binary) << s;
+    QVERIFY(joints > 60000);
+    const Run r = motionstyle({ "info", file });
+    QVERIFY2(r.exitCode == 0, r.err.constData());
+    QVERIFY2(r.out.size() < 4000, QByteArray::number(r.out.size()));
+    QVERIFY2(r.out.contains("joint names: r a0 a1 a2 b0"), r.out.left(300).constData());
+    QVERIFY2(r.out.contains(("(" + std::to_string(joints) + " in all)").c_str()), r.out.right(2000).constData());
+    const Run json = motionstyle({ "info", file, "--json" }); // JSON keeps every name
+    QCOMPARE(json.exitCode, 0);
+    QCOMPARE(QJsonDocument::fromJson(json.out).object()["jointNames"].toArray().size(), joints);
 }
 
 QTEST_GUILESS_MAIN(TestCli)
