@@ -2,6 +2,7 @@
 
 #include "io/json.h"
 #include "io/json_writer.h"
+#include "io/limits.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
@@ -23,8 +24,9 @@ namespace {
 
 using Source = StyleSettings::Source;
 
-// Seeds beyond 2^53 would not survive the reader's doubles.
-constexpr double kMaxSeed = 9007199254740992.0;
+// Seeds: the range the command line and the studio share (io/limits.h); a run's first seed leaves room
+// for seed + k of its last sample.
+constexpr double kMaxSeed = double(limits::kMaxSeed);
 
 std::filesystem::path toPath(const QString& s)
 {
@@ -224,13 +226,14 @@ public:
         s.references = paths(v, "references");
         s.label = QString::fromStdString(text(v, "label"));
         s.samples = int(whole(v, "samples", 1, kMaxSamples, s.samples));
-        s.seed = static_cast<unsigned long long>(whole(v, "seed", 0, kMaxSeed, (long long)s.seed));
+        s.seed = static_cast<unsigned long long>(whole(v, "seed", 0, kMaxSeed - (s.samples - 1), (long long)s.seed));
         s.strength = number(v, "strength", 0, 1, s.strength);
         s.cleanup = flag(v, "cleanup", s.cleanup);
         s.interpolate = flag(v, "interpolate", s.interpolate);
         s.towardsReferences = paths(v, "towardsReferences");
         s.towardsLabel = QString::fromStdString(text(v, "towardsLabel"));
-        s.towardsSeed = static_cast<unsigned long long>(whole(v, "towardsSeed", 0, kMaxSeed, (long long)s.towardsSeed));
+        s.towardsSeed = static_cast<unsigned long long>(
+            whole(v, "towardsSeed", 0, kMaxSeed - (s.samples - 1), (long long)s.towardsSeed));
         s.towardsWeight = number(v, "towardsWeight", 0, 1, s.towardsWeight);
         if (s.source == Source::Reference && s.references.isEmpty())
             fail(v, "expected \"references\" to name at least one clip for a reference style");
@@ -320,12 +323,7 @@ public:
     }
 
 private:
-    static std::string shortNumber(double v)
-    {
-        if (v >= kMaxSeed)
-            return "2^53";
-        return QString::number(v, 'g', 12).toStdString();
-    }
+    static std::string shortNumber(double v) { return QString::number(v, 'g', 12).toStdString(); }
 
     std::filesystem::path m_file;
     QString m_base;
