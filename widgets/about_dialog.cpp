@@ -65,6 +65,11 @@ void showAboutDialog(QWidget* parent)
     addLabel(layout, QStringLiteral("aboutModels"),
         QDialog::tr("Models loaded from: %1")
             .arg(QString::fromStdString(model::modelDirectory().string()).toHtmlEscaped()));
+    addLabel(layout, QStringLiteral("aboutProgramLicence"),
+        QStringLiteral("<p>%1</p>")
+            .arg(QDialog::tr("The MotionStyle programs are published under the BSD 3-Clause licence, the "
+                             "licence of VTK, LibTorch and Assimp (the package's copyright file and LICENSE in "
+                             "the sources hold its text). The model weights are not:")));
     addLabel(layout, QStringLiteral("aboutLicence"), licenceHtml(modelLicenceText()));
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
     QObject::connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
