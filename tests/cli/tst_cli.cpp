@@ -233,7 +233,7 @@ void TestCli::infoOnFbxSample()
 void TestCli::convertRoundTripIsExact()
 {
     const QString out = output("01_01.bvh");
-    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out });
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out, "--force" });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const auto a = ms::io::readBvh(model("BVH/01_01.bvh").toStdString());
     const auto b = ms::io::readBvh(out.toStdString());
@@ -244,7 +244,7 @@ void TestCli::convertRoundTripIsExact()
 void TestCli::convertResamplesAndMirrors()
 {
     const QString out = output("01_01_30fps_mirrored.bvh");
-    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out, "--fps", "30", "--mirror" });
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), out, "--fps", "30", "--mirror", "--force" });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     const QJsonObject info = infoJson(out);
     QCOMPARE(info["frames"].toInt(), 688);
@@ -378,7 +378,7 @@ void TestCli::convertWritesThroughSymlinksAndKeepsTheMode()
     }
     fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
     fs::create_symlink("target.bvh", link);
-    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(link.string()) });
+    const Run r = motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(link.string()), "--force" });
     QVERIFY2(r.exitCode == 0, r.err.constData());
     QVERIFY(fs::is_symlink(link)); // still a link
     const auto written = ms::io::readBvh(target); // the link's target holds the converted clip
@@ -394,7 +394,9 @@ void TestCli::convertWritesThroughSymlinksAndKeepsTheMode()
         f.write("old");
     }
     fs::permissions(plain, fs::perms::owner_read | fs::perms::owner_write);
-    QCOMPARE(motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(plain.string()) }).exitCode, 0);
+    QCOMPARE(
+        motionstyle({ "convert", model("BVH/01_01.bvh"), QString::fromStdString(plain.string()), "--force" }).exitCode,
+        0);
     QCOMPARE(int(fs::status(plain).permissions() & fs::perms::all), 0600);
 }
 
@@ -467,8 +469,8 @@ void TestCli::bandaiConvertRoundTrip()
         QSKIP("reads ../shared/data: run as the 'data' test tst_cli_data");
     const auto clip = firstBandaiClip();
     const QString out = output("bandai.bvh"), back = output("bandai_back.bvh");
-    QCOMPARE(motionstyle({ "convert", QString::fromStdString(clip.string()), out }).exitCode, 0);
-    QCOMPARE(motionstyle({ "convert", out, back }).exitCode, 0);
+    QCOMPARE(motionstyle({ "convert", QString::fromStdString(clip.string()), out, "--force" }).exitCode, 0);
+    QCOMPARE(motionstyle({ "convert", out, back, "--force" }).exitCode, 0);
     const auto a = ms::io::readBvh(clip), b = ms::io::readBvh(back.toStdString());
     QVERIFY(a.ok() && b.ok());
     QVERIFY((a->sourceChannels - b->sourceChannels).cwiseAbs().maxCoeff() <= 1e-4);
@@ -516,7 +518,7 @@ void TestCli::fbxUnitIsTheFilesNotAGuess()
     QCOMPARE(fromBvh["standingHeight"].toDouble(), 800.0); // leg 400 + spine 400
     QCOMPARE(fromBvh["unit"].toString(), QString("unknown"));
     const QString fbx = output("giant.fbx");
-    const Run c = motionstyle({ "convert", bvh, fbx });
+    const Run c = motionstyle({ "convert", bvh, fbx, "--force" });
     QVERIFY2(c.exitCode == 0, c.err.constData());
     const QJsonObject info = infoJson(fbx);
     QCOMPARE(info["unit"].toString(), QString("cm"));

@@ -2,6 +2,7 @@
 
 #include "io/bvh.h"
 #include "io/kinematics.h"
+#include "io/limits.h"
 #include "test_utils.h"
 
 #include <QTest>
@@ -169,10 +170,18 @@ void TestKinematics::resampleRefusesClipsOverTheSizeCap()
         const QString message = QString::fromStdString(big.error().message);
         QVERIFY2(message.contains("more than a clip may hold"), qPrintable(message));
     }
-    // Just under and just over the cap: 4 s x fps + 1 frames x 7 joints against kMaxClipTransforms.
-    const double limitFps = (double(kMaxClipTransforms) / 7 - 1) / 4;
-    QVERIFY(resampleWithinLimits(clip, std::floor(limitFps) - 1).ok());
-    QVERIFY(!resampleWithinLimits(clip, std::ceil(limitFps) + 1).ok());
+    // Just under and just over the cap: duration x fps + 1 frames x 7 joints against kMaxClipTransforms,
+    // on a clip long enough (8,572 frames at 30 fps, 285.7 s) that the cap bites below the rate limit.
+    const Clip longClip = makeBiped(8572);
+    const double limitFps = (double(kMaxClipTransforms) / 7 - 1) / (8571.0 / 30);
+    QVERIFY(limitFps < 1 / ms::limits::kMinFrameTime);
+    QVERIFY(resampleWithinLimits(longClip, std::floor(limitFps) - 1).ok());
+    QVERIFY(!resampleWithinLimits(longClip, std::ceil(limitFps) + 1).ok());
+    // The rate limit: 10,000 fps (ms::limits::kMinFrameTime) is the most a clip may have.
+    QVERIFY(resampleWithinLimits(clip, 10000).ok());
+    const auto tooFast = resampleWithinLimits(clip, 10001);
+    QVERIFY(!tooFast.ok());
+    QVERIFY2(tooFast.error().message.find("over the 10,000 fps") != std::string::npos, tooFast.error().message.c_str());
     // A frame time of 1000 s (a clip no reader accepts, but one a program can build) at 30 fps.
     Clip slow = makeBiped(3);
     slow.frameTime = 1e300;
