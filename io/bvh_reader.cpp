@@ -147,7 +147,8 @@ private:
     }
 
     // A finite number at the cursor, which must stand alone as a token. Sets `error` on failure.
-    bool number(double& out, std::optional<Error>& error, std::string_view what)
+    // `limited`: also within +-limits::kMaxClipValue (offsets and channel values, not the frame time).
+    bool number(double& out, std::optional<Error>& error, std::string_view what, bool limited = true)
     {
         const char* start = m_p;
         if (m_p < m_end && *m_p == '+' && m_p + 1 < m_end && !isSpace(m_p[1]))
@@ -168,7 +169,7 @@ private:
             error = errorHere("expected " + std::string(what) + " (a finite number), found " + describe(peekToken()));
             return false;
         }
-        if (std::abs(out) > limits::kMaxClipValue) {
+        if (limited && std::abs(out) > limits::kMaxClipValue) {
             m_p = start;
             error = errorHere("expected " + std::string(what) + ", found "
                 + std::string(start, std::size_t(std::min<std::ptrdiff_t>(ptr - start, 24)))
@@ -350,7 +351,7 @@ std::optional<Error> Parser::parseMotion(Clip& clip)
     std::optional<Error> error;
     const int timeLine = m_line, timeCol = column();
     const std::string_view timeToken = peekToken();
-    if (!number(frameTime, error, "a frame time in seconds"))
+    if (!number(frameTime, error, "a frame time in seconds", false))
         return error;
     if (frameTime < 0)
         return makeError(Error::Kind::Parse, "Frame Time must be positive, found " + std::string(timeToken), m_name,

@@ -339,7 +339,20 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
         if (meet != map[BodySlot::LeftUpperLeg] && meet != map[BodySlot::RightUpperLeg])
             map[BodySlot::Hips] = meet;
     }
-    map[BodySlot::Head] = shallowest(named(NameClass::Head, NameSide::None), tree);
+    // A node named Head that hangs off no spine or neck joint is not the body's (BCN_Epileptic.X has a
+    // mesh frame "Head" beside its skeleton), when the rig names a spine or neck at all.
+    std::vector<int> heads = named(NameClass::Head, NameSide::None);
+    const auto onTheBody = [&](int j) {
+        for (int a = sk.joints[std::size_t(j)].parent; a >= 0; a = sk.joints[std::size_t(a)].parent)
+            if (info[std::size_t(a)].cls == NameClass::SpineChain || info[std::size_t(a)].cls == NameClass::Neck)
+                return true;
+        return false;
+    };
+    if (std::any_of(heads.begin(), heads.end(), onTheBody))
+        heads.erase(std::remove_if(heads.begin(), heads.end(), [&](int j) { return !onTheBody(j); }), heads.end());
+    else if (!named(NameClass::SpineChain, NameSide::None).empty() || !named(NameClass::Neck, NameSide::None).empty())
+        heads.clear();
+    map[BodySlot::Head] = shallowest(heads, tree);
     map[BodySlot::Neck] = shallowest(named(NameClass::Neck, NameSide::None), tree);
     // No head named: the joint that holds the eyes or the jaw is the head (BCN_Epileptic.X hangs its
     // face off B_Neck), and then no neck is named apart from it.
@@ -387,6 +400,15 @@ JointMap mapByNames(const Skeleton& sk, const Tree& tree)
     if (map[BodySlot::Hips] >= 0 && top >= 0 && named(NameClass::Hips, NameSide::None).empty()
         && !tree.isAncestor(map[BodySlot::Hips], top))
         map[BodySlot::Hips] = tree.commonAncestor(map[BodySlot::Hips], top);
+    // Legs that branch off the spine below a named pelvis (3ds Max's Biped hangs the thighs off its first
+    // spine bone, as MotionCaptureROM.ase does): the hips are where the legs and the spine part.
+    const int leftLeg = map[BodySlot::LeftUpperLeg], rightLeg = map[BodySlot::RightUpperLeg];
+    if (map[BodySlot::Hips] >= 0 && top >= 0 && leftLeg >= 0 && rightLeg >= 0) {
+        const int meet = tree.commonAncestor(leftLeg, rightLeg);
+        if (meet >= 0 && meet != map[BodySlot::Hips] && meet != leftLeg && meet != rightLeg
+            && tree.isAncestor(map[BodySlot::Hips], meet) && tree.isAncestor(meet, top))
+            map[BodySlot::Hips] = meet;
+    }
     const int hips = map[BodySlot::Hips];
     if (hips >= 0 && top >= 0) {
         std::vector<int> path = tree.pathDown(hips, top);

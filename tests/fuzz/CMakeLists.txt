@@ -33,6 +33,15 @@ target_compile_options(fuzz_assimp PRIVATE -fsanitize=fuzzer ${ms_fuzz_compile_f
 target_link_options(fuzz_assimp PRIVATE -fsanitize=fuzzer)
 set_target_properties(fuzz_assimp PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
+# fuzz_frame_grid: the frame grid found from key times (io/frame_grid.h), on arbitrary float times and
+# on keys sampled from a frame time and count (both picked by the input). Needs no seeds:
+#   build-fuzz/bin/fuzz_frame_grid build-fuzz/fuzz-corpus/frame_grid -max_total_time=300 -max_len=4096
+add_executable(fuzz_frame_grid fuzz_frame_grid.cpp)
+target_link_libraries(fuzz_frame_grid PRIVATE ms_io ms_warnings)
+target_compile_options(fuzz_frame_grid PRIVATE -fsanitize=fuzzer ${ms_fuzz_compile_flags})
+target_link_options(fuzz_frame_grid PRIVATE -fsanitize=fuzzer)
+set_target_properties(fuzz_frame_grid PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
 # Its seeds: small animated samples of Debian's assimp-testmodels, each prefixed with the byte that
 # picks its reader (0 FBX, 1 glTF, 2 GLB, 3 Collada). The samples hold no small animated GLB; the
 # fuzzer reaches the GLB reader from the others' bytes. Run it with -max_len=262144 (the FBX seeds

@@ -1,6 +1,7 @@
 // fuzz_bvh: libFuzzer target for the BVH reader and the reader/writer round trip.
 //
-// Every input goes through ms::io::parseBvh. When it parses, the clip is written with formatBvh
+// Every input goes through ms::io::parseBvh. What parses must be within the clip limits (io/clip.h:
+// values, frame time). Then the clip is written with formatBvh
 // (shortest round-trip doubles) and parsed again; the second parse must succeed and give the same
 // skeleton layout, frame count and channel values (relative difference <= 1e-9, in practice exact).
 // A violation is a __builtin_trap(), which libFuzzer reports as a crash and saves the input.
@@ -8,11 +9,14 @@
 // (see docs/benchmarks.md).
 
 #include "io/bvh.h"
+#include "io/clip_values.h"
+#include "io/limits.h"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 #include <string_view>
 
 namespace {
@@ -40,8 +44,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!first)
         return 0;
     const ms::io::Clip& a = *first;
+    // What the reader accepts is within the clip limits (io/limits.h): every value finite and within
+    // kMaxClipValue, the frame time from kMinFrameTime to io::kMaxFrameTime.
+    if (const std::string problem = ms::io::clipValueProblem(a); !problem.empty()) {
+        std::fprintf(stderr, "fuzz_bvh: %s\n", problem.c_str());
+        fail("a value past the clip limits was read");
+    }
+    if (!(a.frameTime >= ms::limits::kMinFrameTime && a.frameTime <= ms::io::kMaxFrameTime))
+        fail("a frame time past the clip limits was read");
 
-    const std::string written = ms::io::formatBvh(a);
+    // The exact layout (no channels added for Blender's importer): the round trip checks the writer.
+    ms::io::BvhWriteOptions exact;
+    exact.threeOrSixChannels = false;
+    const std::string written = ms::io::formatBvh(a, exact);
     const auto second = ms::io::parseBvh(written, "fuzz-rewritten.bvh");
     if (!second) {
         std::fprintf(stderr, "fuzz_bvh: re-parse error: %s\n", ms::toDisplayString(second.error()).c_str());

@@ -766,10 +766,11 @@ void TestJointMap::humanoidSampleFilesAreMapped_data()
                                             "LeftShoulder=B_Clavicle_Left", "LeftUpperArm=B_UpperArm_Left",
                                             "RightLowerArm=B_ForeArm_Right", "RightHand=B_Hand_Right" };
     // MotionCaptureROM.ase: a 3ds Max Biped with German names (Becken, Wirbelsaeule, Hals, Kopf,
-    // Schluesselbein, Oberarm, Unterarm, Oberschenkel, Unterschenkel, Fuss, Zeh).
+    // Schluesselbein, Oberarm, Unterarm, Oberschenkel, Unterschenkel, Fuss, Zeh), whose thighs hang off
+    // the first spine bone (grep *NODE_PARENT): that bone is where legs and spine part, the hips.
     QTest::newRow("MotionCaptureROM.ase")
         << "ASE/MotionCaptureROM.ase"
-        << QStringList { "Hips=Bip01 Becken", "Spine=Bip01 Wirbels_ule", "Neck=Bip01 Hals", "Head=Bip01 Kopf",
+        << QStringList { "Hips=Bip01 Wirbels_ule", "Spine=Bip01 Wirbels_ule1", "Neck=Bip01 Hals", "Head=Bip01 Kopf",
                "LeftUpperLeg=Bip01 L Oberschenkel", "LeftLowerLeg=Bip01 L Unterschenkel", "LeftFoot=Bip01 L Fu_",
                "LeftToes=Bip01 L Zeh0", "RightShoulder=Bip01 R Schl_sselbein", "RightUpperArm=Bip01 R Oberarm",
                "RightLowerArm=Bip01 R Unterarm", "RightHand=Bip01 R Hand" };
