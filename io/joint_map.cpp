@@ -102,9 +102,11 @@ NameInfo classify(const std::string& raw)
 {
     NameInfo info;
     const std::string core = coreName(raw, info.side);
-    // Leaf markers of exporters: "HeadTop_End", "Toe0Nub", "ToeTip", "Site".
+    // Leaf markers of exporters: "HeadTop_End", "Toe0Nub", "ToeTip", "Site" (looked for without a part
+    // suffix: DAZ's "lThighBend" holds "end").
+    const std::string body = withoutPartSuffix(core);
     for (std::string_view leaf : { "end", "nub", "tip", "site", "top" })
-        if (core.size() > leaf.size() && core.find(leaf) != std::string::npos)
+        if (body.size() > leaf.size() && body.find(leaf) != std::string::npos)
             return {};
     struct Entry {
         std::string_view name;
