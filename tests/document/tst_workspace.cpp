@@ -77,7 +77,7 @@ private:
         s.style.towardsLabel = "angry";
         s.style.towardsSeed = 9;
         s.style.towardsWeight = 0.25;
-        s.seeds = { 41, 4503599627370496ULL, 43 }; // 2^52: kept exactly
+        s.seeds = { 41, 2147483647ULL, 43 }; // ms::limits::kMaxSeed: kept exactly
         s.sampleAll = { false, true, false };
         Favourite f;
         f.style.source = StyleSettings::Source::Label;
@@ -317,7 +317,7 @@ void TestWorkspace::projectRoundTrip()
     const ms::io::JsonValue* style = doc->find("style");
     QCOMPARE(style->find("references")->items[1].text, std::string("clips/folder"));
     QCOMPARE(style->find("towardsReferences")->items[0].text, (m_outside / "other.bvh").string());
-    QCOMPARE(doc->find("seeds")->items[1].number, 4503599627370496.0);
+    QCOMPARE(doc->find("seeds")->items[1].number, 2147483647.0);
 
     // Written again, the same bytes.
     const QString again = qs(m_dir / "rich_again.msproj");
