@@ -61,7 +61,7 @@ constexpr const char* kHelp
       "                      held poses stay in the content code) or paper (as published)\n"
       "  --weights R,H,C,K,T,P   the stylizer's loss weights: reconstruction, homo-style, cycle, prior KL,\n"
       "                      style target, content keeping (default 1,1,0.1,0.1,1,1 supervised;\n"
-      "                      1,0.1,1,0.01,1,1 unsupervised)\n"
+      "                      1,0.1,1,0.1,1,1 unsupervised)\n"
       "  --target T          what the classifier tells apart: style or content (with classifier)\n"
       "  --min-window N, --max-window N   the classifier's random crop lengths in rows, multiples of 8\n"
       "                      (default 32 and 160)\n"

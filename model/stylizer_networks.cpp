@@ -7,14 +7,15 @@
 
 namespace ms::model {
 
-// The paper's final settings for the first four; the style target and content keeping at 1.
+// The paper's final settings for the first four, but the unsupervised prior KL at 0.1 (the paper's
+// 0.01 leaves prior draws far from every real style); the style target and content keeping at 1.
 StylizerLossWeights supervisedWeights()
 {
     return { 1.0, 1.0, 0.1, 0.1, 1.0, 1.0 };
 }
 StylizerLossWeights unsupervisedWeights()
 {
-    return { 1.0, 0.1, 1.0, 0.01, 1.0, 1.0 };
+    return { 1.0, 0.1, 1.0, 0.1, 1.0, 1.0 };
 }
 
 const char* toString(StylizerDesign d)
