@@ -8,6 +8,8 @@
 #include <QProcess>
 #include <QTest>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 
@@ -481,7 +483,31 @@ void TestStylizeBatch::seedsOfResultNamesAreAcceptedBack()
     QVERIFY(fs::exists(last));
     r = motionstyle({ "stylize", q(clip), "--prior", "--seed", "2147483647", "--threads", "1", "-o", q(out / "one") });
     QVERIFY2(r.exitCode == 0, r.err.constData());
-    QCOMPARE(readAll(out / "one" / "01_01_prior_s2147483647.bvh"), readAll(last));
+    // The same result: the same hierarchy and every channel value equal within the rounding of one
+    // batched network call against another (three samples at once against one).
+    const std::string alone = readAll(out / "one" / "01_01_prior_s2147483647.bvh"), inRun = readAll(last);
+    const std::size_t motionA = alone.find("MOTION"), motionB = inRun.find("MOTION");
+    QVERIFY(motionA != std::string::npos && motionB != std::string::npos);
+    QCOMPARE(alone.substr(0, motionA), inRun.substr(0, motionB));
+    std::istringstream a(alone.substr(motionA)), b(inRun.substr(motionB));
+    std::string ta, tb;
+    int numbers = 0;
+    double worst = 0;
+    while (a >> ta) {
+        QVERIFY(b >> tb);
+        char* endA = nullptr;
+        char* endB = nullptr;
+        const double va = std::strtod(ta.c_str(), &endA), vb = std::strtod(tb.c_str(), &endB);
+        if (*endA || *endB || endA == ta.c_str()) {
+            QCOMPARE(ta, tb);
+            continue;
+        }
+        worst = std::max(worst, std::abs(va - vb));
+        ++numbers;
+    }
+    QVERIFY(!(b >> tb));
+    QVERIFY(numbers > 1000);
+    QVERIFY2(worst < 1e-2, qPrintable(QString("largest difference %1").arg(worst)));
 }
 
 void TestStylizeBatch::unwritableOutputIsFoundBeforeTheWork()
@@ -534,7 +560,7 @@ void TestStylizeBatch::fullDiskLeavesNoPartialSet()
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("No space left on device"), r.err.constData());
     QVERIFY2(r.err.contains("01_01_prior_s5.bvh"), r.err.constData()); // the third sample
-    QVERIFY2(left.empty(), left.front().c_str());
+    QVERIFY2(left.empty(), left.empty() ? "" : left.front().c_str());
 }
 
 void TestStylizeBatch::killedRunsTemporaryIsRemovedByTheNext()
