@@ -452,8 +452,9 @@ int runEvaluateStylizer(const std::vector<std::string>& argv)
             kUsage);
     for (const std::string& d : data) {
         std::error_code ec;
-        if (!std::filesystem::is_directory(d, ec))
-            return fail(d + ": no such data folder" + (fromEnvironment ? " (named by MOTIONSTYLE_DATA)" : ""));
+        if (!std::filesystem::exists(d, ec)) // a folder, or a CSV/JSON manifest of clips
+            return fail(
+                d + ": no such data folder or manifest" + (fromEnvironment ? " (named by MOTIONSTYLE_DATA)" : ""));
         o.data.emplace_back(d);
     }
     o.stop = &g_stop;
