@@ -341,6 +341,19 @@ std::string csv(const model::EvaluationReport& r)
     return out.str();
 }
 
+// {"mean": m, "ci95": c}, or null for a metric that does not apply.
+void writeMeanCi(JsonWriter& w, const std::optional<model::MeanCi>& v)
+{
+    if (!v) {
+        w.null();
+        return;
+    }
+    w.beginObject();
+    w.key("mean").value(v->mean);
+    w.key("ci95").value(v->ci95);
+    w.endObject();
+}
+
 std::string json(const model::EvaluationReport& r)
 {
     JsonWriter w;
@@ -350,32 +363,13 @@ std::string json(const model::EvaluationReport& r)
         w.beginObject();
         w.key("name").value(row.name);
         w.key("domain").value(row.domain);
-        for (const char* key : model::kMetricKeys) {
-            w.key(key);
-            const std::optional<model::MeanCi>& v = row.metrics.at(key);
-            if (v) {
-                w.beginObject();
-                w.key("mean").value(v->mean);
-                w.key("ci95").value(v->ci95);
-                w.endObject();
-            } else {
-                w.null();
-            }
-        }
+        for (const char* key : model::kMetricKeys)
+            writeMeanCi(w.key(key), row.metrics.at(key));
         w.key("per_action").beginObject();
         for (const auto& [action, byKey] : row.perAction) {
             w.key(action).beginObject();
-            for (const auto& [key, v] : byKey) {
-                w.key(key);
-                if (v) {
-                    w.beginObject();
-                    w.key("mean").value(v->mean);
-                    w.key("ci95").value(v->ci95);
-                    w.endObject();
-                } else {
-                    w.null();
-                }
-            }
+            for (const auto& [key, v] : byKey)
+                writeMeanCi(w.key(key), v);
             w.endObject();
         }
         w.endObject();

@@ -109,11 +109,16 @@ FootContacts plantedByRule(const io::Clip& clip, double cmPerUnit)
 namespace {
 
 // Per frame, how firmly a foot is held: 1 inside its contact runs, a smoothstep over kBlend frames
-// on either side, 0 elsewhere.
-std::vector<double> plantWeights(const FootContacts& contacts, int foot)
+// on either side, 0 elsewhere; and the first frame of the run that holds it most (-1: none).
+struct PlantHold {
+    std::vector<double> weight;
+    std::vector<int> runStart;
+};
+
+PlantHold plantHold(const FootContacts& contacts, int foot)
 {
     const int F = int(contacts.planted.size());
-    std::vector<double> weight(std::size_t(F), 0.0);
+    PlantHold h { std::vector<double>(std::size_t(F), 0.0), std::vector<int>(std::size_t(F), -1) };
     for (int a = 0; a < F;) {
         if (!contacts.planted[std::size_t(a)][std::size_t(foot)]) {
             ++a;
@@ -128,11 +133,14 @@ std::vector<double> plantWeights(const FootContacts& contacts, int foot)
                 w = smoothstep(1.0 - double(a - t) / double(kBlend + 1));
             else if (t >= b)
                 w = smoothstep(1.0 - double(t - b + 1) / double(kBlend + 1));
-            weight[std::size_t(t)] = std::max(weight[std::size_t(t)], w);
+            if (w > h.weight[std::size_t(t)]) {
+                h.weight[std::size_t(t)] = w;
+                h.runStart[std::size_t(t)] = a;
+            }
         }
         a = b;
     }
-    return weight;
+    return h;
 }
 
 bool legsFit(const io::Clip& clip, const LegChains& legs)
@@ -161,7 +169,7 @@ void anchorRootToFeet(
     if (!legsFit(clip, legs) || int(contacts.planted.size()) != F || F < 2)
         return;
     const int root = 0; // joints are stored parents first
-    const std::array<std::vector<double>, 2> weight { plantWeights(contacts, 0), plantWeights(contacts, 1) };
+    const std::array<std::vector<double>, 2> weight { plantHold(contacts, 0).weight, plantHold(contacts, 1).weight };
     io::GlobalPose pose;
     std::vector<std::array<Eigen::Vector3d, 2>> ankles(static_cast<std::size_t>(F));
     double lowest = std::numeric_limits<double>::infinity();
@@ -281,33 +289,24 @@ void lockPlantedAnkles(io::Clip& clip, const FootContacts& contacts, const LegCh
         const auto [hip, knee, ankle] = legs[std::size_t(foot)];
         const int kneeParent = clip.skeleton.joints[std::size_t(knee)].parent;
         const int ankleParent = clip.skeleton.joints[std::size_t(ankle)].parent;
-        // Lock targets and blend weights per frame.
+        // Each run locks the ankle where it was on the run's first frame, at the run's mean height.
+        const PlantHold hold = plantHold(contacts, foot);
+        const std::vector<double>& weight = hold.weight;
         std::vector<Eigen::Vector3d> target(static_cast<std::size_t>(F));
-        std::vector<double> weight(std::size_t(F), 0.0);
-        for (int a = 0; a < F;) {
-            if (!contacts.planted[std::size_t(a)][std::size_t(foot)]) {
-                ++a;
+        for (int f = 0; f < F; ++f) {
+            const int a = hold.runStart[std::size_t(f)];
+            if (a < 0)
+                continue;
+            if (f > 0 && hold.runStart[std::size_t(f - 1)] == a) {
+                target[std::size_t(f)] = target[std::size_t(f - 1)];
                 continue;
             }
             int b = a;
             double meanY = 0;
             while (b < F && contacts.planted[std::size_t(b)][std::size_t(foot)])
                 meanY += poses[std::size_t(b++)].positions[std::size_t(ankle)].y();
-            meanY /= double(b - a);
-            Eigen::Vector3d lock = poses[std::size_t(a)].positions[std::size_t(ankle)];
-            lock.y() = meanY;
-            for (int t = std::max(0, a - kBlend); t < std::min(F, b + kBlend); ++t) {
-                double w = 1.0;
-                if (t < a)
-                    w = smoothstep(1.0 - double(a - t) / double(kBlend + 1));
-                else if (t >= b)
-                    w = smoothstep(1.0 - double(t - b + 1) / double(kBlend + 1));
-                if (w > weight[std::size_t(t)]) {
-                    weight[std::size_t(t)] = w;
-                    target[std::size_t(t)] = lock;
-                }
-            }
-            a = b;
+            target[std::size_t(f)] = poses[std::size_t(a)].positions[std::size_t(ankle)];
+            target[std::size_t(f)].y() = meanY / double(b - a);
         }
 
         for (int f = 0; f < F; ++f) {

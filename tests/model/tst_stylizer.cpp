@@ -524,22 +524,7 @@ void TestStylizer::ikLocksAPlantedAnkle()
     // A clip on the model skeleton whose left foot is planted for frames 10-29 while the whole body
     // drifts 1 cm per frame: after clean-up the ankle must stay at its frame-10 position, the hip must
     // not move, bone lengths must hold, and the ankle's world orientation must be unchanged.
-    io::Clip clip;
-    const ModelSkeleton ms = bandaiSkeleton();
-    for (int j = 0; j < kJoints; ++j) {
-        io::Joint joint;
-        joint.name = ms.names[std::size_t(j)];
-        joint.parent = ms.parents[std::size_t(j)];
-        joint.offset = ms.offsets[std::size_t(j)];
-        clip.skeleton.joints.push_back(joint);
-    }
-    clip.resetTransforms(40);
-    const io::Clip walk = generatedClip(40, 0.0, false, 4);
-    for (int f = 0; f < 40; ++f) {
-        for (int j = 0; j < kJoints; ++j)
-            clip.rotation(f, j) = walk.rotation(f, j + 1);
-        clip.translation(f, 0) = Eigen::Vector3d(1.0 * f, 90, 0);
-    }
+    io::Clip clip = driftingClip(40, Eigen::Vector3d(1, 0, 0));
     FootContacts contacts;
     contacts.planted.assign(40, { false, false });
     for (int f = 10; f < 30; ++f)
