@@ -220,7 +220,12 @@ void anchorRootToFeet(
             const Eigen::Vector3d correction = -slide / std::max(1.0, held);
             const Eigen::Vector3d& step = steps[std::size_t(f)];
             const double length = step.norm();
-            const double moving = movingStep > 0 ? smoothstep(2 * length / movingStep - 1) : 0.0;
+            // Travelling when the body or the content it follows travels: a result slower than its
+            // content (an elderly walk) must not be turned off the content's path by a sideways
+            // correction where its own steps are short.
+            const double contentStep
+                = contentSteps && std::size_t(f) < contentSteps->size() ? (*contentSteps)[std::size_t(f)] : 0.0;
+            const double moving = movingStep > 0 ? smoothstep(2 * std::max(length, contentStep) / movingStep - 1) : 0.0;
             Eigen::Vector3d along = correction;
             if (length > 0) {
                 const Eigen::Vector3d u = step / length;

@@ -67,24 +67,15 @@ ms_add_qtest(NAME tst_motion_measures SOURCES tst_motion_measures.cpp LIBS ms_mo
 ms_add_qtest(NAME tst_entanglement SOURCES tst_entanglement.cpp LIBS ms_model LABELS unit)
 # Stylization quality (laterality of one-hand actions, the path of walks) on real clips through
 # `motionstyle stylize --batch` with the shipped models: label "quality" (and "data": it reads
-# ../shared/data). Laterality runs with the other tests. The path test misses on one of its 54
-# results (CMU 01_03 stylized elderly turns 26 degrees off the content's heading in one second, 17
-# without the foot clean-up; README "How good it is"), so it is registered DISABLED (listed by ctest,
-# not run, not failed) until MS_QUALITY_TESTS is ON; `ctest -L quality` runs what is enabled.
-option(MS_QUALITY_TESTS "Also run the stylization path test (it misses on one CMU clip)" OFF)
+# ../shared/data); `ctest -L quality` runs both.
 if(MS_HAVE_SHARED_DATA)
   ms_add_qtest(NAME tst_quality SOURCES tst_quality.cpp LIBS ms_model LABELS quality)
   target_compile_definitions(tst_quality PRIVATE MS_CLI="$<TARGET_FILE:motionstyle>")
   add_dependencies(tst_quality motionstyle)
   # The suite itself only skips without MS_DATA_TESTS: its two cases run as the tests below.
   set_tests_properties(tst_quality PROPERTIES DISABLED ON)
-  set(quality_path_disabled ON)
-  if(MS_QUALITY_TESTS)
-    set(quality_path_disabled OFF)
-  endif()
   add_test(NAME tst_quality_laterality COMMAND tst_quality oneHandActionsKeepTheirHands)
   add_test(NAME tst_quality_path COMMAND tst_quality pathsAreKept)
   set_tests_properties(tst_quality_laterality tst_quality_path PROPERTIES LABELS "quality;data" TIMEOUT 3600
                        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;MS_DATA_TESTS=1;QTEST_FUNCTION_TIMEOUT=3600000")
-  set_tests_properties(tst_quality_path PROPERTIES DISABLED ${quality_path_disabled})
 endif()
