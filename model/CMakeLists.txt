@@ -10,6 +10,7 @@ add_library(ms_model STATIC
   dataset.cpp
   model_file.cpp
   networks.cpp
+  training_loop.cpp
   trainer.cpp
   stylizer_networks.cpp
   stylizer_trainer.cpp

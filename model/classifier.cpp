@@ -218,14 +218,6 @@ BatchScore score(ClassifierNets& n, const torch::Tensor& x, const torch::Tensor&
     return s;
 }
 
-void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
-    const std::vector<std::pair<std::string, torch::Tensor>>& src)
-{
-    torch::NoGradGuard guard;
-    for (std::size_t i = 0; i < dst.size(); ++i)
-        dst[i].second.copy_(src[i].second);
-}
-
 } // namespace
 
 // --- Training -------------------------------------------------------------------------------------

@@ -381,14 +381,6 @@ std::string formatLosses(const StylizerLosses& l)
     return buf;
 }
 
-void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
-    const std::vector<std::pair<std::string, torch::Tensor>>& src)
-{
-    torch::NoGradGuard guard;
-    for (std::size_t i = 0; i < dst.size(); ++i)
-        dst[i].second.copy_(src[i].second);
-}
-
 } // namespace
 
 Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const StylizerTrainOptions& o, const LogFn& log)

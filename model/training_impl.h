@@ -1,5 +1,5 @@
 #pragma once
-// Internal: pieces shared by the training loops (autoencoder, regressor, stylizer). Torch inside:
+// Internal: pieces shared by the training code (autoencoder, regressor, stylizer, classifier). Torch inside:
 // included only by model/*.cpp.
 
 #include "model/dataset.h"
@@ -25,6 +25,11 @@ torch::Tensor makeBatch(const std::vector<NormClip>& clips, const std::vector<st
 torch::Tensor sl1(const torch::Tensor& a, const torch::Tensor& b);
 
 std::string joinInts(const std::vector<int>& v);
+
+// Copies the values of `src` into `dst` (named parameters of two instances of the same networks, in
+// the same order): a checkpoint's weights into the networks being trained.
+void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
+    const std::vector<std::pair<std::string, torch::Tensor>>& src);
 
 // Why a training run stops before its last step: the caller's interrupt flag or the wall-time limit
 // (`maxMinutes`); nullptr to go on. Options: any of the training option structs.

@@ -73,6 +73,7 @@ private slots:
     void tinyTrainingLowersTheLoss_data();
     void tinyTrainingLowersTheLoss();
     void resumeContinuesTheRun();
+    void withoutValidationTheLastStepIsTheModel();
 };
 
 void TestNetworks::modelFileRejectsBadInput_data()
@@ -303,6 +304,55 @@ void TestNetworks::resumeContinuesTheRun()
     o.kind = NetKind::Gmr;
     Result<TrainReport> c = train(set, o, [](const std::string&) {});
     QVERIFY(!c.ok());
+}
+
+// Without validation clips there is nothing to choose by: no validation lines, the last step's
+// weights are the model, and the checkpoint is written at the last step.
+void TestNetworks::withoutValidationTheLastStepIsTheModel()
+{
+    TrainingSet set;
+    for (unsigned i = 0; i < 3; ++i)
+        set.train.push_back(syntheticClip(48, i));
+    std::vector<const FeatureClip*> ptrs;
+    for (const FeatureClip& c : set.train)
+        ptrs.push_back(&c);
+    set.norm = computeNormalisation(ptrs);
+    TrainOptions o;
+    o.sizes = tinySizes();
+    o.steps = 12;
+    o.batch = 4;
+    o.windows = { 32 };
+    o.windowWeights = { 1.0 };
+    o.validateEvery = 5;
+    o.logEvery = 5;
+    o.threads = 1;
+    o.out = test::outputDir("tst_networks") / "no-validation.msm";
+    std::vector<std::string> lines;
+    Result<TrainReport> r = train(set, o, [&](const std::string& l) { lines.push_back(l); });
+    QVERIFY2(r.ok(), r ? "" : r.error().message.c_str());
+    QCOMPARE(r->steps, 12);
+    QCOMPARE(r->bestStep, 0);
+    for (const std::string& l : lines)
+        QVERIFY2(l.find("validation at step") == std::string::npos, l.c_str());
+    Result<ModelFile> best = loadModelFile(o.out), last = loadModelFile(o.out.string() + ".last.msm");
+    QVERIFY(best.ok() && last.ok());
+    QCOMPARE(best->getInt("train.steps"), 12);
+    QCOMPARE(best->getInt("train.best_step"), 0);
+    QCOMPARE(last->getInt("train.steps"), 12);
+    QVERIFY(!last->get("train.rng").empty());
+    // The training record keeps its keys (those of the shipped autoencoder, and the rank count).
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : best->header)
+        if (key.rfind("train.", 0) == 0)
+            keys.push_back(key);
+    const std::vector<std::string> expected { "train.batch", "train.best_step", "train.best_val", "train.clips_train",
+        "train.clips_val", "train.lambda", "train.lr", "train.precision", "train.ranks", "train.seconds_total",
+        "train.seed", "train.sources", "train.split_file", "train.split_rule", "train.steps", "train.threads",
+        "train.windows" };
+    std::string written;
+    for (const std::string& k : keys)
+        written += k + " ";
+    QVERIFY2(keys == expected, written.c_str());
 }
 
 QTEST_GUILESS_MAIN(TestNetworks)
