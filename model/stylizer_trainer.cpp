@@ -13,6 +13,7 @@
 #include "model/distributed_impl.h"
 #include "model/stylizer_impl.h"
 #include "model/training_impl.h"
+#include "model/training_loop.h"
 
 #include <chrono>
 #include <cmath>
@@ -372,15 +373,6 @@ std::vector<torch::Tensor> latentsOf(Networks& ae, const std::vector<NormClip>& 
     return out;
 }
 
-std::string formatLosses(const StylizerLosses& l)
-{
-    char buf[240];
-    std::snprintf(buf, sizeof buf,
-        "loss %.4f  rec z %.4f m %.4f  cyc z %.4f m %.4f  kl %.4f  hsa %.4f  target %.4f  keep %.4f", l.total,
-        l.recLatent, l.recMotion, l.cycLatent, l.cycMotion, l.klPrior, l.homoStyle, l.styleTarget, l.contentKeep);
-    return buf;
-}
-
 } // namespace
 
 Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const StylizerTrainOptions& o, const LogFn& log)
@@ -397,9 +389,6 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         const Result<RankShare> share = shareBatch(o.batch, group, true, "the stylizer's batch");
         if (!share)
             return share.error();
-        const bool leader = share->leader; // writes the files
-        const int world = share->world;
-        const int shardBegin = share->begin, shardEnd = share->end;
 
         Result<ModelFile> aeFile = loadModelFile(o.autoencoder);
         if (!aeFile)
@@ -440,46 +429,29 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         sizes.latent = o.featureSpace ? kFeatureDim : ae.sizes.latent;
 
         torch::manual_seed(o.seed);
-        std::mt19937_64 rng(o.seed);
         StylizerNets n(sizes, labels, o.design);
         n.featureSpace = o.featureSpace;
         std::vector<torch::Tensor> params;
         for (auto& p : n.namedParameters())
             params.push_back(p.second);
         torch::optim::Adam opt(params, torch::optim::AdamOptions(o.learningRate));
+        TrainingLoop loop(settingsOf(o, *share), opt, params, log);
 
-        const std::filesystem::path lastPath = o.out.string() + ".last.msm";
-        const std::filesystem::path optPath = o.out.string() + ".opt.pt";
         StylizerTrainReport report;
         report.parameters = n.parameterCount();
-        report.bestValLoss = std::numeric_limits<double>::infinity();
-        double previousSeconds = 0;
-        int step = 0;
-        if (o.resume) {
-            Result<ModelFile> last = loadModelFile(lastPath);
-            if (!last)
-                return last.error();
-            Result<std::unique_ptr<StylizerNets>> restored = readStylizer(*last);
+        const Status started = loop.start([&](const ModelFile& last) -> Status {
+            Result<std::unique_ptr<StylizerNets>> restored = readStylizer(last);
             if (!restored)
                 return restored.error();
             if ((*restored)->supervised() != n.supervised() || (*restored)->featureSpace != n.featureSpace
                 || (*restored)->design != n.design || (*restored)->parameterCount() != n.parameterCount())
-                return makeError(
-                    Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)", lastPath);
+                return makeError(Error::Kind::Usage, "the checkpoint is a different stylizer (labels or sizes differ)",
+                    o.out.string() + ".last.msm");
             copyParameters(n.namedParameters(), (*restored)->namedParameters());
-            torch::load(opt, optPath.string());
-            step = last->getInt("train.steps");
-            report.bestStep = last->getInt("train.best_step");
-            report.bestValLoss = last->getDouble("train.best_val", report.bestValLoss);
-            previousSeconds = last->getDouble("train.seconds_total");
-            std::istringstream rs(last->get("train.rng"));
-            rs >> rng;
-            torch::manual_seed(o.seed + std::uint64_t(step));
-            log("resumed from " + lastPath.string() + " at step " + std::to_string(step));
-        }
-
-        if (group) // every rank steps from rank 0's weights
-            broadcastFromRank0(*group, params);
+            return Ok {};
+        });
+        if (!started)
+            return started.error();
 
         const std::vector<NormClip> trainClips = normalise(data.train, norm);
         const std::vector<NormClip> valClips = normalise(data.val, norm);
@@ -520,7 +492,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             + std::to_string(valPlans.size() * std::size_t(o.batch)) + " validation windows, batch "
             + std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads "
             + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32")
-            + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
+            + (group ? ", " + std::to_string(share->world) + " ranks of " + std::to_string(share->end - share->begin)
+                        + " items"
                      : "")
             + "; design " + toString(o.design) + "; weights rec " + std::to_string(w.reconstruction) + " hsa "
             + std::to_string(w.homoStyle) + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior)
@@ -568,178 +541,59 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
             }
             return b;
         };
-        auto validate = [&]() -> StylizerLosses {
-            StylizerLosses sum;
-            if (valPlans.empty()) {
-                sum.total = std::numeric_limits<double>::quiet_NaN();
-                return sum;
-            }
-            torch::NoGradGuard guard;
-            n.train(false);
-            // With a group, rank r scores plans r, r + W, ...; the sums are added up over the ranks.
-            for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valPlans.size(); i += std::size_t(world)) {
-                const Batch b = batchOf(valClips, valLatents, valLabels, valPlans[i]);
-                accumulate(sum, values(stylizerLoss(n, ae, b, w, false, false)), 1.0 / double(valPlans.size()));
-            }
-            if (group) {
-                std::vector<double> v = toVector(sum);
-                group->allreduceSum(v);
-                sum = fromVector(v);
-            }
-            n.train(true);
-            return sum;
-        };
-
-        const std::string aeFingerprint = weightsFingerprint(ae);
-        auto record = [&](ModelFile& f, int atStep, double seconds) {
-            f.skeleton = aeFile->skeleton;
-            f.contentLabels = data.contentLabels;
-            writeStylizer(n, f, o.storeHalf);
-            std::string sources;
-            for (std::size_t i = 0; i < data.sources.size(); ++i)
-                sources += (i ? "|" : "") + data.sources[i];
-            f.header["stylizer.ae_fingerprint"] = aeFingerprint;
-            f.header["stylizer.ae_file"] = o.autoencoder.filename().string();
-            f.header["train.sources"] = sources;
-            f.header["train.split_file"] = std::filesystem::path(data.splitFile).filename().string();
-            f.header["train.split_rule"] = "fnv1a64(stem) % 100: 0-79 train, 80-89 val, 90-99 test";
-            f.header["train.clips_train"] = std::to_string(data.train.size());
-            f.header["train.clips_val"] = std::to_string(data.val.size());
-            f.header["train.windows"] = std::to_string(o.window);
-            f.header["train.batch"] = std::to_string(o.batch);
-            f.header["train.lr"] = std::to_string(o.learningRate);
-            f.header["train.seed"] = std::to_string(o.seed);
-            f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
-            f.header["train.threads"] = std::to_string(at::get_num_threads());
-            f.header["train.ranks"] = std::to_string(world);
-            f.header["train.steps"] = std::to_string(atStep);
-            f.header["train.best_step"] = std::to_string(report.bestStep);
-            f.header["train.best_val"] = std::to_string(report.bestValLoss);
-            f.header["train.seconds_total"] = std::to_string(seconds);
-            f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle)
-                + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior) + " target "
-                + std::to_string(w.styleTarget) + " keep " + std::to_string(w.contentKeep);
-        };
-
-        const auto start = std::chrono::steady_clock::now();
-        auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-        auto checkpoint = [&](int atStep) -> Status {
-            if (!leader)
-                return Ok {};
-            ModelFile last;
-            record(last, atStep, previousSeconds + elapsed());
-            std::ostringstream rs;
-            rs << rng;
-            last.header["train.rng"] = rs.str();
-            if (Status st = saveModelFile(last, lastPath); !st)
-                return st;
-            torch::save(opt, optPath.string());
-            return Ok {};
-        };
-
-        n.train(true);
-        auto lastLog = start;
-        int lastLogStep = step;
-        StylizerLosses interval;
-        int intervalCount = 0;
-        bool firstInterval = true;
-        const BatchShardScope shardScope({ group ? group->rank() : 0, world });
-        auto stopReason = [&] { return trainingStopReason(o, elapsed()); };
-        bool groupStops = false; // agreed by the ranks in the last step's allreduce
-        while (step < o.steps) {
-            const char* why = stopReason();
-            if (group ? groupStops : why != nullptr) {
-                log("stopping at step " + std::to_string(step) + " (" + (why ? why : "another rank stopped") + ")");
-                break;
-            }
+        ModelParts parts;
+        parts.stepNames = { "loss", "rec z", "rec m", "cyc z", "cyc m", "kl", "hsa", "target", "keep" };
+        parts.step = [&](std::mt19937_64& rng) -> StepLoss {
             BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
             if (group) { // every rank drew the whole global batch (the generator stays in step): its slice
-                auto slice = [&](auto& v) { v.assign(v.begin() + shardBegin, v.begin() + shardEnd); };
+                auto slice = [&](auto& v) { v.assign(v.begin() + share->begin, v.begin() + share->end); };
                 slice(plan.first);
                 slice(plan.second);
                 slice(plan.labels);
             }
             const Batch b = batchOf(trainClips, trainLatents, trainLabels, plan);
             const LossTensors loss = stylizerLoss(n, ae, b, w, true, o.bf16);
-            opt.zero_grad();
-            loss.total.backward();
-            StylizerLosses v = values(loss);
-            if (group) {
-                std::vector<double> means = toVector(v);
-                means.push_back(stopReason() ? 1.0 : 0.0);
-                averageGradients(*group, params, means);
-                groupStops = means.back() > 0;
-                means.pop_back();
-                v = fromVector(means);
-            }
+            return { loss.total, toVector(values(loss)) };
+        };
+        parts.clipGradients = [&] {
             torch::nn::utils::clip_grad_norm_(n.content->parameters(), o.gradClip);
             torch::nn::utils::clip_grad_norm_(n.style->parameters(), o.gradClip);
             torch::nn::utils::clip_grad_norm_(n.generator->parameters(), o.gradClip);
-            opt.step();
-            ++step;
-            if (!std::isfinite(v.total))
-                return makeError(Error::Kind::Model,
-                    "the training loss became " + std::to_string(v.total) + " at step " + std::to_string(step));
-            accumulate(interval, v, 1.0);
-            ++intervalCount;
+        };
+        // The validation values are the means over the plans: each plan's share is added up.
+        parts.validationBatches = valPlans.size();
+        parts.validationSums = parts.stepNames.size();
+        parts.scoreValidationBatch = [&](std::size_t i) {
+            const Batch b = batchOf(valClips, valLatents, valLabels, valPlans[i]);
+            StylizerLosses part;
+            accumulate(part, values(stylizerLoss(n, ae, b, w, false, false)), 1.0 / double(valPlans.size()));
+            return toVector(part);
+        };
+        parts.validationValues = [](const std::vector<double>& sums) { return sums; };
+        parts.validationNames = parts.stepNames;
+        parts.setTraining = [&](bool on) { n.train(on); };
+        const std::string aeFingerprint = weightsFingerprint(ae);
+        parts.record = [&](ModelFile& f) {
+            f.skeleton = aeFile->skeleton;
+            f.contentLabels = data.contentLabels;
+            writeStylizer(n, f, o.storeHalf);
+            recordTrainingSet(f, data);
+            f.header["stylizer.ae_fingerprint"] = aeFingerprint;
+            f.header["stylizer.ae_file"] = o.autoencoder.filename().string();
+            f.header["train.windows"] = std::to_string(o.window);
+            f.header["train.lambda"] = "rec " + std::to_string(w.reconstruction) + " hsa " + std::to_string(w.homoStyle)
+                + " cyc " + std::to_string(w.cycle) + " kl " + std::to_string(w.prior) + " target "
+                + std::to_string(w.styleTarget) + " keep " + std::to_string(w.contentKeep);
+        };
 
-            if (step % o.logEvery == 0 || step == o.steps) {
-                StylizerLosses mean;
-                accumulate(mean, interval, 1.0 / intervalCount);
-                if (firstInterval)
-                    report.first = mean;
-                firstInterval = false;
-                report.last = mean;
-                const auto now = std::chrono::steady_clock::now();
-                const double dt = std::chrono::duration<double>(now - lastLog).count();
-                const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
-                char buf[192];
-                std::snprintf(buf, sizeof buf, "  %.2f steps/s  elapsed %s  ETA %s%s", rate,
-                    formatDuration(previousSeconds + elapsed()).c_str(),
-                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str(),
-                    collectiveNote(group, step - lastLogStep).c_str());
-                log("step " + std::to_string(step) + "/" + std::to_string(o.steps) + "  " + formatLosses(mean) + buf);
-                lastLog = now;
-                lastLogStep = step;
-                interval = {};
-                intervalCount = 0;
-            }
-            if ((step % o.validateEvery == 0 || step == o.steps) && !valPlans.empty()) {
-                const StylizerLosses val = validate();
-                std::string line = "validation at step " + std::to_string(step) + ": " + formatLosses(val);
-                if (std::isfinite(val.total) && val.total < report.bestValLoss) {
-                    report.bestValLoss = val.total;
-                    report.bestStep = step;
-                    if (leader) {
-                        ModelFile best;
-                        record(best, step, previousSeconds + elapsed());
-                        if (Status st = saveModelFile(best, o.out); !st)
-                            return st.error();
-                    }
-                    line += " (best, saved " + o.out.string() + ")";
-                } else {
-                    line += " (best " + std::to_string(report.bestValLoss) + " at step "
-                        + std::to_string(report.bestStep) + ")";
-                }
-                log(line);
-            }
-            if (step % o.validateEvery == 0)
-                if (Status st = checkpoint(step); !st)
-                    return st.error();
+        Result<LoopReport> r = loop.run(parts);
+        if (!r)
+            return r.error();
+        fillReport(report, *r);
+        if (!r->firstInterval.empty()) {
+            report.first = fromVector(r->firstInterval);
+            report.last = fromVector(r->lastInterval);
         }
-        if (Status st = checkpoint(step); !st)
-            return st.error();
-        if (report.bestStep == 0 && leader) { // no validation data: the last weights are the result
-            ModelFile best;
-            record(best, step, previousSeconds + elapsed());
-            if (Status st = saveModelFile(best, o.out); !st)
-                return st.error();
-        }
-        if (group) // the other ranks end when rank 0's files are written
-            group->barrier();
-        report.steps = step;
-        report.seconds = elapsed();
-        report.totalSeconds = previousSeconds + report.seconds;
         return report;
     } catch (const std::exception& e) {
         return makeError(Error::Kind::Model, std::string("stylizer training failed: ") + e.what());

@@ -199,6 +199,7 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
     QVERIFY2(r.ok(), r ? "" : r.error().message.c_str());
     QCOMPARE(r->steps, 140);
     QVERIFY(lines.size() > 1 && lines[0].find("resumed from") != std::string::npos);
+    QVERIFY2(lines[0].find("(best val ") != std::string::npos, lines[0].c_str()); // the best so far goes on
 }
 
 void TestStylizer::fixedSeedGivesIdenticalOutputs()
