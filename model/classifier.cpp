@@ -6,6 +6,7 @@
 #include "model/networks_impl.h"
 #include "model/stylizer.h"
 #include "model/training_impl.h"
+#include "model/training_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -244,9 +245,6 @@ Result<ClassifierTrainReport> trainClassifier(
         const Result<RankShare> share = shareBatch(o.batch, group, false, "the batch");
         if (!share)
             return share.error();
-        const bool leader = share->leader; // writes the files
-        const int world = share->world;
-        const int shardBegin = share->begin, shardEnd = share->end;
 
         // Labels: the data set's (sorted names) or those of the clips; every clip must carry one.
         std::vector<std::string> labels = o.target == ClassifierTarget::Style ? data.styleLabels : data.contentLabels;
@@ -288,7 +286,6 @@ Result<ClassifierTrainReport> trainClassifier(
         }
 
         torch::manual_seed(o.seed);
-        std::mt19937_64 rng(o.seed);
         ClassifierNets n(o.target, o.sizes, labels, o.dropout);
         n.mean = torch::from_blob(norm.mean.data(), { kFeatureDim }, torch::kFloat32).clone();
         n.std = torch::from_blob(norm.std.data(), { kFeatureDim }, torch::kFloat32).clone();
@@ -296,19 +293,15 @@ Result<ClassifierTrainReport> trainClassifier(
         for (auto& p : n.namedParameters())
             params.push_back(p.second);
         torch::optim::Adam opt(params, torch::optim::AdamOptions(o.learningRate));
+        LoopSettings settings = settingsOf(o, *share);
+        settings.bestKeys = { "train.best_val", "train.best_val_accuracy" };
+        TrainingLoop loop(settings, opt, params, log);
 
-        const std::filesystem::path lastPath = o.out.string() + ".last.msm";
-        const std::filesystem::path optPath = o.out.string() + ".opt.pt";
         ClassifierTrainReport report;
         report.parameters = n.parameterCount();
-        report.bestValLoss = std::numeric_limits<double>::infinity();
-        double previousSeconds = 0;
-        int step = 0;
-        if (o.resume) {
-            Result<ModelFile> last = loadModelFile(lastPath);
-            if (!last)
-                return last.error();
-            Result<std::unique_ptr<ClassifierNets>> restored = readClassifier(*last);
+        const Status started = loop.start([&](const ModelFile& last) -> Status {
+            const std::filesystem::path lastPath = o.out.string() + ".last.msm";
+            Result<std::unique_ptr<ClassifierNets>> restored = readClassifier(last);
             if (!restored) {
                 Error e = restored.error();
                 e.file = lastPath;
@@ -319,28 +312,15 @@ Result<ClassifierTrainReport> trainClassifier(
                 return makeError(Error::Kind::Usage,
                     "the checkpoint is a different classifier (target, labels or sizes differ)", lastPath);
             copyParameters(n.namedParameters(), r.namedParameters());
-            {
-                torch::NoGradGuard guard;
-                n.mean.copy_(r.mean);
-                n.std.copy_(r.std);
-                norm.mean.assign(n.mean.data_ptr<float>(), n.mean.data_ptr<float>() + kFeatureDim);
-                norm.std.assign(n.std.data_ptr<float>(), n.std.data_ptr<float>() + kFeatureDim);
-            }
-            torch::load(opt, optPath.string());
-            step = last->getInt("train.steps");
-            report.bestStep = last->getInt("train.best_step");
-            report.bestValLoss = last->getDouble("train.best_val", report.bestValLoss);
-            report.bestValAccuracy = last->getDouble("train.best_val_accuracy");
-            previousSeconds = last->getDouble("train.seconds_total");
-            std::istringstream rs(last->get("train.rng"));
-            rs >> rng;
-            torch::manual_seed(o.seed + std::uint64_t(step));
-            log("resumed from " + lastPath.string() + " at step " + std::to_string(step) + " (best val "
-                + std::to_string(report.bestValLoss) + " at step " + std::to_string(report.bestStep) + ")");
-        }
-
-        if (group) // every rank steps from rank 0's weights
-            broadcastFromRank0(*group, params);
+            torch::NoGradGuard guard;
+            n.mean.copy_(r.mean);
+            n.std.copy_(r.std);
+            norm.mean.assign(n.mean.data_ptr<float>(), n.mean.data_ptr<float>() + kFeatureDim);
+            norm.std.assign(n.std.data_ptr<float>(), n.std.data_ptr<float>() + kFeatureDim);
+            return Ok {};
+        });
+        if (!started)
+            return started.error();
 
         const std::vector<NormClip> trainClips = normalise(data.train, norm);
         const std::vector<NormClip> valClips = normalise(data.val, norm);
@@ -421,87 +401,13 @@ Result<ClassifierTrainReport> trainClassifier(
             + " validation clips, crops " + std::to_string(o.minWindow) + "-" + std::to_string(o.maxWindow)
             + " rows, batch " + std::to_string(o.batch) + ", lr " + std::to_string(o.learningRate) + ", threads "
             + std::to_string(at::get_num_threads()) + (o.bf16 ? ", bf16 autocast" : ", fp32")
-            + (group ? ", " + std::to_string(world) + " ranks of " + std::to_string(shardEnd - shardBegin) + " items"
+            + (group ? ", " + std::to_string(share->world) + " ranks of " + std::to_string(share->end - share->begin)
+                        + " items"
                      : ""));
 
-        auto validate = [&](double& accuracy) -> double {
-            accuracy = std::numeric_limits<double>::quiet_NaN();
-            if (valBatches.empty())
-                return std::numeric_limits<double>::quiet_NaN();
-            torch::NoGradGuard guard;
-            n.net->train(false);
-            // With a group, rank r scores batches r, r + W, ...; the sums are added up over the ranks.
-            std::vector<double> sums { 0, 0 }; // loss sum, correct
-            for (std::size_t i = std::size_t(group ? group->rank() : 0); i < valBatches.size();
-                 i += std::size_t(world)) {
-                const ValBatch& b = valBatches[i];
-                const BatchScore s = score(n, makeBatch(valClips, b.crops, b.T), torch::tensor(b.labels), false);
-                sums[0] += s.loss.item<double>() * double(b.crops.size());
-                sums[1] += s.correct;
-            }
-            if (group)
-                group->allreduceSum(sums);
-            n.net->train(true);
-            accuracy = sums[1] / valCount;
-            return sums[0] / valCount;
-        };
-
-        auto record = [&](ModelFile& f, int atStep, double seconds) {
-            f.skeleton = data.skeleton;
-            writeClassifier(n, f, o.storeHalf);
-            std::string sources;
-            for (std::size_t i = 0; i < data.sources.size(); ++i)
-                sources += (i ? "|" : "") + data.sources[i];
-            f.header["train.sources"] = sources;
-            f.header["train.split_file"] = std::filesystem::path(data.splitFile).filename().string();
-            f.header["train.split_rule"] = "fnv1a64(stem) % 100: 0-79 train, 80-89 val, 90-99 test";
-            f.header["train.clips_train"] = std::to_string(data.train.size());
-            f.header["train.clips_val"] = std::to_string(valCount);
-            f.header["train.windows"] = std::to_string(o.minWindow) + "-" + std::to_string(o.maxWindow);
-            f.header["train.batch"] = std::to_string(o.batch);
-            f.header["train.lr"] = std::to_string(o.learningRate);
-            f.header["train.dropout"] = std::to_string(o.dropout);
-            f.header["train.seed"] = std::to_string(o.seed);
-            f.header["train.precision"] = o.bf16 ? "bf16-autocast" : "fp32";
-            f.header["train.threads"] = std::to_string(at::get_num_threads());
-            f.header["train.ranks"] = std::to_string(world);
-            f.header["train.steps"] = std::to_string(atStep);
-            f.header["train.best_step"] = std::to_string(report.bestStep);
-            f.header["train.best_val"] = std::to_string(report.bestValLoss);
-            f.header["train.best_val_accuracy"] = std::to_string(report.bestValAccuracy);
-            f.header["train.seconds_total"] = std::to_string(seconds);
-        };
-
-        const auto start = std::chrono::steady_clock::now();
-        auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-        auto checkpoint = [&](int atStep) -> Status {
-            if (!leader)
-                return Ok {};
-            ModelFile last;
-            record(last, atStep, previousSeconds + elapsed());
-            std::ostringstream rs;
-            rs << rng;
-            last.header["train.rng"] = rs.str();
-            if (Status st = saveModelFile(last, lastPath); !st)
-                return st;
-            torch::save(opt, optPath.string());
-            return Ok {};
-        };
-
-        n.net->train(true);
-        auto lastLog = start;
-        int lastLogStep = step;
-        double lossSum = 0;
-        int correctSum = 0, itemSum = 0, lossCount = 0;
-        const BatchShardScope shardScope({ group ? group->rank() : 0, world });
-        auto stopReason = [&] { return trainingStopReason(o, elapsed()); };
-        bool groupStops = false; // agreed by the ranks in the last step's allreduce
-        while (step < o.steps) {
-            const char* why = stopReason();
-            if (group ? groupStops : why != nullptr) {
-                log("stopping at step " + std::to_string(step) + " (" + (why ? why : "another rank stopped") + ")");
-                break;
-            }
+        ModelParts parts;
+        parts.stepNames = { "loss", "accuracy" };
+        parts.step = [&](std::mt19937_64& rng) -> StepLoss {
             const auto& [T, pool] = pools[std::uniform_int_distribution<std::size_t>(0, pools.size() - 1)(rng)];
             std::vector<std::pair<int, int>> crops;
             std::vector<std::int64_t> y;
@@ -511,90 +417,38 @@ Result<ClassifierTrainReport> trainClassifier(
                     clip, std::uniform_int_distribution<int>(0, trainClips[std::size_t(clip)].rows - T)(rng));
                 y.push_back(trainLabel[std::size_t(clip)]);
             }
-            // Every rank drew the whole global batch (the generator stays in step); it trains on its slice.
-            crops = std::vector<std::pair<int, int>>(crops.begin() + shardBegin, crops.begin() + shardEnd);
-            y = std::vector<std::int64_t>(y.begin() + shardBegin, y.begin() + shardEnd);
+            crops = std::vector<std::pair<int, int>>(crops.begin() + share->begin, crops.begin() + share->end);
+            y = std::vector<std::int64_t>(y.begin() + share->begin, y.begin() + share->end);
             const BatchScore s = score(n, makeBatch(trainClips, crops, T), torch::tensor(y), o.bf16);
-            opt.zero_grad();
-            s.loss.backward();
-            double lt = s.loss.item<double>();
-            int correct = s.correct;
-            if (group) {
-                std::vector<double> means { lt, double(correct), stopReason() ? 1.0 : 0.0 };
-                averageGradients(*group, params, means);
-                lt = means[0];
-                correct = int(std::lround(means[1] * world));
-                groupStops = means[2] > 0;
-            }
-            torch::nn::utils::clip_grad_norm_(params, o.gradClip);
-            opt.step();
-            ++step;
-            if (!std::isfinite(lt))
-                return makeError(Error::Kind::Model,
-                    "the training loss became " + std::to_string(lt) + " at step " + std::to_string(step));
-            lossSum += lt;
-            ++lossCount;
-            correctSum += correct;
-            itemSum += o.batch;
+            return { s.loss, { s.loss.item<double>(), double(s.correct) / double(y.size()) } };
+        };
+        parts.clipGradients = [&] { torch::nn::utils::clip_grad_norm_(params, o.gradClip); };
+        parts.validationBatches = valBatches.size();
+        parts.validationSums = 2; // loss sum, correct
+        parts.scoreValidationBatch = [&](std::size_t i) -> std::vector<double> {
+            const ValBatch& b = valBatches[i];
+            const BatchScore s = score(n, makeBatch(valClips, b.crops, b.T), torch::tensor(b.labels), false);
+            return { s.loss.item<double>() * double(b.crops.size()), double(s.correct) };
+        };
+        parts.validationValues = [&](const std::vector<double>& sums) -> std::vector<double> {
+            return { sums[0] / valCount, sums[1] / valCount };
+        };
+        parts.validationNames = { "loss", "accuracy" };
+        parts.setTraining = [&](bool on) { n.net->train(on); };
+        parts.record = [&](ModelFile& f) {
+            f.skeleton = data.skeleton;
+            writeClassifier(n, f, o.storeHalf);
+            recordTrainingSet(f, data);
+            f.header["train.clips_val"] = std::to_string(valCount); // those long enough to classify
+            f.header["train.windows"] = std::to_string(o.minWindow) + "-" + std::to_string(o.maxWindow);
+            f.header["train.dropout"] = std::to_string(o.dropout);
+        };
 
-            if (step % o.logEvery == 0 || step == o.steps) {
-                const auto now = std::chrono::steady_clock::now();
-                const double dt = std::chrono::duration<double>(now - lastLog).count();
-                const double rate = dt > 0 ? (step - lastLogStep) / dt : 0;
-                char buf[320];
-                std::snprintf(buf, sizeof buf,
-                    "step %d/%d  loss %.4f  accuracy %.3f  %.2f steps/s  elapsed %s  ETA %s%s", step, o.steps,
-                    lossSum / lossCount, double(correctSum) / itemSum, rate,
-                    formatDuration(previousSeconds + elapsed()).c_str(),
-                    formatDuration(rate > 0 ? (o.steps - step) / rate : -1).c_str(),
-                    collectiveNote(group, step - lastLogStep).c_str());
-                log(buf);
-                lastLog = now;
-                lastLogStep = step;
-                lossSum = 0;
-                correctSum = itemSum = lossCount = 0;
-            }
-            if ((step % o.validateEvery == 0 || step == o.steps) && !valBatches.empty()) {
-                double acc = 0;
-                const double v = validate(acc);
-                char buf[160];
-                std::snprintf(buf, sizeof buf, "validation at step %d: loss %.4f  accuracy %.4f", step, v, acc);
-                std::string line = buf;
-                if (std::isfinite(v) && v < report.bestValLoss) {
-                    report.bestValLoss = v;
-                    report.bestValAccuracy = acc;
-                    report.bestStep = step;
-                    if (leader) {
-                        ModelFile best;
-                        record(best, step, previousSeconds + elapsed());
-                        if (Status st = saveModelFile(best, o.out); !st)
-                            return st.error();
-                    }
-                    line += " (best, saved " + o.out.string() + ")";
-                } else {
-                    std::snprintf(buf, sizeof buf, " (best %.4f, accuracy %.4f at step %d)", report.bestValLoss,
-                        report.bestValAccuracy, report.bestStep);
-                    line += buf;
-                }
-                log(line);
-            }
-            if (step % o.validateEvery == 0)
-                if (Status st = checkpoint(step); !st)
-                    return st.error();
-        }
-        if (Status st = checkpoint(step); !st)
-            return st.error();
-        if (report.bestStep == 0 && leader) { // no validation data: the last weights are the result
-            ModelFile best;
-            record(best, step, previousSeconds + elapsed());
-            if (Status st = saveModelFile(best, o.out); !st)
-                return st.error();
-        }
-        if (group) // the other ranks end when rank 0's files are written
-            group->barrier();
-        report.steps = step;
-        report.seconds = elapsed();
-        report.totalSeconds = previousSeconds + report.seconds;
+        Result<LoopReport> r = loop.run(parts);
+        if (!r)
+            return r.error();
+        fillReport(report, *r);
+        report.bestValAccuracy = r->best[1];
         return report;
     } catch (const std::exception& e) {
         return makeError(Error::Kind::Model, std::string("classifier training failed: ") + e.what());

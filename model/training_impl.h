@@ -31,15 +31,4 @@ std::string joinInts(const std::vector<int>& v);
 void copyParameters(const std::vector<std::pair<std::string, torch::Tensor>>& dst,
     const std::vector<std::pair<std::string, torch::Tensor>>& src);
 
-// Why a training run stops before its last step: the caller's interrupt flag or the wall-time limit
-// (`maxMinutes`); nullptr to go on. Options: any of the training option structs.
-template <typename Options> const char* trainingStopReason(const Options& o, double elapsedSeconds)
-{
-    if (o.stop && o.stop->load())
-        return "interrupted";
-    if (o.maxMinutes > 0 && elapsedSeconds > o.maxMinutes * 60.0)
-        return "time limit";
-    return nullptr;
-}
-
 } // namespace ms::model::detail
