@@ -407,7 +407,8 @@ Result<ClassifierTrainReport> trainClassifier(
 
         ModelParts parts;
         parts.stepNames = { "loss", "accuracy" };
-        parts.step = [&](std::mt19937_64& rng) -> StepLoss {
+        torch::Tensor batch, batchLabels; // this rank's slice of the step's batch
+        parts.nextBatch = [&](std::mt19937_64& rng) {
             const auto& [T, pool] = pools[std::uniform_int_distribution<std::size_t>(0, pools.size() - 1)(rng)];
             std::vector<std::pair<int, int>> crops;
             std::vector<std::int64_t> y;
@@ -419,8 +420,12 @@ Result<ClassifierTrainReport> trainClassifier(
             }
             crops = std::vector<std::pair<int, int>>(crops.begin() + share->begin, crops.begin() + share->end);
             y = std::vector<std::int64_t>(y.begin() + share->begin, y.begin() + share->end);
-            const BatchScore s = score(n, makeBatch(trainClips, crops, T), torch::tensor(y), o.bf16);
-            return { s.loss, { s.loss.item<double>(), double(s.correct) / double(y.size()) } };
+            batch = makeBatch(trainClips, crops, T);
+            batchLabels = torch::tensor(y);
+        };
+        parts.forward = [&](std::mt19937_64&) -> StepLoss {
+            const BatchScore s = score(n, batch, batchLabels, o.bf16);
+            return { s.loss, { s.loss.item<double>(), double(s.correct) / double(batchLabels.size(0)) } };
         };
         parts.clipGradients = [&] { torch::nn::utils::clip_grad_norm_(params, o.gradClip); };
         parts.validationBatches = valBatches.size();
@@ -435,9 +440,9 @@ Result<ClassifierTrainReport> trainClassifier(
         };
         parts.validationNames = { "loss", "accuracy" };
         parts.setTraining = [&](bool on) { n.net->train(on); };
-        parts.record = [&](ModelFile& f) {
+        parts.record = [&](ModelFile& f, bool storeHalf) {
             f.skeleton = data.skeleton;
-            writeClassifier(n, f, o.storeHalf);
+            writeClassifier(n, f, storeHalf);
             recordTrainingSet(f, data);
             f.header["train.clips_val"] = std::to_string(valCount); // those long enough to classify
             f.header["train.windows"] = std::to_string(o.minWindow) + "-" + std::to_string(o.maxWindow);

@@ -71,6 +71,7 @@ struct ClassifierTrainReport {
     double seconds = 0; // this run
     double totalSeconds = 0; // all runs
     long long parameters = 0;
+    StepProfile profile; // this run's
 };
 
 // Trains on data.train (mirrors included) and selects on data.val. Labels: data.styleLabels or

@@ -71,6 +71,22 @@ struct TrainOptions {
     std::shared_ptr<ProcessGroup> group;
 };
 
+// Where a training run's time went: seconds summed over this run's steps, phase by phase, and
+// over its validation passes and file writes. The run's last log line shows it per step.
+struct StepProfile {
+    int steps = 0;
+    double batch = 0; // drawing the batch and gathering its windows into tensors
+    double forward = 0; // the loss
+    double backward = 0; // the gradients
+    double allreduce = 0; // averaging the gradients over the ranks (0 in one process)
+    double optimizer = 0; // gradient clipping and the optimiser's step
+    int validations = 0;
+    double validation = 0; // all validation passes
+    int writes = 0;
+    double files = 0; // writing the best model and the checkpoints
+    double wall = 0, cpu = 0; // the whole run: wall time and this process's CPU time (its share on a busy machine)
+};
+
 struct TrainReport {
     int steps = 0; // total steps done (including earlier runs when resumed)
     int bestStep = 0;
@@ -79,6 +95,7 @@ struct TrainReport {
     double seconds = 0; // this run's wall time
     double totalSeconds = 0; // all runs
     long long parameters = 0;
+    StepProfile profile; // this run's
 };
 
 using LogFn = std::function<void(const std::string&)>;

@@ -98,6 +98,7 @@ struct StylizerTrainReport {
     StylizerLosses first, last; // mean of the first and the last logging interval
     double seconds = 0, totalSeconds = 0;
     long long parameters = 0;
+    StepProfile profile; // this run's
 };
 
 // Trains on `data` (feature clips with style labels when supervised). Normalisation comes from the

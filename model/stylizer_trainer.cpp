@@ -543,7 +543,8 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         };
         ModelParts parts;
         parts.stepNames = { "loss", "rec z", "rec m", "cyc z", "cyc m", "kl", "hsa", "target", "keep" };
-        parts.step = [&](std::mt19937_64& rng) -> StepLoss {
+        Batch batch; // this rank's slice of the step's batch
+        parts.nextBatch = [&](std::mt19937_64& rng) {
             BatchPlan plan = sampler.plan(o.batch, rng, labelIndex);
             if (group) { // every rank drew the whole global batch (the generator stays in step): its slice
                 auto slice = [&](auto& v) { v.assign(v.begin() + share->begin, v.begin() + share->end); };
@@ -551,8 +552,10 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
                 slice(plan.second);
                 slice(plan.labels);
             }
-            const Batch b = batchOf(trainClips, trainLatents, trainLabels, plan);
-            const LossTensors loss = stylizerLoss(n, ae, b, w, true, o.bf16);
+            batch = batchOf(trainClips, trainLatents, trainLabels, plan);
+        };
+        parts.forward = [&](std::mt19937_64&) -> StepLoss {
+            const LossTensors loss = stylizerLoss(n, ae, batch, w, true, o.bf16);
             return { loss.total, toVector(values(loss)) };
         };
         parts.clipGradients = [&] {
@@ -573,10 +576,10 @@ Result<StylizerTrainReport> trainStylizer(const TrainingSet& data, const Stylize
         parts.validationNames = parts.stepNames;
         parts.setTraining = [&](bool on) { n.train(on); };
         const std::string aeFingerprint = weightsFingerprint(ae);
-        parts.record = [&](ModelFile& f) {
+        parts.record = [&](ModelFile& f, bool storeHalf) {
             f.skeleton = aeFile->skeleton;
             f.contentLabels = data.contentLabels;
-            writeStylizer(n, f, o.storeHalf);
+            writeStylizer(n, f, storeHalf);
             recordTrainingSet(f, data);
             f.header["stylizer.ae_fingerprint"] = aeFingerprint;
             f.header["stylizer.ae_file"] = o.autoencoder.filename().string();

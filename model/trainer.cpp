@@ -163,7 +163,8 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
         ModelParts parts;
         std::discrete_distribution<int> pickWindow(o.windowWeights.begin(), o.windowWeights.end());
         parts.stepNames = { "loss", "rec" };
-        parts.step = [&](std::mt19937_64& rng) -> StepLoss {
+        torch::Tensor batch; // this rank's slice of the step's batch
+        parts.nextBatch = [&](std::mt19937_64& rng) {
             const Pool& pool = pools[std::size_t(pickWindow(rng))];
             std::vector<std::pair<int, int>> crops;
             for (int b = 0; b < o.batch; ++b) {
@@ -175,7 +176,10 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
                 crops.emplace_back(clip, std::uniform_int_distribution<int>(0, maxStart)(rng));
             }
             crops = std::vector<std::pair<int, int>>(crops.begin() + share->begin, crops.begin() + share->end);
-            const Losses l = computeLoss(n, makeBatch(trainClips, crops, pool.window), o, true, o.bf16, &rng);
+            batch = makeBatch(trainClips, crops, pool.window);
+        };
+        parts.forward = [&](std::mt19937_64& rng) -> StepLoss {
+            const Losses l = computeLoss(n, batch, o, true, o.bf16, &rng);
             return { l.total, { l.total.item<double>(), l.rec.item<double>() } };
         };
         parts.clipGradients = [&] {
@@ -197,11 +201,11 @@ Result<TrainReport> train(const TrainingSet& data, const TrainOptions& o, const 
             = [](const std::vector<double>& sums) -> std::vector<double> { return { sums[0] / sums[1] }; };
         parts.validationNames = { "rec" };
         parts.setTraining = [&](bool on) { n.train(on); };
-        parts.record = [&](ModelFile& f) {
+        parts.record = [&](ModelFile& f, bool storeHalf) {
             f.skeleton = data.skeleton;
             f.contentLabels = data.contentLabels;
             f.styleLabels = data.styleLabels;
-            writeNetworks(n, f, o.storeHalf);
+            writeNetworks(n, f, storeHalf);
             recordTrainingSet(f, data);
             f.header["train.windows"] = joinInts(o.windows);
             f.header["train.lambda"] = o.kind == NetKind::Vae ? "kld " + std::to_string(o.lambdaKld)

@@ -4,11 +4,15 @@
 
 #include "model/networks_impl.h"
 
+#include <ATen/CPUGeneratorImpl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 namespace ms::model::detail {
@@ -36,6 +40,67 @@ const char* stopReason(const LoopSettings& s, double elapsedSeconds)
     if (s.maxMinutes > 0 && elapsedSeconds > s.maxMinutes * 60.0)
         return "time limit";
     return nullptr;
+}
+
+// Torch's CPU generator (initial weights, noise, dropout): its state goes into the checkpoint so that
+// a resumed run draws what the uninterrupted run would have drawn.
+const char* const kTorchGeneratorKey = "torch_generator";
+
+torch::Tensor torchGeneratorState()
+{
+    at::Generator g = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(g.mutex());
+    return g.get_state();
+}
+
+void setTorchGeneratorState(const torch::Tensor& state)
+{
+    at::Generator g = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(g.mutex());
+    g.set_state(state);
+}
+
+// A value the checkpoint keeps to the last bit (a resumed run compares its validation with it).
+std::string exactNumber(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+double since(std::chrono::steady_clock::time_point t)
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Adds the seconds of its scope to one phase of the profile.
+class PhaseTimer
+{
+public:
+    explicit PhaseTimer(double& phase)
+        : m_phase(phase)
+    { }
+    ~PhaseTimer() { m_phase += since(m_start); }
+    PhaseTimer(const PhaseTimer&) = delete;
+    PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+private:
+    double& m_phase;
+    std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
+};
+
+// "time per step over 40 steps: batch 1.2 ms, forward 10.3 ms, ...; validation 120 ms a pass (2)".
+std::string formatProfile(const StepProfile& p)
+{
+    const double n = std::max(1, p.steps);
+    char buf[384];
+    std::snprintf(buf, sizeof buf,
+        "time per step over %d steps: batch %.1f ms, forward %.1f ms, backward %.1f ms, allreduce %.1f ms, "
+        "optimiser %.1f ms; validation %.0f ms a pass (%d), files %.0f ms a write (%d); CPU %.0f%% of the wall time",
+        p.steps, 1e3 * p.batch / n, 1e3 * p.forward / n, 1e3 * p.backward / n, 1e3 * p.allreduce / n,
+        1e3 * p.optimizer / n, p.validations ? 1e3 * p.validation / p.validations : 0.0, p.validations,
+        p.writes ? 1e3 * p.files / p.writes : 0.0, p.writes, p.wall > 0 ? 100 * p.cpu / p.wall : 0.0);
+    return buf;
 }
 
 } // namespace
@@ -74,7 +139,15 @@ Status TrainingLoop::start(const std::function<Status(const ModelFile& checkpoin
             return last.error();
         if (Status st = restore(*last); !st)
             return st;
-        torch::load(m_optimizer, m_optPath.string());
+        if (!std::filesystem::exists(m_optPath))
+            return makeError(Error::Kind::Usage,
+                "the optimiser's state is missing beside the checkpoint " + m_lastPath.string(), m_optPath);
+        torch::serialize::InputArchive archive;
+        archive.load_from(m_optPath.string());
+        m_optimizer.load(archive);
+        torch::Tensor generator;
+        if (archive.try_read(kTorchGeneratorKey, generator, true))
+            m_torchGenerator = generator;
         m_step = last->getInt("train.steps");
         m_bestStep = last->getInt("train.best_step");
         for (std::size_t i = 0; i < m_s.bestKeys.size(); ++i)
@@ -82,8 +155,8 @@ Status TrainingLoop::start(const std::function<Status(const ModelFile& checkpoin
         m_previousSeconds = last->getDouble("train.seconds_total");
         std::istringstream rs(last->get("train.rng"));
         rs >> m_rng;
-        // Torch's generator (initial weights, noise, dropout) cannot be stored: a fresh seed per resume point.
-        torch::manual_seed(m_s.seed + std::uint64_t(m_step));
+        if (!m_torchGenerator.defined()) // a checkpoint without torch's generator: a fresh seed per resume point
+            torch::manual_seed(m_s.seed + std::uint64_t(m_step));
         m_log("resumed from " + m_lastPath.string() + " at step " + std::to_string(m_step) + " (best val "
             + std::to_string(m_best[0]) + " at step " + std::to_string(m_bestStep) + ")");
     }
@@ -92,9 +165,9 @@ Status TrainingLoop::start(const std::function<Status(const ModelFile& checkpoin
     return Ok {};
 }
 
-void TrainingLoop::writeRecord(ModelFile& f, const ModelParts& parts, int atStep, double seconds) const
+void TrainingLoop::writeRecord(ModelFile& f, const ModelParts& parts, int atStep, double seconds, bool checkpoint) const
 {
-    parts.record(f);
+    parts.record(f, m_s.storeHalf && !checkpoint);
     f.header["train.batch"] = std::to_string(m_s.batch);
     f.header["train.lr"] = std::to_string(m_s.learningRate);
     f.header["train.seed"] = std::to_string(m_s.seed);
@@ -104,7 +177,7 @@ void TrainingLoop::writeRecord(ModelFile& f, const ModelParts& parts, int atStep
     f.header["train.steps"] = std::to_string(atStep);
     f.header["train.best_step"] = std::to_string(m_bestStep);
     for (std::size_t i = 0; i < m_s.bestKeys.size(); ++i)
-        f.header[m_s.bestKeys[i]] = std::to_string(m_best[i]);
+        f.header[m_s.bestKeys[i]] = checkpoint ? exactNumber(m_best[i]) : std::to_string(m_best[i]);
     f.header["train.seconds_total"] = std::to_string(seconds);
 }
 
@@ -113,27 +186,46 @@ Status TrainingLoop::checkpoint(const ModelParts& parts, int atStep, double seco
     if (!m_s.share.leader)
         return Ok {};
     ModelFile last;
-    writeRecord(last, parts, atStep, seconds);
+    writeRecord(last, parts, atStep, seconds, true);
     std::ostringstream rs;
     rs << m_rng;
     last.header["train.rng"] = rs.str();
     if (Status st = saveModelFile(last, m_lastPath); !st)
         return st;
-    torch::save(m_optimizer, m_optPath.string());
+    torch::serialize::OutputArchive archive;
+    m_optimizer.save(archive);
+    archive.write(kTorchGeneratorKey, torchGeneratorState(), true);
+    archive.save_to(m_optPath.string());
     return Ok {};
+}
+
+Status TrainingLoop::saveBest(const ModelParts& parts, double seconds)
+{
+    if (!m_s.share.leader)
+        return Ok {};
+    ModelFile best;
+    writeRecord(best, parts, m_step, seconds, false);
+    return saveModelFile(best, m_s.out);
 }
 
 Result<LoopReport> TrainingLoop::run(const ModelParts& parts)
 {
     ProcessGroup* const group = m_s.group;
     const int world = m_s.share.world;
-    const bool leader = m_s.share.leader;
-    if (m_best.size() < parts.validationNames.size())
-        m_best.resize(parts.validationNames.size(), 0.0);
+    if (m_torchGenerator.defined()) // the draws of the resumed steps are those of the uninterrupted run
+        setTorchGeneratorState(m_torchGenerator);
 
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const std::clock_t cpuStart = std::clock();
+    auto elapsed = [&] { return since(start); };
     auto stopNow = [&] { return stopReason(m_s, elapsed()); };
+    LoopReport report;
+    StepProfile& profile = report.profile;
+    auto save = [&](auto&& write) -> Status {
+        const PhaseTimer timer(profile.files);
+        ++profile.writes;
+        return write();
+    };
 
     auto validate = [&]() -> std::vector<double> {
         torch::NoGradGuard guard;
@@ -151,7 +243,6 @@ Result<LoopReport> TrainingLoop::run(const ModelParts& parts)
         return parts.validationValues(sums);
     };
 
-    LoopReport report;
     if (parts.validationBatches == 0)
         m_log("no validation data: the weights of the last step are the result");
     parts.setTraining(true);
@@ -167,19 +258,34 @@ Result<LoopReport> TrainingLoop::run(const ModelParts& parts)
             m_log("stopping at step " + std::to_string(m_step) + " (" + (why ? why : "another rank stopped") + ")");
             break;
         }
-        StepLoss l = parts.step(m_rng);
-        m_optimizer.zero_grad();
-        l.loss.backward();
+        {
+            const PhaseTimer timer(profile.batch);
+            parts.nextBatch(m_rng);
+        }
+        StepLoss l = [&] {
+            const PhaseTimer timer(profile.forward);
+            return parts.forward(m_rng);
+        }();
+        {
+            const PhaseTimer timer(profile.backward);
+            m_optimizer.zero_grad();
+            l.loss.backward();
+        }
         std::vector<double>& v = l.values;
         if (group) {
+            const PhaseTimer timer(profile.allreduce);
             v.push_back(stopNow() ? 1.0 : 0.0);
             averageGradients(*group, m_parameters, v);
             groupStops = v.back() > 0;
             v.pop_back();
         }
-        parts.clipGradients();
-        m_optimizer.step();
+        {
+            const PhaseTimer timer(profile.optimizer);
+            parts.clipGradients();
+            m_optimizer.step();
+        }
         ++m_step;
+        ++profile.steps;
         if (!std::isfinite(v[0]))
             return makeError(Error::Kind::Model,
                 "the training loss became " + std::to_string(v[0]) + " at step " + std::to_string(m_step));
@@ -211,19 +317,19 @@ Result<LoopReport> TrainingLoop::run(const ModelParts& parts)
             intervalCount = 0;
         }
         if ((m_step % m_s.validateEvery == 0 || m_step == m_s.steps) && parts.validationBatches > 0) {
-            const std::vector<double> val = validate();
+            const std::vector<double> val = [&] {
+                const PhaseTimer timer(profile.validation);
+                return validate();
+            }();
+            ++profile.validations;
             std::string line
                 = "validation at step " + std::to_string(m_step) + ": " + formatValues(parts.validationNames, val);
             if (std::isfinite(val[0]) && val[0] < m_best[0]) {
                 std::copy(
                     val.begin(), val.begin() + std::ptrdiff_t(std::min(val.size(), m_best.size())), m_best.begin());
                 m_bestStep = m_step;
-                if (leader) {
-                    ModelFile best;
-                    writeRecord(best, parts, m_step, m_previousSeconds + elapsed());
-                    if (Status st = saveModelFile(best, m_s.out); !st)
-                        return st.error();
-                }
+                if (Status st = save([&] { return saveBest(parts, m_previousSeconds + elapsed()); }); !st)
+                    return st.error();
                 line += " (best, saved " + m_s.out.string() + ")";
             } else {
                 line += " (best " + formatValues({ parts.validationNames[0] }, m_best) + " at step "
@@ -232,19 +338,19 @@ Result<LoopReport> TrainingLoop::run(const ModelParts& parts)
             m_log(line);
         }
         if (m_step % m_s.validateEvery == 0)
-            if (Status st = checkpoint(parts, m_step, m_previousSeconds + elapsed()); !st)
+            if (Status st = save([&] { return checkpoint(parts, m_step, m_previousSeconds + elapsed()); }); !st)
                 return st.error();
     }
-    if (Status st = checkpoint(parts, m_step, m_previousSeconds + elapsed()); !st)
+    if (Status st = save([&] { return checkpoint(parts, m_step, m_previousSeconds + elapsed()); }); !st)
         return st.error();
-    if (m_bestStep == 0 && leader) { // no validation happened (no validation data or a very short run)
-        ModelFile best;
-        writeRecord(best, parts, m_step, m_previousSeconds + elapsed());
-        if (Status st = saveModelFile(best, m_s.out); !st)
+    if (m_bestStep == 0) // no validation happened (no validation data or a very short run)
+        if (Status st = save([&] { return saveBest(parts, m_previousSeconds + elapsed()); }); !st)
             return st.error();
-    }
     if (group) // the other ranks end when rank 0's files are written
         group->barrier();
+    profile.wall = elapsed();
+    profile.cpu = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+    m_log(formatProfile(profile));
     report.steps = m_step;
     report.bestStep = m_bestStep;
     report.best = m_best;

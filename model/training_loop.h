@@ -3,7 +3,8 @@
 // classifier). A model brings its parts (one step on a batch, validation batches, what its file
 // records); the loop owns the rest: step counting and the stop reasons, the progress and validation
 // lines, keeping the best model by validation loss, the checkpoint (OUT.last.msm, OUT.opt.pt) and
-// --resume, and the data-parallel collectives. Torch inside: included only by model/*.cpp.
+// --resume, the data-parallel collectives and the time each phase of a step takes. Torch inside:
+// included only by model/*.cpp.
 
 #include "model/distributed_impl.h"
 #include "model/model_file.h"
@@ -33,6 +34,7 @@ struct LoopSettings {
     int batch = 0; // the global batch (recorded)
     double learningRate = 0; // recorded
     bool bf16 = false; // recorded
+    bool storeHalf = false; // MODEL's weights as float16 (the checkpoint's stay float32, to resume exactly)
     ProcessGroup* group = nullptr; // data-parallel training; null: one process
     RankShare share; // this rank's part of every batch
     // Header keys of the best model's validation values, written to every file and read back on
@@ -54,6 +56,7 @@ template <typename Options> LoopSettings settingsOf(const Options& o, const Rank
     s.batch = o.batch;
     s.learningRate = o.learningRate;
     s.bf16 = o.bf16;
+    s.storeHalf = o.storeHalf;
     s.group = o.group.get();
     s.share = share;
     return s;
@@ -68,9 +71,12 @@ struct StepLoss {
 
 // A model's part of the loop.
 struct ModelParts {
-    // Draws the next global batch with `rng` (in full on every rank, so the generators stay in step),
-    // keeps this rank's slice of it and runs the forward pass.
-    std::function<StepLoss(std::mt19937_64& rng)> step;
+    // Draws the next global batch with `rng` (in full on every rank, so the generators stay in step)
+    // and keeps this rank's slice of it, ready for `forward`.
+    std::function<void(std::mt19937_64& rng)> nextBatch;
+    // The forward pass on the batch nextBatch drew; `rng` for what the loss itself draws (the
+    // regressor's input noise).
+    std::function<StepLoss(std::mt19937_64& rng)> forward;
     std::vector<std::string> stepNames; // e.g. { "loss", "rec" }
     // After the gradients are averaged over the ranks, before the optimiser's step.
     std::function<void()> clipGradients;
@@ -84,8 +90,9 @@ struct ModelParts {
     std::function<std::vector<double>(const std::vector<double>& sums)> validationValues;
     std::vector<std::string> validationNames;
     std::function<void(bool training)> setTraining; // dropout and the like on or off
-    // Writes the weights and the model's own header keys (the loop adds the training record).
-    std::function<void(ModelFile& file)> record;
+    // Writes the weights (float16 when `storeHalf`) and the model's own header keys (the loop adds
+    // the training record).
+    std::function<void(ModelFile& file, bool storeHalf)> record;
 };
 
 struct LoopReport {
@@ -96,6 +103,7 @@ struct LoopReport {
     std::vector<double> firstInterval, lastInterval; // means over the first and the last progress line's steps
     double seconds = 0; // this run
     double totalSeconds = 0; // all runs
+    StepProfile profile; // this run's
 };
 
 // The loop's part of a model's report (TrainReport, StylizerTrainReport, ClassifierTrainReport).
@@ -106,6 +114,7 @@ template <typename Report> void fillReport(Report& r, const LoopReport& l)
     r.bestValLoss = l.best[0];
     r.seconds = l.seconds;
     r.totalSeconds = l.totalSeconds;
+    r.profile = l.profile;
 }
 
 class TrainingLoop
@@ -116,8 +125,10 @@ public:
         LoopSettings settings, torch::optim::Optimizer& optimizer, std::vector<torch::Tensor> parameters, LogFn log);
 
     // With --resume: reads OUT.last.msm, lets `restore` check that it is this model and copy its
-    // weights, then restores the optimiser, the step count, the best, the time so far and the
-    // generators. Then every rank takes rank 0's weights. Call once, before run().
+    // weights, then restores the optimiser, the step count, the best, the time so far and the batch
+    // generator (torch's generator is restored when run() starts, so that whatever the model draws
+    // from it between start() and run() does not shift the steps' draws). Then every rank takes rank
+    // 0's weights. Call once, before run().
     Status start(const std::function<Status(const ModelFile& checkpoint)>& restore);
 
     // The generator of the batches (seeded with the seed; restored on resume).
@@ -127,8 +138,10 @@ public:
     Result<LoopReport> run(const ModelParts& parts);
 
 private:
-    void writeRecord(ModelFile& f, const ModelParts& parts, int atStep, double seconds) const;
-    Status checkpoint(const ModelParts& parts, int atStep, double seconds);
+    // The training record; `checkpoint`: float32 weights and the best values to the last bit.
+    void writeRecord(ModelFile& f, const ModelParts& parts, int atStep, double seconds, bool checkpoint) const;
+    Status checkpoint(const ModelParts& parts, int atStep, double seconds); // rank 0
+    Status saveBest(const ModelParts& parts, double seconds); // MODEL at this step (rank 0)
 
     LoopSettings m_s;
     torch::optim::Optimizer& m_optimizer;
@@ -140,6 +153,7 @@ private:
     int m_bestStep = 0;
     std::vector<double> m_best; // bestKeys' values; the selection loss starts at infinity
     double m_previousSeconds = 0;
+    torch::Tensor m_torchGenerator; // the checkpoint's state of torch's CPU generator (undefined: none)
 };
 
 // The header keys every model records of its training data (sources, split, clip counts).

@@ -7,6 +7,7 @@
 
 #include "../test_utils.h"
 #include "generated_clip.h"
+#include "model_weights.h"
 
 #include <QFile>
 #include <QJsonDocument>
@@ -137,6 +138,7 @@ private slots:
     void refusesOtherKinds();
     void errors();
     void resumeContinues();
+    void interruptedRunResumesExactly();
     void shippedClassifiersOnTheTestSplit();
 };
 
@@ -374,6 +376,34 @@ void TestClassifier::resumeContinues()
     QCOMPARE(r->steps, 30);
     QVERIFY(!lines.empty() && lines[0].find("resumed from") != std::string::npos);
     QCOMPARE(loaded(dir / "c.msm.last.msm").file().getInt("train.steps"), 30);
+}
+
+// A run interrupted between two validations and resumed ends as the same run without the interrupt:
+// the same last weights (the checkpoint keeps float32 weights although the model is stored as
+// float16, and torch's generator, which draws the dropout masks), best step, best loss and accuracy.
+void TestClassifier::interruptedRunResumesExactly()
+{
+    const std::filesystem::path dir = test::outputDir("tst_classifier") / "interrupt";
+    std::deque<ClipEntry> entries;
+    TrainingSet set;
+    for (int gait = 0; gait < 3; ++gait)
+        for (int take = 0; take < 3; ++take)
+            (take == 2 ? set.val : set.train).push_back(generatedGait(entries, gait, 72, unsigned(take * 3 + gait)));
+    ClassifierTrainOptions o;
+    o.sizes = tinySizes();
+    o.steps = 30;
+    o.batch = 6;
+    o.learningRate = 2e-3;
+    o.minWindow = 32;
+    o.maxWindow = 48;
+    o.validateEvery = 10;
+    o.logEvery = 5;
+    o.threads = 1;
+    QVERIFY(o.storeHalf && o.dropout > 0); // the defaults this test is about
+    const auto trial = test::interruptAndResume(o, dir, 15,
+        [&](const ClassifierTrainOptions& options, const LogFn& log) { return trainClassifier(set, options, log); });
+    MS_VERIFY_RESUMED_EXACTLY(trial, 15);
+    QCOMPARE(trial.resumed.bestValAccuracy, trial.whole.bestValAccuracy);
 }
 
 void TestClassifier::shippedClassifiersOnTheTestSplit()

@@ -9,6 +9,7 @@
 #include "io/bvh.h"
 #include "model/distributed.h"
 #include "model/model_file.h"
+#include "model_weights.h"
 
 #include <QElapsedTimer>
 #include <QProcess>
@@ -111,27 +112,6 @@ std::map<int, double> lossCurve(const QString& out)
         curve[m.captured(1).toInt()] = m.captured(2).toDouble();
     }
     return curve;
-}
-
-// max |a - b| over the weight tensors of two model files of the same networks, and max |a|.
-bool weightDifference(const std::filesystem::path& a, const std::filesystem::path& b, double& diff, double& scale)
-{
-    Result<model::ModelFile> fa = model::loadModelFile(a), fb = model::loadModelFile(b);
-    if (!fa || !fb || fa->tensors.size() != fb->tensors.size())
-        return false;
-    diff = scale = 0;
-    for (std::size_t i = 0; i < fa->tensors.size(); ++i) {
-        const model::NamedTensor &ta = fa->tensors[i], &tb = fb->tensors[i];
-        if (ta.name != tb.name || ta.values.size() != tb.values.size())
-            return false;
-        if (ta.name.rfind("norm.", 0) == 0) // the data's statistics, not trained
-            continue;
-        for (std::size_t k = 0; k < ta.values.size(); ++k) {
-            diff = std::max(diff, double(std::abs(ta.values[k] - tb.values[k])));
-            scale = std::max(scale, double(std::abs(ta.values[k])));
-        }
-    }
-    return true;
 }
 
 const char* const kLauncherVariables[] = { "RANK", "WORLD_SIZE", "MASTER_ADDR", "MASTER_PORT", "LOCAL_RANK",
@@ -323,7 +303,7 @@ void TestDistributed::twoRanksFollowOneProcess()
     int step = 0;
     const double worst = worstDifference(a, b, &step);
     double wDiff = 0, wScale = 0;
-    QVERIFY(weightDifference(dir / "one.msm.last.msm", dir / "two.msm.last.msm", wDiff, wScale));
+    QVERIFY(test::weightDifference(dir / "one.msm.last.msm", dir / "two.msm.last.msm", wDiff, wScale));
     qInfo("%s: worst relative loss difference %.2e (step %d: %.5f vs %.5f), weights after 100 steps differ by "
           "%.2e = %.2f lr (max |w| %.2f); 1 process %lld ms, 2 ranks %lld ms",
         QTest::currentDataTag(), worst, step, a.at(step), b.at(step), wDiff, wDiff / lr, wScale, oneMs, twoMs);
@@ -334,7 +314,7 @@ void TestDistributed::twoRanksFollowOneProcess()
     const Run other = runOne(common + QStringList { "--seed", "4", "--out", q(dir / "other.msm") });
     QVERIFY2(other.code == 0, qPrintable(other.err));
     const double apart = worstDifference(a, lossCurve(other.out), &step);
-    QVERIFY(weightDifference(dir / "one.msm.last.msm", dir / "other.msm.last.msm", wDiff, wScale));
+    QVERIFY(test::weightDifference(dir / "one.msm.last.msm", dir / "other.msm.last.msm", wDiff, wScale));
     qInfo("another seed: loss differs by %.2e, weights by %.2e", apart, wDiff);
     QVERIFY2(apart > 10 * kLossTolerance, qPrintable(QString::number(apart)));
     QVERIFY2(wDiff > 10 * weightTolerance, qPrintable(QString::number(wDiff)));
@@ -502,7 +482,7 @@ void TestDistributed::srunMatchesOneProcess()
         worst = std::max(worst,
             std::max(0.0, std::abs((b.count(step) ? b.at(step) : 0.0) - loss) - 5e-5) / std::max(std::abs(loss), 1e-3));
     double wDiff = 0, wScale = 0;
-    QVERIFY(weightDifference(dir / "one.msm.last.msm", dir / "two.msm.last.msm", wDiff, wScale));
+    QVERIFY(test::weightDifference(dir / "one.msm.last.msm", dir / "two.msm.last.msm", wDiff, wScale));
     qInfo("srun: worst relative loss difference %.2e, weights differ by %.2e", worst, wDiff);
     QVERIFY(worst <= 2e-4);
     QVERIFY(wDiff <= 20 * 1e-4);

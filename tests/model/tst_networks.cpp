@@ -5,6 +5,7 @@
 #include "model/motion_model.h"
 
 #include "../test_utils.h"
+#include "model_weights.h"
 
 #include <QTest>
 
@@ -73,6 +74,8 @@ private slots:
     void tinyTrainingLowersTheLoss_data();
     void tinyTrainingLowersTheLoss();
     void resumeContinuesTheRun();
+    void interruptedRunResumesExactly_data();
+    void interruptedRunResumesExactly();
     void withoutValidationTheLastStepIsTheModel();
 };
 
@@ -267,6 +270,18 @@ void TestNetworks::tinyTrainingLowersTheLoss()
     QCOMPARE(best->file().getInt("train.best_step"), r->bestStep);
     QVERIFY(std::filesystem::exists(o.out.string() + ".last.msm"));
     QVERIFY(std::filesystem::exists(o.out.string() + ".opt.pt"));
+    // The run ends with where its time went: every step's phases, the 3 validations (steps 50, 100,
+    // 150), the checkpoints at 50, 100, 150 and the end and at least the first best model.
+    const StepProfile& p = r->profile;
+    QCOMPARE(p.steps, 150);
+    QCOMPARE(p.validations, 3);
+    QVERIFY2(p.writes >= 5, qPrintable(QString::number(p.writes)));
+    for (double phase : { p.batch, p.forward, p.backward, p.optimizer, p.validation, p.files })
+        QVERIFY(phase > 0);
+    QCOMPARE(p.allreduce, 0.0); // one process
+    QVERIFY(p.batch + p.forward + p.backward + p.optimizer + p.validation + p.files <= p.wall);
+    QVERIFY(p.wall <= r->seconds && p.cpu > 0);
+    QVERIFY2(lines.back().rfind("time per step over 150 steps: batch ", 0) == 0, lines.back().c_str());
 }
 
 void TestNetworks::resumeContinuesTheRun()
@@ -304,6 +319,56 @@ void TestNetworks::resumeContinuesTheRun()
     o.kind = NetKind::Gmr;
     Result<TrainReport> c = train(set, o, [](const std::string&) {});
     QVERIFY(!c.ok());
+    // A checkpoint without its optimiser's state is refused with the missing file's name.
+    o.kind = NetKind::Ae;
+    const std::filesystem::path opt = o.out.string() + ".opt.pt";
+    std::filesystem::remove(opt);
+    c = train(set, o, [](const std::string&) {});
+    QVERIFY(!c.ok());
+    QVERIFY2(c.error().message.find("optimiser's state is missing") != std::string::npos, c.error().message.c_str());
+    QCOMPARE(c.error().file, opt);
+}
+
+void TestNetworks::interruptedRunResumesExactly_data()
+{
+    QTest::addColumn<int>("kind");
+    QTest::addRow("ae") << int(NetKind::Ae);
+    QTest::addRow("vae") << int(NetKind::Vae); // torch draws the codes
+    QTest::addRow("gmr") << int(NetKind::Gmr); // the batch generator and torch draw the input noise
+}
+
+// A run interrupted between two validations and resumed from its checkpoint ends with the weights
+// and the best step of the same run without the interrupt.
+void TestNetworks::interruptedRunResumesExactly()
+{
+    QFETCH(int, kind);
+    const std::filesystem::path dir
+        = test::outputDir("tst_networks") / (std::string("interrupt-") + toString(NetKind(kind)));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    TrainingSet set;
+    for (unsigned i = 0; i < 4; ++i)
+        set.train.push_back(syntheticClip(48 + 8 * int(i), i));
+    set.val.push_back(syntheticClip(40, 42));
+    std::vector<const FeatureClip*> ptrs;
+    for (const FeatureClip& c : set.train)
+        ptrs.push_back(&c);
+    set.norm = computeNormalisation(ptrs);
+    TrainOptions o;
+    o.kind = NetKind(kind);
+    o.sizes = tinySizes();
+    o.steps = 30;
+    o.batch = 4;
+    o.learningRate = 2e-3;
+    o.windows = { 32, 16 };
+    o.windowWeights = { 0.5, 0.5 };
+    o.validateEvery = 10;
+    o.logEvery = 5;
+    o.threads = 1;
+    const auto trial = test::interruptAndResume(
+        o, dir, 15, [&](const TrainOptions& options, const LogFn& log) { return train(set, options, log); });
+    MS_VERIFY_RESUMED_EXACTLY(trial, 15);
+    QCOMPARE(trial.resumed.lastTrainLoss, trial.whole.lastTrainLoss);
 }
 
 // Without validation clips there is nothing to choose by: no validation lines, the last step's

@@ -9,6 +9,7 @@
 #include "generated_clip.h"
 #include "io/bvh.h"
 #include "io/kinematics.h"
+#include "model_weights.h"
 
 #include <QTest>
 
@@ -31,6 +32,56 @@ NetSizes tinyAe()
     s.hidden1 = s.hidden2 = s.latent = 32;
     s.gmr1 = s.gmr2 = s.gmr3 = 16;
     return s;
+}
+
+// Two "styles" that differ in how much the joints swing, several takes each (with mirrors); 10
+// takes train, 2 validate.
+const TrainingSet& twoStyles()
+{
+    static const TrainingSet set = [] {
+        static std::vector<ClipEntry> entries(12);
+        TrainingSet t;
+        for (int i = 0; i < 12; ++i) {
+            ClipEntry& e = entries[std::size_t(i)];
+            e.name = "gen" + std::to_string(i);
+            e.style = i % 2 ? "big" : "small";
+            io::Clip c = generatedClip(96 + 4 * i, 0.01 * (i % 3), false, unsigned(i + 1));
+            if (i % 2 == 0)
+                for (auto& q : c.rotations)
+                    q = Eigen::Quaterniond::Identity().slerp(0.4, q);
+            Result<PoseFeatures> f = computeFeatures(c);
+            if (!f)
+                qFatal("%s", toDisplayString(f.error()).c_str());
+            FeatureClip fc;
+            fc.entry = &e;
+            fc.rows = int(f->rows.rows());
+            fc.data.assign(f->rows.data(), f->rows.data() + f->rows.size());
+            (i < 10 ? t.train : t.val).push_back(fc);
+            if (i < 10) {
+                mirrorFeatures(fc.data.data(), fc.rows);
+                fc.mirrored = true;
+                t.train.push_back(fc);
+            }
+        }
+        t.styleLabels = { "big", "small" };
+        t.sources = { "generated" };
+        return t;
+    }();
+    return set;
+}
+
+// A random autoencoder normalised for `set`, so that every loss term starts near 1.
+ModelFile normalisedAe(const TrainingSet& set)
+{
+    std::vector<const FeatureClip*> stats;
+    for (const FeatureClip& f : set.train)
+        stats.push_back(&f);
+    const Normalisation norm = computeNormalisation(stats);
+    ModelFile ae = MotionModel::create(NetKind::Ae, tinyAe(), 3).toFile();
+    for (NamedTensor& t : ae.tensors)
+        if (t.name == "norm.mean" || t.name == "norm.std")
+            t.values = t.name == "norm.mean" ? norm.mean : norm.std;
+    return ae;
 }
 
 // A folder with a random-weight autoencoder, regressor and both stylizers.
@@ -80,6 +131,7 @@ class TestStylizer : public QObject
 private slots:
     void paperSizesHaveThePapersParameterCounts();
     void tinyTrainingLowersEveryLoss();
+    void interruptedRunResumesExactly();
     void fixedSeedGivesIdenticalOutputs();
     void referenceMeanIsDeterministic();
     void outputLengthEqualsInputLength_data();
@@ -118,42 +170,8 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
     const std::filesystem::path dir = test::outputDir("tst_stylizer") / "train";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    // Two "styles" that differ in how much the joints swing, several takes each (with mirrors).
-    static std::vector<ClipEntry> entries(12);
-    TrainingSet set;
-    for (int i = 0; i < 12; ++i) {
-        ClipEntry& e = entries[std::size_t(i)];
-        e.name = "gen" + std::to_string(i);
-        e.style = i % 2 ? "big" : "small";
-        io::Clip c = generatedClip(96 + 4 * i, 0.01 * (i % 3), false, unsigned(i + 1));
-        if (i % 2 == 0)
-            for (auto& q : c.rotations)
-                q = Eigen::Quaterniond::Identity().slerp(0.4, q);
-        Result<PoseFeatures> f = computeFeatures(c);
-        QVERIFY(f.ok());
-        FeatureClip fc;
-        fc.entry = &e;
-        fc.rows = int(f->rows.rows());
-        fc.data.assign(f->rows.data(), f->rows.data() + f->rows.size());
-        (i < 10 ? set.train : set.val).push_back(fc);
-        if (i < 10) {
-            mirrorFeatures(fc.data.data(), fc.rows);
-            fc.mirrored = true;
-            set.train.push_back(fc);
-        }
-    }
-    set.styleLabels = { "big", "small" };
-    set.sources = { "generated" };
-    // A random autoencoder normalised for this data, so that every loss term starts near 1.
-    std::vector<const FeatureClip*> stats;
-    for (const FeatureClip& f : set.train)
-        stats.push_back(&f);
-    const Normalisation norm = computeNormalisation(stats);
-    ModelFile ae = MotionModel::create(NetKind::Ae, tinyAe(), 3).toFile();
-    for (NamedTensor& t : ae.tensors)
-        if (t.name == "norm.mean" || t.name == "norm.std")
-            t.values = t.name == "norm.mean" ? norm.mean : norm.std;
-    QVERIFY(saveModelFile(ae, dir / "ae.msm").ok());
+    const TrainingSet& set = twoStyles();
+    QVERIFY(saveModelFile(normalisedAe(set), dir / "ae.msm").ok());
     StylizerTrainOptions o;
     o.supervised = true;
     o.sizes = tinySizes();
@@ -200,6 +218,32 @@ void TestStylizer::tinyTrainingLowersEveryLoss()
     QCOMPARE(r->steps, 140);
     QVERIFY(lines.size() > 1 && lines[0].find("resumed from") != std::string::npos);
     QVERIFY2(lines[0].find("(best val ") != std::string::npos, lines[0].c_str()); // the best so far goes on
+}
+
+// A run interrupted between two validations and resumed from its checkpoint ends with the weights,
+// the best step and the best model of the same run without the interrupt: the checkpoint carries the
+// float32 weights, the optimiser, both generators (the batches' and torch's, which draws the style
+// samples) and the best so far.
+void TestStylizer::interruptedRunResumesExactly()
+{
+    const std::filesystem::path dir = test::outputDir("tst_stylizer") / "interrupt";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const TrainingSet& set = twoStyles();
+    QVERIFY(saveModelFile(normalisedAe(set), dir / "ae.msm").ok());
+    StylizerTrainOptions o;
+    o.sizes = tinySizes();
+    o.autoencoder = dir / "ae.msm";
+    o.steps = 24;
+    o.batch = 8;
+    o.learningRate = 1e-3;
+    o.window = 32;
+    o.validateEvery = 8;
+    o.logEvery = 4;
+    o.threads = 1;
+    const auto trial = test::interruptAndResume(o, dir / "runs", 12,
+        [&](const StylizerTrainOptions& options, const LogFn& log) { return trainStylizer(set, options, log); });
+    MS_VERIFY_RESUMED_EXACTLY(trial, 12);
 }
 
 void TestStylizer::fixedSeedGivesIdenticalOutputs()
