@@ -9,10 +9,8 @@
 #include "model/training_loop.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <map>
 #include <random>
 #include <sstream>

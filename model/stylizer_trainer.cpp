@@ -19,7 +19,6 @@
 #include <cmath>
 #include <map>
 #include <random>
-#include <sstream>
 
 namespace ms::model {
 

@@ -7,10 +7,8 @@
 
 #include <ATen/autocast_mode.h>
 
-#include <chrono>
 #include <cmath>
 #include <random>
-#include <sstream>
 
 namespace ms::model {
 
