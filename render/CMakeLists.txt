@@ -1,6 +1,7 @@
 # ms_render_core: the drawable form of a clip, its whole-clip analysis and the grid layout. Plain C++
 # with Eigen and Qt Core (QRect): no VTK, no GL, testable without a display.
 add_library(ms_render_core STATIC
+  colour_index.cpp
   grid_layout.cpp
   motion_analysis.cpp
   skeleton_geometry.cpp

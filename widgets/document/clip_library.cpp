@@ -1,5 +1,7 @@
 #include "widgets/document/clip_library.h"
 
+#include "render/colour_index.h"
+
 #include <QFileInfo>
 #include <QMimeData>
 #include <QUrl>
@@ -63,7 +65,8 @@ QMimeData* ClipLibrary::mimeData(const QModelIndexList& indexes) const
 
 int ClipLibrary::add(LibraryClip clip)
 {
-    clip.colourIndex = m_nextColour++;
+    clip.colourIndex = clip.identity.isEmpty() ? render::loadedColourIndex(m_nextColour++)
+                                               : render::resultColourIndex(clip.identity);
     const int row = count();
     beginInsertRows({}, row, row);
     m_clips.push_back(std::move(clip));
@@ -75,7 +78,8 @@ bool ClipLibrary::replace(int row, LibraryClip clip)
 {
     if (row < 0 || row >= count())
         return false;
-    clip.colourIndex = m_clips[std::size_t(row)].colourIndex;
+    clip.colourIndex
+        = clip.identity.isEmpty() ? m_clips[std::size_t(row)].colourIndex : render::resultColourIndex(clip.identity);
     m_clips[std::size_t(row)] = std::move(clip);
     emit dataChanged(index(row), index(row));
     emit cellsChanged();
@@ -123,6 +127,21 @@ void ClipLibrary::clearCell(int cell)
     if (cell < 0 || cell >= kMaxCells || m_cells[std::size_t(cell)].empty())
         return;
     m_cells[std::size_t(cell)].clear();
+    if (count() > 0)
+        emit dataChanged(index(0), index(count() - 1), { CellsRole });
+    emit cellsChanged();
+}
+
+void ClipLibrary::setLayout(const std::vector<std::vector<int>>& layout)
+{
+    std::vector<std::vector<int>> cells(static_cast<std::size_t>(kMaxCells));
+    for (std::size_t c = 0; c < layout.size() && c < cells.size(); ++c)
+        for (int row : layout[c])
+            if (row >= 0 && row < count())
+                cells[c].push_back(row);
+    if (cells == m_cells)
+        return;
+    m_cells = std::move(cells);
     if (count() > 0)
         emit dataChanged(index(0), index(count() - 1), { CellsRole });
     emit cellsChanged();

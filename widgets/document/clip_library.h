@@ -23,7 +23,10 @@ struct LibraryClip {
     std::shared_ptr<const render::SkeletonGeometry> geometry; // unit, scale, drawn bones
     std::shared_ptr<const render::ClipAnalysis> analysis; // root path, foot contacts, bounds
     QString unitName; // "cm", "CMU units", "unknown unit (shown 1.75 m tall)"
-    int colourIndex = 0; // into the studio's palette; set by ClipLibrary::add()
+    int colourIndex = 0; // into the studio's palette (render/palette.h); set by ClipLibrary::add()
+    // What made a result ("content · style · seed"): its colour comes from it. Empty for opened files,
+    // which take the next of the opened clips' colours.
+    QString identity;
 };
 
 class ClipLibrary : public QAbstractListModel
@@ -47,10 +50,10 @@ public:
     Qt::DropActions supportedDragActions() const override { return Qt::CopyAction; }
 
     int count() const { return int(m_clips.size()); }
-    // Appends a clip and returns its row; its colour is the next of the palette.
+    // Appends a clip and returns its row; its colour is the next opened clip's, or its identity's.
     int add(LibraryClip clip);
-    // Puts `clip` in row `row` in place of the clip there, with its colour and viewports (a live
-    // restyle's new result): rows and cells stay as they are.
+    // Puts `clip` in row `row` in place of the clip there, with its viewports (a live restyle's new
+    // result): rows and cells stay as they are; the colour follows the new clip's identity.
     bool replace(int row, LibraryClip clip);
     // Removes row `row` and every viewport's showing of it.
     bool remove(int row);
@@ -62,6 +65,9 @@ public:
     // beyond the grid are kept, so a grid that shrinks and grows again shows them again.
     bool show(int row, int cell);
     void clearCell(int cell);
+    // Every viewport's rows at once (cells beyond `layout` emptied), with one cellsChanged(): the clock's
+    // range never passes through an empty grid, so its time and playing stay.
+    void setLayout(const std::vector<std::vector<int>>& layout);
     const std::vector<int>& rowsIn(int cell) const;
     std::vector<int> cellsOf(int row) const;
 

@@ -36,6 +36,27 @@ int Document::hiddenShowings() const
     return n;
 }
 
+void Document::showComparison(int contentRow, const std::vector<int>& results)
+{
+    if (contentRow < 0 || contentRow >= m_library.count())
+        return;
+    const int cells = std::min(ClipLibrary::kMaxCells, 1 + int(results.size()));
+    std::vector<std::vector<int>> layout(static_cast<std::size_t>(cells));
+    layout[0].push_back(contentRow);
+    for (std::size_t i = 0; i + 1 < std::size_t(cells); ++i)
+        layout[i + 1].push_back(results[i]);
+    // All viewports at once: the clock keeps its time and playing (an empty grid would stop it at 0).
+    m_library.setLayout(layout);
+    if (results.empty())
+        return;
+    m_options.setGridSize(cells);
+    const io::Clip* content = m_library.at(contentRow).clip.get();
+    if (content != m_comparedContent) {
+        m_comparedContent = content;
+        m_options.setFollowRoot(true);
+    }
+}
+
 void Document::updateRange()
 {
     double duration = 0.0, frameTime = 0.0;

@@ -33,12 +33,19 @@ public:
     // Clips that are shown only in viewports beyond the grid (kept, but not visible).
     int hiddenShowings() const;
 
+    // Samples compared with their content: the content in viewport 1 and `results` (rows) in the
+    // next ones, the grid grown to fit (at most kMaxCells; the rest stay listed). The first time a
+    // content shows results the cameras start following the figures (Follow Root), since comparing
+    // samples needs the figures rather than their whole paths; the user's later choice stays.
+    void showComparison(int contentRow, const std::vector<int>& results);
+
 private:
     void updateRange();
 
     ClipLibrary m_library;
     Clock m_clock;
     ViewOptions m_options;
+    const io::Clip* m_comparedContent = nullptr; // the content whose results turned on Follow Root
 };
 
 // `text` with what is not printable (control bytes, invalid UTF-8) written as \xNN, so a message

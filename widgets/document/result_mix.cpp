@@ -34,13 +34,11 @@ Result<Side> pick(const ResultRef& ref, const std::shared_ptr<const io::Clip>& c
 }
 
 // The part of a result's stem after CONTENT_ ("label-elderly_s5"), dashed: "label-elderly-s5".
-QString sideToken(const Side& side, const QString& contentPrefix)
+QString sideToken(const Side& side)
 {
     if (!side.result)
         return QStringLiteral("content");
-    QString stem = side.result->fileStem;
-    if (stem.startsWith(contentPrefix))
-        stem.remove(0, contentPrefix.size());
+    QString stem = side.result->sourceStem;
     return stem.replace(QLatin1Char('_'), QLatin1Char('-'));
 }
 
@@ -85,15 +83,17 @@ Result<StylizeResult> ResultMixer::mix(const QString& contentPath, const std::sh
     StylizeResult out;
     out.style = QStringLiteral("mix: upper %1 \u00b7 lower %2").arg(resultRefName(mix.upper), resultRefName(mix.lower));
     out.seed = upper->result ? upper->result->seed : lower->result ? lower->result->seed : 0;
-    out.fileStem = prefix + QStringLiteral("mix_upper-") + sideToken(*upper, prefix) + QStringLiteral("_lower-")
-        + sideToken(*lower, prefix);
+    out.sourceStem = QStringLiteral("mix_upper-") + sideToken(*upper) + QStringLiteral("_lower-") + sideToken(*lower);
+    out.fileStem = boundedName(prefix, out.sourceStem, QStringLiteral("~"));
     out.extension = upper->result ? upper->result->extension
         : lower->result           ? lower->result->extension
                                   : QString::fromStdString(model::resultExtension(contentFile));
-    const QString display = QStringLiteral("%1 \u00b7 %2").arg(QFileInfo(contentPath).completeBaseName(), out.style);
+    const QString display = boundedName(
+        QFileInfo(contentPath).completeBaseName(), QStringLiteral(" \u00b7 ") + out.style, QStringLiteral("\u2026"));
     // The viewport's label shows the file name of the clip's source: here, the mix's name.
     mixed->sourcePath = std::filesystem::path(QFile::encodeName(display).toStdString());
     out.clip = libraryClip(std::move(mixed).value(), display);
+    out.clip.identity = QFileInfo(contentPath).absoluteFilePath() + QStringLiteral(" \u00b7 ") + out.style;
     return out;
 }
 

@@ -235,13 +235,18 @@ Result<std::vector<StylizeResult>> runJob(
             StylizeResult& res = out[i];
             res.style = QString::fromStdString(s.style);
             res.seed = s.seed;
-            res.fileStem = QString::fromStdString(model::resultStem(contentFile, name, s.seed));
+            // resultStem with an empty source and seed 0 is "CONTENT__s0": its "CONTENT_" starts every stem.
+            const QString full = QString::fromStdString(model::resultStem(contentFile, name, s.seed));
+            const QString prefix = QString::fromStdString(model::resultStem(contentFile, "", 0)).chopped(3);
+            res.sourceStem = full.mid(prefix.size());
+            res.fileStem = boundedName(prefix, res.sourceStem, QStringLiteral("~"));
             res.extension = extension;
             io::Clip onContent = model::toInputSkeleton(input, s.clip, o.cleanup);
             const QString display = resultName(r.contentPath, res.style, s.seed);
             // The viewport's label shows the file name of the clip's source: here, the result's name.
             onContent.sourcePath = toPath(display);
             res.clip = libraryClip(std::move(onContent), display);
+            res.clip.identity = resultIdentity(r.contentPath, res.style, s.seed);
         }
     };
     if (out.size() > 1) {
@@ -266,10 +271,25 @@ QStringList toQStringList(const std::vector<std::string>& v)
 
 } // namespace
 
+QString boundedName(const QString& content, const QString& rest, const QString& mark)
+{
+    const int room = kMaxNameLength - int(rest.size());
+    if (content.size() + rest.size() <= kMaxNameLength || room <= mark.size() + 1)
+        return content + rest;
+    const int keep = room - int(mark.size()), head = (keep + 1) / 2;
+    return content.left(head) + mark + content.right(keep - head) + rest;
+}
+
 QString resultName(const QString& contentPath, const QString& style, unsigned long long seed)
 {
+    return boundedName(QFileInfo(contentPath).completeBaseName(),
+        QStringLiteral(" \u00b7 %1 \u00b7 seed %2").arg(style).arg(seed), QStringLiteral("\u2026"));
+}
+
+QString resultIdentity(const QString& contentPath, const QString& style, unsigned long long seed)
+{
     return QStringLiteral("%1 \u00b7 %2 \u00b7 seed %3")
-        .arg(QFileInfo(contentPath).completeBaseName(), style)
+        .arg(QFileInfo(contentPath).absoluteFilePath(), style)
         .arg(seed);
 }
 

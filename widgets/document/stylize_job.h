@@ -47,11 +47,21 @@ struct StylizeResult {
     QString style; // "label elderly", "prior", "reference walk_happy_01"
     unsigned long long seed = 0;
     QString fileStem; // CONTENT_STYLE_sSEED, as `motionstyle stylize` names it (no extension)
+    QString sourceStem; // the part of the stem after CONTENT_: "label-elderly_s5"
     QString extension; // the content's format when writable, else ".bvh"
 };
 
+// Names and stems at most this long: a result used as the content names its own results after it, so
+// a chain of them would grow without end. The content's part is shortened in its middle; the style
+// and seed, which tell results apart, stay whole.
+inline constexpr int kMaxNameLength = 80;
+// `content` + `rest` within kMaxNameLength characters: the middle of `content` becomes `mark`.
+QString boundedName(const QString& content, const QString& rest, const QString& mark);
+
 // The display name of a result: "01_01 · label elderly · seed 2".
 QString resultName(const QString& contentPath, const QString& style, unsigned long long seed);
+// What made a result, as LibraryClip::identity (its colour): the content's absolute path, style and seed.
+QString resultIdentity(const QString& contentPath, const QString& style, unsigned long long seed);
 
 class StylizeRunner : public QObject
 {

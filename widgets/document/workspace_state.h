@@ -7,6 +7,7 @@
 #include <QString>
 #include <QStringList>
 
+#include <cmath>
 #include <tuple>
 #include <vector>
 
@@ -43,6 +44,36 @@ struct StyleSettings {
     bool operator==(const StyleSettings& o) const { return tied() == o.tied(); }
     bool operator!=(const StyleSettings& o) const { return !(*this == o); }
 };
+
+// The two weights as the dock's sliders step them (hundredths): equal steps are the same weight.
+inline bool sameWeight(double a, double b)
+{
+    return std::lround(a * 100) == std::lround(b * 100);
+}
+
+// The keys ("style.seed", ...) of the settings that differ from `a` to `b`: an undo step merges
+// consecutive changes of one key (a drag, typed digits).
+inline QStringList changedSettings(const StyleSettings& a, const StyleSettings& b)
+{
+    QStringList keys;
+    auto note = [&keys](bool differs, const char* key) {
+        if (differs)
+            keys << QString::fromLatin1(key);
+    };
+    note(a.source != b.source, "style.source");
+    note(a.references != b.references, "style.references");
+    note(a.label != b.label, "style.label");
+    note(a.samples != b.samples, "style.samples");
+    note(a.seed != b.seed, "style.seed");
+    note(!sameWeight(a.strength, b.strength), "style.strength");
+    note(a.cleanup != b.cleanup, "style.cleanup");
+    note(a.interpolate != b.interpolate, "style.interpolate");
+    note(a.towardsReferences != b.towardsReferences, "style.towardsReferences");
+    note(a.towardsLabel != b.towardsLabel, "style.towardsLabel");
+    note(a.towardsSeed != b.towardsSeed, "style.towardsSeed");
+    note(!sameWeight(a.towardsWeight, b.towardsWeight), "style.towardsWeight");
+    return keys;
+}
 
 // Where one half of a body-part mix comes from: the content, a current sample, or a favourite.
 struct ResultRef {

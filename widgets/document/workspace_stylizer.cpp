@@ -191,7 +191,9 @@ void WorkspaceStylizer::deliver()
         const QString name = QStringLiteral("\u2605 ") + r.clip.path;
         io::Clip clip = *r.clip.clip;
         clip.sourcePath = std::filesystem::path(QFile::encodeName(name).toStdString());
+        const QString identity = r.clip.identity; // the sample's colour too
         r.clip = libraryClip(std::move(clip), name);
+        r.clip.identity = identity;
         out.favourites.push_back(std::move(r));
         used.push_back(it.key);
     }
