@@ -37,6 +37,22 @@ constexpr double kActiveColour[3] = { 0.20, 0.52, 0.95 };
 
 } // namespace
 
+namespace {
+
+// A clip's title in `width` pixels: the name shortened in its middle (its end names the style and
+// seed, which tell results apart), then the frame counter, which goes first when even that is short.
+QString titleText(const QFontMetrics& metrics, const QString& name, const QString& frame, int width)
+{
+    const int nameWidth = width - metrics.horizontalAdvance(frame);
+    if (nameWidth >= metrics.horizontalAdvance(name))
+        return name + frame;
+    if (nameWidth >= 12 * metrics.averageCharWidth())
+        return metrics.elidedText(name, Qt::ElideMiddle, nameWidth) + frame;
+    return metrics.elidedText(name, Qt::ElideMiddle, width);
+}
+
+} // namespace
+
 struct SceneView::Impl {
     explicit Impl(SceneView* view)
         : q(view)
@@ -48,9 +64,72 @@ struct SceneView::Impl {
         const QRect r = cellRect(cell);
         return r.height() > 0 ? double(r.width()) / r.height() : 16.0 / 9.0;
     }
+    // Linked cameras share one vtkCamera, unless they also follow the root: then each cell has its
+    // own, moved with its own figure, and syncFollowing() poses them alike.
+    bool followLinked() const { return linked && follow; }
+    void assignCameras()
+    {
+        vtkCamera* first = cells.front()->renderer()->GetActiveCamera();
+        for (std::size_t i = 1; i < cells.size(); ++i) {
+            vtkRenderer* r = cells[i]->renderer();
+            const bool shared = r->GetActiveCamera() == first;
+            if (linked && !follow && !shared) {
+                r->SetActiveCamera(first);
+            } else if (!(linked && !follow) && shared) {
+                vtkNew<vtkCamera> own;
+                own->DeepCopy(first);
+                r->SetActiveCamera(own);
+            }
+        }
+        for (auto& c : cells)
+            c->setFollowRoot(follow);
+    }
+    // Linked and following: every cell sees its own figure as the active cell sees its one (the same
+    // offset from the figure on the floor, orientation and zoom), so a figure that walks faster or
+    // elsewhere stays in its viewport.
+    void syncFollowing()
+    {
+        if (!followLinked() || cells.size() < 2)
+            return;
+        const Scene& lead = *cells[std::size_t(active)];
+        vtkCamera* camera = lead.renderer()->GetActiveCamera();
+        Eigen::Vector3d anchor;
+        if (!lead.followPoint(anchor))
+            return;
+        double position[3], focal[3], up[3];
+        camera->GetPosition(position);
+        camera->GetFocalPoint(focal);
+        camera->GetViewUp(up);
+        for (int c = 0; c < int(cells.size()); ++c) {
+            if (c == active)
+                continue;
+            Scene& s = *cells[std::size_t(c)];
+            Eigen::Vector3d own = anchor;
+            s.followPoint(own);
+            const double dx = own.x() - anchor.x(), dz = own.z() - anchor.z();
+            vtkCamera* other = s.renderer()->GetActiveCamera();
+            other->SetFocalPoint(focal[0] + dx, focal[1], focal[2] + dz);
+            other->SetPosition(position[0] + dx, position[1], position[2] + dz);
+            other->SetViewUp(up);
+            other->SetViewAngle(camera->GetViewAngle());
+            s.renderer()->ResetCameraClippingRange();
+            s.resetFollowAnchor();
+        }
+    }
     void frameAll()
     {
-        if (linked) {
+        if (followLinked()) {
+            // Each figure where it is now, all at the scale of the largest.
+            Eigen::AlignedBox3d lead = cells[std::size_t(active)]->bounds();
+            Eigen::Vector3d half = Eigen::Vector3d::Zero();
+            for (auto& c : cells)
+                if (!c->bounds().isEmpty())
+                    half = half.cwiseMax(0.5 * c->bounds().sizes());
+            if (!lead.isEmpty())
+                lead = Eigen::AlignedBox3d(lead.center() - half, lead.center() + half);
+            cells[std::size_t(active)]->frameBox(cellAspect(active), lead, cells[std::size_t(active)]->leftAxis());
+            syncFollowing();
+        } else if (linked) {
             Eigen::AlignedBox3d box;
             for (auto& c : cells)
                 box.extend(c->bounds());
@@ -73,26 +152,16 @@ struct SceneView::Impl {
         QPainter p(q);
         p.setRenderHint(QPainter::Antialiasing);
         p.setRenderHint(QPainter::TextAntialiasing);
-        QFont font = q->font();
-        font.setBold(true);
+        const QFont font = titleFont();
         p.setFont(font);
         const int line = QFontMetrics(font).height();
         for (int c = 0; c < int(cells.size()); ++c) {
             const QRect r = cellRect(c);
             const Scene& s = *cells[std::size_t(c)];
             for (int i = 0; i < s.clipCount(); ++i) {
-                const io::Clip& clip = s.clip(i).geometry().clip();
-                const std::filesystem::path& src = clip.sourcePath;
-                const QString name = src.empty() ? QStringLiteral("clip %1").arg(i + 1)
-                                                 : QString::fromStdString(src.filename().string());
-                const QString text = QStringLiteral("%1   %2 / %3 @ %4 fps")
-                                         .arg(name)
-                                         .arg(s.clip(i).frame())
-                                         .arg(clip.frameCount - 1)
-                                         .arg(clip.fps(), 0, 'g', 4);
                 p.setPen(s.clip(i).colour().darker(130));
                 p.drawText(QRect(r.left() + 8, r.top() + 6 + i * line, r.width() - 16, line),
-                    Qt::AlignLeft | Qt::AlignVCenter, text);
+                    Qt::AlignLeft | Qt::AlignVCenter, title(c, i));
             }
             paintAxes(p, c);
         }
@@ -101,6 +170,47 @@ struct SceneView::Impl {
             const QRect all = q->rect().adjusted(8, 4, -10, -6);
             p.drawText(all, Qt::AlignRight | Qt::AlignBottom, stamp);
         }
+    }
+    QFont titleFont() const
+    {
+        QFont font = q->font();
+        font.setBold(true);
+        return font;
+    }
+    // Clip `i` of cell `c`'s title as drawn: its name (the source file's) and its own frame.
+    QString title(int c, int i) const
+    {
+        const Scene& s = *cells[std::size_t(c)];
+        const io::Clip& clip = s.clip(i).geometry().clip();
+        const std::filesystem::path& src = clip.sourcePath;
+        const QString name
+            = src.empty() ? QStringLiteral("clip %1").arg(i + 1) : QString::fromStdString(src.filename().string());
+        const QString frame = QStringLiteral("   %1 / %2 @ %3 fps")
+                                  .arg(s.clip(i).frame())
+                                  .arg(clip.frameCount - 1)
+                                  .arg(clip.fps(), 0, 'g', 4);
+        return titleText(QFontMetrics(titleFont()), name, frame, cellRect(c).width() - 16);
+    }
+    // Pixels per metre at the focal distance of cell `c`'s camera.
+    double pixelsPerMetre(int c) const
+    {
+        vtkCamera* camera = cells[std::size_t(c)]->renderer()->GetActiveCamera();
+        return cellRect(c).height()
+            / (2.0 * camera->GetDistance() * std::tan(0.5 * camera->GetViewAngle() * io::kPi / 180.0));
+    }
+    // The nicest length at least 30 pixels long in every cell (at the scale of the farthest camera).
+    double scaleBarMetres() const
+    {
+        double pxPerMetre = INFINITY;
+        for (int c = 0; c < int(cells.size()); ++c)
+            pxPerMetre = std::min(pxPerMetre, pixelsPerMetre(c));
+        double metres = 1.0;
+        for (double m : { 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0 }) {
+            metres = m;
+            if (m * pxPerMetre >= 30)
+                break;
+        }
+        return metres;
     }
     // World axes as the cell's camera sees them (X red, Y green, Z blue) and a floor-scale bar sized
     // for the distance of the camera's focal point, labelled in metres.
@@ -127,17 +237,9 @@ struct SceneView::Impl {
             p.drawText(QRectF(tip + QPointF(x, -y) * 7 - QPointF(6, 7), QSizeF(12, 14)), Qt::AlignCenter,
                 QString::fromLatin1(names[a]));
         }
-        // Pixels per metre at the focal distance, and the nicest bar between 30 and 160 pixels.
-        const double distance = camera->GetDistance();
-        const double pxPerMetre
-            = r.height() / (2.0 * distance * std::tan(0.5 * camera->GetViewAngle() * io::kPi / 180.0));
-        double metres = 1.0;
-        for (double m : { 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0 }) {
-            metres = m;
-            if (m * pxPerMetre >= 30)
-                break;
-        }
-        const double px = std::min(160.0, metres * pxPerMetre);
+        // One length for every cell's bar (figures compare at a glance), drawn at each cell's scale.
+        const double metres = scaleBarMetres();
+        const double px = std::min(160.0, metres * pixelsPerMetre(c));
         const QPointF a(r.left() + 70, r.bottom() - 16), b = a + QPointF(px, 0);
         p.setPen(QPen(QColor(50, 50, 55), 2));
         p.drawLine(a, b);
@@ -193,10 +295,8 @@ struct SceneView::Impl {
         s.setTrajectoryVisible(showTrajectory);
         s.setContactsVisible(showContacts);
         s.renderer()->SetUseFXAA(fxaa && !playing);
-        if (linked && cells.size() > 1)
-            s.renderer()->SetActiveCamera(cells.front()->renderer()->GetActiveCamera());
-        s.setFollowRoot(follow, !linked || cells.size() == 1);
         window->AddRenderer(s.renderer());
+        assignCameras();
     }
     // (cell, index in cell) of a global clip index; cell -1 when out of range.
     std::pair<int, int> locate(int index) const
@@ -410,19 +510,7 @@ void SceneView::setLinkedCameras(bool linked)
     if (linked == m_impl->linked)
         return;
     m_impl->linked = linked;
-    vtkCamera* shared = m_impl->cells.front()->renderer()->GetActiveCamera();
-    for (std::size_t i = 1; i < m_impl->cells.size(); ++i) {
-        vtkRenderer* r = m_impl->cells[i]->renderer();
-        if (linked) {
-            r->SetActiveCamera(shared);
-        } else {
-            vtkNew<vtkCamera> own;
-            own->DeepCopy(shared);
-            r->SetActiveCamera(own);
-        }
-    }
-    for (std::size_t i = 0; i < m_impl->cells.size(); ++i)
-        m_impl->cells[i]->setFollowRoot(m_impl->follow, !linked || i == 0);
+    m_impl->assignCameras();
     if (linked)
         m_impl->frameAll();
     update();
@@ -512,6 +600,7 @@ void SceneView::setClipFrames(const std::vector<int>& frames)
             c->setClipFrame(i, frames[g]);
         c->framesChanged();
     }
+    m_impl->syncFollowing();
     update();
 }
 
@@ -526,6 +615,17 @@ void SceneView::setStamp(const QString& text)
 QString SceneView::stamp() const
 {
     return m_impl->stamp;
+}
+
+double SceneView::scaleBarMetres(int cell) const
+{
+    return cell >= 0 && cell < gridSize() ? m_impl->scaleBarMetres() : 0.0;
+}
+
+QString SceneView::clipTitle(int index) const
+{
+    const auto [cell, local] = m_impl->locate(index);
+    return cell < 0 ? QString() : m_impl->title(cell, local);
 }
 
 QRectF SceneView::clipScreenRect(int index) const
@@ -575,9 +675,12 @@ bool SceneView::inPlace() const
 
 void SceneView::setFollowRoot(bool on)
 {
+    if (on == m_impl->follow)
+        return;
     m_impl->follow = on;
-    for (std::size_t i = 0; i < m_impl->cells.size(); ++i)
-        m_impl->cells[i]->setFollowRoot(on, !m_impl->linked || i == 0);
+    m_impl->assignCameras();
+    if (m_impl->linked)
+        m_impl->frameAll(); // one camera becomes one per cell, or back
     update();
 }
 
@@ -710,6 +813,7 @@ void SceneView::paintGL()
             || size[1] != std::max(1, int(std::lround(height() * scale))))
             resizeGL(width(), height());
     }
+    m_impl->syncFollowing(); // the active cell's camera may have been turned
     m_impl->inPaint = true;
     w->Render();
     m_impl->inPaint = false;

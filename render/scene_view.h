@@ -94,6 +94,10 @@ public:
     void frameAll();
     QVector3D cameraPosition() const;
     QVector3D cameraFocalPoint() const;
+    // The length the floor-scale bar of `cell` measures (the same in every cell; 0 if out of range).
+    double scaleBarMetres(int cell) const;
+    // The title drawn over clip `index` as it fits its cell now (empty if out of range).
+    QString clipTitle(int index) const;
     // Where clip `index`'s drawn joints are on screen now, in widget coordinates (empty if out of range).
     QRectF clipScreenRect(int index) const;
 

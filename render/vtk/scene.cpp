@@ -135,13 +135,9 @@ void Scene::setFollowRoot(bool follow, bool drivesCamera)
 
 void Scene::applyFollow()
 {
-    if (!m_follow || !m_followDrivesCamera || m_clips.empty())
+    Eigen::Vector3d now;
+    if (!m_follow || !m_followDrivesCamera || !followPoint(now))
         return;
-    const SkeletonActor& first = *m_clips.front();
-    const std::size_t centre = std::size_t(first.geometry().centreJoint());
-    if (centre >= first.jointPositions().size())
-        return;
-    const Eigen::Vector3d now = first.jointPositions()[centre];
     if (m_haveFollowAnchor) {
         Eigen::Vector3d delta = now - m_followAnchor;
         delta.y() = 0.0;
@@ -155,6 +151,23 @@ void Scene::applyFollow()
     }
     m_followAnchor = now;
     m_haveFollowAnchor = true;
+}
+
+bool Scene::followPoint(Eigen::Vector3d& out) const
+{
+    if (m_clips.empty())
+        return false;
+    const SkeletonActor& first = *m_clips.front();
+    const std::size_t centre = std::size_t(first.geometry().centreJoint());
+    if (centre >= first.jointPositions().size())
+        return false;
+    out = first.jointPositions()[centre];
+    return true;
+}
+
+void Scene::resetFollowAnchor()
+{
+    m_haveFollowAnchor = followPoint(m_followAnchor);
 }
 
 Eigen::AlignedBox3d Scene::bounds() const

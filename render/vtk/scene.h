@@ -62,6 +62,10 @@ public:
     void frameAll(double aspect);
     // The same rule for a given box and side axis (linked cameras frame every cell's clips at once).
     void frameBox(double aspect, const Eigen::AlignedBox3d& box, const Eigen::Vector3d& left);
+    // Where the camera follows: the first clip's centre joint at its current frame; false without clips.
+    bool followPoint(Eigen::Vector3d& out) const;
+    // The camera was placed from outside (linked cameras that follow): the next frame moves it from here.
+    void resetFollowAnchor();
     // Left axis of the first clip at the current frame (+X without clips).
     Eigen::Vector3d leftAxis() const;
 
