@@ -5,6 +5,7 @@
 //   motionstyle-studio --map library/ --screenshot map.png
 //   motionstyle-studio --content walk.bvh --label elderly --samples 2 --mix sample1,content --screenshot mix.png
 
+#include "io/limits.h"
 #include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
@@ -15,8 +16,10 @@
 #include "widgets/document/workspace_state.h"
 #include "widgets/main_window.h"
 #include "widgets/style_map_view.h"
+#include "widgets/view_sync.h"
 
 #include <QApplication>
+#include <QCommandLineParser>
 #include <QImage>
 #include <QSurfaceFormat>
 
@@ -49,7 +52,7 @@ constexpr const char* kUsage
       "  --label NAME          a style label of the supervised model ('motionstyle styles' lists them)\n"
       "  --prior               a random style from the unsupervised model's prior\n"
       "  --samples N           1 to 9 samples beside the content (default 4)\n"
-      "  --seed S              sample i uses seed S + i (default 1)\n"
+      "  --seed S              sample i uses seed S + i (default 1; S + i at most 2147483647)\n"
       "  --strength W          0 keeps the content's style, 1 (default) applies the target fully\n"
       "  --no-cleanup          no foot locking\n"
       "  --mix UPPER,LOWER     the body mix on: upper body from UPPER, lower body and root from LOWER,\n"
@@ -100,142 +103,112 @@ void fail(const std::string& message)
     std::fprintf(stderr, "motionstyle-studio: error: %s\n", message.c_str());
 }
 
-bool parseInt(const char* text, int& out)
+// A whole number from `low` to `high`.
+bool parseInt(const QString& text, long long low, long long high, long long& out)
 {
-    char* end = nullptr;
-    const long v = std::strtol(text, &end, 10);
-    if (!text[0] || *end || v < 0 || v > 1000000)
-        return false;
-    out = int(v);
-    return true;
+    bool ok = false;
+    out = text.toLongLong(&ok);
+    return ok && out >= low && out <= high;
 }
 
 // "content" or "sampleN" / "N" (1-based).
-bool parseMixSide(const std::string& text, ms::document::ResultRef& out)
+bool parseMixSide(const QString& text, ms::document::ResultRef& out)
 {
-    if (text == "content") {
+    if (text == QLatin1String("content")) {
         out = { ms::document::ResultRef::Kind::Content, 0 };
         return true;
     }
-    int n = 0;
-    const std::string number = text.rfind("sample", 0) == 0 ? text.substr(6) : text;
-    if (!parseInt(number.c_str(), n) || n < 1 || n > ms::document::kMaxSamples)
+    long long n = 0;
+    const QString number = text.startsWith(QLatin1String("sample")) ? text.mid(6) : text;
+    if (!parseInt(number, 1, ms::document::kMaxSamples, n))
         return false;
-    out = { ms::document::ResultRef::Kind::Sample, n - 1 };
+    out = { ms::document::ResultRef::Kind::Sample, int(n - 1) };
     return true;
 }
 
-// Parsed by hand, before QApplication exists: --help and usage errors must work without a display.
+// QCommandLineParser on the arguments as given, before QApplication exists: --help and usage errors
+// must work without a display. The help text is kUsage (help2man reads its layout).
 bool parseOptions(int argc, char** argv, Options& o)
 {
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&](const char* name) -> const char* {
-            if (i + 1 >= argc) {
-                fail(std::string(name) + " needs a value");
-                return nullptr;
-            }
-            return argv[++i];
-        };
-        if (a == "-h" || a == "--help") {
-            o.help = true;
-        } else if (a == "--version") {
-            o.version = true;
-        } else if (a == "--screenshot") {
-            const char* v = value("--screenshot");
-            if (!v)
-                return false;
-            o.screenshot = v;
-        } else if (a == "--frame") {
-            const char* v = value("--frame");
-            if (!v)
-                return false;
-            if (!parseInt(v, o.frame)) {
-                fail("--frame expects a frame index >= 0, got '" + std::string(v) + "'");
-                return false;
-            }
-        } else if (a == "--grid") {
-            const char* v = value("--grid");
-            if (!v)
-                return false;
-            if (!parseInt(v, o.grid) || o.grid < 1 || o.grid > ms::render::kMaxCells) {
-                fail("--grid expects 1 to 12 viewports, got '" + std::string(v) + "'");
-                return false;
-            }
-        } else if (a == "--size") {
-            const char* v = value("--size");
-            if (!v)
-                return false;
-            const std::string s = v;
-            const std::size_t x = s.find_first_of("xX");
-            if (x == std::string::npos || !parseInt(s.substr(0, x).c_str(), o.width)
-                || !parseInt(s.substr(x + 1).c_str(), o.height) || o.width < 16 || o.height < 16 || o.width > 8192
-                || o.height > 8192) {
-                fail("--size expects WxH between 16x16 and 8192x8192, got '" + s + "'");
-                return false;
-            }
-            o.sizeGiven = true;
-        } else if (a == "--map") {
-            const char* v = value("--map");
-            if (!v)
-                return false;
-            o.maps.push_back(v);
-        } else if (a == "--content" || a == "--reference" || a == "--label") {
-            const char* v = value(a.c_str());
-            if (!v)
-                return false;
-            if (a == "--content")
-                o.content = v;
-            else if (a == "--reference")
-                o.references.push_back(v);
-            else
-                o.label = v;
-        } else if (a == "--mix") {
-            const char* v = value("--mix");
-            if (!v)
-                return false;
-            const std::string m = v;
-            const std::size_t comma = m.find(',');
-            if (comma == std::string::npos || !parseMixSide(m.substr(0, comma), o.mix.upper)
-                || !parseMixSide(m.substr(comma + 1), o.mix.lower)) {
-                fail("--mix expects UPPER,LOWER, each 'content' or 'sampleN', got '" + m + "'");
-                return false;
-            }
-            o.mix.enabled = true;
-        } else if (a == "--prior") {
-            o.prior = true;
-        } else if (a == "--no-cleanup") {
-            o.cleanup = false;
-        } else if (a == "--samples" || a == "--seed") {
-            const char* v = value(a.c_str());
-            if (!v)
-                return false;
-            int& out = a == "--samples" ? o.samples : o.seed;
-            if (!parseInt(v, out) || (a == "--samples" && (out < 1 || out > ms::document::kMaxSamples))) {
-                fail(a == "--samples" ? "--samples expects 1 to " + std::to_string(ms::document::kMaxSamples)
-                            + ", got '" + std::string(v) + "'"
-                                      : "--seed expects an integer >= 0, got '" + std::string(v) + "'");
-                return false;
-            }
-            (a == "--samples" ? o.samplesGiven : o.seedGiven) = true;
-        } else if (a == "--strength") {
-            const char* v = value("--strength");
-            if (!v)
-                return false;
-            char* end = nullptr;
-            o.strength = std::strtod(v, &end);
-            if (!v[0] || *end || !(o.strength >= 0 && o.strength <= 1)) {
-                fail("--strength expects a number from 0 to 1, got '" + std::string(v) + "'");
-                return false;
-            }
-            o.strengthGiven = true;
-        } else if (a.size() > 1 && a[0] == '-' && a != "-") {
-            fail("unknown option '" + a + "'");
-            return false;
-        } else {
-            o.clips.push_back(a);
-        }
+    QStringList arguments;
+    for (int i = 0; i < argc; ++i)
+        arguments << QString::fromLocal8Bit(argv[i]);
+    QCommandLineParser p;
+    p.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+    const QCommandLineOption help({ "h", "help" }), version("version"), screenshot("screenshot", {}, "OUT"),
+        frame("frame", {}, "N"), grid("grid", {}, "N"), size("size", {}, "WxH"), map("map", {}, "DIR"),
+        content("content", {}, "CLIP"), reference("reference", {}, "REF"), label("label", {}, "NAME"), prior("prior"),
+        noCleanup("no-cleanup"), samples("samples", {}, "N"), seed("seed", {}, "S"), strength("strength", {}, "W"),
+        mix("mix", {}, "UPPER,LOWER");
+    p.addOptions({ help, version, screenshot, frame, grid, size, map, content, reference, label, prior, noCleanup,
+        samples, seed, strength, mix });
+    p.addPositionalArgument("CLIP", "clips or a project to open", "[CLIP...]");
+    if (!p.parse(arguments)) {
+        fail(p.errorText().toStdString());
+        return false;
     }
+    auto bad = [](const QString& option, const QString& expected, const QString& value) {
+        fail(QStringLiteral("--%1 expects %2, got '%3'").arg(option, expected, value).toStdString());
+        return false;
+    };
+    o.help = p.isSet(help);
+    o.version = p.isSet(version);
+    o.screenshot = p.value(screenshot).toLocal8Bit().toStdString();
+    long long n = 0;
+    if (p.isSet(frame)) {
+        if (!parseInt(p.value(frame), 0, 100000000, n))
+            return bad("frame", "a frame index >= 0", p.value(frame));
+        o.frame = int(n);
+    }
+    if (p.isSet(grid)) {
+        if (!parseInt(p.value(grid), 1, ms::render::kMaxCells, n))
+            return bad("grid", "1 to 12 viewports", p.value(grid));
+        o.grid = int(n);
+    }
+    if (p.isSet(size)) {
+        const QStringList wh = p.value(size).toLower().split(QLatin1Char('x'));
+        long long w = 0, h = 0;
+        if (wh.size() != 2 || !parseInt(wh[0], 16, 8192, w) || !parseInt(wh[1], 16, 8192, h))
+            return bad("size", "WxH between 16x16 and 8192x8192", p.value(size));
+        o.width = int(w);
+        o.height = int(h);
+        o.sizeGiven = true;
+    }
+    for (const QString& m : p.values(map))
+        o.maps.push_back(m.toLocal8Bit().toStdString());
+    o.content = p.value(content).toLocal8Bit().toStdString();
+    for (const QString& r : p.values(reference))
+        o.references.push_back(r.toLocal8Bit().toStdString());
+    o.label = p.value(label).toStdString();
+    o.prior = p.isSet(prior);
+    o.cleanup = !p.isSet(noCleanup);
+    if (p.isSet(mix)) {
+        const QStringList sides = p.value(mix).split(QLatin1Char(','));
+        if (sides.size() != 2 || !parseMixSide(sides[0], o.mix.upper) || !parseMixSide(sides[1], o.mix.lower))
+            return bad("mix", "UPPER,LOWER, each 'content' or 'sampleN'", p.value(mix));
+        o.mix.enabled = true;
+    }
+    if ((o.samplesGiven = p.isSet(samples))) {
+        if (!parseInt(p.value(samples), 1, ms::document::kMaxSamples, n))
+            return bad("samples", QStringLiteral("1 to %1").arg(ms::document::kMaxSamples), p.value(samples));
+        o.samples = int(n);
+    }
+    if ((o.seedGiven = p.isSet(seed))) {
+        // Sample k uses seed + k: the last sample's seed must be in range too.
+        const long long most = ms::limits::kMaxSeed - (o.samples - 1);
+        if (!parseInt(p.value(seed), 0, most, n))
+            return bad("seed", QStringLiteral("a whole number from 0 to %1 (%2 samples)").arg(most).arg(o.samples),
+                p.value(seed));
+        o.seed = int(n);
+    }
+    if ((o.strengthGiven = p.isSet(strength))) {
+        bool ok = false;
+        o.strength = p.value(strength).toDouble(&ok);
+        if (!ok || !(o.strength >= 0 && o.strength <= 1))
+            return bad("strength", "a number from 0 to 1", p.value(strength));
+    }
+    for (const QString& clip : p.positionalArguments())
+        o.clips.push_back(clip.toLocal8Bit().toStdString());
     const int sources = int(!o.references.empty()) + int(!o.label.empty()) + int(o.prior);
     if (!o.content.empty() && sources != 1) {
         fail("--content needs exactly one style source: --reference REF, --label NAME or --prior");
@@ -377,12 +350,12 @@ int takeScreenshot(const Options& o)
             }
             results->push_back(std::move(mixed).value());
         }
-        doc.library().clearCell(0);
-        grid = std::min(ms::render::kMaxCells, 1 + int(results->size()));
-        doc.options().setGridSize(grid);
-        doc.library().show(doc.library().add(std::move(content).value()), 0);
-        for (std::size_t i = 0; i + 1 < std::size_t(grid); ++i)
-            doc.library().show(doc.library().add((*results)[i].clip), int(i) + 1);
+        // As the style dock shows them: the content in viewport 1, the results after it.
+        const int contentRow = doc.library().add(std::move(content).value());
+        std::vector<int> rows;
+        for (const ms::document::StylizeResult& res : *results)
+            rows.push_back(doc.library().add(res.clip));
+        doc.showComparison(contentRow, rows);
     }
     ms::document::Clock& clock = doc.clock();
     const bool anyClip = !o.clips.empty() || !o.content.empty();
@@ -395,22 +368,8 @@ int takeScreenshot(const Options& o)
     view.setAttribute(Qt::WA_DontShowOnScreen);
     const qreal dpr = view.devicePixelRatioF();
     view.resize(qRound(o.width / dpr), qRound(o.height / dpr));
-    view.setGridSize(grid);
     view.setActiveCellFrameVisible(false);
-    std::vector<int> frames;
-    for (int cell = 0; cell < grid; ++cell) {
-        for (int row : doc.library().rowsIn(cell)) {
-            const ms::document::LibraryClip& c = doc.library().at(row);
-            view.addClipToCell(cell, c.geometry, c.analysis, ms::render::clipColour(c.colourIndex));
-            frames.push_back(doc.clipFrame(row));
-        }
-    }
-    view.setClipFrames(frames);
-    if (anyClip)
-        view.setStamp(QStringLiteral("frame %1 / %2   %3 s")
-                          .arg(clock.frame())
-                          .arg(clock.frameCount() - 1)
-                          .arg(clock.time(), 0, 'f', 3));
+    const ms::widgets::ViewSync sync(doc, view); // what the window shows
     view.frameAll();
     QImage image = view.renderImage();
     if (image.isNull()) {

@@ -7,6 +7,7 @@ add_library(ms_widgets STATIC
   library_panel.cpp
   main_window.cpp
   main_window_workspace.cpp
+  view_sync.cpp
   shortcuts_dialog.cpp
   timeline.cpp
   message_bar.cpp

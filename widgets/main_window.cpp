@@ -15,6 +15,7 @@
 #include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
 #include "widgets/timeline.h"
+#include "widgets/view_sync.h"
 
 #include <QAction>
 #include <QActionGroup>
@@ -70,7 +71,6 @@ const char* const kPropertyNames[]
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent)
-    , m_viewRows(document::ClipLibrary::kMaxCells)
 {
     setWindowTitle(tr("MotionStyle Studio"));
     setAcceptDrops(true);
@@ -121,7 +121,9 @@ MainWindow::MainWindow(QWidget* parent)
     }
     propertiesDock->setWidget(properties);
     addDockWidget(Qt::LeftDockWidgetArea, propertiesDock);
-    resizeDocks({ dock, propertiesDock }, { 220, 220 }, Qt::Horizontal);
+    // A tab beside the library: the left column keeps its height for the style map below them.
+    tabifyDockWidget(dock, propertiesDock);
+    dock->raise();
 
     // Style: content and reference slots, source, samples, seed, strength, clean-up.
     auto* styleDock = new QDockWidget(tr("Style"), this);
@@ -155,6 +157,12 @@ MainWindow::MainWindow(QWidget* parent)
         else if (!files.isEmpty())
             m_stylePanel->setReferences(files);
     });
+    for (ClipSlot* slot :
+        { m_stylePanel->contentSlot(), m_stylePanel->referenceSlot(), m_stylePanel->towardsReferenceSlot() })
+        connect(slot, &ClipSlot::refused, this, [this](const QString& message) {
+            m_messageBar->showMessage(message, MessageBar::Kind::Error);
+            statusBar()->showMessage(message);
+        });
     connect(m_stylizer, &document::WorkspaceStylizer::busyChanged, m_stylePanel, &StylePanel::setBusy);
     connect(m_runner, &document::StylizeRunner::labelsReady, this, [this](const QStringList& labels) {
         {
@@ -211,8 +219,12 @@ MainWindow::MainWindow(QWidget* parent)
     mapDock->setObjectName(QStringLiteral("styleMapDock"));
     m_styleMap = new StyleMapPanel(mapDock);
     mapDock->setWidget(m_styleMap);
-    addDockWidget(Qt::RightDockWidgetArea, mapDock);
-    resizeDocks({ styleDock, mapDock }, { 280, 480 }, Qt::Vertical);
+    // Below the library on the left, as wide as the left column: on a 1366x768 screen the right
+    // column holds the style dock and the results, and the map keeps about 340x300 pixels.
+    addDockWidget(Qt::LeftDockWidgetArea, mapDock);
+    splitDockWidget(dock, mapDock, Qt::Vertical);
+    resizeDocks({ dock, mapDock }, { 200, 420 }, Qt::Vertical);
+    resizeDocks({ dock, styleDock }, { 340, 330 }, Qt::Horizontal);
     for (QAction* menu : menuBar()->actions()) // beside the other docks in View
         if (menu->menu() && menu->text() == tr("&View"))
             menu->menu()->addAction(mapDock->toggleViewAction());
@@ -232,12 +244,9 @@ MainWindow::MainWindow(QWidget* parent)
     statusBar()->showMessage(tr("Open or drop a BVH, FBX or glTF clip."));
 
     // Document -> views.
-    connect(&m_doc.library(), &document::ClipLibrary::cellsChanged, this, &MainWindow::syncView);
+    m_sync = new ViewSync(m_doc, *m_view, this);
+    connect(m_sync, &ViewSync::synced, this, &MainWindow::onViewSynced);
     connect(&m_doc.library(), &document::ClipLibrary::dataChanged, this, &MainWindow::showProperties);
-    connect(&m_doc.clock(), &document::Clock::timeChanged, this, &MainWindow::showFrames);
-    connect(&m_doc.clock(), &document::Clock::loopChanged, this, &MainWindow::showFrames);
-    connect(&m_doc.clock(), &document::Clock::rangeChanged, this, &MainWindow::showFrames);
-    connect(&m_doc.clock(), &document::Clock::playingChanged, m_view, &render::SceneView::setPlaying);
     connect(&m_doc.options(), &document::ViewOptions::changed, this, &MainWindow::applyOptions);
     connect(m_view, &render::SceneView::activeCellChanged, this, &MainWindow::showActiveCell);
     // Loading.
@@ -254,7 +263,6 @@ MainWindow::MainWindow(QWidget* parent)
 
     restoreSettings();
     applyOptions();
-    showFrames();
     showActiveCell();
     updateTitle();
 }
@@ -448,14 +456,19 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
         return;
     }
     if (cell < 0)
-        cell = m_view->activeCell();
-    m_doc.library().show(row, cell);
+        cell = cellForOpenedClip();
     m_clipList->setCurrentRow(row);
     const QString name = QFileInfo(clip.path).fileName();
-    statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)")
-                                 .arg(name)
-                                 .arg(cell + 1)
-                                 .arg(document::clipSummary(*clip.clip, clip.unitName)));
+    if (cell < 0) {
+        statusBar()->showMessage(tr("Loaded %1 into the library: every viewport shows a result (%2)")
+                                     .arg(name, document::clipSummary(*clip.clip, clip.unitName)));
+    } else {
+        m_doc.library().show(row, cell);
+        statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)")
+                                     .arg(name)
+                                     .arg(cell + 1)
+                                     .arg(document::clipSummary(*clip.clip, clip.unitName)));
+    }
     // A success after the batch that failed: the newest action worked, the banner goes. Within the
     // failing batch it stays.
     if (m_messageBar->isVisible() && m_messageBar->kind() == MessageBar::Kind::Error && m_errorBatch != batch)
@@ -479,6 +492,35 @@ void MainWindow::onLoadFailed(const QString& path, const QString& message, int b
         m_errorBatch = batch;
         m_messageBar->showMessage(text, MessageBar::Kind::Error);
     }
+}
+
+bool MainWindow::showsStyling(int cell) const
+{
+    for (int row : m_doc.library().rowsIn(cell)) {
+        const io::Clip* clip = m_doc.library().at(row).clip.get();
+        if (clip == m_contentClip.get() || clip == m_mixClip
+            || std::find(m_resultClips.begin(), m_resultClips.end(), clip) != m_resultClips.end())
+            return true;
+    }
+    return false;
+}
+
+// File > Open and the recent files: the active viewport, unless it shows the content or a result
+// (a clip loaded there would stand among the results under a second title); then the first viewport
+// that shows none, else one more viewport; -1 when all twelve show the content and its results.
+int MainWindow::cellForOpenedClip()
+{
+    const int active = m_view->activeCell();
+    if (!showsStyling(active))
+        return active;
+    const int grid = m_doc.options().gridSize();
+    for (int c = 0; c < grid; ++c)
+        if (!showsStyling(c))
+            return c;
+    if (grid >= document::ClipLibrary::kMaxCells)
+        return -1;
+    setGridSize(grid + 1);
+    return grid;
 }
 
 bool MainWindow::showClipInCell(int row, int cell)
@@ -568,11 +610,14 @@ void MainWindow::attachContent(int row)
         removeResults();
         showResultsList();
     }
+    const bool newContent = clip != m_contentClip;
     const int contentRow = m_doc.library().rowOf(clip.get());
     m_contentClip = m_doc.library().at(contentRow).clip;
     m_contentPath = QFileInfo(m_doc.library().at(contentRow).path).absoluteFilePath();
     m_stylePanel->setContentName(QFileInfo(m_contentPath).fileName());
     showStyleLayout();
+    if (newContent)
+        m_view->frameAll(); // another clip, elsewhere on the floor: the cameras kept only for restyles
 }
 
 void MainWindow::restyle()
@@ -672,6 +717,7 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
     const bool inPlace = m_liveShown && sameFavourites(results.favourites) && replaceResults(results.samples);
     m_liveShown = false;
     if (!inPlace) {
+        m_sync->hold(); // the view sees the new results in place of the old, not an empty grid between
         removeResults();
         m_results = results.samples;
         m_favouriteResults = results.favourites;
@@ -684,6 +730,7 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
         m_mixPanel->setFavouriteCount(int(m_favouriteResults.size()));
         updateMix(false);
         showStyleLayout();
+        m_sync->release();
     }
     showResultsList();
     std::vector<document::StylizeResult> marked = m_results;
@@ -695,6 +742,9 @@ void MainWindow::onStylized(const document::WorkspaceResults& results, double se
                              .arg(seconds, 0, 'f', 2);
     m_stylePanel->setStatus(text);
     statusBar()->showMessage(text);
+    // A success after a failure (a refused drop, a failed restyle): the newest action worked.
+    if (m_messageBar->isVisible() && m_messageBar->kind() == MessageBar::Kind::Error)
+        m_messageBar->hide();
 }
 
 void MainWindow::onLiveUpdated(int, const std::vector<document::StylizeResult>& results, double seconds)
@@ -761,14 +811,17 @@ void MainWindow::showStyleLayout()
     std::vector<const io::Clip*> shown = m_resultClips;
     if (m_mixClip)
         shown.push_back(m_mixClip); // after the samples
-    const int cells = std::min(document::ClipLibrary::kMaxCells, 1 + int(shown.size()));
-    if (!shown.empty())
-        setGridSize(cells);
-    for (int c = 0; c < document::ClipLibrary::kMaxCells; ++c)
-        library.clearCell(c);
-    library.show(contentRow, 0);
-    for (std::size_t i = 0; i + 1 < std::size_t(cells); ++i)
-        library.show(library.rowOf(shown[i]), int(i) + 1);
+    std::vector<int> rows;
+    for (const io::Clip* clip : shown)
+        rows.push_back(library.rowOf(clip));
+    const bool following = m_doc.options().followRoot();
+    m_doc.showComparison(contentRow, rows);
+    if (m_doc.options().followRoot() != following) { // the figures where they are, once shown
+        if (m_sync->held())
+            m_frameWhenSynced = true;
+        else
+            m_view->frameAll();
+    }
 }
 
 void MainWindow::removeMix()
@@ -849,15 +902,32 @@ bool MainWindow::exportResults(const QString& dir, const QString& extension, con
             chosen.push_back(all[std::size_t(i)]);
     if (chosen.empty())
         return false;
+    // A favourite of a shown sample is the same result under the same name: written once. Two
+    // different results that would share a name (another strength, the clean-up) get _2, _3, ...
     std::vector<std::filesystem::path> paths;
+    std::vector<const document::StylizeResult*> written;
+    int sameAsAnother = 0;
     QStringList existing;
     const std::filesystem::path folder(QFile::encodeName(dir).toStdString());
     for (const document::StylizeResult* r : chosen) {
         const QString ext = extension.isEmpty() ? r->extension : extension;
-        paths.push_back(folder / QFile::encodeName(r->fileStem + ext).toStdString());
+        std::filesystem::path path = folder / QFile::encodeName(r->fileStem + ext).toStdString();
+        const auto taken = std::find(paths.begin(), paths.end(), path);
+        if (taken != paths.end()) {
+            const document::StylizeResult* other = written[std::size_t(taken - paths.begin())];
+            if (other->clip.identity == r->clip.identity && other->clip.clip->frameCount == r->clip.clip->frameCount) {
+                ++sameAsAnother;
+                continue;
+            }
+            for (int n = 2; std::find(paths.begin(), paths.end(), path) != paths.end(); ++n)
+                path = folder / QFile::encodeName(r->fileStem + QStringLiteral("_%1").arg(n) + ext).toStdString();
+        }
+        paths.push_back(path);
+        written.push_back(r);
         if (std::filesystem::exists(paths.back()))
             existing << QString::fromStdString(paths.back().filename().string());
     }
+    chosen = written;
     if (!existing.isEmpty()) {
         QMessageBox box(QMessageBox::Question, tr("Export Results"),
             tr("%n file(s) already exist in %1:\n%2\nOverwrite them?", nullptr, int(existing.size()))
@@ -885,8 +955,11 @@ bool MainWindow::exportResults(const QString& dir, const QString& extension, con
         if (!formats.contains(format))
             formats << format;
     }
-    statusBar()->showMessage(tr("Exported %n result(s) as %1 to %2", nullptr, int(paths.size()))
-                                 .arg(formats.join(QStringLiteral(", ")), dir));
+    QString text
+        = tr("Wrote %n file(s) as %1 to %2", nullptr, int(paths.size())).arg(formats.join(QStringLiteral(", ")), dir);
+    if (sameAsAnother > 0)
+        text += tr(" (%n favourite(s) the same as a sample, written once)", nullptr, sameAsAnother);
+    statusBar()->showMessage(text);
     return true;
 }
 
@@ -932,91 +1005,34 @@ QStringList MainWindow::recentFiles() const
     return QSettings().value(kRecentFilesKey).toStringList();
 }
 
-void MainWindow::syncView()
+// After the view shows the document's clips: the timeline's contact rows, the properties, the status.
+void MainWindow::onViewSynced()
 {
-    const int grid = m_doc.options().gridSize();
-    if (m_view->gridSize() != grid) {
-        m_view->setGridSize(grid); // drops the view's clips of cells that go
-        for (int c = grid; c < int(m_viewRows.size()); ++c)
-            m_viewRows[std::size_t(c)].clear();
-    }
-    // Cell by cell: where the view shows other rows than the document, show the document's.
-    int base = 0;
-    for (int c = 0; c < grid; ++c) {
-        const std::vector<int>& want = m_doc.library().rowsIn(c);
-        std::vector<int>& have = m_viewRows[std::size_t(c)];
-        // The same rows with other clips (ClipLibrary::replace, a live restyle): swapped in place,
-        // so that the camera stays where it is.
-        if (have == want)
-            for (std::size_t i = 0; i < want.size(); ++i) {
-                const document::LibraryClip& clip = m_doc.library().at(want[i]);
-                if (m_view->clip(base + int(i)) != clip.clip.get())
-                    m_view->replaceClip(
-                        base + int(i), clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
-            }
-        // How many of the view's clips already are the document's (rows renumber when one is
-        // removed: compare the clips); the rest is shown anew. Adding a clip keeps the others.
-        std::size_t kept = 0;
-        while (kept < have.size() && kept < want.size() && have[kept] == want[kept]
-            && m_view->clip(base + int(kept)) == m_doc.library().at(want[kept]).clip.get())
-            ++kept;
-        if (kept < have.size() || kept < want.size()) {
-            for (int i = int(have.size()) - 1; i >= int(kept); --i)
-                m_view->removeClip(base + i);
-            for (std::size_t i = kept; i < want.size(); ++i) {
-                const document::LibraryClip& clip = m_doc.library().at(want[i]);
-                m_view->addClipToCell(c, clip.geometry, clip.analysis, render::clipColour(clip.colourIndex));
-            }
-            have = want;
-        }
-        base += int(have.size());
-    }
-    m_viewOrder = m_doc.visibleRows();
-
     std::vector<ContactRow> rows;
-    for (int row : m_viewOrder) {
+    for (int row : m_sync->viewOrder()) {
         const document::LibraryClip& clip = m_doc.library().at(row);
         rows.push_back({ render::clipColour(clip.colourIndex), clip.clip->frameTime, clip.analysis->leftContact(),
             clip.analysis->rightContact() });
     }
     m_timeline->setContacts(std::move(rows));
-    showFrames();
+    if (m_frameWhenSynced) {
+        m_frameWhenSynced = false;
+        m_view->frameAll();
+    }
     showProperties();
     showActiveCell();
-}
-
-void MainWindow::showFrames()
-{
-    std::vector<int> frames;
-    frames.reserve(m_viewOrder.size());
-    for (int row : m_viewOrder)
-        frames.push_back(m_doc.clipFrame(row));
-    m_view->setClipFrames(frames);
-    const document::Clock& clock = m_doc.clock();
-    m_view->setStamp(clock.duration() > 0
-            ? tr("frame %1 / %2   %3 s").arg(clock.frame()).arg(clock.frameCount() - 1).arg(clock.time(), 0, 'f', 3)
-            : QString());
 }
 
 void MainWindow::applyOptions()
 {
     const document::ViewOptions& o = m_doc.options();
-    if (m_view->gridSize() != o.gridSize()) {
-        const int hidden = m_doc.hiddenShowings();
-        syncView();
-        if (hidden > 0)
+    // The view follows the options through m_sync; here the menus and the status follow them.
+    if (o.gridSize() != m_shownGrid) {
+        m_shownGrid = o.gridSize();
+        if (const int hidden = m_doc.hiddenShowings(); hidden > 0)
             statusBar()->showMessage(tr(
                 "%n clip(s) in viewports beyond the grid are kept; grow the grid to see them again", nullptr, hidden));
     }
-    if (m_view->linkedCameras() != o.linkedCameras())
-        m_view->setLinkedCameras(o.linkedCameras());
-    if (m_view->followRoot() != o.followRoot())
-        m_view->setFollowRoot(o.followRoot());
-    if (m_view->inPlace() != o.inPlace())
-        m_view->setInPlace(o.inPlace());
-    m_view->setTrajectoryVisible(o.trajectoryVisible());
-    m_view->setContactsVisible(o.contactsVisible());
-    m_view->setPlaybackResolution(o.halfResolutionWhilePlaying() ? 0.5 : 1.0);
     const QSignalBlocker b1(m_linkAction), b2(m_followAction), b3(m_inPlaceAction), b4(m_trajectoryAction),
         b5(m_contactsAction), b6(m_halfResAction);
     m_linkAction->setChecked(o.linkedCameras());

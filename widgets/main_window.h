@@ -45,6 +45,7 @@ class ResultsPanel;
 class StyleMapPanel;
 class StylePanel;
 class Timeline;
+class ViewSync;
 
 class MainWindow : public QMainWindow
 {
@@ -209,9 +210,11 @@ private:
     void onLoaded(const document::LibraryClip& clip, int cell, int batch);
     void onLoadFailed(const QString& path, const QString& message, int batch);
     void onOpenTriggered();
-    // Document -> view.
-    void syncView();
-    void showFrames();
+    // Whether viewport `cell` shows the content or one of its results.
+    bool showsStyling(int cell) const;
+    int cellForOpenedClip();
+    // Document -> view (through m_sync), and the panels that follow the view.
+    void onViewSynced();
     void applyOptions();
     void showProperties();
     void showActiveCell();
@@ -243,9 +246,9 @@ private:
     QAction* m_contactsAction = nullptr;
     QAction* m_halfResAction = nullptr;
     QAction* m_loopAction = nullptr;
-    // Library rows shown in each viewport of the view, and the same flattened in the view's order.
-    std::vector<std::vector<int>> m_viewRows;
-    std::vector<int> m_viewOrder;
+    ViewSync* m_sync = nullptr;
+    int m_shownGrid = 1; // the grid size the menus show
+    bool m_frameWhenSynced = false; // the cameras start following: frame the figures once shown
     int m_nextBatch = 0;
     int m_errorBatch = -1; // batch whose error the message bar shows
     QString m_lastError;

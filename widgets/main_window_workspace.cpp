@@ -85,62 +85,21 @@ void MainWindow::onPanelEdited()
 {
     if (m_applying)
         return;
-    using Source = document::StyleSettings::Source;
     document::WorkspaceState s = m_workspace->state();
-    document::StyleSettings& st = s.style;
-    QStringList keys;
-    const Source source = m_stylePanel->source() == StylePanel::Source::Reference ? Source::Reference
-        : m_stylePanel->source() == StylePanel::Source::Prior                     ? Source::Prior
-                                                                                  : Source::Label;
-    if (st.source != source) {
-        st.source = source;
-        keys << QStringLiteral("style.source");
-    }
-    if (st.references != m_stylePanel->references()) {
-        st.references = m_stylePanel->references();
-        keys << QStringLiteral("style.references");
-    }
-    if (!m_stylePanel->label().isEmpty() && st.label != m_stylePanel->label()) {
-        st.label = m_stylePanel->label();
-        keys << QStringLiteral("style.label");
-    }
-    const bool reseed = st.samples != m_stylePanel->samples() || st.seed != (unsigned long long)m_stylePanel->seed();
-    if (st.samples != m_stylePanel->samples()) {
-        st.samples = m_stylePanel->samples();
-        keys << QStringLiteral("style.samples");
-    }
-    if (st.seed != (unsigned long long)m_stylePanel->seed()) {
-        st.seed = (unsigned long long)m_stylePanel->seed();
-        keys << QStringLiteral("style.seed");
-    }
-    if (qRound(st.strength * 100) != qRound(m_stylePanel->strength() * 100)) { // the slider's steps
-        st.strength = m_stylePanel->strength();
-        keys << QStringLiteral("style.strength");
-    }
-    if (st.cleanup != m_stylePanel->cleanup()) {
-        st.cleanup = m_stylePanel->cleanup();
-        keys << QStringLiteral("style.cleanup");
-    }
-    if (st.interpolate != m_stylePanel->interpolate()) {
-        st.interpolate = m_stylePanel->interpolate();
-        keys << QStringLiteral("style.interpolate");
-    }
-    if (st.towardsReferences != m_stylePanel->towardsReferences()) {
-        st.towardsReferences = m_stylePanel->towardsReferences();
-        keys << QStringLiteral("style.towardsReferences");
-    }
-    if (!m_stylePanel->towardsLabel().isEmpty() && st.towardsLabel != m_stylePanel->towardsLabel()) {
-        st.towardsLabel = m_stylePanel->towardsLabel();
-        keys << QStringLiteral("style.towardsLabel");
-    }
-    if (st.towardsSeed != (unsigned long long)m_stylePanel->towardsSeed()) {
-        st.towardsSeed = (unsigned long long)m_stylePanel->towardsSeed();
-        keys << QStringLiteral("style.towardsSeed");
-    }
-    if (qRound(st.towardsWeight * 100) != qRound(m_stylePanel->towardsWeight() * 100)) { // the slider's steps
-        st.towardsWeight = m_stylePanel->towardsWeight();
-        keys << QStringLiteral("style.towardsWeight");
-    }
+    document::StyleSettings shown = m_stylePanel->settings();
+    // Labels the dock cannot show yet (the model is loading) stay as they are.
+    if (shown.label.isEmpty())
+        shown.label = s.style.label;
+    if (shown.towardsLabel.isEmpty())
+        shown.towardsLabel = s.style.towardsLabel;
+    // A weight the sliders show at the same step keeps its exact value (from a project, say).
+    if (document::sameWeight(shown.strength, s.style.strength))
+        shown.strength = s.style.strength;
+    if (document::sameWeight(shown.towardsWeight, s.style.towardsWeight))
+        shown.towardsWeight = s.style.towardsWeight;
+    const QStringList keys = document::changedSettings(s.style, shown);
+    const bool reseed = s.style.samples != shown.samples || s.style.seed != shown.seed;
+    s.style = shown;
     if (reseed)
         document::resetSeeds(s); // a new seed or count: every sample from seed + i again
     m_workspace->edit(s, keys.size() == 1 ? keys.front() : QString());
@@ -152,29 +111,7 @@ void MainWindow::applyWorkspace()
     const document::WorkspaceState& s = m_workspace->state();
     {
         m_applying = true;
-        const QSignalBlocker block(m_stylePanel);
-        m_stylePanel->setReferences(s.style.references); // switches to the reference: the source follows
-        m_stylePanel->setSource(s.style.source == document::StyleSettings::Source::Reference
-                ? StylePanel::Source::Reference
-                : s.style.source == document::StyleSettings::Source::Prior ? StylePanel::Source::Prior
-                                                                           : StylePanel::Source::Label);
-        if (!s.style.label.isEmpty())
-            m_stylePanel->setLabel(s.style.label); // false until the labels arrive: labelsReady sets it
-        m_stylePanel->setSamples(s.style.samples);
-        m_stylePanel->setSeed(int(std::min<unsigned long long>(s.style.seed, 1000000)));
-        m_stylePanel->setStrength(s.style.strength);
-        m_stylePanel->setCleanup(s.style.cleanup);
-        if (!s.style.towardsReferences.isEmpty())
-            m_stylePanel->setTowardsReferences(s.style.towardsReferences); // checks Interpolate: set below
-        if (!s.style.towardsLabel.isEmpty())
-            m_stylePanel->setTowardsLabel(s.style.towardsLabel);
-        m_stylePanel->setTowardsSeed(int(std::min<unsigned long long>(s.style.towardsSeed, 1000000)));
-        m_stylePanel->setTowardsWeight(s.style.towardsWeight);
-        m_stylePanel->setSource(s.style.source == document::StyleSettings::Source::Reference
-                ? StylePanel::Source::Reference
-                : s.style.source == document::StyleSettings::Source::Prior ? StylePanel::Source::Prior
-                                                                           : StylePanel::Source::Label);
-        m_stylePanel->setInterpolate(s.style.interpolate);
+        m_stylePanel->setSettings(s.style);
         m_mixPanel->setBodyMix(s.mix);
         m_applying = false;
     }

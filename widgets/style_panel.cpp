@@ -1,5 +1,7 @@
 #include "widgets/style_panel.h"
 
+#include "io/clip_file.h"
+#include "io/limits.h"
 #include "widgets/document/clip_library.h"
 #include "widgets/document/workspace_state.h"
 
@@ -18,6 +20,8 @@
 #include <QUrl>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
 namespace ms::widgets {
 
 namespace {
@@ -32,6 +36,18 @@ QStringList localFiles(const QMimeData* mime)
             if (url.isLocalFile())
                 out << url.toLocalFile();
     return out;
+}
+
+// A file the clip readers take (by its extension, as io::readClip decides), or for a slot taking
+// several clips, a folder of them.
+bool isClipOrFolder(const QString& file, bool folders)
+{
+    const QFileInfo info(file);
+    if (info.isDir())
+        return folders;
+    const std::string ext = QLatin1Char('.') + info.suffix().toLower().toStdString();
+    const std::vector<std::string> readable = io::readableExtensions();
+    return std::find(readable.begin(), readable.end(), ext) != readable.end();
 }
 
 } // namespace
@@ -101,6 +117,20 @@ void ClipSlot::dropEvent(QDropEvent* event)
     QStringList files = localFiles(mime);
     if (!m_multiple && files.size() > 1)
         files = files.mid(0, 1);
+    QStringList refused;
+    for (const QString& f : files)
+        if (!isClipOrFolder(f, m_multiple))
+            refused << QFileInfo(f).fileName();
+    if (!refused.isEmpty()) {
+        QStringList readable;
+        for (const std::string& e : io::readableExtensions())
+            readable << QString::fromStdString(e);
+        emit this->refused(
+            tr("%1: not a motion clip%2 (the readers take %3)")
+                .arg(refused.join(QStringLiteral(", ")), m_multiple ? tr(" or a folder of them") : QString(),
+                    readable.join(QStringLiteral(", "))));
+        return;
+    }
     emit dropped(files, -1);
 }
 
@@ -127,7 +157,7 @@ StylePanel::StylePanel(QWidget* parent)
     m_samples->setValue(4);
     m_seed = new QSpinBox(this);
     m_seed->setObjectName(QStringLiteral("styleSeed"));
-    m_seed->setRange(0, 1000000);
+    m_seed->setRange(0, int(limits::kMaxSeed - (m_samples->value() - 1)));
     m_seed->setValue(1);
     auto* strengthRow = new QWidget(this);
     auto* strengthLayout = new QHBoxLayout(strengthRow);
@@ -149,7 +179,7 @@ StylePanel::StylePanel(QWidget* parent)
     m_towardsLabel->setPlaceholderText(tr("loading the model..."));
     m_towardsSeed = new QSpinBox(this);
     m_towardsSeed->setObjectName(QStringLiteral("towardsSeed"));
-    m_towardsSeed->setRange(0, 1000000);
+    m_towardsSeed->setRange(0, int(limits::kMaxSeed)); // one draw
     m_towardsSeed->setValue(2);
     m_towardsSeed->setToolTip(tr("The seed of the second draw of the prior"));
     m_towardsRow = new QWidget(this);
@@ -201,7 +231,12 @@ StylePanel::StylePanel(QWidget* parent)
         if (source() == Source::Label)
             emit changed();
     });
-    connect(m_samples, &QSpinBox::valueChanged, this, &StylePanel::changed);
+    connect(m_samples, &QSpinBox::valueChanged, this, [this](int n) {
+        // Sample k uses seed + k: the first seed keeps the last one within the shared range.
+        const QSignalBlocker block(m_seed);
+        m_seed->setMaximum(int(limits::kMaxSeed - (n - 1)));
+        emit changed();
+    });
     connect(m_seed, &QSpinBox::valueChanged, this, &StylePanel::changed);
     connectSlider(m_strength, m_strengthValue);
     connectSlider(m_towards, m_towardsValue);
@@ -254,6 +289,49 @@ void StylePanel::setReferences(const QStringList& files)
         setSource(Source::Reference); // emits changed()
     else
         emit changed();
+}
+
+document::StyleSettings StylePanel::settings() const
+{
+    using Kind = document::StyleSettings::Source;
+    document::StyleSettings s;
+    s.source = source() == Source::Reference ? Kind::Reference : source() == Source::Prior ? Kind::Prior : Kind::Label;
+    s.references = m_references;
+    s.label = label();
+    s.samples = samples();
+    s.seed = static_cast<unsigned long long>(seed());
+    s.strength = strength();
+    s.cleanup = cleanup();
+    s.interpolate = interpolate();
+    s.towardsReferences = m_towardsReferences;
+    s.towardsLabel = towardsLabel();
+    s.towardsSeed = static_cast<unsigned long long>(towardsSeed());
+    s.towardsWeight = towardsWeight();
+    return s;
+}
+
+void StylePanel::setSettings(const document::StyleSettings& s)
+{
+    using Kind = document::StyleSettings::Source;
+    const QSignalBlocker block(this);
+    const Source source = s.source == Kind::Reference ? Source::Reference
+        : s.source == Kind::Prior                     ? Source::Prior
+                                                      : Source::Label;
+    setReferences(s.references); // switches to Reference: the source is set after it
+    if (!s.label.isEmpty())
+        setLabel(s.label); // false until the labels arrive: the window sets it then
+    setSamples(s.samples);
+    setSeed(int(std::min<unsigned long long>(s.seed, static_cast<unsigned long long>(m_seed->maximum()))));
+    setStrength(s.strength);
+    setCleanup(s.cleanup);
+    if (!s.towardsReferences.isEmpty())
+        setTowardsReferences(s.towardsReferences); // checks Interpolate: set below
+    if (!s.towardsLabel.isEmpty())
+        setTowardsLabel(s.towardsLabel);
+    setTowardsSeed(int(std::min<unsigned long long>(s.towardsSeed, static_cast<unsigned long long>(limits::kMaxSeed))));
+    setTowardsWeight(s.towardsWeight);
+    setSource(source);
+    setInterpolate(s.interpolate);
 }
 
 void StylePanel::setContentName(const QString& name)

@@ -8,6 +8,8 @@
 // strength or towards slider is dragged, its moves emit liveChanged() instead (the main window
 // updates the shown results live) and its release emits changed(). A busy bar shows while a job runs.
 
+#include "widgets/document/workspace_state.h"
+
 #include <QFrame>
 #include <QStringList>
 #include <QWidget>
@@ -36,6 +38,8 @@ public:
 signals:
     // Local files (or folders) dropped, or a library row (row >= 0, files empty).
     void dropped(const QStringList& files, int row);
+    // A drop of files that are no motion clips (a picture): nothing changes; `message` says why.
+    void refused(const QString& message);
 
 protected:
     void dragEnterEvent(QDragEnterEvent* event) override;
@@ -66,6 +70,12 @@ public:
     void setReferences(const QStringList& files);
     QStringList references() const { return m_references; }
     void setContentName(const QString& name);
+
+    // The dock's whole state as the workspace holds it (an empty label: the labels are not loaded yet).
+    document::StyleSettings settings() const;
+    // Shows `settings` without emitting changed() (what undo or a project hands the dock). Seeds are
+    // within io/limits.h's range already (the project reader and the command line check them).
+    void setSettings(const document::StyleSettings& settings);
 
     Source source() const;
     void setSource(Source source);
