@@ -59,3 +59,9 @@ set_tests_properties(tst_studio_live PROPERTIES SKIP_RETURN_CODE 77)
 ms_add_qtest(NAME tst_studio_mix SOURCES tst_studio_mix.cpp LIBS ms_widgets LABELS gui
              ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
 set_tests_properties(tst_studio_mix PROPERTIES SKIP_RETURN_CODE 77)
+
+# The studio as a workbench: the clock, cameras, colours, titles, framing, window size, File > Open,
+# linked following cameras, refused drops, export and start-up, with the shipped models.
+ms_add_qtest(NAME tst_studio_workbench SOURCES tst_studio_workbench.cpp LIBS ms_widgets LABELS gui
+             ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
+set_tests_properties(tst_studio_workbench PROPERTIES SKIP_RETURN_CODE 77)
