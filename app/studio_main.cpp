@@ -313,7 +313,7 @@ int takeMapScreenshot(const Options& o)
 // at its own frame), with the frame stamp and the axis and scale markers.
 int takeScreenshot(const Options& o)
 {
-    int grid = o.grid > 0 ? o.grid : 1;
+    const int grid = o.grid > 0 ? o.grid : 1;
     ms::document::Document doc;
     doc.options().setGridSize(grid);
     for (std::size_t i = 0; i < o.clips.size(); ++i) {

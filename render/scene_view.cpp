@@ -93,7 +93,7 @@ struct SceneView::Impl {
             return;
         const Scene& lead = *cells[std::size_t(active)];
         vtkCamera* camera = lead.renderer()->GetActiveCamera();
-        Eigen::Vector3d anchor;
+        Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
         if (!lead.followPoint(anchor))
             return;
         double position[3], focal[3], up[3];

@@ -45,6 +45,7 @@
 
 #include "io/clip_file.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace ms::widgets {

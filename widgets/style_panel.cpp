@@ -45,7 +45,7 @@ bool isClipOrFolder(const QString& file, bool folders)
     const QFileInfo info(file);
     if (info.isDir())
         return folders;
-    const std::string ext = QLatin1Char('.') + info.suffix().toLower().toStdString();
+    const std::string ext = "." + info.suffix().toLower().toStdString();
     const std::vector<std::string> readable = io::readableExtensions();
     return std::find(readable.begin(), readable.end(), ext) != readable.end();
 }

@@ -135,7 +135,7 @@ void Scene::setFollowRoot(bool follow, bool drivesCamera)
 
 void Scene::applyFollow()
 {
-    Eigen::Vector3d now;
+    Eigen::Vector3d now = Eigen::Vector3d::Zero();
     if (!m_follow || !m_followDrivesCamera || !followPoint(now))
         return;
     if (m_haveFollowAnchor) {

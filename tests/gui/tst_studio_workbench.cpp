@@ -252,6 +252,7 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
     // Every colour a clip can take against the floor as rendered: at least 3:1 against its darkest tone.
     ms::render::SceneView empty;
     empty.resize(640, 360);
+    empty.setLabelsVisible(false); // the floor alone, not the scale bar drawn over it
     const QImage image = empty.renderImage();
     QColor darkest = Qt::white;
     for (int y = image.height() * 3 / 4; y < image.height(); y += 3)
@@ -383,11 +384,14 @@ void TestStudioWorkbench::titlesKeepStyleAndSeed()
     panel()->findChild<QSpinBox*>(QStringLiteral("styleSamples"))->setValue(8);
     QVERIFY(waitIdle(*m_window));
     QVERIFY2(QFileInfo(m_window->contentPath()).completeBaseName().size() > 60, qPrintable(m_window->contentPath()));
+    // Favourites' names are "★ " and their sample's name.
     for (const StylizeResult* r : m_window->exportableResults()) {
-        QVERIFY2(r->clip.path.size() <= 80, qPrintable(r->clip.path));
+        QVERIFY2(r->clip.path.size() <= 82, qPrintable(r->clip.path));
         QVERIFY2(r->fileStem.size() <= 80, qPrintable(r->fileStem));
         QVERIFY2(r->clip.path.endsWith(QStringLiteral("seed %1").arg(r->seed)), qPrintable(r->clip.path));
     }
+    for (const StylizeResult& r : m_window->results())
+        QVERIFY2(r.clip.path.size() <= 80, qPrintable(r.clip.path));
     QVERIFY(view()->gridSize() >= 9);
     std::set<QString> titles;
     for (int i = 1; i < 9; ++i) {
