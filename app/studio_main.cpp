@@ -135,7 +135,7 @@ bool parseOptions(int argc, char** argv, Options& o)
         arguments << QString::fromLocal8Bit(argv[i]);
     QCommandLineParser p;
     p.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QCommandLineOption help({ "h", "help" }), version("version"), screenshot("screenshot", {}, "OUT"),
+    const QCommandLineOption help(QStringList { "h", "help" }), version("version"), screenshot("screenshot", {}, "OUT"),
         frame("frame", {}, "N"), grid("grid", {}, "N"), size("size", {}, "WxH"), map("map", {}, "DIR"),
         content("content", {}, "CLIP"), reference("reference", {}, "REF"), label("label", {}, "NAME"), prior("prior"),
         noCleanup("no-cleanup"), samples("samples", {}, "N"), seed("seed", {}, "S"), strength("strength", {}, "W"),

@@ -353,7 +353,7 @@ void TestStudioWorkbench::openNeverLoadsOverAResult()
         [&](QWidget* w) {
             auto* dialog = qobject_cast<QFileDialog*>(w);
             dialog->selectFile(walk);
-            dialog->accept();
+            static_cast<QDialog*>(dialog)->accept(); // QFileDialog's own accept() is protected
         });
     QAction* open = nullptr;
     for (QAction* a : m_window->findChildren<QAction*>())
