@@ -37,6 +37,7 @@
 #include <QMimeData>
 #include <QMouseEvent>
 #include <QProgressBar>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
@@ -75,7 +76,10 @@ MainWindow::MainWindow(QWidget* parent)
 {
     setWindowTitle(tr("MotionStyle Studio"));
     setAcceptDrops(true);
-    resize(1280, 800);
+    // A first start fills most of the screen, and the docks are sized below against that width (a
+    // 1366x768 laptop gets the whole screen, the viewports what the docks leave).
+    const QSize screenSize = screen()->availableGeometry().size();
+    resize(std::min(1600, screenSize.width()), std::min(1000, screenSize.height()));
     m_loader = new document::ClipLoader(this);
 
     // Centre: message bar, viewports, timeline.
@@ -122,9 +126,6 @@ MainWindow::MainWindow(QWidget* parent)
     }
     propertiesDock->setWidget(properties);
     addDockWidget(Qt::LeftDockWidgetArea, propertiesDock);
-    // A tab beside the library: the left column keeps its height for the style map below them.
-    tabifyDockWidget(dock, propertiesDock);
-    dock->raise();
 
     // Style: content and reference slots, source, samples, seed, strength, clean-up.
     auto* styleDock = new QDockWidget(tr("Style"), this);
@@ -224,6 +225,10 @@ MainWindow::MainWindow(QWidget* parent)
     // column holds the style dock and the results, and the map keeps about 340x300 pixels.
     addDockWidget(Qt::LeftDockWidgetArea, mapDock);
     splitDockWidget(dock, mapDock, Qt::Vertical);
+    // The properties are a tab beside the library, tabbed only now: a dock split from a tabbed one
+    // would become another tab instead of the map below.
+    tabifyDockWidget(dock, propertiesDock);
+    dock->raise();
     resizeDocks({ dock, mapDock }, { 200, 420 }, Qt::Vertical);
     resizeDocks({ dock, styleDock }, { 340, 330 }, Qt::Horizontal);
     for (QAction* menu : menuBar()->actions()) // beside the other docks in View

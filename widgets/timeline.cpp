@@ -169,7 +169,7 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     m_play = new QToolButton(this);
     m_play->setObjectName(QStringLiteral("playButton"));
     m_play->setToolTip(tr("Play / pause (Space)"));
-    m_play->setMinimumWidth(64);
+    m_play->setMinimumWidth(56); // "Play" and "Pause" alike, so the row does not jump
     noFocus(m_play);
     m_loop = new QToolButton(this);
     m_loop->setObjectName(QStringLiteral("loopButton"));
@@ -183,25 +183,27 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
         m_speedBox->addItem(QStringLiteral("%1x").arg(s), s);
     m_speedBox->setToolTip(tr("Playback speed"));
     noFocus(m_speedBox);
-    auto* frameLabel = new QLabel(tr("Frame"), this);
     m_frame = new QSpinBox(this);
     m_frame->setObjectName(QStringLiteral("frameBox"));
     m_frame->setToolTip(tr("Timeline frame: type one and press Enter"));
     m_frame->setKeyboardTracking(false);
     m_frame->setFocusPolicy(Qt::ClickFocus);
-    frameLabel->setBuddy(m_frame);
+    m_frame->setAccessibleName(tr("Frame"));
     m_label = new QLabel(this);
     m_label->setObjectName(QStringLiteral("frameLabel"));
-    m_label->setMinimumWidth(fontMetrics().horizontalAdvance(QStringLiteral("/ 00000   0000.000 s / 0000.000 s")));
+    // Room for clips up to about ten minutes; the row fits a 1366 px window with both docks open.
+    m_label->setMinimumWidth(fontMetrics().horizontalAdvance(QStringLiteral("/ 0000  000.000 s / 000.000 s")));
     m_inPlace = new QCheckBox(tr("In place"), this);
     m_inPlace->setObjectName(QStringLiteral("inPlaceBox"));
     m_inPlace->setToolTip(tr("Remove the root's translation on the floor and its yaw"));
     noFocus(m_inPlace);
-    m_follow = new QCheckBox(tr("Follow root"), this);
+    m_follow = new QCheckBox(tr("Follow"), this);
     m_follow->setObjectName(QStringLiteral("followBox"));
+    m_follow->setToolTip(tr("Follow root: each camera moves along with its figure"));
     noFocus(m_follow);
-    m_link = new QCheckBox(tr("Link cameras"), this);
+    m_link = new QCheckBox(tr("Link"), this);
     m_link->setObjectName(QStringLiteral("linkBox"));
+    m_link->setToolTip(tr("Link cameras: every viewport looks through one camera"));
     noFocus(m_link);
     auto* gridLabel = new QLabel(tr("Grid"), this);
     m_grid = new QSpinBox(this);
@@ -214,7 +216,6 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     row->addWidget(m_play);
     row->addWidget(m_loop);
     row->addWidget(m_speedBox);
-    row->addWidget(frameLabel);
     row->addWidget(m_frame);
     row->addWidget(m_label);
     row->addStretch(1);
@@ -267,7 +268,7 @@ void Timeline::showClock()
     m_frame->setValue(clock.frame());
     m_frame->setEnabled(clock.duration() > 0);
     m_label->setText(clock.duration() <= 0 ? tr("No clip")
-                                           : tr("/ %1   %2 s / %3 s")
+                                           : tr("/ %1  %2 s / %3 s")
                                                  .arg(clock.frameCount() - 1)
                                                  .arg(clock.time(), 0, 'f', 3)
                                                  .arg(clock.duration(), 0, 'f', 3));

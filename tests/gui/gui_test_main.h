@@ -16,7 +16,7 @@ namespace ms::test {
 // Exit status ctest reports as skipped (SKIP_RETURN_CODE) when there is no display.
 constexpr int kNoDisplay = 77;
 
-// Checks DISPLAY, points XDG_CONFIG_HOME, the autosave folder and (if unset) XDG_RUNTIME_DIR into the
+// Checks DISPLAY, points XDG_CONFIG_HOME (emptied), the autosave folder and (if unset) XDG_RUNTIME_DIR into the
 // build tree, and sets the surface format VTK needs; call before constructing QApplication. False
 // without a display.
 inline bool prepareGuiTest(const char* suite)
@@ -26,6 +26,8 @@ inline bool prepareGuiTest(const char* suite)
         return false;
     }
     const QByteArray home = QByteArray::fromStdString((outputDir(suite) / "home").string());
+    // Settings start empty in every run: a window's first start is what the tests see.
+    std::filesystem::remove_all((home + "/config").toStdString());
     qputenv("XDG_CONFIG_HOME", home + "/config");
     // The studio's autosaves: a fresh folder per run, so that no earlier run's leftover is offered.
     std::filesystem::remove_all((home + "/autosave").toStdString());

@@ -162,6 +162,8 @@ void TestStudioWorkbench::initTestCase()
     m_window->resize(1280, 800);
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    m_window->activateWindow(); // keys reach the focused widget of the active window only
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
     QVERIFY(QTest::qWaitFor([&] { return m_window->stylizeRunner()->labels().contains("elderly"); }, 300000));
     styleContent(m_content, 2, 5);
 }
@@ -200,14 +202,17 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
     QVERIFY2((view()->cameraPosition() - camera).length() < 1e-4,
         qPrintable(QStringLiteral("camera moved by %1 m").arg((view()->cameraPosition() - camera).length())));
 
-    // Playing: Space starts it, a restyle leaves it playing.
-    QTest::keyClick(m_window.get(), Qt::Key_Space);
+    // Playing: Space in the viewport starts it (the seed box keeps the focus after Enter, and a
+    // space typed there is the box's), a restyle leaves it playing.
+    QTest::mouseClick(view(), Qt::LeftButton, {}, view()->cellRect(1).center());
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
     QVERIFY(clock().isPlaying());
     typeSeed(12);
     QVERIFY(waitIdle(*m_window));
     QCOMPARE(m_window->results()[0].seed, 12ULL);
     QVERIFY(clock().isPlaying());
-    QTest::keyClick(m_window.get(), Qt::Key_Space);
+    QTest::mouseClick(view(), Qt::LeftButton, {}, view()->cellRect(1).center());
+    QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
     QVERIFY(!clock().isPlaying());
 }
 
