@@ -2,6 +2,7 @@
 // the clip library and its viewport assignments (kept when the grid shrinks), loading off the GUI
 // thread, the grid layout, and printable error messages.
 
+#include "render/colour_index.h"
 #include "render/grid_layout.h"
 #include "test_utils.h"
 #include "widgets/document/clip_loader.h"
@@ -13,6 +14,8 @@
 #include <QSignalSpy>
 #include <QTest>
 #include <QUrl>
+
+#include <set>
 
 namespace doc = ms::document;
 
@@ -43,6 +46,7 @@ private slots:
     void loaderKeepsOrderAndReportsFailures();
     void gridLayoutTilesTheView();
     void printableEscapesBinary();
+    void resultColoursFollowIdentityAndSeed();
 
 private:
     static doc::LibraryClip loaded(const QString& path)
@@ -55,6 +59,26 @@ private:
     doc::LibraryClip m_cmu; // 01_01: 2752 frames at 120 fps
     doc::LibraryClip m_boxing; // Boxing_Toes: 100 fps
 };
+
+// A result's colour is its identity's: the same identity the same colour in every run, never an
+// opened clip's colour, and eight consecutive seeds of one content and style eight different colours.
+void TestDocument::resultColoursFollowIdentityAndSeed()
+{
+    const QString family = QStringLiteral("/clips/walk.bvh \u00b7 label elderly \u00b7 seed ");
+    QCOMPARE(ms::render::resultColourIndex(family + "7"), ms::render::resultColourIndex(family + "7"));
+    for (unsigned long long first : { 1ULL, 5ULL, 2147483640ULL }) {
+        std::set<int> colours;
+        for (unsigned long long seed = first; seed < first + ms::render::kResultColours; ++seed) {
+            const int c = ms::render::resultColourIndex(family + QString::number(seed));
+            QVERIFY(c >= ms::render::kLoadedColours && c < ms::render::kPaletteSize);
+            colours.insert(c);
+        }
+        QCOMPARE(int(colours.size()), ms::render::kResultColours);
+    }
+    // A mix (no seed) also takes a result colour.
+    const int mix = ms::render::resultColourIndex(QStringLiteral("/clips/walk.bvh \u00b7 mix"));
+    QVERIFY(mix >= ms::render::kLoadedColours && mix < ms::render::kPaletteSize);
+}
 
 void TestDocument::initTestCase()
 {
