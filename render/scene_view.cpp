@@ -41,14 +41,33 @@ namespace {
 
 // A clip's title in `width` pixels: the name shortened in its middle (its end names the style and
 // seed, which tell results apart), then the frame counter, which goes first when even that is short.
-QString titleText(const QFontMetrics& metrics, const QString& name, const QString& frame, int width)
+QString titleText(
+    const QFontMetrics& metrics, const QString& name, const QString& frame, const QString& shortFrame, int width)
 {
-    const int nameWidth = width - metrics.horizontalAdvance(frame);
-    if (nameWidth >= metrics.horizontalAdvance(name))
+    // What tells clips apart (the name, its style and seed at the end) goes last: first the frame's
+    // count and rate, then the frame number, then the middle of the name.
+    const int nameAdvance = metrics.horizontalAdvance(name);
+    if (nameAdvance + metrics.horizontalAdvance(frame) <= width)
         return name + frame;
+    if (nameAdvance + metrics.horizontalAdvance(shortFrame) <= width)
+        return name + shortFrame;
+    if (nameAdvance <= width)
+        return name;
+    // A result's name is "content · style · seed": the content's part is shortened first.
+    auto elided = [&](int room) {
+        const qsizetype cut = name.indexOf(QStringLiteral(" \u00b7 "));
+        if (cut > 0) {
+            const QString tail = name.mid(cut);
+            const int headRoom = room - metrics.horizontalAdvance(tail);
+            if (headRoom >= metrics.horizontalAdvance(QStringLiteral("\u2026")))
+                return metrics.elidedText(name.left(cut), Qt::ElideMiddle, headRoom) + tail;
+        }
+        return metrics.elidedText(name, Qt::ElideMiddle, room);
+    };
+    const int nameWidth = width - metrics.horizontalAdvance(shortFrame);
     if (nameWidth >= 12 * metrics.averageCharWidth())
-        return metrics.elidedText(name, Qt::ElideMiddle, nameWidth) + frame;
-    return metrics.elidedText(name, Qt::ElideMiddle, width);
+        return elided(nameWidth) + shortFrame;
+    return elided(width);
 }
 
 } // namespace
@@ -189,7 +208,8 @@ struct SceneView::Impl {
                                   .arg(s.clip(i).frame())
                                   .arg(clip.frameCount - 1)
                                   .arg(clip.fps(), 0, 'g', 4);
-        return titleText(QFontMetrics(titleFont()), name, frame, cellRect(c).width() - 16);
+        return titleText(QFontMetrics(titleFont()), name, frame, QStringLiteral("   %1").arg(s.clip(i).frame()),
+            cellRect(c).width() - 16);
     }
     // Pixels per metre at the focal distance of cell `c`'s camera.
     double pixelsPerMetre(int c) const

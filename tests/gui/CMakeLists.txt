@@ -65,3 +65,8 @@ set_tests_properties(tst_studio_mix PROPERTIES SKIP_RETURN_CODE 77)
 ms_add_qtest(NAME tst_studio_workbench SOURCES tst_studio_workbench.cpp LIBS ms_widgets LABELS gui
              ENV QT_QPA_PLATFORM=xcb QTEST_FUNCTION_TIMEOUT=900000)
 set_tests_properties(tst_studio_workbench PROPERTIES SKIP_RETURN_CODE 77)
+
+# The studio's windows share one X display under .ci/with-xvfb, and the tests that type into them need
+# their window to be the active one: two of them at once would take the keyboard from each other.
+set_tests_properties(tst_studio_ui tst_studio_stylize tst_studio_workspace tst_studio_map tst_studio_live
+                     tst_studio_mix tst_studio_workbench PROPERTIES RESOURCE_LOCK x_display_keyboard)

@@ -204,6 +204,8 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
 
     // Playing: Space in the viewport starts it (the seed box keeps the focus after Enter, and a
     // space typed there is the box's), a restyle leaves it playing.
+    m_window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
     QTest::mouseClick(view(), Qt::LeftButton, {}, view()->cellRect(1).center());
     QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
     QVERIFY(clock().isPlaying());
@@ -211,6 +213,8 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
     QVERIFY(waitIdle(*m_window));
     QCOMPARE(m_window->results()[0].seed, 12ULL);
     QVERIFY(clock().isPlaying());
+    m_window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
     QTest::mouseClick(view(), Qt::LeftButton, {}, view()->cellRect(1).center());
     QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
     QVERIFY(!clock().isPlaying());
