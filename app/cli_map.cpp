@@ -256,6 +256,8 @@ int runMap(const std::vector<std::string>& rawArgs)
     const double codeSeconds = secondsSince(t0);
     for (const std::string& why : skipped)
         std::fprintf(stderr, "map: skipped %s\n", why.c_str());
+    if (const std::string unlabelled = model::unlabelledSummary(clips, 10); !unlabelled.empty())
+        std::fprintf(stderr, "map: %s\n", unlabelled.c_str());
     if (clips.size() < 2)
         return fail("the map needs at least 2 clips with a style code; " + std::to_string(clips.size()) + " of "
             + std::to_string(total) + " had one");
@@ -329,6 +331,9 @@ int runMap(const std::vector<std::string>& rawArgs)
         j.beginObject();
         j.key("clips").value(n);
         j.key("skipped").value(int(skipped.size()));
+        j.key("unlabelled").value(int(std::count_if(clips.begin(), clips.end(), [](const auto& c) {
+            return c.label.empty();
+        })));
         j.key("dimensions").value(d);
         j.key("method").value(map->exact ? "exact" : "barnes-hut");
         j.key("perplexity").value(o.perplexity);

@@ -1,5 +1,8 @@
 #include "model/dataset.h"
 
+#include "model/model_file.h"
+#include "model/stylizer.h"
+
 #include "io/bvh.h"
 #include "io/clip_file.h"
 #include "io/file_io.h"
@@ -12,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace ms::model {
@@ -76,14 +80,51 @@ std::string sourceNameOf(const fs::path& input)
     return p.filename().string();
 }
 
+// The lists a clip's JSON indices point into: its folder's cfg, when there is one.
+struct CfgLabels {
+    std::vector<std::string> contents, styles;
+};
+
+CfgLabels readCfgLabels(const fs::path& cfg)
+{
+    return { readLabelNames(cfg / "content_label.txt"), readLabelNames(cfg / "style_label.txt") };
+}
+
+// Part `field` of a Bandai-Namco file stem "<data set>_<action>_<style>_<take>" (0 the data set,
+// 1 the action, 2 the style); empty when the stem has no such part.
+std::string stemField(const std::string& stem, int field)
+{
+    std::size_t from = 0;
+    for (int k = 0; k < field; ++k) {
+        from = stem.find('_', from);
+        if (from == std::string::npos)
+            return {};
+        ++from;
+    }
+    return stem.substr(from, stem.find('_', from) - from);
+}
+
+// A model's lists for a clip whose folder has no cfg: those of the data set its name starts with.
+const DatasetLabels* modelLabelsFor(const std::string& stem)
+{
+    const std::string source = stemField(stem, 0);
+    for (const DatasetLabels& d : datasetLabels())
+        if (d.source == source)
+            return &d;
+    return nullptr;
+}
+
 // The labels of e.file from the JSON file beside it ({"content": i, "style": j}: indices into the
-// cfg names, or names), when there is one.
-Status readLabels(const std::vector<std::string>& contents, const std::vector<std::string>& styles, ClipEntry& e)
+// cfg's names, or names), when there is one; without a cfg (null), indices into a model's lists of
+// the clip's data set where the file name agrees. Why the style stays unnamed goes to e.noStyleLabel.
+Status readLabels(const CfgLabels* cfg, ClipEntry& e)
 {
     fs::path label = e.file;
     label.replace_extension(".json");
-    if (!fs::exists(label))
+    if (!fs::exists(label)) {
+        e.noStyleLabel = "no label file " + label.filename().string();
         return Ok {};
+    }
     Result<std::string> text = io::readFileBytes(label);
     if (!text)
         return text.error();
@@ -93,28 +134,62 @@ Status readLabels(const std::vector<std::string>& contents, const std::vector<st
     const io::JsonValue& v = *parsed;
     if (v.type != io::JsonValue::Type::Object)
         return makeError(Error::Kind::Parse, "the label file is not a JSON object", label, v.line);
-    auto name = [&](const char* key, const std::vector<std::string>& names) -> std::string {
+    const DatasetLabels* model = cfg ? nullptr : modelLabelsFor(e.name);
+    // `key`'s label; `field` its part of the file name; `what` the labels' plural ("styles").
+    auto name = [&](const char* key, int field, const char* what, const std::vector<std::string>* cfgNames,
+                    const std::vector<std::string>* modelNames, std::string& why) -> std::string {
         const io::JsonValue* x = v.find(key);
-        if (!x)
+        if (!x) {
+            why = label.filename().string() + " has no \"" + key + "\"";
             return {};
+        }
         if (x->type == io::JsonValue::Type::String)
             return x->text;
-        const int i = int(x->number);
-        return (i >= 0 && i < int(names.size())) ? names[std::size_t(i)] : std::to_string(i);
+        if (x->type != io::JsonValue::Type::Number || x->number != std::floor(x->number) || std::abs(x->number) > 1e9) {
+            why = std::string("\"") + key + "\" in " + label.filename().string() + " is not a label index or name";
+            return {};
+        }
+        const double i = x->number;
+        const std::string index = std::string(key) + " " + std::to_string((long long)i);
+        if (cfgNames) {
+            if (i >= 0 && i < double(cfgNames->size()))
+                return (*cfgNames)[std::size_t(i)];
+            why = index + " is not one of the " + std::to_string(cfgNames->size()) + " in cfg/" + key + "_label.txt";
+            return {};
+        }
+        if (!modelNames) {
+            why = index + " cannot be named: no cfg folder beside the clip, and no label list of its data set";
+            return {};
+        }
+        if (i < 0 || i >= double(modelNames->size())) {
+            why = index + " is not one of " + model->source + "'s " + std::to_string(modelNames->size()) + " " + what;
+            return {};
+        }
+        const std::string& named = (*modelNames)[std::size_t(i)];
+        const std::string said = stemField(e.name, field);
+        if (said != named) {
+            why = index + " is " + named + " in " + model->source + "'s list, but the file name says "
+                + (said.empty() ? std::string("none") : said);
+            return {};
+        }
+        return named;
     };
-    e.content = name("content", contents);
-    e.style = name("style", styles);
+    std::string unused;
+    e.content
+        = name("content", 1, "actions", cfg ? &cfg->contents : nullptr, model ? &model->contents : nullptr, unused);
+    e.style
+        = name("style", 2, "styles", cfg ? &cfg->styles : nullptr, model ? &model->styles : nullptr, e.noStyleLabel);
+    if (model && e.source.empty())
+        e.source = model->source;
     return Ok {};
 }
 
 Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
 {
-    const fs::path cfg = findCfg(dir);
-    std::vector<std::string> contents, styles;
-    if (!cfg.empty()) {
-        contents = readLabelNames(cfg / "content_label.txt");
-        styles = readLabelNames(cfg / "style_label.txt");
-    }
+    const fs::path cfgDir = findCfg(dir);
+    std::optional<CfgLabels> cfg;
+    if (!cfgDir.empty())
+        cfg = readCfgLabels(cfgDir);
     const std::string source = sourceNameOf(dir);
     std::error_code ec;
     for (fs::recursive_directory_iterator it(dir, ec), end; it != end; it.increment(ec)) {
@@ -130,7 +205,7 @@ Status scanFolder(const fs::path& dir, std::vector<ClipEntry>& out)
         e.file = it->path();
         e.name = it->path().stem().string();
         e.source = source;
-        if (Status st = readLabels(contents, styles, e); !st)
+        if (Status st = readLabels(cfg ? &*cfg : nullptr, e); !st)
             return st;
         out.push_back(std::move(e));
     }
@@ -205,6 +280,19 @@ template <class T> bool get(const std::string& s, std::size_t& i, T& v)
 
 } // namespace
 
+const std::vector<DatasetLabels>& datasetLabels()
+{
+    static const std::vector<DatasetLabels> lists = [] {
+        std::vector<DatasetLabels> out;
+        Result<ModelFile> header = loadModelHeader(modelDirectory() / kSupervisedStylizerFile);
+        const std::string sources = header ? header->get("train.sources") : std::string();
+        if (!sources.empty() && sources.find('|') == std::string::npos)
+            out.push_back({ sources, header->contentLabels, header->styleLabels });
+        return out;
+    }();
+    return lists;
+}
+
 const char* toString(Split split)
 {
     switch (split) {
@@ -250,13 +338,12 @@ Result<ClipEntry> describeClip(const fs::path& file)
     e.file = file;
     e.name = file.stem().string();
     e.split = splitOfName(e.name);
-    const fs::path cfg = findCfg(fs::absolute(file).parent_path());
-    e.source = cfg.empty() ? std::string() : sourceNameOf(cfg.parent_path());
-    const std::vector<std::string> contents
-        = cfg.empty() ? std::vector<std::string> {} : readLabelNames(cfg / "content_label.txt");
-    const std::vector<std::string> styles
-        = cfg.empty() ? std::vector<std::string> {} : readLabelNames(cfg / "style_label.txt");
-    if (Status st = readLabels(contents, styles, e); !st)
+    const fs::path cfgDir = findCfg(fs::absolute(file).parent_path());
+    e.source = cfgDir.empty() ? std::string() : sourceNameOf(cfgDir.parent_path());
+    std::optional<CfgLabels> cfg;
+    if (!cfgDir.empty())
+        cfg = readCfgLabels(cfgDir);
+    if (Status st = readLabels(cfg ? &*cfg : nullptr, e); !st)
         return st.error();
     return e;
 }

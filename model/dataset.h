@@ -3,7 +3,12 @@
 //
 // Inputs are folders of BVH files (searched recursively) or manifests:
 // - Bandai-Namco layout: X.bvh with X.json {"content": i, "style": j}, the indices 0-based into
-//   cfg/content_label.txt and cfg/style_label.txt found in the folder or a parent of it;
+//   cfg/content_label.txt and cfg/style_label.txt found in the folder or a parent of it. Clips copied
+//   without that cfg folder are named from the label lists of the shipped supervised stylizer, which
+//   was trained on one data set (datasetLabels()): an index names labels[i] only when the clip's file
+//   name, "<data set>_<action>_<style>_<take>", is of that data set and says the same name, as the
+//   model's lists are in name order and need not be the cfg's order. A label that cannot be named so
+//   stays empty, with the reason in ClipEntry::noStyleLabel;
 // - a CSV manifest (header "file,content,style"; file relative to the manifest; labels as names,
 //   either may be empty) or a JSON manifest ([{"file": ..., "content": ..., "style": ...}, ...]);
 // - folders without labels (content and style stay empty): fine for the autoencoder and the GMR.
@@ -34,8 +39,18 @@ struct ClipEntry {
     std::string source; // the input (folder or manifest) name it came from, e.g. "dataset-2"
     std::string content; // label names; empty when unlabelled
     std::string style;
+    std::string noStyleLabel; // why `style` is empty ("no label file", "style 9 is not one of ..."); else empty
     Split split = Split::Train;
 };
+
+// The label names of one Bandai-Namco data set, in name order, as a model trained on it lists them.
+struct DatasetLabels {
+    std::string source; // "dataset-2"
+    std::vector<std::string> contents, styles;
+};
+// Those of the shipped supervised stylizer (modelDirectory(), its header's train.sources and labels),
+// read once; empty when it cannot be read or was trained on more than one data set.
+const std::vector<DatasetLabels>& datasetLabels();
 
 // All clips of the inputs, sorted by name (then path). Errors name the unreadable input.
 Result<std::vector<ClipEntry>> scanInputs(const std::vector<std::filesystem::path>& inputs);

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 namespace ms::model {
@@ -80,6 +81,38 @@ std::string formatDouble(double v)
 Error damaged(const std::filesystem::path& name, const std::string& what)
 {
     return makeError(Error::Kind::Model, "the model file is damaged: " + what, name);
+}
+
+// The header's "key value" lines into m: the feature layout checked, the skeleton and labels read.
+Status readHeader(const std::string& text, const std::filesystem::path& name, ModelFile& m)
+{
+    std::istringstream lines(text);
+    std::string line;
+    while (std::getline(lines, line)) {
+        const auto sp = line.find(' ');
+        if (sp == std::string::npos)
+            m.header[line] = "";
+        else
+            m.header[line.substr(0, sp)] = line.substr(sp + 1);
+    }
+    if (m.getInt("feature.dim") != kFeatureDim || m.getInt("feature.version") != kFeatureVersion)
+        return makeError(Error::Kind::Model,
+            "the model file uses feature layout " + m.get("feature.version", "?") + " with " + m.get("feature.dim", "?")
+                + " channels; this build uses layout " + std::to_string(kFeatureVersion) + " with "
+                + std::to_string(kFeatureDim),
+            name);
+    for (int j = 0; j < kJoints; ++j) {
+        const std::string v = m.get("joint." + std::string(j < 10 ? "0" : "") + std::to_string(j));
+        std::istringstream in(v);
+        in.imbue(std::locale::classic());
+        Eigen::Vector3d o;
+        if (!(in >> m.skeleton.names[std::size_t(j)] >> m.skeleton.parents[std::size_t(j)] >> o.x() >> o.y() >> o.z()))
+            return damaged(name, "joint " + std::to_string(j) + " of the skeleton is missing");
+        m.skeleton.offsets[std::size_t(j)] = o;
+    }
+    m.contentLabels = splitLabels(m.get("labels.content"));
+    m.styleLabels = splitLabels(m.get("labels.style"));
+    return Ok {};
 }
 
 } // namespace
@@ -215,32 +248,8 @@ Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesyste
     std::string text;
     if (!r.get(headerBytes) || !r.bytes(std::size_t(headerBytes), text))
         return damaged(name, "the header is truncated");
-    std::istringstream lines(text);
-    std::string line;
-    while (std::getline(lines, line)) {
-        const auto sp = line.find(' ');
-        if (sp == std::string::npos)
-            m.header[line] = "";
-        else
-            m.header[line.substr(0, sp)] = line.substr(sp + 1);
-    }
-    if (m.getInt("feature.dim") != kFeatureDim || m.getInt("feature.version") != kFeatureVersion)
-        return makeError(Error::Kind::Model,
-            "the model file uses feature layout " + m.get("feature.version", "?") + " with " + m.get("feature.dim", "?")
-                + " channels; this build uses layout " + std::to_string(kFeatureVersion) + " with "
-                + std::to_string(kFeatureDim),
-            name);
-    for (int j = 0; j < kJoints; ++j) {
-        const std::string v = m.get("joint." + std::string(j < 10 ? "0" : "") + std::to_string(j));
-        std::istringstream in(v);
-        in.imbue(std::locale::classic());
-        Eigen::Vector3d o;
-        if (!(in >> m.skeleton.names[std::size_t(j)] >> m.skeleton.parents[std::size_t(j)] >> o.x() >> o.y() >> o.z()))
-            return damaged(name, "joint " + std::to_string(j) + " of the skeleton is missing");
-        m.skeleton.offsets[std::size_t(j)] = o;
-    }
-    m.contentLabels = splitLabels(m.get("labels.content"));
-    m.styleLabels = splitLabels(m.get("labels.style"));
+    if (Status st = readHeader(text, name, m); !st)
+        return st.error();
     std::uint32_t count = 0;
     if (!r.get(count))
         return damaged(name, "the tensor table is truncated");
@@ -305,6 +314,35 @@ Result<ModelFile> loadModelFile(const std::filesystem::path& file)
     if (!bytes)
         return bytes.error();
     return decodeModelFile(*bytes, file);
+}
+
+Result<ModelFile> loadModelHeader(const std::filesystem::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        return makeError(Error::Kind::Io, "cannot open the model file", file);
+    std::string start(sizeof kMagic + 4 + 8, '\0');
+    if (!in.read(start.data(), std::streamsize(start.size())) || std::memcmp(start.data(), kMagic, sizeof kMagic) != 0)
+        return makeError(Error::Kind::Model, "not a motionstyle model file (no MSMODEL signature)", file);
+    ModelFile m;
+    std::uint64_t headerBytes = 0;
+    std::memcpy(&m.formatVersion, start.data() + sizeof kMagic, 4);
+    std::memcpy(&headerBytes, start.data() + sizeof kMagic + 4, 8);
+    if (m.formatVersion != kModelFormatVersion)
+        return makeError(Error::Kind::Model,
+            "the model file has format version " + std::to_string(m.formatVersion) + "; this build reads version "
+                + std::to_string(kModelFormatVersion),
+            file);
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (ec || headerBytes > size - start.size())
+        return damaged(file, "the header is truncated");
+    std::string text(std::size_t(headerBytes), '\0');
+    if (!in.read(text.data(), std::streamsize(text.size())))
+        return damaged(file, "the header is truncated");
+    if (Status st = readHeader(text, file, m); !st)
+        return st.error();
+    return m;
 }
 
 } // namespace ms::model

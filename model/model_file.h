@@ -53,6 +53,9 @@ struct ModelFile {
 Status saveModelFile(const ModelFile& model, const std::filesystem::path& file);
 // Checks magic, version, structure and checksum; errors name the file and say what is wrong.
 Result<ModelFile> loadModelFile(const std::filesystem::path& file);
+// The header alone (sizes, skeleton, labels, training record; no tensors), read without the rest of
+// the file: for what a model was trained with. The checksum, which covers the whole file, is not checked.
+Result<ModelFile> loadModelHeader(const std::filesystem::path& file);
 // The same on bytes in memory (for tests).
 std::string encodeModelFile(const ModelFile& model);
 Result<ModelFile> decodeModelFile(const std::string& bytes, const std::filesystem::path& name);

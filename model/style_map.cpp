@@ -102,6 +102,7 @@ Result<StyleCodes> styleCodes(const Stylizer& stylizer, const std::vector<std::f
         m.file = f;
         m.name = f.stem().string();
         m.label = e ? e->style : std::string();
+        m.noLabel = e ? e->noStyleLabel : toDisplayString(e.error());
         m.action = e ? e->content : std::string();
         const auto& known = stylizer.labels();
         if (stylizer.supervised() && std::find(known.begin(), known.end(), m.label) == known.end()) {
@@ -212,6 +213,29 @@ void readActionLabels(std::vector<StyleMapClip>& clips)
         if (Result<ClipEntry> e = describeClip(c.file))
             c.action = e->content;
     }
+}
+
+std::vector<std::string> unlabelledClips(const std::vector<StyleMapClip>& clips)
+{
+    std::vector<std::string> out;
+    for (const StyleMapClip& c : clips)
+        if (c.label.empty())
+            out.push_back(c.name + (c.noLabel.empty() ? std::string() : " (" + c.noLabel + ")"));
+    return out;
+}
+
+std::string unlabelledSummary(const std::vector<StyleMapClip>& clips, int listed)
+{
+    const std::vector<std::string> unlabelled = unlabelledClips(clips);
+    const int count = int(unlabelled.size());
+    if (count == 0)
+        return {};
+    std::string text = std::to_string(count) + (count == 1 ? " clip" : " clips") + " without a style label: ";
+    for (int i = 0; i < std::min(count, listed); ++i)
+        text += (i ? ", " : "") + unlabelled[std::size_t(i)];
+    if (count > listed)
+        text += " and " + std::to_string(count - listed) + " more";
+    return text;
 }
 
 std::string csvField(const std::string& s)

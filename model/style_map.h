@@ -26,6 +26,7 @@ struct StyleMapClip {
     std::filesystem::path file;
     std::string name; // the file's stem
     std::string label; // the Bandai-Namco style label beside the clip; empty without one
+    std::string noLabel; // why `label` is empty, when it is known (model/dataset.h: ClipEntry::noStyleLabel)
     std::string action; // its Bandai-Namco content (action) label; empty without one (not in the CSV files)
     std::vector<float> code; // the style code (StylizerSizes::style values)
 };
@@ -65,6 +66,12 @@ Eigen::MatrixXf codeMatrix(const std::vector<StyleMapClip>& clips);
 // t-SNE of the clips' codes with `options` (its progress is replaced by `progress`'s Embedding stage).
 Result<TsneResult> embedStyleCodes(
     const std::vector<StyleMapClip>& clips, TsneOptions options, const StyleMapProgress& progress = {});
+
+// The clips without a style label, "name (why)" each, in the clips' order.
+std::vector<std::string> unlabelledClips(const std::vector<StyleMapClip>& clips);
+// "3 clips without a style label: a (why), b (why), c (why)", the first `listed` named, then
+// "and N more"; empty when every clip has one.
+std::string unlabelledSummary(const std::vector<StyleMapClip>& clips, int listed = 3);
 
 // The map as CSV: "file,name,label,x,y", a row a clip (points: N x 2, in the clips' order).
 std::string styleMapCsv(const std::vector<StyleMapClip>& clips, const Eigen::MatrixX2d& points);

@@ -32,6 +32,8 @@ const QColor kPalette[] = { QColor(31, 119, 180), QColor(255, 127, 14), QColor(4
 const QColor kNoLabel(150, 150, 150);
 const QColor kResultFill(255, 214, 0);
 const QColor kInk(40, 40, 40);
+// The status's tooltip lists this many clips without a style label at most.
+constexpr int kUnlabelledInToolTip = 40;
 
 QPainterPath star(const QPointF& c, double outer)
 {
@@ -69,6 +71,8 @@ QString styleMapSummary(const document::StyleMapData& map)
                  .arg(map.codeSeconds, 0, 'f', 1)
                  .arg(map.tsneSeconds, 0, 'f', 1)
                  .arg(map.exact ? QObject::tr("exact") : QObject::tr("Barnes-Hut"));
+    if (const std::string unlabelled = model::unlabelledSummary(map.clips); !unlabelled.empty())
+        s += QStringLiteral("; ") + QString::fromStdString(unlabelled);
     return s;
 }
 
@@ -160,6 +164,14 @@ std::vector<StyleMapView::LegendEntry> StyleMapView::legendEntries(bool oneLine)
         out.push_back({ kResultFill, text, true });
     }
     return out;
+}
+
+QStringList StyleMapView::legendTexts() const
+{
+    QStringList texts;
+    for (const LegendEntry& e : legendEntries(false))
+        texts << e.text;
+    return texts;
 }
 
 StyleMapView::Layout StyleMapView::layoutFor(const QRectF& rect) const
@@ -547,6 +559,14 @@ void StyleMapPanel::onFinished(std::shared_ptr<const document::StyleMapData> map
 {
     m_progress->hide();
     m_status->setText(styleMapSummary(*map));
+    // The clips without a style label and why, a line each (the status names the first few).
+    QStringList unlabelled;
+    for (const std::string& clip : model::unlabelledClips(map->clips))
+        unlabelled << QString::fromStdString(clip);
+    if (unlabelled.size() > kUnlabelledInToolTip)
+        unlabelled = unlabelled.mid(0, kUnlabelledInToolTip)
+            << tr("and %1 more").arg(unlabelled.size() - kUnlabelledInToolTip);
+    m_status->setToolTip(unlabelled.join('\n'));
     m_view->setMap(std::move(map));
     m_pngButton->setEnabled(true);
     m_csvButton->setEnabled(true);

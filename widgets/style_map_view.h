@@ -49,6 +49,8 @@ public:
     QString toolTipFor(int i) const; // "name\nlabel: happy"
     // The colour of label `label` ("" = unlabelled), as the points and the legend show it.
     QColor labelColour(const QString& label) const;
+    // The legend's entries as drawn ("elderly (4)", "no label (1)", "current results (2)").
+    QStringList legendTexts() const;
 
     // The map drawn into an image of `size` (the PNG export and the headless screenshot).
     QImage renderImage(const QSize& size) const;

@@ -29,11 +29,14 @@
 #include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QFile>
 #include <QFileDialog>
 #include <QImage>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMimeData>
+#include <QRegularExpression>
+#include <QSet>
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QTest>
@@ -41,9 +44,12 @@
 #include <QToolButton>
 #include <QUrl>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -98,6 +104,7 @@ private slots:
     void defaultFramingShowsTheFigures();
     void linkedFollowingCamerasKeepEveryFigure();
     void fitsALaptopScreen();
+    void styleNamesSurviveACopiedFolder();
     void panelsAgreeWithTheViewAtStartUp();
 
 private:
@@ -516,6 +523,97 @@ void TestStudioWorkbench::fitsALaptopScreen()
     QVERIFY2(map->isVisible() && map->width() >= 320 && map->height() >= 260,
         qPrintable(QStringLiteral("the map is %1x%2").arg(map->width()).arg(map->height())));
     window.grab().save(QString::fromStdString((m_dir / "laptop.png").string()));
+}
+
+// Defect 10: a copy of some Bandai-Namco clips (each .bvh with its .json, no cfg folder) is mapped with
+// the styles' names, not their indices, and a clip whose style index names no style is marked and
+// listed as having no label.
+void TestStudioWorkbench::styleNamesSurviveACopiedFolder()
+{
+    const fs::path data = ms::test::sharedData() / "bandai-namco" / "dataset-2";
+    if (!fs::exists(data / "data") || !fs::exists(data / "cfg" / "style_label.txt"))
+        QSKIP("no Bandai-Namco dataset-2 in the shared data folder");
+    // The expected names: the data set's own cfg list, read here, indexed by each clip's JSON.
+    QFile cfg(QString::fromStdString((data / "cfg" / "style_label.txt").string()));
+    QVERIFY(cfg.open(QIODevice::ReadOnly));
+    QStringList styleNames;
+    for (const QString& line : QString::fromUtf8(cfg.readAll()).split('\n', Qt::SkipEmptyParts))
+        styleNames << line.trimmed().section('_', 1);
+    const QRegularExpression styleIndex(QStringLiteral("\"style\"\\s*:\\s*(\\d+)"));
+    auto styleOf = [&](const fs::path& bvh) {
+        QFile json(QString::fromStdString(fs::path(bvh).replace_extension(".json").string()));
+        const QRegularExpressionMatch m = json.open(QIODevice::ReadOnly)
+            ? styleIndex.match(QString::fromUtf8(json.readAll()))
+            : QRegularExpressionMatch();
+        const int i = m.hasMatch() ? m.captured(1).toInt() : -1;
+        return i >= 0 && i < styleNames.size() ? styleNames[i] : QString();
+    };
+
+    // Four walks of each of three styles (the first by name), and a fifth elderly walk whose JSON has
+    // a style index past the data set's last style.
+    const fs::path copy = m_dir / "copied";
+    fs::remove_all(copy);
+    fs::create_directories(copy);
+    const QStringList styles { "active", "elderly", "youthful" };
+    std::map<QString, std::vector<fs::path>> walks;
+    for (const auto& entry : fs::directory_iterator(data / "data"))
+        for (const QString& style : styles)
+            if (entry.path().extension() == ".bvh"
+                && QString::fromStdString(entry.path().filename().string()).startsWith("dataset-2_walk_" + style + "_"))
+                walks[style].push_back(entry.path());
+    int copied = 0;
+    fs::path outOfRange;
+    for (const QString& style : styles) {
+        std::vector<fs::path>& files = walks[style];
+        std::sort(files.begin(), files.end());
+        if (files.size() < 5)
+            QSKIP(qPrintable("fewer than 5 walks labelled " + style + " in dataset-2"));
+        for (std::size_t i = 0; i < 4; ++i) {
+            QCOMPARE(styleOf(files[i]), style); // the data set names it so
+            fs::copy_file(files[i], copy / files[i].filename());
+            fs::copy_file(fs::path(files[i]).replace_extension(".json"),
+                copy / fs::path(files[i].filename()).replace_extension(".json"));
+            ++copied;
+        }
+        if (style == "elderly") {
+            outOfRange = copy / files[4].filename();
+            fs::copy_file(files[4], outOfRange);
+            std::ofstream(fs::path(outOfRange).replace_extension(".json"))
+                << "{\"content\": 0, \"style\": " << styleNames.size() << "}";
+        }
+    }
+    QCOMPARE(copied, 12);
+    QVERIFY(!fs::exists(copy / "cfg") && !fs::exists(m_dir / "cfg"));
+
+    ms::widgets::MainWindow window;
+    window.resize(1366, 768);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    ms::widgets::StyleMapPanel* map = window.styleMapPanel();
+    const QString folder = QString::fromStdString(copy.string());
+    map->setInputs({ folder });
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            return !map->isComputing() && map->view()->map() && map->view()->map()->inputs == QStringList { folder };
+        },
+        600000));
+    QCOMPARE(map->view()->pointCount(), 13);
+
+    const QStringList legend = map->view()->legendTexts();
+    const QStringList expected { "active (4)", "elderly (4)", "youthful (4)", "no label (1)" };
+    QVERIFY2(QSet<QString>(legend.begin(), legend.end()) == QSet<QString>(expected.begin(), expected.end()),
+        qPrintable(legend.join(", ")));
+    // Each point's tooltip names its clip's style; the out-of-range one says it has none.
+    const QString unlabelledName = QString::fromStdString(outOfRange.stem().string());
+    for (int i = 0; i < map->view()->pointCount(); ++i) {
+        const QString tip = map->view()->toolTipFor(i);
+        const QString name = tip.section('\n', 0, 0);
+        const QString expectedLabel = name == unlabelledName ? QStringLiteral("none") : name.section('_', 2, 2);
+        QVERIFY2(tip.contains("label: " + expectedLabel + "\n"), qPrintable(tip));
+    }
+    // The dock's status says how many clips have no style label, and which.
+    const QString status = map->status();
+    QVERIFY2(status.contains("1 clip without a style label") && status.contains(unlabelledName), qPrintable(status));
 }
 
 // Defect 11: started on a content clip (as `motionstyle-studio --content ... --label ...` starts),

@@ -660,6 +660,9 @@ void TestModelCli::styleMapOfALibrary()
     const QJsonObject summary = QJsonDocument::fromJson(r.out.toUtf8()).object();
     QCOMPARE(summary["clips"].toInt(), expected);
     QCOMPARE(summary["skipped"].toInt(), 2);
+    QCOMPARE(summary["unlabelled"].toInt(), expected - 8); // the CMU clip, named with its reason
+    QVERIFY2(expected == 8 || r.err.contains("1 clip without a style label: 01_01 (no label file 01_01.json)"),
+        qPrintable(r.err));
     QCOMPARE(summary["dimensions"].toInt(), 512);
     QCOMPARE(summary["method"].toString(), QString("exact"));
     QVERIFY(summary["kl"].toDouble() >= 0);

@@ -127,6 +127,19 @@ void TestNetworks::modelFileRoundTrip()
         QCOMPARE(back->file().skeleton.names, f.skeleton.names);
         QCOMPARE(back->file().skeleton.parents, f.skeleton.parents);
         QVERIFY(back->file().skeleton.offsets[3] == f.skeleton.offsets[3]);
+        // The header alone: the same record and labels, no tensors; a file cut inside it is refused.
+        Result<ModelFile> header = loadModelHeader(file);
+        QVERIFY2(header.ok(), header ? "" : toDisplayString(header.error()).c_str());
+        QVERIFY(header->header == back->file().header);
+        QCOMPARE(header->styleLabels, f.styleLabels);
+        QVERIFY(header->tensors.empty());
+        const std::string whole = encodeModelFile(f);
+        const std::filesystem::path cut = test::outputDir("tst_networks") / "cut.msm";
+        std::ofstream(cut, std::ios::binary) << whole.substr(0, 200);
+        Result<ModelFile> cutHeader = loadModelHeader(cut);
+        QVERIFY(!cutHeader);
+        QVERIFY2(toDisplayString(cutHeader.error()).find("the header is truncated") != std::string::npos,
+            toDisplayString(cutHeader.error()).c_str());
         // Same outputs bit for bit.
         const FeatureClip c = syntheticClip(37, 5);
         if (kind == NetKind::Gmr) {
