@@ -428,7 +428,7 @@ int main(int argc, char** argv)
         start.clips << QString::fromLocal8Bit(c.c_str());
     start.grid = options.grid;
     start.frame = options.frame;
-    ms::widgets::MainWindow::StyleStart style;
+    ms::widgets::StyleController::Start style;
     style.content = QString::fromLocal8Bit(options.content.c_str());
     for (const std::string& r : options.references)
         style.references << QString::fromLocal8Bit(r.c_str());

@@ -1,12 +1,14 @@
 # ms_document (document/): the studio's state and rules, Qt Core only.
 add_subdirectory(document)
 
-# ms_widgets: the main window and its panels, views of the document. Qt Widgets only: no VTK header
-# is included here; the viewport comes from ms_render's SceneView.
+# ms_widgets: the main window and its panels, views of the document, and the style controller that
+# drives the styling panels. Qt Widgets only: no VTK header is included here; the viewport comes from
+# ms_render's SceneView.
 add_library(ms_widgets STATIC
   library_panel.cpp
   main_window.cpp
-  main_window_workspace.cpp
+  main_window_project.cpp
+  style_controller.cpp
   view_sync.cpp
   shortcuts_dialog.cpp
   timeline.cpp

@@ -1,7 +1,7 @@
 #pragma once
 // Export Results: the results (and the mix) with check boxes, the format (BVH, FBX, glTF, GLB, all on
 // the content's own skeleton) and the folder; each row shows the file it will write, named by
-// content, style and seed. The main window writes the files (MainWindow::exportResults).
+// content, style and seed. The style controller writes the files (StyleController::exportResults).
 
 #include <QDialog>
 #include <QString>

@@ -56,7 +56,7 @@ private slots:
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
-    ms::document::StylizeRunner* runner() const { return m_window->stylizeRunner(); }
+    ms::document::StylizeRunner* runner() const { return m_window->styling().runner(); }
     QSlider* slider(const char* name) const { return panel()->findChild<QSlider*>(QString::fromLatin1(name)); }
     bool waitIdle()
     {
@@ -71,7 +71,10 @@ private:
             QTest::qWait(30); // a hand's pace: the worker is mid-update now and then
         }
     }
-    void compareWithCli(const QStringList& cliFiles) { ms::test::compareWithFiles(m_window->results(), cliFiles); }
+    void compareWithCli(const QStringList& cliFiles)
+    {
+        ms::test::compareWithFiles(m_window->styling().results(), cliFiles);
+    }
 
     fs::path m_dir;
     QString m_content;
@@ -104,8 +107,8 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     panel()->setSeed(4);
     m_window->openFile(m_content);
     QVERIFY(QTest::qWaitFor([&] { return m_window->clipCount() == 1; }, 60000));
-    QVERIFY(m_window->setContentRow(0));
-    QVERIFY(QTest::qWaitFor([&] { return !runner()->busy() && m_window->results().size() == 2; }, 600000));
+    QVERIFY(m_window->styling().setContentRow(0));
+    QVERIFY(QTest::qWaitFor([&] { return !runner()->busy() && m_window->styling().results().size() == 2; }, 600000));
 
     // What stays while the slider moves: the grid, the library rows and colours, the clock.
     ms::document::Document& doc = m_window->document();
@@ -113,10 +116,10 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     doc.clock().seek(2.5);
     const int grid = m_window->sceneView()->gridSize();
     const int rows = m_window->clipCount();
-    const int colour = m_window->results()[1].clip.colourIndex;
-    const ms::io::Clip* before = m_window->results()[0].clip.clip.get();
+    const int colour = m_window->styling().results()[1].clip.colourIndex;
+    const ms::io::Clip* before = m_window->styling().results()[0].clip.clip.get();
     const ms::io::Clip startClip = *before;
-    const int liveBefore = m_window->liveUpdatesShown();
+    const int liveBefore = m_window->styling().liveUpdatesShown();
     int ticks = 0;
     QTimer tick;
     connect(&tick, &QTimer::timeout, this, [&] { ++ticks; });
@@ -135,14 +138,14 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     QTest::qWait(20);
     disconnect(watch);
     QVERIFY(strength->isSliderDown());
-    QVERIFY2(m_window->liveUpdatesShown() >= liveBefore + 1, "no live update was shown while dragging");
-    QVERIFY(m_window->results()[0].clip.clip.get() != before);
-    QVERIFY(relativeError(*m_window->results()[0].clip.clip, startClip) > 1e-3); // the motion changed
+    QVERIFY2(m_window->styling().liveUpdatesShown() >= liveBefore + 1, "no live update was shown while dragging");
+    QVERIFY(m_window->styling().results()[0].clip.clip.get() != before);
+    QVERIFY(relativeError(*m_window->styling().results()[0].clip.clip, startClip) > 1e-3); // the motion changed
     for (int g : gridSeen)
         QCOMPARE(g, grid);
     for (int r : rowsSeen)
         QCOMPARE(r, rows);
-    QCOMPARE(m_window->results()[1].clip.colourIndex, colour);
+    QCOMPARE(m_window->styling().results()[1].clip.colourIndex, colour);
     QCOMPARE(doc.clock().time(), 2.5);
     QVERIFY(ticks > 0); // the GUI thread ran meanwhile
 
@@ -155,26 +158,26 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     r.strength = 0.35;
     auto now = ms::document::StylizeRunner::runNow(r);
     QVERIFY(now.ok());
-    QCOMPARE(m_window->results().size(), now->size());
+    QCOMPARE(m_window->styling().results().size(), now->size());
     for (std::size_t i = 0; i < now->size(); ++i) {
-        const double e = relativeError(*m_window->results()[i].clip.clip, *(*now)[i].clip.clip);
+        const double e = relativeError(*m_window->styling().results()[i].clip.clip, *(*now)[i].clip.clip);
         QVERIFY2(e <= 1e-5, qPrintable(QStringLiteral("live sample %1: %2 of the height").arg(i).arg(e)));
-        QCOMPARE(m_window->results()[i].fileStem, (*now)[i].fileStem);
+        QCOMPARE(m_window->styling().results()[i].fileStem, (*now)[i].fileStem);
     }
 
     // The release restyles on the full path, in place again.
-    const ms::io::Clip* live = m_window->results()[0].clip.clip.get();
+    const ms::io::Clip* live = m_window->styling().results()[0].clip.clip.get();
     const int started = runner()->generation();
     strength->setSliderDown(false);
     QVERIFY(runner()->generation() > started);
     QVERIFY(waitIdle());
-    QVERIFY(m_window->results()[0].clip.clip.get() != live);
+    QVERIFY(m_window->styling().results()[0].clip.clip.get() != live);
     QCOMPARE(m_window->sceneView()->gridSize(), grid);
     QCOMPARE(m_window->clipCount(), rows);
-    QCOMPARE(m_window->results()[1].clip.colourIndex, colour);
+    QCOMPARE(m_window->styling().results()[1].clip.colourIndex, colour);
     QCOMPARE(doc.clock().time(), 2.5);
     for (std::size_t i = 0; i < now->size(); ++i)
-        QVERIFY(relativeError(*m_window->results()[i].clip.clip, *(*now)[i].clip.clip) <= 1e-6);
+        QVERIFY(relativeError(*m_window->styling().results()[i].clip.clip, *(*now)[i].clip.clip) <= 1e-6);
     panel()->setStrength(1.0);
     QVERIFY(waitIdle());
 }
@@ -217,10 +220,10 @@ void TestStudioLive::priorInterpolationEqualsTheCommandLine()
     QCOMPARE(panel()->towardsWeight(), 0.6);
     compareWithCli(cli);
     // Another towards seed is another second style.
-    const ms::io::Clip mixed = *m_window->results()[0].clip.clip;
+    const ms::io::Clip mixed = *m_window->styling().results()[0].clip.clip;
     panel()->setTowardsSeed(10);
     QVERIFY(waitIdle());
-    QVERIFY(relativeError(*m_window->results()[0].clip.clip, mixed) > 1e-3);
+    QVERIFY(relativeError(*m_window->styling().results()[0].clip.clip, mixed) > 1e-3);
 }
 
 int main(int argc, char** argv)

@@ -206,7 +206,7 @@ void TestStudioMap::resultsAreMarkedWithoutMovingTheLibrary()
 {
     QVERIFY(!m_clicked.isEmpty());
     // A content clip restyled with the clicked reference, as dropping it on the content slot does.
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.references = { m_clicked };
     start.samples = 2;
@@ -214,18 +214,19 @@ void TestStudioMap::resultsAreMarkedWithoutMovingTheLibrary()
     m_window->startStyling(start);
     QVERIFY(QTest::qWaitFor(
         [&] {
-            const auto& r = m_window->results();
-            return !m_window->stylizeRunner()->busy() && r.size() == 2 && r.front().seed == 3;
+            const auto& r = m_window->styling().results();
+            return !m_window->styling().runner()->busy() && r.size() == 2 && r.front().seed == 3;
         },
         600000));
     const QString refName = QFileInfo(m_clicked).completeBaseName();
     // Named by the reference, as `motionstyle stylize --reference` names its files.
-    QVERIFY2(m_window->results()[0].fileStem.contains("ref-" + refName), qPrintable(m_window->results()[0].fileStem));
+    QVERIFY2(m_window->styling().results()[0].fileStem.contains("ref-" + refName),
+        qPrintable(m_window->styling().results()[0].fileStem));
     QVERIFY(waitForMap({ m_lib }, 2));
 
     const auto map = view()->map();
     for (int i = 0; i < 2; ++i)
-        QCOMPARE(map->extras[std::size_t(i)].name, m_window->results()[std::size_t(i)].clip.path);
+        QCOMPARE(map->extras[std::size_t(i)].name, m_window->styling().results()[std::size_t(i)].clip.path);
     // The library's points did not move: its rows are still the command line's.
     QCOMPARE(map->csv(false), m_cliCsv);
     // Each result lies among the library's points (a weighted mean of some of them).
@@ -250,7 +251,8 @@ void TestStudioMap::resultsAreMarkedWithoutMovingTheLibrary()
     const QStringList extra = QString::fromStdString(text.substr(m_cliCsv.size())).split('\n', Qt::SkipEmptyParts);
     QCOMPARE(extra.size(), 2);
     for (int i = 0; i < 2; ++i)
-        QVERIFY2(extra[i].startsWith(",," + m_window->results()[std::size_t(i)].clip.path + ","), qPrintable(extra[i]));
+        QVERIFY2(extra[i].startsWith(",," + m_window->styling().results()[std::size_t(i)].clip.path + ","),
+            qPrintable(extra[i]));
 
     // The PNG export: both labels' colours (legend swatches) and the results' yellow stars.
     const fs::path png = m_dir / "studio.png";

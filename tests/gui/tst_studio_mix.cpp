@@ -107,13 +107,13 @@ private:
     {
         return QTest::qWaitFor(
             [&] {
-                const auto& r = m_window->results();
-                return !m_window->stylizeRunner()->busy() && int(r.size()) == samples && r.front().seed == seed;
+                const auto& r = m_window->styling().results();
+                return !m_window->styling().runner()->busy() && int(r.size()) == samples && r.front().seed == seed;
             },
             600000);
     }
     const ms::io::Clip& content() const { return *m_window->document().library().at(0).clip; }
-    const ms::io::Clip& sample(int i) const { return *m_window->results()[std::size_t(i)].clip.clip; }
+    const ms::io::Clip& sample(int i) const { return *m_window->styling().results()[std::size_t(i)].clip.clip; }
 
     fs::path m_dir;
     QString m_content;
@@ -143,7 +143,7 @@ void TestStudioMix::initTestCase()
     m_window = std::make_unique<ms::widgets::MainWindow>();
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
-    QVERIFY(QTest::qWaitFor([&] { return m_window->stylizeRunner()->labels().contains("elderly"); }, 300000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->styling().runner()->labels().contains("elderly"); }, 300000));
     ms::widgets::StylePanel* panel = m_window->stylePanel();
     QVERIFY(panel->setLabel("elderly"));
     panel->setSamples(2);
@@ -160,15 +160,15 @@ void TestStudioMix::cleanupTestCase()
 
 void TestStudioMix::mixShowsUpperSampleOverContentLegs()
 {
-    QVERIFY(!m_window->mixResult());
+    QVERIFY(!m_window->styling().mixResult());
     QCOMPARE(m_window->sceneView()->gridSize(), 3);
     QCOMPARE(mixPanel()->sampleCount(), 2);
     // The user's clicks: upper body from sample 1, lower from the content, then on.
     mixPanel()->upperBox()->setCurrentIndex(mixPanel()->upperBox()->findText("Sample 1"));
     mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Content"));
     mixPanel()->enabledBox()->setChecked(true);
-    QVERIFY(m_window->mixResult());
-    const ms::document::StylizeResult& mix = *m_window->mixResult();
+    QVERIFY(m_window->styling().mixResult());
+    const ms::document::StylizeResult& mix = *m_window->styling().mixResult();
     QCOMPARE(mix.style, QString::fromUtf8("mix: upper sample 1 \u00b7 lower content"));
     QCOMPARE(mix.fileStem, QString("generated_walk_mix_upper-label-elderly-s5_lower-content"));
     QCOMPARE(mix.extension, QString(".bvh"));
@@ -184,7 +184,7 @@ void TestStudioMix::mixShowsUpperSampleOverContentLegs()
     const auto& rows = m_window->document().library().rowsIn(3);
     QCOMPARE(int(rows.size()), 1);
     QVERIFY(m_window->document().library().at(rows.front()).clip == mix.clip.clip);
-    QCOMPARE(int(m_window->exportableResults().size()), 3);
+    QCOMPARE(int(m_window->styling().exportableResults().size()), 3);
     // For a look at the docks (the viewports may come out black in a widget grab), once laid out.
     QTest::qWait(200);
     m_window->grab().save(QString::fromStdString((m_dir / "window_with_mix.png").string()));
@@ -194,48 +194,48 @@ void TestStudioMix::mixFollowsTheChoiceAndTheResults()
 {
     // The lower body from sample 2 now.
     mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Sample 2"));
-    QVERIFY(m_window->mixResult());
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(1), m_legs));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
-    QCOMPARE(
-        m_window->mixResult()->fileStem, QString("generated_walk_mix_upper-label-elderly-s5_lower-label-elderly-s6"));
+    QVERIFY(m_window->styling().mixResult());
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(1), m_legs));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(0), m_arms));
+    QCOMPARE(m_window->styling().mixResult()->fileStem,
+        QString("generated_walk_mix_upper-label-elderly-s5_lower-label-elderly-s6"));
     // New results: the mix is remade from them.
     m_window->stylePanel()->setSeed(9);
     QVERIFY(waitForResults(2, 9));
-    QVERIFY(m_window->mixResult());
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(1), m_legs));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QVERIFY(m_window->styling().mixResult());
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(1), m_legs));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(0), m_arms));
     QCOMPARE(m_window->sceneView()->gridSize(), 4);
     // Back to the content's legs; off removes it from the grid and the export list.
     mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Content"));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, content(), m_legs));
     mixPanel()->enabledBox()->setChecked(false);
-    QVERIFY(!m_window->mixResult());
-    QCOMPARE(int(m_window->exportableResults().size()), 2);
+    QVERIFY(!m_window->styling().mixResult());
+    QCOMPARE(int(m_window->styling().exportableResults().size()), 2);
     QCOMPARE(m_window->sceneView()->gridSize(), 3);
     // The choice is a workspace step: undo brings the mix back, redo takes it off again.
-    m_window->undo();
-    QVERIFY(m_window->mixResult());
+    m_window->styling().undo();
+    QVERIFY(m_window->styling().mixResult());
     QVERIFY(mixPanel()->enabledBox()->isChecked());
-    QVERIFY(m_window->workspace()->state().mix.enabled);
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
-    m_window->redo();
-    QVERIFY(!m_window->mixResult());
+    QVERIFY(m_window->styling().workspace()->state().mix.enabled);
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, content(), m_legs));
+    m_window->styling().redo();
+    QVERIFY(!m_window->styling().mixResult());
     QVERIFY(!mixPanel()->enabledBox()->isChecked());
     mixPanel()->enabledBox()->setChecked(true);
-    QVERIFY(m_window->mixResult());
+    QVERIFY(m_window->styling().mixResult());
 }
 
 // Dragging the strength slider updates the samples live; the mix is remade from them in its own
 // viewport (no new layout), and after the release from the full results.
 void TestStudioMix::mixFollowsALiveDrag()
 {
-    QVERIFY(m_window->mixResult());
+    QVERIFY(m_window->styling().mixResult());
     auto* strength = m_window->stylePanel()->findChild<QSlider*>(QStringLiteral("styleStrength"));
     QVERIFY(strength);
     const int cells = m_window->sceneView()->gridSize();
-    const int before = m_window->liveUpdatesShown();
-    const ms::io::Clip* mixBefore = m_window->mixResult()->clip.clip.get();
+    const int before = m_window->styling().liveUpdatesShown();
+    const ms::io::Clip* mixBefore = m_window->styling().mixResult()->clip.clip.get();
     const ms::io::Clip* sampleBefore = &sample(0);
     strength->setSliderDown(true);
     for (int v : { 90, 80, 70, 60, 50 }) {
@@ -243,23 +243,24 @@ void TestStudioMix::mixFollowsALiveDrag()
         QTest::qWait(30);
     }
     QVERIFY(QTest::qWaitFor(
-        [&] { return m_window->liveUpdatesShown() > before && !m_window->stylizeRunner()->busy(); }, 600000));
+        [&] { return m_window->styling().liveUpdatesShown() > before && !m_window->styling().runner()->busy(); },
+        600000));
     QVERIFY(&sample(0) != sampleBefore);
-    QVERIFY(m_window->mixResult()->clip.clip.get() != mixBefore);
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, content(), m_legs));
+    QVERIFY(m_window->styling().mixResult()->clip.clip.get() != mixBefore);
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(0), m_arms));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, content(), m_legs));
     QVERIFY(!sameJoints(*mixBefore, sample(0), m_arms)); // the live samples moved the arms
     QCOMPARE(m_window->sceneView()->gridSize(), cells);
     const auto& rows = m_window->document().library().rowsIn(cells - 1);
     QCOMPARE(int(rows.size()), 1);
-    QVERIFY(m_window->document().library().at(rows.front()).clip == m_window->mixResult()->clip.clip);
+    QVERIFY(m_window->document().library().at(rows.front()).clip == m_window->styling().mixResult()->clip.clip);
     // The release restyles on the full path; then back to full strength for the next cases.
     strength->setSliderDown(false);
-    QVERIFY(QTest::qWaitFor([&] { return !m_window->restyling(); }, 600000));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QVERIFY(QTest::qWaitFor([&] { return !m_window->styling().restyling(); }, 600000));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(0), m_arms));
     strength->setValue(100);
-    QVERIFY(QTest::qWaitFor([&] { return !m_window->restyling(); }, 600000));
-    QVERIFY(sameJoints(*m_window->mixResult()->clip.clip, sample(0), m_arms));
+    QVERIFY(QTest::qWaitFor([&] { return !m_window->styling().restyling(); }, 600000));
+    QVERIFY(sameJoints(*m_window->styling().mixResult()->clip.clip, sample(0), m_arms));
 }
 
 void TestStudioMix::exportThisResultAsFbx()
@@ -279,7 +280,7 @@ void TestStudioMix::exportThisResultAsFbx()
     });
     action->trigger();
     QCOMPARE(checked, std::vector<int> { 1 });
-    const QString name = m_window->results()[1].fileStem + ".fbx";
+    const QString name = m_window->styling().results()[1].fileStem + ".fbx";
     QCOMPARE(name, QString("generated_walk_label-elderly_s10.fbx"));
     QCOMPARE(QDir(dir).entryList(QDir::Files), QStringList { name });
     auto back = ms::io::readClip((dir + "/" + name).toStdString());
@@ -311,9 +312,9 @@ void TestStudioMix::exportThisResultAsFbx()
 void TestStudioMix::exportAllWritesTheMix()
 {
     const QString dir = QString::fromStdString((m_dir / "all").string());
-    QVERIFY(m_window->exportResults(dir, ".glb"));
+    QVERIFY(m_window->styling().exportResults(dir, ".glb"));
     QStringList expected;
-    for (const ms::document::StylizeResult* r : m_window->exportableResults())
+    for (const ms::document::StylizeResult* r : m_window->styling().exportableResults())
         expected << r->fileStem + ".glb";
     expected.sort();
     QCOMPARE(QDir(dir).entryList(QDir::Files, QDir::Name), expected);
@@ -348,7 +349,7 @@ void TestStudioMix::dockShowsAGivenMix()
     QCOMPARE(panel.bodyMix().lower.kind, Ref::Kind::Content);
     // A sample that is not there is an error the dock shows, not a mix.
     ms::document::ResultMixer mixer;
-    auto none = mixer.mix(m_content, std::make_shared<const ms::io::Clip>(content()), m_window->results(),
+    auto none = mixer.mix(m_content, std::make_shared<const ms::io::Clip>(content()), m_window->styling().results(),
         { true, Ref { Ref::Kind::Sample, 5 }, Ref {} });
     QVERIFY(!none.ok());
     QVERIFY2(

@@ -64,17 +64,20 @@ private slots:
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
-    ms::document::StylizeRunner* runner() const { return m_window->stylizeRunner(); }
+    ms::document::StylizeRunner* runner() const { return m_window->styling().runner(); }
     bool waitForResults(int samples, unsigned long long seed)
     {
         return QTest::qWaitFor(
             [&] {
-                const auto& r = m_window->results();
+                const auto& r = m_window->styling().results();
                 return !runner()->busy() && int(r.size()) == samples && r.front().seed == seed;
             },
             600000);
     }
-    void compareWithCli(const QStringList& cliFiles) { ms::test::compareWithFiles(m_window->results(), cliFiles); }
+    void compareWithCli(const QStringList& cliFiles)
+    {
+        ms::test::compareWithFiles(m_window->styling().results(), cliFiles);
+    }
 
     fs::path m_dir;
     QString m_content, m_long;
@@ -118,21 +121,22 @@ void TestStudioStylize::droppedContentMatchesTheCommandLine()
     QVERIFY(panel()->isBusy() || m_window->pendingLoads() > 0 || runner()->busy());
     QVERIFY(waitForResults(2, 5));
     QVERIFY(!panel()->isBusy());
-    QCOMPARE(m_window->contentPath(), m_content);
+    QCOMPARE(m_window->styling().contentPath(), m_content);
     compareWithCli(m_cli5);
     // The grid: the content in viewport 1, the samples beside it, each named by style and seed.
     QCOMPARE(m_window->sceneView()->gridSize(), 3);
     QCOMPARE(m_window->sceneView()->cellClipCount(0), 1);
     QCOMPARE(m_window->sceneView()->cellClipCount(1), 1);
     QCOMPARE(m_window->sceneView()->cellClipCount(2), 1);
-    QCOMPARE(m_window->results()[1].clip.path, QString::fromUtf8("generated_walk \u00b7 label elderly \u00b7 seed 6"));
-    QCOMPARE(m_window->results()[0].clip.clip->sourcePath.filename().string(),
+    QCOMPARE(m_window->styling().results()[1].clip.path,
+        QString::fromUtf8("generated_walk \u00b7 label elderly \u00b7 seed 6"));
+    QCOMPARE(m_window->styling().results()[0].clip.clip->sourcePath.filename().string(),
         std::string("generated_walk \u00b7 label elderly \u00b7 seed 5"));
 }
 
 void TestStudioStylize::newSeedSupersedesTheRunningJob()
 {
-    QVERIFY(!m_window->results().empty());
+    QVERIFY(!m_window->styling().results().empty());
     int finished = 0;
     unsigned long long finishedSeed = 0;
     const auto c1 = connect(runner(), &ms::document::StylizeRunner::finished, this,
@@ -166,7 +170,7 @@ void TestStudioStylize::exportWritesTheCommandLinesFiles()
 {
     QVERIFY(waitForResults(2, 7));
     const QString dir = QString::fromStdString((m_dir / "export").string());
-    QVERIFY(m_window->exportResults(dir));
+    QVERIFY(m_window->styling().exportResults(dir));
     QStringList written = QDir(dir).entryList({ "*.bvh" }, QDir::Files, QDir::Name);
     QStringList cliNames;
     for (const QString& f : m_cli7)
@@ -189,19 +193,19 @@ void TestStudioStylize::exportWritesTheCommandLinesFiles()
     };
     const auto before = fs::last_write_time(m_dir / "export" / written[0].toStdString());
     answer(QMessageBox::Cancel);
-    QVERIFY(!m_window->exportResults(dir));
+    QVERIFY(!m_window->styling().exportResults(dir));
     QVERIFY(fs::last_write_time(m_dir / "export" / written[0].toStdString()) == before);
     answer(QMessageBox::Yes);
-    QVERIFY(m_window->exportResults(dir));
+    QVERIFY(m_window->styling().exportResults(dir));
 }
 
 void TestStudioStylize::tenSecondClipTiming()
 {
     panel()->setSamples(4);
     QVERIFY(dropOn(*panel()->contentSlot(), m_long));
-    QVERIFY(QTest::qWaitFor([&] { return m_window->contentPath() == m_long; }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->styling().contentPath() == m_long; }, 60000));
     QVERIFY(waitForResults(4, 7));
-    QCOMPARE(m_window->results().front().clip.clip->frameCount, 300);
+    QCOMPARE(m_window->styling().results().front().clip.clip->frameCount, 300);
     QCOMPARE(m_window->sceneView()->gridSize(), 5);
     // The GUI thread keeps ticking while the jobs run.
     QTimer ticker;
@@ -225,8 +229,8 @@ void TestStudioStylize::tenSecondClipTiming()
         panel()->setSeed(seed);
         QVERIFY(waitForResults(4, (unsigned long long)seed));
         qInfo("10 s clip, 4 samples, label elderly: seed change to results shown in %.2f s",
-            m_window->lastRestyleSeconds());
-        shortestJob = std::min(shortestJob, m_window->lastRestyleSeconds());
+            m_window->styling().lastRestyleSeconds());
+        shortestJob = std::min(shortestJob, m_window->styling().lastRestyleSeconds());
     }
     ticker.stop();
     qInfo("GUI thread while restyling: %d ticks of 10 ms, longest gap %lld ms", ticksWhileBusy, worstGap);
@@ -260,11 +264,11 @@ void TestStudioStylize::referenceDraggedFromTheLibrary()
     QCOMPARE(panel()->references(), QStringList { reference });
     QVERIFY(QTest::qWaitFor(
         [&] {
-            return !runner()->busy() && !m_window->results().empty()
-                && m_window->results().front().style.startsWith("reference");
+            return !runner()->busy() && !m_window->styling().results().empty()
+                && m_window->styling().results().front().style.startsWith("reference");
         },
         600000));
-    const auto& results = m_window->results();
+    const auto& results = m_window->styling().results();
     QCOMPARE(int(results.size()), panel()->samples());
     QCOMPARE(results.front().fileStem, QString("generated_walk_10s_ref-generated_reference_s40"));
     // The same as the command line's work on the same request.
@@ -284,7 +288,7 @@ void TestStudioStylize::referenceDraggedFromTheLibrary()
 void TestStudioStylize::commandLineStartRestyles()
 {
     ms::widgets::MainWindow window;
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.label = "elderly";
     start.samples = 2;
@@ -293,15 +297,15 @@ void TestStudioStylize::commandLineStartRestyles()
     window.show();
     QVERIFY(QTest::qWaitFor(
         [&] {
-            const auto& r = window.results();
-            return !window.stylizeRunner()->busy() && r.size() == 2 && r.front().seed == 5;
+            const auto& r = window.styling().results();
+            return !window.styling().runner()->busy() && r.size() == 2 && r.front().seed == 5;
         },
         600000));
     QCOMPARE(window.stylePanel()->label(), QString("elderly"));
     for (int i = 0; i < 2; ++i) {
         auto cli = ms::io::readClip(m_cli5[i].toStdString());
         QVERIFY(cli.ok());
-        QVERIFY(relativeError(*window.results()[std::size_t(i)].clip.clip, *cli) <= 1e-4);
+        QVERIFY(relativeError(*window.styling().results()[std::size_t(i)].clip.clip, *cli) <= 1e-4);
     }
 }
 

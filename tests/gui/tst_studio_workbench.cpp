@@ -119,9 +119,9 @@ private:
     {
         return QTest::qWaitFor(
             [&] {
-                return !w.restyling() && !w.results().empty()
-                    && int(w.results().size()) == w.workspace()->state().style.samples
-                    && w.favouriteResults().size() == w.workspace()->state().favourites.size();
+                return !w.styling().restyling() && !w.styling().results().empty()
+                    && int(w.styling().results().size()) == w.styling().workspace()->state().style.samples
+                    && w.styling().favouriteResults().size() == w.styling().workspace()->state().favourites.size();
             },
             600000);
     }
@@ -171,7 +171,7 @@ void TestStudioWorkbench::initTestCase()
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
     m_window->activateWindow(); // keys reach the focused widget of the active window only
     QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
-    QVERIFY(QTest::qWaitFor([&] { return m_window->stylizeRunner()->labels().contains("elderly"); }, 300000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->styling().runner()->labels().contains("elderly"); }, 300000));
     styleContent(m_content, 2, 5);
 }
 
@@ -203,7 +203,7 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
 
     typeSeed(9);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->results()[0].seed, 9ULL);
+    QCOMPARE(m_window->styling().results()[0].seed, 9ULL);
     QCOMPARE(clock().time(), time);
     QCOMPARE(view()->activeCell(), 1);
     QVERIFY2((view()->cameraPosition() - camera).length() < 1e-4,
@@ -218,7 +218,7 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
     QVERIFY(clock().isPlaying());
     typeSeed(12);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->results()[0].seed, 12ULL);
+    QCOMPARE(m_window->styling().results()[0].seed, 12ULL);
     QVERIFY(clock().isPlaying());
     m_window->activateWindow();
     QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
@@ -234,8 +234,8 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
     typeSeed(5);
     QVERIFY(waitIdle(*m_window));
     const int content = colourOf(view()->clip(0)); // viewport 1 holds the content
-    const int first = colourOf(m_window->results()[0].clip.clip.get());
-    const int second = colourOf(m_window->results()[1].clip.clip.get());
+    const int first = colourOf(m_window->styling().results()[0].clip.clip.get());
+    const int second = colourOf(m_window->styling().results()[1].clip.clip.get());
     QVERIFY(first >= 0 && second >= 0);
     QVERIFY(ms::render::clipColour(first) != ms::render::clipColour(content));
     QVERIFY(ms::render::clipColour(second) != ms::render::clipColour(content));
@@ -243,15 +243,17 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
     // Star sample 2: the favourite is drawn in sample 2's colour.
     button("favouriteButton_s1")->click();
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(int(m_window->favouriteResults().size()), 1);
-    QCOMPARE(ms::render::clipColour(colourOf(m_window->favouriteResults()[0].clip.clip.get())),
+    QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
+    QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().favouriteResults()[0].clip.clip.get())),
         ms::render::clipColour(second));
-    QCOMPARE(ms::render::clipColour(colourOf(m_window->results()[1].clip.clip.get())), ms::render::clipColour(second));
+    QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[1].clip.clip.get())),
+        ms::render::clipColour(second));
     // Re-roll sample 1: sample 2 keeps its colour.
     button("rerollButton_s0")->click();
     QVERIFY(waitIdle(*m_window));
-    QVERIFY(m_window->results()[0].seed != 5ULL);
-    QCOMPARE(ms::render::clipColour(colourOf(m_window->results()[1].clip.clip.get())), ms::render::clipColour(second));
+    QVERIFY(m_window->styling().results()[0].seed != 5ULL);
+    QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[1].clip.clip.get())),
+        ms::render::clipColour(second));
     // Another seed and back: the same results, the same colours.
     QAction* undo = m_window->findChild<QAction*>(QStringLiteral("undoAction"));
     undo->trigger(); // the re-roll
@@ -262,8 +264,10 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
     QVERIFY(waitIdle(*m_window));
     typeSeed(5);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(ms::render::clipColour(colourOf(m_window->results()[0].clip.clip.get())), ms::render::clipColour(first));
-    QCOMPARE(ms::render::clipColour(colourOf(m_window->results()[1].clip.clip.get())), ms::render::clipColour(second));
+    QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[0].clip.clip.get())),
+        ms::render::clipColour(first));
+    QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[1].clip.clip.get())),
+        ms::render::clipColour(second));
 
     // Every colour a clip can take against the floor as rendered: at least 3:1 against its darkest tone.
     ms::render::SceneView empty;
@@ -293,14 +297,14 @@ void TestStudioWorkbench::referenceSlotRefusesAPicture()
     QVERIFY(waitIdle(*m_window));
     const QString png = QString::fromStdString((m_dir / "clips" / "picture.png").string());
     QImage(16, 16, QImage::Format_RGB32).save(png);
-    const ms::io::Clip* shown = m_window->results()[0].clip.clip.get();
+    const ms::io::Clip* shown = m_window->styling().results()[0].clip.clip.get();
     ms::test::dropOn(*panel()->referenceSlot(), png);
     QTest::qWait(200);
     QVERIFY(panel()->references().isEmpty());
     QCOMPARE(panel()->source(), ms::widgets::StylePanel::Source::Label);
     QVERIFY(!panel()->referenceSlot()->text().contains("picture.png"));
-    QVERIFY(!m_window->restyling());
-    QCOMPARE(m_window->results()[0].clip.clip.get(), shown);
+    QVERIFY(!m_window->styling().restyling());
+    QCOMPARE(m_window->styling().results()[0].clip.clip.get(), shown);
     QVERIFY(bar()->isVisible());
     QVERIFY2(bar()->text().contains("picture.png") && bar()->text().contains("not a motion clip"),
         qPrintable(bar()->text()));
@@ -334,11 +338,11 @@ void TestStudioWorkbench::failedRestyleBannerGoesAfterASuccess()
 void TestStudioWorkbench::exportSaysWhatItWrote()
 {
     QVERIFY(waitIdle(*m_window));
-    if (m_window->favouriteResults().empty()) {
+    if (m_window->styling().favouriteResults().empty()) {
         button("favouriteButton_s0")->click();
         QVERIFY(waitIdle(*m_window));
     }
-    QCOMPARE(int(m_window->exportableResults().size()), 3);
+    QCOMPARE(int(m_window->styling().exportableResults().size()), 3);
     const QString dir = QString::fromStdString((m_dir / "export").string());
     QDir(dir).removeRecursively();
     whenShown([](QWidget* w) { return w->objectName() == "exportDialog"; },
@@ -351,7 +355,7 @@ void TestStudioWorkbench::exportSaysWhatItWrote()
     m_window->findChild<QAction*>(QStringLiteral("exportResultsAction"))->trigger();
     const QStringList files = QDir(dir).entryList(QDir::Files);
     QCOMPARE(files.size(), 2);
-    for (const StylizeResult* r : m_window->exportableResults())
+    for (const StylizeResult* r : m_window->styling().exportableResults())
         QVERIFY2(files.contains(r->fileStem + ".bvh"), qPrintable(r->fileStem));
     const QString said = m_window->statusBar()->currentMessage();
     QVERIFY2(said.startsWith("Wrote 2 file") && said.contains("written once"), qPrintable(said));
@@ -395,24 +399,25 @@ void TestStudioWorkbench::titlesKeepStyleAndSeed()
         QToolButton* use = button("useAsContentButton_s0");
         QVERIFY(use);
         use->click();
-        QVERIFY(QTest::qWaitFor([&] { return m_window->restyling(); }, 5000) || waitIdle(*m_window));
+        QVERIFY(QTest::qWaitFor([&] { return m_window->styling().restyling(); }, 5000) || waitIdle(*m_window));
     }
     panel()->findChild<QSpinBox*>(QStringLiteral("styleSamples"))->setValue(8);
     QVERIFY(waitIdle(*m_window));
-    QVERIFY2(QFileInfo(m_window->contentPath()).completeBaseName().size() > 60, qPrintable(m_window->contentPath()));
+    QVERIFY2(QFileInfo(m_window->styling().contentPath()).completeBaseName().size() > 60,
+        qPrintable(m_window->styling().contentPath()));
     // Favourites' names are "★ " and their sample's name.
-    for (const StylizeResult* r : m_window->exportableResults()) {
+    for (const StylizeResult* r : m_window->styling().exportableResults()) {
         QVERIFY2(r->clip.path.size() <= 82, qPrintable(r->clip.path));
         QVERIFY2(r->fileStem.size() <= 80, qPrintable(r->fileStem));
         QVERIFY2(r->clip.path.endsWith(QStringLiteral("seed %1").arg(r->seed)), qPrintable(r->clip.path));
     }
-    for (const StylizeResult& r : m_window->results())
+    for (const StylizeResult& r : m_window->styling().results())
         QVERIFY2(r.clip.path.size() <= 80, qPrintable(r.clip.path));
     QVERIFY(view()->gridSize() >= 9);
     std::set<QString> titles;
     for (int i = 1; i < 9; ++i) {
         const QString title = view()->clipTitle(i);
-        const StylizeResult& r = m_window->results()[std::size_t(i - 1)];
+        const StylizeResult& r = m_window->styling().results()[std::size_t(i - 1)];
         QVERIFY2(title.contains(QStringLiteral("seed %1").arg(r.seed)), qPrintable(title));
         titles.insert(title.section(QStringLiteral("   "), 0, 0));
     }
@@ -622,7 +627,7 @@ void TestStudioWorkbench::panelsAgreeWithTheViewAtStartUp()
 {
     m_window.reset();
     ms::widgets::MainWindow window;
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.label = "elderly";
     start.samples = 4;

@@ -119,14 +119,14 @@ private slots:
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
-    const WorkspaceState& state() const { return m_window->workspace()->state(); }
+    const WorkspaceState& state() const { return m_window->styling().workspace()->state(); }
     static bool waitIdle(ms::widgets::MainWindow& w)
     {
         return QTest::qWaitFor(
             [&] {
-                return !w.restyling() && !w.results().empty()
-                    && int(w.results().size()) == w.workspace()->state().style.samples
-                    && w.favouriteResults().size() == w.workspace()->state().favourites.size();
+                return !w.styling().restyling() && !w.styling().results().empty()
+                    && int(w.styling().results().size()) == w.styling().workspace()->state().style.samples
+                    && w.styling().favouriteResults().size() == w.styling().workspace()->state().favourites.size();
             },
             600000);
     }
@@ -161,8 +161,8 @@ void TestStudioWorkspace::initTestCase()
     m_window = std::make_unique<ms::widgets::MainWindow>();
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
-    QVERIFY(QTest::qWaitFor([&] { return m_window->stylizeRunner()->labels().contains("elderly"); }, 300000));
-    for (const QString& l : m_window->stylizeRunner()->labels())
+    QVERIFY(QTest::qWaitFor([&] { return m_window->styling().runner()->labels().contains("elderly"); }, 300000));
+    for (const QString& l : m_window->styling().runner()->labels())
         if (l != "elderly" && m_other.isEmpty())
             m_other = l;
     QVERIFY(!m_other.isEmpty());
@@ -180,20 +180,20 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     panel()->setSeed(5);
     QVERIFY(dropOn(*panel()->contentSlot(), m_content));
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(seedsOf(m_window->results()), QStringList({ "5", "6" }));
-    const std::vector<StylizeResult> elderly5 = m_window->results();
+    QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "5", "6" }));
+    const std::vector<StylizeResult> elderly5 = m_window->styling().results();
     QVERIFY(m_window->isWindowModified());
     QVERIFY(m_window->windowTitle().startsWith("Untitled"));
 
-    const int steps = m_window->workspace()->undoCount();
+    const int steps = m_window->styling().workspace()->undoCount();
     QVERIFY(panel()->setLabel(m_other));
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->results()[0].style, "label " + m_other);
+    QCOMPARE(m_window->styling().results()[0].style, "label " + m_other);
     panel()->setSeed(9);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(seedsOf(m_window->results()), QStringList({ "9", "10" }));
-    const std::vector<StylizeResult> other9 = m_window->results();
-    QCOMPARE(m_window->workspace()->undoCount(), steps + 2); // label, seed: a step each
+    QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "9", "10" }));
+    const std::vector<StylizeResult> other9 = m_window->styling().results();
+    QCOMPARE(m_window->styling().workspace()->undoCount(), steps + 2); // label, seed: a step each
 
     // Undo: the seed goes back, the label stays; the results are the ones shown before.
     QAction* undo = m_window->findChild<QAction*>("undoAction");
@@ -202,8 +202,8 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     QCOMPARE(panel()->seed(), 5);
     QCOMPARE(panel()->label(), m_other);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(seedsOf(m_window->results()), QStringList({ "5", "6" }));
-    QCOMPARE(m_window->results()[0].style, "label " + m_other);
+    QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "5", "6" }));
+    QCOMPARE(m_window->styling().results()[0].style, "label " + m_other);
     trigger("undoAction");
     QCOMPARE(panel()->label(), QString("elderly"));
     QCOMPARE(panel()->seed(), 5);
@@ -212,8 +212,8 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     const std::vector<StylizeResult> expected = reference(m_content, "elderly", 5, 2);
     QCOMPARE(int(expected.size()), 2);
     for (std::size_t i = 0; i < 2; ++i) {
-        QCOMPARE(m_window->results()[i].clip.path, elderly5[i].clip.path);
-        QVERIFY(relativeError(*m_window->results()[i].clip.clip, *expected[i].clip.clip) <= 1e-6);
+        QCOMPARE(m_window->styling().results()[i].clip.path, elderly5[i].clip.path);
+        QVERIFY(relativeError(*m_window->styling().results()[i].clip.clip, *expected[i].clip.clip) <= 1e-6);
     }
     // Redo twice: the other label at seed 9.
     trigger("redoAction");
@@ -223,7 +223,7 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     QVERIFY(waitIdle(*m_window));
     QVERIFY(!m_window->findChild<QAction*>("redoAction")->isEnabled());
     for (std::size_t i = 0; i < 2; ++i)
-        QVERIFY(relativeError(*m_window->results()[i].clip.clip, *other9[i].clip.clip) <= 1e-9);
+        QVERIFY(relativeError(*m_window->styling().results()[i].clip.clip, *other9[i].clip.clip) <= 1e-9);
     // Back to elderly seed 5 for the next tests (undo restores the dock, not a new step).
     trigger("undoAction");
     trigger("undoAction");
@@ -234,17 +234,17 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
 void TestStudioWorkspace::favouriteSurvivesALabelChange()
 {
     QVERIFY(waitIdle(*m_window));
-    const std::shared_ptr<const ms::io::Clip> sample1 = m_window->results()[1].clip.clip;
+    const std::shared_ptr<const ms::io::Clip> sample1 = m_window->styling().results()[1].clip.clip;
     QToolButton* star = button("favouriteButton_s1");
     QVERIFY(star);
     QVERIFY(!star->isChecked());
     star->click();
     QCOMPARE(int(state().favourites.size()), 1);
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(int(m_window->favouriteResults().size()), 1);
+    QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
     // The grid: content, 2 samples, the favourite labelled with its style and seed.
     QCOMPARE(m_window->sceneView()->gridSize(), 4);
-    const StylizeResult& fav = m_window->favouriteResults()[0];
+    const StylizeResult& fav = m_window->styling().favouriteResults()[0];
     QCOMPARE(QString::fromStdString(fav.clip.clip->sourcePath.filename().string()),
         QString::fromUtf8("\u2605 walk \u00b7 label elderly \u00b7 seed 6"));
     QVERIFY(relativeError(*fav.clip.clip, *sample1) <= 1e-9);
@@ -254,10 +254,10 @@ void TestStudioWorkspace::favouriteSurvivesALabelChange()
     // Another label: the samples change, the favourite stays and is not computed again.
     QVERIFY(panel()->setLabel(m_other));
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->results()[1].style, "label " + m_other);
-    QCOMPARE(int(m_window->favouriteResults().size()), 1);
-    QCOMPARE(m_window->favouriteResults()[0].style, QString("label elderly"));
-    QVERIFY(relativeError(*m_window->favouriteResults()[0].clip.clip, *sample1) <= 1e-9);
+    QCOMPARE(m_window->styling().results()[1].style, "label " + m_other);
+    QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
+    QCOMPARE(m_window->styling().favouriteResults()[0].style, QString("label elderly"));
+    QVERIFY(relativeError(*m_window->styling().favouriteResults()[0].clip.clip, *sample1) <= 1e-9);
     QVERIFY(!button("favouriteButton_s1")->isChecked()); // this sample is not the favourite
     QCOMPARE(m_window->sceneView()->gridSize(), 4);
     QCOMPARE(m_window->sceneView()->cellClipCount(3), 1);
@@ -272,12 +272,12 @@ void TestStudioWorkspace::favouriteSurvivesALabelChange()
 void TestStudioWorkspace::rerollChangesOnlyThatSample()
 {
     QVERIFY(waitIdle(*m_window));
-    const std::vector<StylizeResult> before = m_window->results();
+    const std::vector<StylizeResult> before = m_window->styling().results();
     QCOMPARE(seedsOf(before), QStringList({ "5", "6" }));
     int requests = 0, samples = 0;
     const auto c
-        = connect(m_window->stylizeRunner(), &ms::document::StylizeRunner::jobStarted, this, [&] { ++requests; });
-    const auto d = connect(m_window->stylizeRunner(), &ms::document::StylizeRunner::finished, this,
+        = connect(m_window->styling().runner(), &ms::document::StylizeRunner::jobStarted, this, [&] { ++requests; });
+    const auto d = connect(m_window->styling().runner(), &ms::document::StylizeRunner::finished, this,
         [&](int, const std::vector<StylizeResult>& r, double) { samples += int(r.size()); });
     button("rerollButton_s0")->click();
     QVERIFY(waitIdle(*m_window));
@@ -285,8 +285,8 @@ void TestStudioWorkspace::rerollChangesOnlyThatSample()
     disconnect(d);
     QCOMPARE(requests, 1);
     QCOMPARE(samples, 1); // only that sample ran
-    qInfo("re-roll of one of 2 samples (3 s clip): results shown in %.3f s", m_window->lastRestyleSeconds());
-    const std::vector<StylizeResult>& after = m_window->results();
+    qInfo("re-roll of one of 2 samples (3 s clip): results shown in %.3f s", m_window->styling().lastRestyleSeconds());
+    const std::vector<StylizeResult>& after = m_window->styling().results();
     const unsigned long long fresh = after[0].seed;
     QVERIFY(fresh != 5 && fresh != 6);
     QCOMPARE(state().seeds[0], fresh);
@@ -299,40 +299,41 @@ void TestStudioWorkspace::rerollChangesOnlyThatSample()
     // Undo gives the old seed back, at once.
     trigger("undoAction");
     QVERIFY(waitIdle(*m_window));
-    QVERIFY(m_window->results()[0].clip.clip == before[0].clip.clip);
-    qInfo("undo of the re-roll (kept results): shown in %.3f s", m_window->lastRestyleSeconds());
+    QVERIFY(m_window->styling().results()[0].clip.clip == before[0].clip.clip);
+    qInfo("undo of the re-roll (kept results): shown in %.3f s", m_window->styling().lastRestyleSeconds());
     trigger("redoAction");
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->results()[0].seed, fresh);
+    QCOMPARE(m_window->styling().results()[0].seed, fresh);
 }
 
 void TestStudioWorkspace::resultSentToTheContentSlot()
 {
     QVERIFY(waitIdle(*m_window));
-    const StylizeResult sent = m_window->results()[1];
+    const StylizeResult sent = m_window->styling().results()[1];
     button("useAsContentButton_s1")->click();
-    QVERIFY(QTest::qWaitFor([&] { return m_window->contentPath() != m_content; }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->styling().contentPath() != m_content; }, 60000));
     QVERIFY(waitIdle(*m_window));
     // Written into the scratch folder (there is no project yet), read back as the content.
-    const QString content = m_window->contentPath();
+    const QString content = m_window->styling().contentPath();
     QCOMPARE(state().content, content);
-    QCOMPARE(QFileInfo(content).absolutePath(), m_window->workspace()->clipsFolder());
+    QCOMPARE(QFileInfo(content).absolutePath(), m_window->styling().workspace()->clipsFolder());
     QCOMPARE(QFileInfo(content).fileName(), sent.fileStem + sent.extension);
     auto onDisk = ms::io::readClip(content.toStdString());
     QVERIFY(onDisk.ok());
     QVERIFY(relativeError(*onDisk, *sent.clip.clip) <= 1e-4);
     QCOMPARE(m_window->stylePanel()->contentSlot()->text(), QFileInfo(content).fileName());
-    QVERIFY(m_window->results()[0].clip.path.startsWith(sent.fileStem + QString::fromUtf8(" \u00b7 label elderly")));
+    QVERIFY(m_window->styling().results()[0].clip.path.startsWith(
+        sent.fileStem + QString::fromUtf8(" \u00b7 label elderly")));
     // The sample results restyle the new content.
     const std::vector<StylizeResult> expected = reference(content, "elderly", state().seeds[1], 1);
-    QVERIFY(relativeError(*m_window->results()[1].clip.clip, *expected[0].clip.clip) <= 1e-6);
+    QVERIFY(relativeError(*m_window->styling().results()[1].clip.clip, *expected[0].clip.clip) <= 1e-6);
     // Undo: the first content again.
     trigger("undoAction");
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->contentPath(), m_content);
+    QCOMPARE(m_window->styling().contentPath(), m_content);
     trigger("redoAction");
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->contentPath(), content);
+    QCOMPARE(m_window->styling().contentPath(), content);
 }
 
 void TestStudioWorkspace::projectReopensInAFreshWindow()
@@ -341,7 +342,7 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     // Undone to the first content with the re-rolled sample and the favourite.
     trigger("undoAction");
     QVERIFY(waitIdle(*m_window));
-    QCOMPARE(m_window->contentPath(), m_content);
+    QCOMPARE(m_window->styling().contentPath(), m_content);
     QVERIFY(state().seeds[0] != 5);
     QCOMPARE(int(state().favourites.size()), 1);
     const QString project = QString::fromStdString((m_dir / "project" / "study.msproj").string());
@@ -349,27 +350,28 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     QVERIFY(!m_window->isWindowModified());
     QVERIFY(m_window->windowTitle().startsWith("study"));
     const WorkspaceState saved = state();
-    const std::vector<StylizeResult> samples = m_window->results(), favourites = m_window->favouriteResults();
+    const std::vector<StylizeResult> samples = m_window->styling().results(),
+                                     favourites = m_window->styling().favouriteResults();
 
     ms::widgets::MainWindow fresh;
     fresh.show();
     QVERIFY(QTest::qWaitForWindowExposed(&fresh));
     QVERIFY(fresh.openProject(project));
     QVERIFY(waitIdle(fresh));
-    QVERIFY(fresh.workspace()->state() == saved);
-    QCOMPARE(fresh.contentPath(), m_content);
+    QVERIFY(fresh.styling().workspace()->state() == saved);
+    QCOMPARE(fresh.styling().contentPath(), m_content);
     QTRY_COMPARE_WITH_TIMEOUT(fresh.stylePanel()->label(), QString("elderly"), 120000); // once the labels are in
     QCOMPARE(fresh.stylePanel()->seed(), 5);
     QCOMPARE(fresh.stylePanel()->samples(), 2);
     QVERIFY(!fresh.isWindowModified());
-    QVERIFY(!fresh.workspace()->canUndo());
-    QCOMPARE(int(fresh.results().size()), int(samples.size()));
-    QCOMPARE(int(fresh.favouriteResults().size()), 1);
+    QVERIFY(!fresh.styling().workspace()->canUndo());
+    QCOMPARE(int(fresh.styling().results().size()), int(samples.size()));
+    QCOMPARE(int(fresh.styling().favouriteResults().size()), 1);
     for (std::size_t i = 0; i < samples.size(); ++i) {
-        QCOMPARE(fresh.results()[i].clip.path, samples[i].clip.path);
-        QVERIFY(relativeError(*fresh.results()[i].clip.clip, *samples[i].clip.clip) <= 1e-6);
+        QCOMPARE(fresh.styling().results()[i].clip.path, samples[i].clip.path);
+        QVERIFY(relativeError(*fresh.styling().results()[i].clip.clip, *samples[i].clip.clip) <= 1e-6);
     }
-    QVERIFY(relativeError(*fresh.favouriteResults()[0].clip.clip, *favourites[0].clip.clip) <= 1e-6);
+    QVERIFY(relativeError(*fresh.styling().favouriteResults()[0].clip.clip, *favourites[0].clip.clip) <= 1e-6);
 
     // The sent-to-content clip, saved with the project, reopens from beside it.
     trigger("redoAction");
@@ -382,9 +384,10 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     third.show();
     QVERIFY(third.openProject(project));
     QVERIFY(waitIdle(third));
-    QCOMPARE(third.contentPath(), moved);
-    for (std::size_t i = 0; i < m_window->results().size(); ++i)
-        QVERIFY(relativeError(*third.results()[i].clip.clip, *m_window->results()[i].clip.clip) <= 1e-6);
+    QCOMPARE(third.styling().contentPath(), moved);
+    for (std::size_t i = 0; i < m_window->styling().results().size(); ++i)
+        QVERIFY(relativeError(*third.styling().results()[i].clip.clip, *m_window->styling().results()[i].clip.clip)
+            <= 1e-6);
 
     // A malformed project: refused with file:line, the window keeps its workspace.
     const QString bad = QString::fromStdString((m_dir / "project" / "bad.msproj").string());
@@ -395,7 +398,7 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     f.close();
     QVERIFY(!third.openProject(bad));
     QVERIFY2(third.lastError().startsWith(bad + ":4:"), qPrintable(third.lastError()));
-    QCOMPARE(third.contentPath(), moved);
+    QCOMPARE(third.styling().contentPath(), moved);
 }
 
 void TestStudioWorkspace::staleAutosaveIsOfferedAndRestores()
@@ -424,14 +427,14 @@ void TestStudioWorkspace::staleAutosaveIsOfferedAndRestores()
     answerBox("restoreAutosaveQuestion", QMessageBox::Yes);
     ms::widgets::MainWindow restored;
     restored.show();
-    QVERIFY(QTest::qWaitFor([&] { return restored.workspace()->state().content == m_content; }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return restored.styling().workspace()->state().content == m_content; }, 60000));
     QVERIFY(waitIdle(restored));
-    QVERIFY(restored.workspace()->state() == s);
+    QVERIFY(restored.styling().workspace()->state() == s);
     QCOMPARE(restored.stylePanel()->seed(), 3);
-    QCOMPARE(seedsOf(restored.results()), QStringList({ "3", "4" }));
+    QCOMPARE(seedsOf(restored.styling().results()), QStringList({ "3", "4" }));
     QVERIFY(restored.isWindowModified()); // not saved anywhere yet
     const std::vector<StylizeResult> expected = reference(m_content, m_other, 11, 1);
-    QVERIFY(relativeError(*restored.favouriteResults()[0].clip.clip, *expected[0].clip.clip) <= 1e-6);
+    QVERIFY(relativeError(*restored.styling().favouriteResults()[0].clip.clip, *expected[0].clip.clip) <= 1e-6);
     QVERIFY(ms::document::Workspace::leftoverAutosaves().empty());
 }
 
@@ -450,8 +453,8 @@ void TestStudioWorkspace::declinedAutosaveIsDiscarded()
     ms::widgets::MainWindow window;
     window.show();
     QVERIFY(QTest::qWaitFor([&] { return ms::document::Workspace::leftoverAutosaves().empty(); }, 30000));
-    QVERIFY(window.workspace()->state().content.isEmpty());
-    QVERIFY(window.results().empty());
+    QVERIFY(window.styling().workspace()->state().content.isEmpty());
+    QVERIFY(window.styling().results().empty());
 }
 
 void TestStudioWorkspace::rerolledReferenceMeanDrawsFromTheSpread()
@@ -459,7 +462,7 @@ void TestStudioWorkspace::rerolledReferenceMeanDrawsFromTheSpread()
     const QString clip = QString::fromStdString((m_dir / "project" / "reference.bvh").string());
     QVERIFY(ms::io::writeBvh(ms::model::syntheticBandaiClip(64, 0.02, false, 3), clip.toStdString()).ok());
     ms::widgets::MainWindow window;
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.references = { clip };
     start.samples = 2;
@@ -469,23 +472,23 @@ void TestStudioWorkspace::rerolledReferenceMeanDrawsFromTheSpread()
     QVERIFY(waitIdle(window));
     const std::vector<StylizeResult> mean = referenceStyled(m_content, clip, 5, 2, false);
     QCOMPARE(int(mean.size()), 2);
-    QVERIFY(relativeError(*window.results()[0].clip.clip, *mean[0].clip.clip) <= 1e-6); // the mean
-    window.rerollSample(0);
+    QVERIFY(relativeError(*window.styling().results()[0].clip.clip, *mean[0].clip.clip) <= 1e-6); // the mean
+    window.styling().rerollSample(0);
     QVERIFY(waitIdle(window));
-    const unsigned long long fresh = window.results()[0].seed;
+    const unsigned long long fresh = window.styling().results()[0].seed;
     QVERIFY(fresh != 5 && fresh != 6);
-    QVERIFY(window.workspace()->state().sampleAll[0]);
+    QVERIFY(window.styling().workspace()->state().sampleAll[0]);
     const std::vector<StylizeResult> drawn = referenceStyled(m_content, clip, fresh, 1, true);
     const std::vector<StylizeResult> meanAgain = referenceStyled(m_content, clip, fresh, 1, false);
-    QVERIFY(relativeError(*window.results()[0].clip.clip, *drawn[0].clip.clip) <= 1e-6);
-    QVERIFY(relativeError(*window.results()[0].clip.clip, *meanAgain[0].clip.clip) > 1e-3);
-    QVERIFY(relativeError(*window.results()[1].clip.clip, *mean[1].clip.clip) <= 1e-6); // untouched
+    QVERIFY(relativeError(*window.styling().results()[0].clip.clip, *drawn[0].clip.clip) <= 1e-6);
+    QVERIFY(relativeError(*window.styling().results()[0].clip.clip, *meanAgain[0].clip.clip) > 1e-3);
+    QVERIFY(relativeError(*window.styling().results()[1].clip.clip, *mean[1].clip.clip) <= 1e-6); // untouched
 }
 
 void TestStudioWorkspace::closingWithUnsavedChangesAsks()
 {
     ms::widgets::MainWindow window;
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.label = "elderly";
     start.samples = 1;
@@ -508,7 +511,7 @@ void TestStudioWorkspace::closingWithUnsavedChangesAsks()
 void TestStudioWorkspace::viewportMenuKeepsAFavourite()
 {
     ms::widgets::MainWindow window;
-    ms::widgets::MainWindow::StyleStart start;
+    ms::widgets::StyleController::Start start;
     start.content = m_content;
     start.label = "elderly";
     start.samples = 2;
@@ -534,8 +537,8 @@ void TestStudioWorkspace::viewportMenuKeepsAFavourite()
     QTest::mousePress(view, Qt::RightButton, {}, inCell);
     QTest::mouseRelease(view, Qt::RightButton, {}, inCell);
     QCOMPARE(shown, QString("Keep as Favourite;Re-roll;Use as Content;"));
-    QCOMPARE(int(window.workspace()->state().favourites.size()), 1);
-    QCOMPARE(window.workspace()->state().favourites[0].seed, 4ULL);
+    QCOMPARE(int(window.styling().workspace()->state().favourites.size()), 1);
+    QCOMPARE(window.styling().workspace()->state().favourites[0].seed, 4ULL);
     QVERIFY(waitIdle(window));
     QCOMPARE(view->gridSize(), 4);
     // A right drag (the zoom) opens nothing.
@@ -543,7 +546,7 @@ void TestStudioWorkspace::viewportMenuKeepsAFavourite()
     QTest::mouseMove(view, inCell + QPoint(0, 40));
     QTest::mouseRelease(view, Qt::RightButton, {}, inCell + QPoint(0, 40));
     QVERIFY(!QApplication::activePopupWidget());
-    QCOMPARE(int(window.workspace()->state().favourites.size()), 1);
+    QCOMPARE(int(window.styling().workspace()->state().favourites.size()), 1);
 }
 
 int main(int argc, char** argv)
