@@ -9,12 +9,12 @@
 #include "render/grid_layout.h"
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/document.h"
-#include "widgets/document/result_mix.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace_state.h"
 #include "widgets/main_window.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/document.h"
+#include "widgets/session/result_mix.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace_state.h"
 #include "widgets/style_map_view.h"
 #include "widgets/view_sync.h"
 
@@ -95,7 +95,7 @@ struct Options {
     bool samplesGiven = false, seedGiven = false, strengthGiven = false;
     std::vector<std::string> maps; // the style map's folders
     bool sizeGiven = false;
-    ms::document::BodyMix mix; // --mix
+    ms::session::BodyMix mix; // --mix
 };
 
 void fail(const std::string& message)
@@ -112,17 +112,17 @@ bool parseInt(const QString& text, long long low, long long high, long long& out
 }
 
 // "content" or "sampleN" / "N" (1-based).
-bool parseMixSide(const QString& text, ms::document::ResultRef& out)
+bool parseMixSide(const QString& text, ms::session::ResultRef& out)
 {
     if (text == QLatin1String("content")) {
-        out = { ms::document::ResultRef::Kind::Content, 0 };
+        out = { ms::session::ResultRef::Kind::Content, 0 };
         return true;
     }
     long long n = 0;
     const QString number = text.startsWith(QLatin1String("sample")) ? text.mid(6) : text;
-    if (!parseInt(number, 1, ms::document::kMaxSamples, n))
+    if (!parseInt(number, 1, ms::session::kMaxSamples, n))
         return false;
-    out = { ms::document::ResultRef::Kind::Sample, int(n - 1) };
+    out = { ms::session::ResultRef::Kind::Sample, int(n - 1) };
     return true;
 }
 
@@ -189,8 +189,8 @@ bool parseOptions(int argc, char** argv, Options& o)
         o.mix.enabled = true;
     }
     if ((o.samplesGiven = p.isSet(samples))) {
-        if (!parseInt(p.value(samples), 1, ms::document::kMaxSamples, n))
-            return bad("samples", QStringLiteral("1 to %1").arg(ms::document::kMaxSamples), p.value(samples));
+        if (!parseInt(p.value(samples), 1, ms::session::kMaxSamples, n))
+            return bad("samples", QStringLiteral("1 to %1").arg(ms::session::kMaxSamples), p.value(samples));
         o.samples = int(n);
     }
     if ((o.seedGiven = p.isSet(seed))) {
@@ -252,11 +252,11 @@ private:
 
 // The style the command line asks for (--reference, --prior or --label, samples, seed, strength,
 // clean-up) into `r`.
-void styleRequestOf(const Options& o, ms::document::StylizeRequest& r)
+void styleRequestOf(const Options& o, ms::session::StylizeRequest& r)
 {
-    r.source = !o.references.empty() ? ms::document::StylizeRequest::Source::Reference
-        : o.prior                    ? ms::document::StylizeRequest::Source::Prior
-                                     : ms::document::StylizeRequest::Source::Label;
+    r.source = !o.references.empty() ? ms::session::StylizeRequest::Source::Reference
+        : o.prior                    ? ms::session::StylizeRequest::Source::Prior
+                                     : ms::session::StylizeRequest::Source::Label;
     for (const std::string& ref : o.references)
         r.references << QString::fromLocal8Bit(ref.c_str());
     r.label = QString::fromStdString(o.label);
@@ -270,19 +270,19 @@ void styleRequestOf(const Options& o, ms::document::StylizeRequest& r)
 // with --content's results marked.
 int takeMapScreenshot(const Options& o)
 {
-    ms::document::StyleMapRequest request;
+    ms::session::StyleMapRequest request;
     for (const std::string& m : o.maps)
         request.inputs << QString::fromLocal8Bit(m.c_str());
     if (!o.content.empty()) {
-        ms::document::StylizeRequest r;
+        ms::session::StylizeRequest r;
         r.contentPath = QString::fromLocal8Bit(o.content.c_str());
         styleRequestOf(o, r);
-        auto results = ms::document::StylizeRunner::runNow(r);
+        auto results = ms::session::StylizeRunner::runNow(r);
         if (!results) {
-            fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
+            fail(ms::session::printable(ms::toDisplayString(results.error())).toStdString());
             return 1;
         }
-        for (const ms::document::StylizeResult& res : *results)
+        for (const ms::session::StylizeResult& res : *results)
             request.extras.push_back({ res.clip.path, res.clip.clip });
     }
     auto progress = [](ms::model::StyleMapStage stage, int done, int total) {
@@ -290,9 +290,9 @@ int takeMapScreenshot(const Options& o)
             std::fprintf(stderr, "motionstyle-studio: style codes of %d of %d clips\n", done, total);
         return true;
     };
-    auto map = ms::document::StyleMapRunner::runNow(request, progress);
+    auto map = ms::session::StyleMapRunner::runNow(request, progress);
     if (!map) {
-        fail(ms::document::printable(ms::toDisplayString(map.error())).toStdString());
+        fail(ms::session::printable(ms::toDisplayString(map.error())).toStdString());
         return 1;
     }
     for (const QString& why : (*map)->skipped)
@@ -314,38 +314,38 @@ int takeMapScreenshot(const Options& o)
 int takeScreenshot(const Options& o)
 {
     const int grid = o.grid > 0 ? o.grid : 1;
-    ms::document::Document doc;
+    ms::session::Document doc;
     doc.options().setGridSize(grid);
     for (std::size_t i = 0; i < o.clips.size(); ++i) {
-        auto clip = ms::document::loadClip(QString::fromLocal8Bit(o.clips[i].c_str()));
+        auto clip = ms::session::loadClip(QString::fromLocal8Bit(o.clips[i].c_str()));
         if (!clip) {
-            fail(ms::document::printable(ms::toDisplayString(clip.error())).toStdString());
+            fail(ms::session::printable(ms::toDisplayString(clip.error())).toStdString());
             return 1;
         }
         doc.library().show(doc.library().add(std::move(clip).value()), int(i) % grid);
     }
     if (!o.content.empty()) {
         // The content in viewport 1, its samples after it, as the style panel shows them.
-        ms::document::StylizeRequest r;
+        ms::session::StylizeRequest r;
         r.contentPath = QString::fromLocal8Bit(o.content.c_str());
-        auto content = ms::document::loadClip(r.contentPath);
+        auto content = ms::session::loadClip(r.contentPath);
         if (!content) {
-            fail(ms::document::printable(ms::toDisplayString(content.error())).toStdString());
+            fail(ms::session::printable(ms::toDisplayString(content.error())).toStdString());
             return 1;
         }
         r.content = content->clip;
         styleRequestOf(o, r);
-        auto results = ms::document::StylizeRunner::runNow(r);
+        auto results = ms::session::StylizeRunner::runNow(r);
         if (!results) {
-            fail(ms::document::printable(ms::toDisplayString(results.error())).toStdString());
+            fail(ms::session::printable(ms::toDisplayString(results.error())).toStdString());
             return 1;
         }
         if (o.mix.enabled) {
             // After the samples, as the body-mix dock shows it.
-            ms::document::ResultMixer mixer;
+            ms::session::ResultMixer mixer;
             auto mixed = mixer.mix(r.contentPath, r.content, *results, o.mix);
             if (!mixed) {
-                fail(ms::document::printable(ms::toDisplayString(mixed.error())).toStdString());
+                fail(ms::session::printable(ms::toDisplayString(mixed.error())).toStdString());
                 return 1;
             }
             results->push_back(std::move(mixed).value());
@@ -353,11 +353,11 @@ int takeScreenshot(const Options& o)
         // As the style dock shows them: the content in viewport 1, the results after it.
         const int contentRow = doc.library().add(std::move(content).value());
         std::vector<int> rows;
-        for (const ms::document::StylizeResult& res : *results)
+        for (const ms::session::StylizeResult& res : *results)
             rows.push_back(doc.library().add(res.clip));
         doc.showComparison(contentRow, rows);
     }
-    ms::document::Clock& clock = doc.clock();
+    ms::session::Clock& clock = doc.clock();
     const bool anyClip = !o.clips.empty() || !o.content.empty();
     if (anyClip && o.frame >= clock.frameCount())
         std::fprintf(stderr, "motionstyle-studio: warning: frame %d is past the end (%d frames); showing the last\n",
@@ -442,7 +442,7 @@ int main(int argc, char** argv)
         style.seed = options.seed;
     if (options.strengthGiven)
         style.strength = options.strength;
-    QObject::connect(window.findChild<ms::document::ClipLoader*>(), &ms::document::ClipLoader::failed,
+    QObject::connect(window.findChild<ms::session::ClipLoader*>(), &ms::session::ClipLoader::failed,
         [](const QString&, const QString& message) { fail(message.toStdString()); });
     window.start(start);
     window.startStyling(style);

@@ -2,7 +2,7 @@
 // The 3D viewport: a QOpenGLWidget that hosts VTK's render window and shows clips as skeletons on a
 // floor. It holds a grid of 1 to 12 cells (one vtkRenderer each, all in the one render window: a single
 // GL context and one blit per frame), each with its own clips. It renders and moves cameras; which
-// clips are shown where, and which frame each shows, are the document's (widgets/document), so this
+// clips are shown where, and which frame each shows, are the document's (widgets/session), so this
 // view is told, never asked. No VTK in this header; widgets/ uses only this API.
 //
 // Clip indices are global: the clips of cell 0 first, then those of cell 1, and so on.

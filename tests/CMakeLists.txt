@@ -85,13 +85,13 @@ add_subdirectory(model)
 
 # --- studio document (Qt Core only, no display) -------------------------------------------------------
 if(MS_BUILD_STUDIO)
-  ms_add_qtest(NAME tst_document SOURCES document/tst_document.cpp LIBS ms_document LABELS unit)
+  ms_add_qtest(NAME tst_document SOURCES session/tst_document.cpp LIBS ms_session LABELS unit)
   # Undo/redo, project files and autosave of the studio's workspace (no display, no model).
-  ms_add_qtest(NAME tst_workspace SOURCES document/tst_workspace.cpp LIBS ms_document LABELS unit)
+  ms_add_qtest(NAME tst_workspace SOURCES session/tst_workspace.cpp LIBS ms_session LABELS unit)
   # The stylize job off the GUI thread, with the shipped models (no display).
-  ms_add_qtest(NAME tst_stylize_job SOURCES document/tst_stylize_job.cpp LIBS ms_stylize_job LABELS unit
+  ms_add_qtest(NAME tst_stylize_job SOURCES session/tst_stylize_job.cpp LIBS ms_stylize_job LABELS unit
                ENV QTEST_FUNCTION_TIMEOUT=900000)
   # The style map job off the GUI thread, with the shipped unsupervised stylizer (no display).
-  ms_add_qtest(NAME tst_style_map_job SOURCES document/tst_style_map_job.cpp LIBS ms_style_map_job LABELS unit
+  ms_add_qtest(NAME tst_style_map_job SOURCES session/tst_style_map_job.cpp LIBS ms_style_map_job LABELS unit
                ENV QTEST_FUNCTION_TIMEOUT=900000)
 endif()

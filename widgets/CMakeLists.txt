@@ -1,5 +1,6 @@
-# ms_document (document/): the studio's state and rules, Qt Core only.
-add_subdirectory(document)
+# session/: what a studio session holds and does without widgets (ms_session, ms_stylize_job,
+# ms_style_map_job), Qt Core only.
+add_subdirectory(session)
 
 # ms_widgets: the main window and its panels, views of the document, and the style controller that
 # drives the styling panels. Qt Widgets only: no VTK header is included here; the viewport comes from
@@ -21,7 +22,7 @@ add_library(ms_widgets STATIC
   about_dialog.cpp
 )
 target_include_directories(ms_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ms_widgets PUBLIC ms_document ms_stylize_job ms_style_map_job ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)
+target_link_libraries(ms_widgets PUBLIC ms_session ms_stylize_job ms_style_map_job ms_render ms_io Qt6::Widgets PRIVATE ms_warnings)
 
 # Help > About: the one version (project()), the libraries built with (MS_TORCH_VERSION from
 # model/CMakeLists.txt) and the models' licence, whose one home is resources/licence-models.txt.

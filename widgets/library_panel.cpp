@@ -1,7 +1,7 @@
 #include "widgets/library_panel.h"
 
 #include "render/palette.h"
-#include "widgets/document/clip_library.h"
+#include "widgets/session/clip_library.h"
 
 #include <QIdentityProxyModel>
 #include <QKeyEvent>
@@ -21,14 +21,14 @@ public:
         if (role != Qt::DecorationRole)
             return QIdentityProxyModel::data(index, role);
         QPixmap pixmap(14, 14);
-        pixmap.fill(render::clipColour(index.data(document::ClipLibrary::ColourIndexRole).toInt()));
+        pixmap.fill(render::clipColour(index.data(session::ClipLibrary::ColourIndexRole).toInt()));
         return QIcon(pixmap);
     }
 };
 
 } // namespace
 
-LibraryPanel::LibraryPanel(document::ClipLibrary& library, QWidget* parent)
+LibraryPanel::LibraryPanel(session::ClipLibrary& library, QWidget* parent)
     : QListView(parent)
 {
     setObjectName(QStringLiteral("clipList"));

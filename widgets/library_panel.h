@@ -5,7 +5,7 @@
 
 #include <QListView>
 
-namespace ms::document {
+namespace ms::session {
 class ClipLibrary;
 }
 
@@ -16,7 +16,7 @@ class LibraryPanel : public QListView
     Q_OBJECT
 
 public:
-    LibraryPanel(document::ClipLibrary& library, QWidget* parent = nullptr);
+    LibraryPanel(session::ClipLibrary& library, QWidget* parent = nullptr);
 
     // The current row (-1 without one).
     int currentRow() const;

@@ -6,12 +6,12 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "widgets/about_dialog.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/workspace.h"
 #include "widgets/library_panel.h"
 #include "widgets/message_bar.h"
 #include "widgets/mix_panel.h"
 #include "widgets/results_panel.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/workspace.h"
 #include "widgets/shortcuts_dialog.h"
 #include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
@@ -100,7 +100,7 @@ MainWindow::MainWindow(QWidget* parent)
     // 1366x768 laptop gets the whole screen, the viewports what the docks leave).
     const QSize screenSize = screen()->availableGeometry().size();
     resize(std::min(1600, screenSize.width()), std::min(1000, screenSize.height()));
-    m_loader = new document::ClipLoader(this);
+    m_loader = new session::ClipLoader(this);
     buildCentre();
     m_sync = new ViewSync(m_doc, *m_view, this); // document -> view
     const std::vector<QDockWidget*> docks = buildDocks();
@@ -113,20 +113,20 @@ MainWindow::MainWindow(QWidget* parent)
 
     // The view and the panels that follow it.
     connect(m_sync, &ViewSync::synced, this, &MainWindow::onViewSynced);
-    connect(&m_doc.library(), &document::ClipLibrary::dataChanged, this, &MainWindow::showProperties);
-    connect(&m_doc.options(), &document::ViewOptions::changed, this, &MainWindow::applyOptions);
+    connect(&m_doc.library(), &session::ClipLibrary::dataChanged, this, &MainWindow::showProperties);
+    connect(&m_doc.options(), &session::ViewOptions::changed, this, &MainWindow::applyOptions);
     connect(m_view, &render::SceneView::activeCellChanged, this, &MainWindow::showActiveCell);
     // Loading.
-    connect(m_loader, &document::ClipLoader::started, this, [this](const QString& path, qint64 bytes) {
+    connect(m_loader, &session::ClipLoader::started, this, [this](const QString& path, qint64 bytes) {
         if (bytes < kBigFile)
             return;
         m_progress->show();
         statusBar()->showMessage(tr("Loading %1 (%2 MB)...").arg(QFileInfo(path).fileName()).arg(bytes >> 20));
     });
-    connect(m_loader, &document::ClipLoader::loaded, this, &MainWindow::onLoaded);
-    connect(m_loader, &document::ClipLoader::failed, this,
+    connect(m_loader, &session::ClipLoader::loaded, this, &MainWindow::onLoaded);
+    connect(m_loader, &session::ClipLoader::failed, this,
         [this](const QString& path, const QString& message, int, int batch) { onLoadFailed(path, message, batch); });
-    connect(m_loader, &document::ClipLoader::idle, m_progress, &QWidget::hide);
+    connect(m_loader, &session::ClipLoader::idle, m_progress, &QWidget::hide);
 
     restoreSettings();
     applyOptions();
@@ -223,8 +223,8 @@ std::vector<QDockWidget*> MainWindow::buildDocks()
 
 void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
 {
-    document::Clock& clock = m_doc.clock();
-    document::ViewOptions& options = m_doc.options();
+    session::Clock& clock = m_doc.clock();
+    session::ViewOptions& options = m_doc.options();
     auto addToggle = [&](QMenu* menu, const QString& text, const char* name, auto slot) {
         QAction* a = menu->addAction(text);
         a->setObjectName(QString::fromLatin1(name));
@@ -233,8 +233,8 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
         return a;
     };
     // A view option's action: sets it, and is checked from it (applyOptions()).
-    auto addOption = [&](QMenu* menu, const QString& text, const char* name, bool (document::ViewOptions::*get)() const,
-                         void (document::ViewOptions::*set)(bool)) {
+    auto addOption = [&](QMenu* menu, const QString& text, const char* name, bool (session::ViewOptions::*get)() const,
+                         void (session::ViewOptions::*set)(bool)) {
         QAction* a = addToggle(menu, text, name, [&options, set](bool on) { (options.*set)(on); });
         m_optionActions.emplace_back(a, get);
         return a;
@@ -265,7 +265,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
     frameAll->setShortcuts({ QKeySequence(Qt::Key_F), QKeySequence(Qt::Key_Home) });
     QMenu* grid = view->addMenu(tr("&Grid"));
     auto* gridGroup = new QActionGroup(this);
-    for (int n = 1; n <= document::ViewOptions::kMaxCells; ++n) {
+    for (int n = 1; n <= session::ViewOptions::kMaxCells; ++n) {
         QAction* a = grid->addAction(tr("%1 viewport(s)").arg(n), this, [this, n] { setGridSize(n); });
         a->setCheckable(true);
         if (n <= 9)
@@ -273,7 +273,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
         gridGroup->addAction(a);
         m_gridActions.push_back(a);
     }
-    using Options = document::ViewOptions;
+    using Options = session::ViewOptions;
     addOption(view, tr("&Link Cameras"), "linkAction", &Options::linkedCameras, &Options::setLinkedCameras);
     addOption(view, tr("F&ollow Root"), "followAction", &Options::followRoot, &Options::setFollowRoot);
     addOption(view, tr("&In Place"), "inPlaceAction", &Options::inPlace, &Options::setInPlace);
@@ -288,7 +288,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
     // too); the arrows stay with widgets that use them (the library's rows) and reach the timeline
     // through keyPressEvent otherwise.
     QMenu* playback = menuBar()->addMenu(tr("&Playback"));
-    QAction* play = playback->addAction(tr("Play / Pause"), &clock, &document::Clock::togglePlay);
+    QAction* play = playback->addAction(tr("Play / Pause"), &clock, &session::Clock::togglePlay);
     play->setObjectName(QStringLiteral("playAction"));
     play->setShortcut(QKeySequence(Qt::Key_Space));
     play->setShortcutContext(Qt::WindowShortcut);
@@ -299,7 +299,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
     playback->addAction(tr("First Frame"), &clock, [&clock] { clock.seek(0.0); });
     playback->addAction(tr("Last Frame\tEnd"), &clock, [&clock] { clock.seek(clock.duration()); });
     QAction* loop = addToggle(playback, tr("&Loop"), "loopAction", [&clock](bool on) { clock.setLoop(on); });
-    connect(&clock, &document::Clock::loopChanged, loop, &QAction::setChecked);
+    connect(&clock, &session::Clock::loopChanged, loop, &QAction::setChecked);
     loop->setChecked(clock.loop());
     addOption(playback, tr("&Half Resolution While Playing"), "fastPlaybackAction",
         &Options::halfResolutionWhilePlaying, &Options::setHalfResolutionWhilePlaying)
@@ -308,7 +308,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
     speed->setObjectName(QStringLiteral("speedMenu"));
     auto* speedGroup = new QActionGroup(this);
     std::vector<QAction*> speeds;
-    for (double s : document::Clock::kSpeeds) {
+    for (double s : session::Clock::kSpeeds) {
         QAction* a = speed->addAction(QStringLiteral("%1x").arg(s), &clock, [&clock, s] { clock.setSpeed(s); });
         a->setCheckable(true);
         a->setData(s);
@@ -319,7 +319,7 @@ void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks)
         for (QAction* a : speeds)
             a->setChecked(a->data().toDouble() == s);
     };
-    connect(&clock, &document::Clock::speedChanged, this, showSpeed);
+    connect(&clock, &session::Clock::speedChanged, this, showSpeed);
     showSpeed(clock.speed());
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -345,14 +345,14 @@ void MainWindow::start(const StartOptions& options)
         setGridSize(options.grid);
     QStringList clips = options.clips;
     for (int i = clips.size() - 1; i >= 0; --i)
-        if (QFileInfo(clips[i]).suffix() == QLatin1String(document::kProjectSuffix)) {
+        if (QFileInfo(clips[i]).suffix() == QLatin1String(session::kProjectSuffix)) {
             m_offerRestore = false; // the project asked for wins over an autosave
             openProject(clips.takeAt(i));
         }
     openFiles(clips, /*distribute=*/m_doc.options().gridSize() > 1);
     if (options.frame > 0 && !options.clips.isEmpty())
         connect(
-            m_loader, &document::ClipLoader::idle, this,
+            m_loader, &session::ClipLoader::idle, this,
             [this, frame = options.frame] { m_doc.clock().seekFrame(frame); }, Qt::SingleShotConnection);
 }
 
@@ -376,7 +376,7 @@ int MainWindow::pendingLoads() const
     return m_loader->pending();
 }
 
-void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch)
+void MainWindow::onLoaded(const session::LibraryClip& clip, int cell, int batch)
 {
     m_lastError.clear();
     const int row = m_doc.library().add(clip);
@@ -392,13 +392,13 @@ void MainWindow::onLoaded(const document::LibraryClip& clip, int cell, int batch
     const QString name = QFileInfo(clip.path).fileName();
     if (cell < 0) {
         statusBar()->showMessage(tr("Loaded %1 into the library: every viewport shows a result (%2)")
-                                     .arg(name, document::clipSummary(*clip.clip, clip.unitName)));
+                                     .arg(name, session::clipSummary(*clip.clip, clip.unitName)));
     } else {
         m_doc.library().show(row, cell);
         statusBar()->showMessage(tr("Loaded %1 into viewport %2 (%3)")
                                      .arg(name)
                                      .arg(cell + 1)
-                                     .arg(document::clipSummary(*clip.clip, clip.unitName)));
+                                     .arg(session::clipSummary(*clip.clip, clip.unitName)));
     }
     // A success after the batch that failed: the newest action worked, the banner goes. Within the
     // failing batch it stays.
@@ -433,7 +433,7 @@ int MainWindow::cellForOpenedClip()
     for (int c = 0; c < grid; ++c)
         if (!m_styling->showsStyling(c))
             return c;
-    if (grid >= document::ClipLibrary::kMaxCells)
+    if (grid >= session::ClipLibrary::kMaxCells)
         return -1;
     setGridSize(grid + 1);
     return grid;
@@ -530,7 +530,7 @@ void MainWindow::onViewSynced()
 {
     std::vector<ContactRow> rows;
     for (int row : m_sync->viewOrder()) {
-        const document::LibraryClip& clip = m_doc.library().at(row);
+        const session::LibraryClip& clip = m_doc.library().at(row);
         rows.push_back({ render::clipColour(clip.colourIndex), clip.clip->frameTime, clip.analysis->leftContact(),
             clip.analysis->rightContact() });
     }
@@ -542,7 +542,7 @@ void MainWindow::onViewSynced()
 // The view follows the options through m_sync; here the menus and the status follow them.
 void MainWindow::applyOptions()
 {
-    const document::ViewOptions& o = m_doc.options();
+    const session::ViewOptions& o = m_doc.options();
     if (o.gridSize() != m_shownGrid) {
         m_shownGrid = o.gridSize();
         if (const int hidden = m_doc.hiddenShowings(); hidden > 0)
@@ -566,7 +566,7 @@ void MainWindow::showProperties()
             l->setText(QStringLiteral("-"));
         return;
     }
-    const document::LibraryClip& c = m_doc.library().at(row);
+    const session::LibraryClip& c = m_doc.library().at(row);
     const io::Clip& clip = *c.clip;
     QStringList cells;
     for (int cell : m_doc.library().cellsOf(row))
@@ -737,7 +737,7 @@ void MainWindow::restoreSettings()
         restoreGeometry(s.value(kGeometryKey).toByteArray());
     if (s.contains(kStateKey))
         restoreState(s.value(kStateKey).toByteArray());
-    document::ViewOptions& o = m_doc.options();
+    session::ViewOptions& o = m_doc.options();
     o.setGridSize(s.value(kGridKey, 1).toInt());
     o.setTrajectoryVisible(s.value(kTrajectoryKey, true).toBool());
     o.setContactsVisible(s.value(kContactsKey, true).toBool());
@@ -748,7 +748,7 @@ void MainWindow::restoreSettings()
 void MainWindow::saveSettings() const
 {
     QSettings s;
-    const document::ViewOptions& o = m_doc.options();
+    const session::ViewOptions& o = m_doc.options();
     s.setValue(kGeometryKey, saveGeometry());
     s.setValue(kStateKey, saveState());
     s.setValue(kGridKey, o.gridSize());

@@ -1,6 +1,6 @@
 #pragma once
 // The studio's main window: it lays out the docks and menus around a grid of 1 to 12 viewports (one
-// SceneView, a view of the document in widgets/document) over a timeline, and wires them. What it
+// SceneView, a view of the document in widgets/session) over a timeline, and wires them. What it
 // does itself: opening clips (the File menu, the command line, drops from a file manager or the
 // clip library onto a viewport; read off the GUI thread, with a busy bar for big files), the clip
 // properties, the project files and the autosave offer (main_window_project.cpp), and the settings
@@ -9,7 +9,7 @@
 // The styling (the workspace, the restyle routes, the results, favourites, mix and export) is the
 // StyleController's (widgets/style_controller.h); the window gives it the panels it drives.
 
-#include "widgets/document/document.h"
+#include "widgets/session/document.h"
 #include "widgets/style_controller.h"
 
 #include <QMainWindow>
@@ -29,10 +29,10 @@ namespace ms::render {
 class SceneView;
 }
 
-namespace ms::document {
+namespace ms::session {
 class ClipLoader;
 struct LibraryClip;
-} // namespace ms::document
+} // namespace ms::session
 
 namespace ms::widgets {
 
@@ -50,7 +50,7 @@ class MainWindow : public QMainWindow
     Q_OBJECT
 
 public:
-    static constexpr const char* kClipMimeType = document::ClipLibrary::kMimeType;
+    static constexpr const char* kClipMimeType = session::ClipLibrary::kMimeType;
 
     // What the command line asks for at start-up; it wins over what the last session saved.
     struct StartOptions {
@@ -68,7 +68,7 @@ public:
     // The style dock's start from the command line (no autosave is offered then).
     void startStyling(const StyleController::Start& options);
 
-    document::Document& document() { return m_doc; }
+    session::Document& document() { return m_doc; }
     render::SceneView* sceneView() const { return m_view; }
     Timeline* timeline() const { return m_timeline; }
     StyleController& styling() const { return *m_styling; }
@@ -123,7 +123,7 @@ private:
     std::vector<QDockWidget*> buildDocks();
     void buildMenus(const std::vector<QDockWidget*>& docks);
     void buildProjectMenus();
-    void onLoaded(const document::LibraryClip& clip, int cell, int batch);
+    void onLoaded(const session::LibraryClip& clip, int cell, int batch);
     void onLoadFailed(const QString& path, const QString& message, int batch);
     void onOpenTriggered();
     int cellForOpenedClip();
@@ -145,8 +145,8 @@ private:
     bool acceptsDrop(const QMimeData* mime) const;
     void dropOnCell(const QMimeData* mime, int cell);
 
-    document::Document m_doc;
-    document::ClipLoader* m_loader = nullptr;
+    session::Document m_doc;
+    session::ClipLoader* m_loader = nullptr;
     render::SceneView* m_view = nullptr;
     ViewSync* m_sync = nullptr;
     StyleController* m_styling = nullptr;
@@ -164,7 +164,7 @@ private:
     // Menus: the actions that show a state (checked from the options and the clock).
     QMenu* m_recentMenu = nullptr;
     std::vector<QAction*> m_gridActions;
-    std::vector<std::pair<QAction*, bool (document::ViewOptions::*)() const>> m_optionActions;
+    std::vector<std::pair<QAction*, bool (session::ViewOptions::*)() const>> m_optionActions;
     QAction* m_undoAction = nullptr;
     QAction* m_redoAction = nullptr;
     // State.

@@ -3,8 +3,8 @@
 
 #include "widgets/main_window.h"
 
-#include "widgets/document/workspace.h"
 #include "widgets/message_bar.h"
+#include "widgets/session/workspace.h"
 
 #include <QAction>
 #include <QFileDialog>
@@ -53,7 +53,7 @@ void MainWindow::buildProjectMenus()
     const QList<QAction*> menus = menuBar()->actions();
     menuBar()->insertMenu(menus.size() > 1 ? menus.at(1) : nullptr, edit);
     // The title and the actions follow the workspace's history.
-    connect(m_styling->workspace(), &document::Workspace::historyChanged, this, &MainWindow::updateTitle);
+    connect(m_styling->workspace(), &session::Workspace::historyChanged, this, &MainWindow::updateTitle);
 }
 
 void MainWindow::updateTitle()
@@ -69,7 +69,7 @@ void MainWindow::updateTitle()
 bool MainWindow::saveProject(const QString& path)
 {
     if (Status st = m_styling->workspace()->saveProject(path); !st) {
-        const QString message = document::printable(toDisplayString(st.error()));
+        const QString message = session::printable(toDisplayString(st.error()));
         m_messageBar->showMessage(tr("Could not save the project: %1").arg(message), MessageBar::Kind::Error);
         statusBar()->showMessage(tr("Could not save the project: %1").arg(message));
         return false;
@@ -81,7 +81,7 @@ bool MainWindow::saveProject(const QString& path)
 bool MainWindow::openProject(const QString& path)
 {
     if (Status st = m_styling->workspace()->openProject(path); !st) {
-        m_lastError = document::printable(toDisplayString(st.error()));
+        m_lastError = session::printable(toDisplayString(st.error()));
         m_messageBar->showMessage(tr("Could not open the project: %1").arg(m_lastError), MessageBar::Kind::Error);
         statusBar()->showMessage(tr("Could not open the project: %1").arg(m_lastError));
         return false;
@@ -98,11 +98,11 @@ void MainWindow::onSaveProjectTriggered(bool saveAs)
         QSettings settings;
         path = QFileDialog::getSaveFileName(this, tr("Save Project"),
             settings.value(QStringLiteral("lastProjectDir")).toString(),
-            tr("MotionStyle projects (*.%1)").arg(QLatin1String(document::kProjectSuffix)));
+            tr("MotionStyle projects (*.%1)").arg(QLatin1String(session::kProjectSuffix)));
         if (path.isEmpty())
             return;
         if (QFileInfo(path).suffix().isEmpty())
-            path += QLatin1Char('.') + QLatin1String(document::kProjectSuffix);
+            path += QLatin1Char('.') + QLatin1String(session::kProjectSuffix);
         settings.setValue(QStringLiteral("lastProjectDir"), QFileInfo(path).absolutePath());
     }
     saveProject(path);
@@ -115,7 +115,7 @@ void MainWindow::onOpenProjectTriggered()
     QSettings settings;
     const QString path = QFileDialog::getOpenFileName(this, tr("Open Project"),
         settings.value(QStringLiteral("lastProjectDir")).toString(),
-        tr("MotionStyle projects (*.%1);;All files (*)").arg(QLatin1String(document::kProjectSuffix)));
+        tr("MotionStyle projects (*.%1);;All files (*)").arg(QLatin1String(session::kProjectSuffix)));
     if (path.isEmpty())
         return;
     settings.setValue(QStringLiteral("lastProjectDir"), QFileInfo(path).absolutePath());
@@ -140,11 +140,11 @@ bool MainWindow::maybeKeepChanges()
 
 void MainWindow::offerAutosaveRestore()
 {
-    const std::vector<document::Workspace::Leftover> leftovers = document::Workspace::leftoverAutosaves();
+    const std::vector<session::Workspace::Leftover> leftovers = session::Workspace::leftoverAutosaves();
     if (leftovers.empty())
         return;
-    const document::Workspace::Leftover& newest = leftovers.front();
-    Result<document::ProjectFile> read = document::readProject(newest.path);
+    const session::Workspace::Leftover& newest = leftovers.front();
+    Result<session::ProjectFile> read = session::readProject(newest.path);
     const QString project = read && !read->project.isEmpty() ? QFileInfo(read->project).fileName() : tr("Untitled");
     QMessageBox box(QMessageBox::Question, tr("Restore Workspace"),
         tr("MotionStyle Studio did not close cleanly. Restore the workspace (%1) autosaved at %2?")
@@ -153,11 +153,11 @@ void MainWindow::offerAutosaveRestore()
     box.setObjectName(QStringLiteral("restoreAutosaveQuestion"));
     box.setDefaultButton(QMessageBox::Yes);
     if (box.exec() != QMessageBox::Yes) {
-        document::Workspace::removeLeftovers();
+        session::Workspace::removeLeftovers();
         return;
     }
     if (Status st = m_styling->workspace()->restoreAutosave(newest.path); !st) {
-        const QString message = document::printable(toDisplayString(st.error()));
+        const QString message = session::printable(toDisplayString(st.error()));
         m_messageBar->showMessage(tr("Could not restore the autosave: %1").arg(message), MessageBar::Kind::Error);
         return;
     }

@@ -13,12 +13,12 @@ namespace ms::widgets {
 namespace {
 
 // A choice as combo box data: i for sample i (0-based), -1 for the content, -2 - j for favourite j.
-int encode(const document::ResultRef& ref)
+int encode(const session::ResultRef& ref)
 {
     switch (ref.kind) {
-    case document::ResultRef::Kind::Sample: return ref.index;
-    case document::ResultRef::Kind::Favourite: return -2 - ref.index;
-    case document::ResultRef::Kind::Content: break;
+    case session::ResultRef::Kind::Sample: return ref.index;
+    case session::ResultRef::Kind::Favourite: return -2 - ref.index;
+    case session::ResultRef::Kind::Content: break;
     }
     return -1;
 }
@@ -43,7 +43,7 @@ MixPanel::MixPanel(QWidget* parent)
     form->addRow(tr("Upper body:"), m_upper);
     form->addRow(tr("Lower body:"), m_lower);
     form->addRow(m_status);
-    const document::BodyMix start;
+    const session::BodyMix start;
     fill(m_upper, start.upper);
     fill(m_lower, start.lower);
     m_upper->setEnabled(false);
@@ -57,22 +57,22 @@ MixPanel::MixPanel(QWidget* parent)
     connect(m_lower, &QComboBox::currentIndexChanged, this, &MixPanel::changed);
 }
 
-document::ResultRef MixPanel::refOf(const QComboBox* box)
+session::ResultRef MixPanel::refOf(const QComboBox* box)
 {
     const int v = box->currentData().toInt();
     if (v >= 0)
-        return { document::ResultRef::Kind::Sample, v };
+        return { session::ResultRef::Kind::Sample, v };
     if (v <= -2)
-        return { document::ResultRef::Kind::Favourite, -2 - v };
-    return { document::ResultRef::Kind::Content, 0 };
+        return { session::ResultRef::Kind::Favourite, -2 - v };
+    return { session::ResultRef::Kind::Content, 0 };
 }
 
-document::BodyMix MixPanel::bodyMix() const
+session::BodyMix MixPanel::bodyMix() const
 {
     return { m_enabled->isChecked(), refOf(m_upper), refOf(m_lower) };
 }
 
-void MixPanel::fill(QComboBox* box, const document::ResultRef& keep)
+void MixPanel::fill(QComboBox* box, const session::ResultRef& keep)
 {
     const QSignalBlocker block(box);
     box->clear();
@@ -80,13 +80,13 @@ void MixPanel::fill(QComboBox* box, const document::ResultRef& keep)
     const int want = encode(keep);
     for (int i = 0; i < std::max(m_samples, want + 1); ++i)
         box->addItem(tr("Sample %1").arg(i + 1), i);
-    const int wantFavourite = keep.kind == document::ResultRef::Kind::Favourite ? keep.index : -1;
+    const int wantFavourite = keep.kind == session::ResultRef::Kind::Favourite ? keep.index : -1;
     for (int j = 0; j < std::max(m_favourites, wantFavourite + 1); ++j)
         box->addItem(tr("Favourite %1").arg(j + 1), -2 - j);
     box->setCurrentIndex(std::max(0, box->findData(want)));
 }
 
-void MixPanel::setBodyMix(const document::BodyMix& mix)
+void MixPanel::setBodyMix(const session::BodyMix& mix)
 {
     const QSignalBlocker block(m_enabled);
     m_enabled->setChecked(mix.enabled);

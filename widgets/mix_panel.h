@@ -3,7 +3,7 @@
 // favourite, the lower body likewise. A view of workspace_state.h's BodyMix: setBodyMix() shows one (undo, a project
 // file), every user change emits changed(); the main window remakes the mixed result.
 
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QWidget>
 
@@ -20,9 +20,9 @@ class MixPanel : public QWidget
 public:
     explicit MixPanel(QWidget* parent = nullptr);
 
-    document::BodyMix bodyMix() const;
+    session::BodyMix bodyMix() const;
     // Shows `mix` without emitting changed(); a sample past the current count is kept and offered.
-    void setBodyMix(const document::BodyMix& mix);
+    void setBodyMix(const session::BodyMix& mix);
     // The samples the choices offer (1 to n beside the content); a choice past them stays chosen.
     void setSampleCount(int n);
     int sampleCount() const { return m_samples; }
@@ -41,8 +41,8 @@ signals:
     void changed();
 
 private:
-    void fill(QComboBox* box, const document::ResultRef& keep);
-    static document::ResultRef refOf(const QComboBox* box);
+    void fill(QComboBox* box, const session::ResultRef& keep);
+    static session::ResultRef refOf(const QComboBox* box);
 
     QCheckBox* m_enabled = nullptr;
     QComboBox* m_upper = nullptr;

@@ -12,9 +12,9 @@ namespace ms::widgets {
 
 namespace {
 
-QString suffixOf(document::ResultRef ref)
+QString suffixOf(session::ResultRef ref)
 {
-    return (ref.kind == document::ResultRef::Kind::Favourite ? QStringLiteral("_f") : QStringLiteral("_s"))
+    return (ref.kind == session::ResultRef::Kind::Favourite ? QStringLiteral("_f") : QStringLiteral("_s"))
         + QString::number(ref.index);
 }
 
@@ -42,9 +42,9 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     outer->addWidget(scroll);
 }
 
-QWidget* ResultsPanel::makeRow(const Row& row, document::ResultRef ref)
+QWidget* ResultsPanel::makeRow(const Row& row, session::ResultRef ref)
 {
-    const bool isFavourite = ref.kind == document::ResultRef::Kind::Favourite;
+    const bool isFavourite = ref.kind == session::ResultRef::Kind::Favourite;
     const QString suffix = suffixOf(ref);
     auto* w = new QWidget(m_rows->parentWidget());
     w->setObjectName(QStringLiteral("resultRow") + suffix);
@@ -112,13 +112,13 @@ void ResultsPanel::setResults(const std::vector<Row>& samples, const std::vector
     m_empty->setVisible(samples.empty() && favourites.empty());
     int at = 1;
     for (std::size_t i = 0; i < samples.size(); ++i)
-        m_rows->insertWidget(at++, makeRow(samples[i], { document::ResultRef::Kind::Sample, int(i) }));
+        m_rows->insertWidget(at++, makeRow(samples[i], { session::ResultRef::Kind::Sample, int(i) }));
     if (!favourites.empty()) {
         auto* title = new QLabel(tr("<b>Favourites</b>"), m_rows->parentWidget());
         m_rows->insertWidget(at++, title);
     }
     for (std::size_t i = 0; i < favourites.size(); ++i)
-        m_rows->insertWidget(at++, makeRow(favourites[i], { document::ResultRef::Kind::Favourite, int(i) }));
+        m_rows->insertWidget(at++, makeRow(favourites[i], { session::ResultRef::Kind::Favourite, int(i) }));
     // The dock as wide as a row (names and actions whole), scrolling only up and down.
     if (auto* scroll = findChild<QScrollArea*>()) {
         m_rows->parentWidget()->adjustSize();

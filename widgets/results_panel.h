@@ -5,7 +5,7 @@
 // work; this only asks. Buttons are named per row (favouriteButton_s0, rerollButton_s0,
 // useAsContentButton_f1) for tests and accessibility.
 
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QString>
 #include <QWidget>
@@ -34,12 +34,12 @@ public:
     int favouriteRows() const { return m_favourites; }
 
 signals:
-    void favouriteToggled(ms::document::ResultRef result);
+    void favouriteToggled(ms::session::ResultRef result);
     void rerollRequested(int sample);
-    void useAsContentRequested(ms::document::ResultRef result);
+    void useAsContentRequested(ms::session::ResultRef result);
 
 private:
-    QWidget* makeRow(const Row& row, document::ResultRef ref);
+    QWidget* makeRow(const Row& row, session::ResultRef ref);
 
     QVBoxLayout* m_rows = nullptr;
     QLabel* m_empty = nullptr;

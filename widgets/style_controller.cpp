@@ -2,12 +2,12 @@
 
 #include "io/clip_file.h"
 #include "render/scene_view.h"
-#include "widgets/document/workspace.h"
-#include "widgets/document/workspace_stylizer.h"
 #include "widgets/export_dialog.h"
 #include "widgets/message_bar.h"
 #include "widgets/mix_panel.h"
 #include "widgets/results_panel.h"
+#include "widgets/session/workspace.h"
+#include "widgets/session/workspace_stylizer.h"
 #include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
 #include "widgets/view_sync.h"
@@ -24,7 +24,7 @@
 
 namespace ms::widgets {
 
-StyleController::StyleController(document::Document& doc, render::SceneView& view, ViewSync& sync, const Panels& panels,
+StyleController::StyleController(session::Document& doc, render::SceneView& view, ViewSync& sync, const Panels& panels,
     ContentOpener openContent, QObject* parent)
     : QObject(parent)
     , m_doc(doc)
@@ -33,16 +33,16 @@ StyleController::StyleController(document::Document& doc, render::SceneView& vie
     , m_panels(panels)
     , m_openContent(std::move(openContent))
 {
-    m_runner = new document::StylizeRunner(this);
-    m_workspace = new document::Workspace(this);
+    m_runner = new session::StylizeRunner(this);
+    m_workspace = new session::Workspace(this);
     m_workspace->setAutosaveEnabled(true);
-    m_stylizer = new document::WorkspaceStylizer(m_runner, this);
+    m_stylizer = new session::WorkspaceStylizer(m_runner, this);
     StylePanel* style = m_panels.style;
 
     // The docks and the workspace.
     connect(style, &StylePanel::changed, this, &StyleController::onPanelEdited);
     connect(style, &StylePanel::liveChanged, this, &StyleController::restyleLive);
-    connect(m_workspace, &document::Workspace::changed, this, &StyleController::applyWorkspace);
+    connect(m_workspace, &session::Workspace::changed, this, &StyleController::applyWorkspace);
     connect(m_panels.mix, &MixPanel::changed, this, &StyleController::onMixEdited);
     // The slots: library rows are taken here, dropped files by the panel itself (the content's are read).
     connect(style, &StylePanel::contentDropped, this, [this](const QStringList& files, int row) {
@@ -75,14 +75,14 @@ StyleController::StyleController(document::Document& doc, render::SceneView& vie
     connect(m_panels.results, &ResultsPanel::useAsContentRequested, this, &StyleController::useAsContent);
 
     // The jobs.
-    connect(m_stylizer, &document::WorkspaceStylizer::busyChanged, style, &StylePanel::setBusy);
-    connect(m_runner, &document::StylizeRunner::labelsReady, this, &StyleController::onLabelsReady);
-    connect(m_stylizer, &document::WorkspaceStylizer::finished, this, &StyleController::onStylized);
-    connect(m_runner, &document::StylizeRunner::updated, this,
-        [this](int, const std::vector<document::StylizeResult>& results, double seconds) {
+    connect(m_stylizer, &session::WorkspaceStylizer::busyChanged, style, &StylePanel::setBusy);
+    connect(m_runner, &session::StylizeRunner::labelsReady, this, &StyleController::onLabelsReady);
+    connect(m_stylizer, &session::WorkspaceStylizer::finished, this, &StyleController::onStylized);
+    connect(m_runner, &session::StylizeRunner::updated, this,
+        [this](int, const std::vector<session::StylizeResult>& results, double seconds) {
             onLiveUpdated(results, seconds);
         });
-    connect(m_runner, &document::StylizeRunner::failed, this, [this](int, const QString& message) {
+    connect(m_runner, &session::StylizeRunner::failed, this, [this](int, const QString& message) {
         m_panels.style->setStatus(tr("Stylizing failed: %1").arg(message));
         m_panels.messages->showMessage(tr("Stylizing failed: %1").arg(message), MessageBar::Kind::Error);
     });
@@ -101,8 +101,8 @@ void StyleController::start(const Start& options)
 {
     if (options.content.isEmpty())
         return;
-    document::WorkspaceState s = m_workspace->state();
-    document::StyleSettings& style = s.style;
+    session::WorkspaceState s = m_workspace->state();
+    session::StyleSettings& style = s.style;
     if (options.samples > 0)
         style.samples = options.samples;
     if (options.seed >= 0)
@@ -111,19 +111,19 @@ void StyleController::start(const Start& options)
         style.strength = options.strength;
     style.cleanup = options.cleanup;
     if (!options.references.isEmpty()) {
-        style.source = document::StyleSettings::Source::Reference;
+        style.source = session::StyleSettings::Source::Reference;
         style.references.clear();
         for (const QString& r : options.references)
             style.references << QFileInfo(r).absoluteFilePath();
     } else if (options.prior) {
-        style.source = document::StyleSettings::Source::Prior;
+        style.source = session::StyleSettings::Source::Prior;
     } else if (!options.label.isEmpty()) {
-        style.source = document::StyleSettings::Source::Label;
+        style.source = session::StyleSettings::Source::Label;
         style.label = options.label;
     }
     s.content = QFileInfo(options.content).absoluteFilePath();
     s.mix = options.mix;
-    document::resetSeeds(s);
+    session::resetSeeds(s);
     m_workspace->reset(s);
 }
 
@@ -174,23 +174,23 @@ void StyleController::onPanelEdited()
 {
     if (m_applying)
         return;
-    document::WorkspaceState s = m_workspace->state();
-    document::StyleSettings shown = m_panels.style->settings();
+    session::WorkspaceState s = m_workspace->state();
+    session::StyleSettings shown = m_panels.style->settings();
     // Labels the dock cannot show yet (the model is loading) stay as they are.
     if (shown.label.isEmpty())
         shown.label = s.style.label;
     if (shown.towardsLabel.isEmpty())
         shown.towardsLabel = s.style.towardsLabel;
     // A weight the sliders show at the same step keeps its exact value (from a project, say).
-    if (document::sameWeight(shown.strength, s.style.strength))
+    if (session::sameWeight(shown.strength, s.style.strength))
         shown.strength = s.style.strength;
-    if (document::sameWeight(shown.towardsWeight, s.style.towardsWeight))
+    if (session::sameWeight(shown.towardsWeight, s.style.towardsWeight))
         shown.towardsWeight = s.style.towardsWeight;
-    const QStringList keys = document::changedSettings(s.style, shown);
+    const QStringList keys = session::changedSettings(s.style, shown);
     const bool reseed = s.style.samples != shown.samples || s.style.seed != shown.seed;
     s.style = shown;
     if (reseed)
-        document::resetSeeds(s); // a new seed or count: every sample from seed + i again
+        session::resetSeeds(s); // a new seed or count: every sample from seed + i again
     m_workspace->edit(s, keys.size() == 1 ? keys.front() : QString());
 }
 
@@ -199,7 +199,7 @@ void StyleController::onMixEdited()
 {
     if (m_applying)
         return;
-    document::WorkspaceState s = m_workspace->state();
+    session::WorkspaceState s = m_workspace->state();
     s.mix = m_panels.mix->bodyMix();
     m_workspace->edit(s);
 }
@@ -207,7 +207,7 @@ void StyleController::onMixEdited()
 // The workspace's state into the docks (their signals blocked), then the content and the results.
 void StyleController::applyWorkspace()
 {
-    const document::WorkspaceState& s = m_workspace->state();
+    const session::WorkspaceState& s = m_workspace->state();
     {
         m_applying = true;
         m_panels.style->setSettings(s.style);
@@ -225,7 +225,7 @@ void StyleController::onLabelsReady(const QStringList& labels)
         const QSignalBlocker block(m_panels.style);
         m_panels.style->setLabels(labels);
     }
-    document::WorkspaceState s = m_workspace->state();
+    session::WorkspaceState s = m_workspace->state();
     if (s.style.label.isEmpty() && !labels.isEmpty()) {
         s.style.label = labels.front(); // what the dock shows first: not a user's change
         m_workspace->amend(s); // applies and restyles
@@ -242,7 +242,7 @@ void StyleController::onLabelsReady(const QStringList& labels)
 
 void StyleController::showResultsList()
 {
-    const document::WorkspaceState& s = m_workspace->state();
+    const session::WorkspaceState& s = m_workspace->state();
     // Every result is of the one content: the list names them without it (a narrow dock would clip
     // the style and the seed, the part that tells them apart).
     const QString common = QFileInfo(m_contentPath).completeBaseName() + QStringLiteral(" \u00b7 ");
@@ -257,8 +257,8 @@ void StyleController::showResultsList()
     std::vector<ResultsPanel::Row> samples, favourites;
     for (std::size_t i = 0; i < m_results.size(); ++i)
         samples.push_back({ shortName(m_results[i].clip.path),
-            i < s.seeds.size() && document::favouriteIndex(s, document::favouriteOf(s, int(i))) >= 0 });
-    for (const document::StylizeResult& r : m_favouriteResults)
+            i < s.seeds.size() && session::favouriteIndex(s, session::favouriteOf(s, int(i))) >= 0 });
+    for (const session::StylizeResult& r : m_favouriteResults)
         favourites.push_back({ shortName(r.clip.path), true });
     m_panels.results->setResults(samples, favourites);
 }
@@ -269,7 +269,7 @@ bool StyleController::setContentRow(int row)
 {
     if (row < 0 || row >= m_doc.library().count())
         return false;
-    document::WorkspaceState s = m_workspace->state();
+    session::WorkspaceState s = m_workspace->state();
     const QString path = QFileInfo(m_doc.library().at(row).path).absoluteFilePath();
     if (s.content == path) { // the same file: this row's clip, restyled
         attachContent(row);
@@ -343,7 +343,7 @@ bool StyleController::showsStyling(int cell) const
 
 void StyleController::restyle()
 {
-    const document::WorkspaceState& s = m_workspace->state();
+    const session::WorkspaceState& s = m_workspace->state();
     if (!readyToStyle(s.style, true))
         return;
     m_restyleTimer.start();
@@ -360,7 +360,7 @@ void StyleController::restyleLive()
 {
     if (m_results.empty() || m_stylizer->busy())
         return;
-    document::WorkspaceState s = m_workspace->state();
+    session::WorkspaceState s = m_workspace->state();
     s.style.strength = m_panels.style->strength();
     s.style.towardsWeight = m_panels.style->towardsWeight();
     if (!readyToStyle(s.style, false))
@@ -371,15 +371,15 @@ void StyleController::restyleLive()
     if (int(m_results.size()) != s.style.samples)
         return;
     m_restyleTimer.start();
-    m_runner->requestLive(document::WorkspaceStylizer::requestFor(
+    m_runner->requestLive(session::WorkspaceStylizer::requestFor(
         s.style, m_contentPath, m_contentClip, s.style.seed, s.style.samples, false));
 }
 
 // Whether `style` can run on the current content; else says what is missing (and, with `full`,
 // fills in a label from before the labels came or starts loading them).
-bool StyleController::readyToStyle(const document::StyleSettings& style, bool full)
+bool StyleController::readyToStyle(const session::StyleSettings& style, bool full)
 {
-    const document::WorkspaceState& s = m_workspace->state();
+    const session::WorkspaceState& s = m_workspace->state();
     StylePanel* panel = m_panels.style;
     if (s.content.isEmpty() || !m_contentClip || m_contentPath != s.content) {
         if (full && m_loadingContent.isEmpty())
@@ -387,7 +387,7 @@ bool StyleController::readyToStyle(const document::StyleSettings& style, bool fu
         return false;
     }
     switch (style.source) {
-    case document::StyleSettings::Source::Reference:
+    case session::StyleSettings::Source::Reference:
         if (style.references.isEmpty()) {
             if (full)
                 m_stylizer->cancel();
@@ -401,12 +401,12 @@ bool StyleController::readyToStyle(const document::StyleSettings& style, bool fu
             return false;
         }
         break;
-    case document::StyleSettings::Source::Label:
+    case session::StyleSettings::Source::Label:
         if (style.label.isEmpty()) {
             if (!full)
                 return false;
             if (!m_runner->labels().isEmpty()) { // a state from before the labels came (undone to)
-                document::WorkspaceState filled = s;
+                session::WorkspaceState filled = s;
                 filled.style.label = m_runner->labels().front();
                 m_workspace->amend(filled); // comes back here
                 return false;
@@ -420,7 +420,7 @@ bool StyleController::readyToStyle(const document::StyleSettings& style, bool fu
             return false;
         }
         break;
-    case document::StyleSettings::Source::Prior: break;
+    case session::StyleSettings::Source::Prior: break;
     }
     return true;
 }
@@ -430,7 +430,7 @@ bool StyleController::restyling() const
     return m_stylizer->busy() || m_runner->busy() || !m_loadingContent.isEmpty();
 }
 
-void StyleController::onStylized(const document::WorkspaceResults& results, double seconds)
+void StyleController::onStylized(const session::WorkspaceResults& results, double seconds)
 {
     // After a drag the release's samples take the live ones' places (favourites stay).
     const bool inPlace = m_liveShown && sameFavourites(results.favourites) && replaceResults(results.samples);
@@ -440,8 +440,8 @@ void StyleController::onStylized(const document::WorkspaceResults& results, doub
         removeResults();
         m_results = results.samples;
         m_favouriteResults = results.favourites;
-        for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
-            for (const document::StylizeResult& r : *list) {
+        for (const std::vector<session::StylizeResult>* list : { &m_results, &m_favouriteResults })
+            for (const session::StylizeResult& r : *list) {
                 m_doc.library().add(r.clip);
                 m_resultClips.push_back(r.clip.clip.get());
             }
@@ -452,7 +452,7 @@ void StyleController::onStylized(const document::WorkspaceResults& results, doub
         m_sync.release();
     }
     showResultsList();
-    std::vector<document::StylizeResult> marked = m_results;
+    std::vector<session::StylizeResult> marked = m_results;
     marked.insert(marked.end(), m_favouriteResults.begin(), m_favouriteResults.end());
     m_panels.map->setResults(marked);
     m_lastRestyleSeconds = m_restyleTimer.isValid() ? double(m_restyleTimer.nsecsElapsed()) * 1e-9 : seconds;
@@ -466,7 +466,7 @@ void StyleController::onStylized(const document::WorkspaceResults& results, doub
         m_panels.messages->hide();
 }
 
-void StyleController::onLiveUpdated(const std::vector<document::StylizeResult>& results, double seconds)
+void StyleController::onLiveUpdated(const std::vector<session::StylizeResult>& results, double seconds)
 {
     if (!replaceResults(results))
         return; // the shown samples changed meanwhile: the release restyles
@@ -477,7 +477,7 @@ void StyleController::onLiveUpdated(const std::vector<document::StylizeResult>& 
         tr("Live: %n sample(s) in %1 ms", nullptr, int(results.size())).arg(seconds * 1000, 0, 'f', 0));
 }
 
-bool StyleController::sameFavourites(const std::vector<document::StylizeResult>& favourites) const
+bool StyleController::sameFavourites(const std::vector<session::StylizeResult>& favourites) const
 {
     if (favourites.size() != m_favouriteResults.size())
         return false;
@@ -488,11 +488,11 @@ bool StyleController::sameFavourites(const std::vector<document::StylizeResult>&
 }
 
 // The samples are the first entries of m_resultClips, the favourites after them.
-bool StyleController::replaceResults(const std::vector<document::StylizeResult>& results)
+bool StyleController::replaceResults(const std::vector<session::StylizeResult>& results)
 {
     if (results.empty() || results.size() != m_results.size() || m_resultClips.size() < results.size())
         return false;
-    document::ClipLibrary& library = m_doc.library();
+    session::ClipLibrary& library = m_doc.library();
     for (std::size_t i = 0; i < results.size(); ++i)
         if (library.rowOf(m_resultClips[i]) < 0)
             return false;
@@ -523,7 +523,7 @@ void StyleController::removeResults()
 // The content in viewport 1 and the results in the next ones, the grid grown to fit.
 void StyleController::showStyleLayout()
 {
-    document::ClipLibrary& library = m_doc.library();
+    session::ClipLibrary& library = m_doc.library();
     const int contentRow = library.rowOf(m_contentClip.get());
     if (contentRow < 0)
         return;
@@ -559,11 +559,11 @@ void StyleController::removeMix()
 // The mix made again from the shown results, in its own viewport (live updates: no new layout).
 void StyleController::replaceMix()
 {
-    const document::BodyMix& mix = m_workspace->state().mix;
+    const session::BodyMix& mix = m_workspace->state().mix;
     const int row = m_mixClip ? m_doc.library().rowOf(m_mixClip) : -1;
     if (row < 0 || !mix.enabled || !m_contentClip)
         return;
-    Result<document::StylizeResult> r = m_mixer.mix(m_contentPath, m_contentClip, m_results, mix, m_favouriteResults);
+    Result<session::StylizeResult> r = m_mixer.mix(m_contentPath, m_contentClip, m_results, mix, m_favouriteResults);
     if (!r)
         return; // the release's full update says why
     m_mix = std::move(r).value();
@@ -574,17 +574,17 @@ void StyleController::replaceMix()
 void StyleController::updateMix(bool relayout)
 {
     removeMix();
-    const document::BodyMix& mix = m_workspace->state().mix;
+    const session::BodyMix& mix = m_workspace->state().mix;
     m_panels.mix->setStatus(QString());
     if (mix.enabled && m_contentClip) {
-        Result<document::StylizeResult> r
+        Result<session::StylizeResult> r
             = m_mixer.mix(m_contentPath, m_contentClip, m_results, mix, m_favouriteResults);
         if (r) {
             m_mix = std::move(r).value();
             m_doc.library().add(m_mix->clip);
             m_mixClip = m_mix->clip.clip.get();
         } else {
-            m_panels.mix->setStatus(document::printable(toDisplayString(r.error())));
+            m_panels.mix->setStatus(session::printable(toDisplayString(r.error())));
         }
     }
     if (relayout)
@@ -603,30 +603,30 @@ void StyleController::redo()
     m_workspace->redo();
 }
 
-void StyleController::toggleFavourite(document::ResultRef result)
+void StyleController::toggleFavourite(session::ResultRef result)
 {
-    const document::WorkspaceState& s = m_workspace->state();
-    if (result.kind == document::ResultRef::Kind::Sample && result.index >= 0 && result.index < int(s.seeds.size()))
-        m_workspace->edit(document::withFavouriteToggled(s, result.index));
-    else if (result.kind == document::ResultRef::Kind::Favourite)
-        m_workspace->edit(document::withoutFavourite(s, result.index));
+    const session::WorkspaceState& s = m_workspace->state();
+    if (result.kind == session::ResultRef::Kind::Sample && result.index >= 0 && result.index < int(s.seeds.size()))
+        m_workspace->edit(session::withFavouriteToggled(s, result.index));
+    else if (result.kind == session::ResultRef::Kind::Favourite)
+        m_workspace->edit(session::withoutFavourite(s, result.index));
 }
 
 void StyleController::rerollSample(int sample)
 {
-    const document::WorkspaceState& s = m_workspace->state();
+    const session::WorkspaceState& s = m_workspace->state();
     if (sample >= 0 && sample < int(s.seeds.size()))
-        m_workspace->edit(document::rerolled(s, sample));
+        m_workspace->edit(session::rerolled(s, sample));
 }
 
-bool StyleController::useAsContent(document::ResultRef result)
+bool StyleController::useAsContent(session::ResultRef result)
 {
-    const std::vector<document::StylizeResult>* list = result.kind == document::ResultRef::Kind::Sample ? &m_results
-        : result.kind == document::ResultRef::Kind::Favourite ? &m_favouriteResults
-                                                              : nullptr;
+    const std::vector<session::StylizeResult>* list = result.kind == session::ResultRef::Kind::Sample ? &m_results
+        : result.kind == session::ResultRef::Kind::Favourite ? &m_favouriteResults
+                                                             : nullptr;
     if (!list || result.index < 0 || result.index >= int(list->size()))
         return false;
-    const document::StylizeResult& r = (*list)[std::size_t(result.index)];
+    const session::StylizeResult& r = (*list)[std::size_t(result.index)];
     // A file of its own (not overwriting an earlier one), so that the project can reopen it.
     const QString folder = m_workspace->clipsFolder();
     QDir().mkpath(folder);
@@ -636,11 +636,11 @@ bool StyleController::useAsContent(document::ResultRef result)
     io::Clip clip = *r.clip.clip;
     clip.sourcePath = m_contentClip ? m_contentClip->sourcePath : std::filesystem::path();
     if (Status st = io::writeClip(clip, std::filesystem::path(QFile::encodeName(path).toStdString())); !st) {
-        const QString message = document::printable(toDisplayString(st.error()));
+        const QString message = session::printable(toDisplayString(st.error()));
         m_panels.messages->showMessage(tr("Could not keep the result: %1").arg(message), MessageBar::Kind::Error);
         return false;
     }
-    document::WorkspaceState s = m_workspace->state();
+    session::WorkspaceState s = m_workspace->state();
     s.content = QFileInfo(path).absoluteFilePath();
     m_workspace->edit(s);
     showStatus(tr("%1 is the content now").arg(r.clip.path));
@@ -653,15 +653,15 @@ void StyleController::showResultMenu(int cell, const QPoint& globalPos)
     const int samples = int(m_results.size());
     if (index < 0 || index >= samples + int(m_favouriteResults.size()))
         return;
-    const document::ResultRef ref = index < samples
-        ? document::ResultRef { document::ResultRef::Kind::Sample, index }
-        : document::ResultRef { document::ResultRef::Kind::Favourite, index - samples };
+    const session::ResultRef ref = index < samples
+        ? session::ResultRef { session::ResultRef::Kind::Sample, index }
+        : session::ResultRef { session::ResultRef::Kind::Favourite, index - samples };
     QMenu menu(m_panels.window);
     menu.setObjectName(QStringLiteral("resultMenu"));
-    const bool kept = ref.kind == document::ResultRef::Kind::Favourite
-        || document::favouriteIndex(m_workspace->state(), document::favouriteOf(m_workspace->state(), index)) >= 0;
+    const bool kept = ref.kind == session::ResultRef::Kind::Favourite
+        || session::favouriteIndex(m_workspace->state(), session::favouriteOf(m_workspace->state(), index)) >= 0;
     menu.addAction(kept ? tr("Drop Favourite") : tr("Keep as Favourite"), this, [this, ref] { toggleFavourite(ref); });
-    if (ref.kind == document::ResultRef::Kind::Sample)
+    if (ref.kind == session::ResultRef::Kind::Sample)
         menu.addAction(tr("Re-roll"), this, [this, ref] { rerollSample(ref.index); });
     menu.addAction(tr("Use as Content"), this, [this, ref] { useAsContent(ref); });
     menu.exec(globalPos);
@@ -669,11 +669,11 @@ void StyleController::showResultMenu(int cell, const QPoint& globalPos)
 
 // --- Export --------------------------------------------------------------------------------------
 
-std::vector<const document::StylizeResult*> StyleController::exportableResults() const
+std::vector<const session::StylizeResult*> StyleController::exportableResults() const
 {
-    std::vector<const document::StylizeResult*> out;
-    for (const std::vector<document::StylizeResult>* list : { &m_results, &m_favouriteResults })
-        for (const document::StylizeResult& r : *list)
+    std::vector<const session::StylizeResult*> out;
+    for (const std::vector<session::StylizeResult>* list : { &m_results, &m_favouriteResults })
+        for (const session::StylizeResult& r : *list)
             out.push_back(&r);
     if (m_mix)
         out.push_back(&*m_mix);
@@ -682,8 +682,8 @@ std::vector<const document::StylizeResult*> StyleController::exportableResults()
 
 bool StyleController::exportResults(const QString& dir, const QString& extension, const std::vector<int>& which)
 {
-    const std::vector<const document::StylizeResult*> all = exportableResults();
-    std::vector<const document::StylizeResult*> chosen;
+    const std::vector<const session::StylizeResult*> all = exportableResults();
+    std::vector<const session::StylizeResult*> chosen;
     if (which.empty())
         chosen = all;
     for (int i : which)
@@ -694,16 +694,16 @@ bool StyleController::exportResults(const QString& dir, const QString& extension
     // A favourite of a shown sample is the same result under the same name: written once. Two
     // different results that would share a name (another strength, the clean-up) get _2, _3, ...
     std::vector<std::filesystem::path> paths;
-    std::vector<const document::StylizeResult*> written;
+    std::vector<const session::StylizeResult*> written;
     int sameAsAnother = 0;
     QStringList existing;
     const std::filesystem::path folder(QFile::encodeName(dir).toStdString());
-    for (const document::StylizeResult* r : chosen) {
+    for (const session::StylizeResult* r : chosen) {
         const QString ext = extension.isEmpty() ? r->extension : extension;
         std::filesystem::path path = folder / QFile::encodeName(r->fileStem + ext).toStdString();
         const auto taken = std::find(paths.begin(), paths.end(), path);
         if (taken != paths.end()) {
-            const document::StylizeResult* other = written[std::size_t(taken - paths.begin())];
+            const session::StylizeResult* other = written[std::size_t(taken - paths.begin())];
             if (other->clip.identity == r->clip.identity && other->clip.clip->frameCount == r->clip.clip->frameCount) {
                 ++sameAsAnother;
                 continue;
@@ -734,7 +734,7 @@ bool StyleController::exportResults(const QString& dir, const QString& extension
         io::Clip clip = *chosen[i]->clip.clip;
         clip.sourcePath = m_contentClip ? m_contentClip->sourcePath : std::filesystem::path();
         if (Status st = io::writeClip(clip, paths[i]); !st) { // through a temporary: atomic
-            const QString message = document::printable(toDisplayString(st.error()));
+            const QString message = session::printable(toDisplayString(st.error()));
             m_panels.messages->showMessage(tr("Export failed: %1").arg(message), MessageBar::Kind::Error);
             showStatus(tr("Export failed after %n file(s): %1", nullptr, int(i)).arg(message));
             return false;
@@ -754,7 +754,7 @@ bool StyleController::exportResults(const QString& dir, const QString& extension
 
 void StyleController::openExportDialog(bool activeOnly)
 {
-    const std::vector<const document::StylizeResult*> results = exportableResults();
+    const std::vector<const session::StylizeResult*> results = exportableResults();
     if (results.empty()) {
         showStatus(tr("No results to export: drop a content clip on the style panel first."));
         return;

@@ -9,10 +9,10 @@
 // happened in the window's message bar and status bar. Files are read by the window's loader: the
 // controller asks for the content through ContentOpener and is handed the loaded clip back.
 
-#include "widgets/document/document.h"
-#include "widgets/document/result_mix.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/document.h"
+#include "widgets/session/result_mix.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -31,11 +31,11 @@ namespace ms::render {
 class SceneView;
 }
 
-namespace ms::document {
+namespace ms::session {
 class Workspace;
 class WorkspaceStylizer;
 struct WorkspaceResults;
-} // namespace ms::document
+} // namespace ms::session
 
 namespace ms::widgets {
 
@@ -74,10 +74,10 @@ public:
         int seed = -1;
         double strength = -1;
         bool cleanup = true;
-        document::BodyMix mix; // the body mix dock's start
+        session::BodyMix mix; // the body mix dock's start
     };
 
-    StyleController(document::Document& doc, render::SceneView& view, ViewSync& sync, const Panels& panels,
+    StyleController(session::Document& doc, render::SceneView& view, ViewSync& sync, const Panels& panels,
         ContentOpener openContent, QObject* parent = nullptr);
     ~StyleController() override;
 
@@ -97,11 +97,11 @@ public:
     bool setContentRow(int row);
     // The content's file ("" without content) and the results shown beside it.
     QString contentPath() const { return m_contentPath; }
-    const std::vector<document::StylizeResult>& results() const { return m_results; }
+    const std::vector<session::StylizeResult>& results() const { return m_results; }
     // The favourites' results, shown after the samples in the grid (named "★ ...").
-    const std::vector<document::StylizeResult>& favouriteResults() const { return m_favouriteResults; }
+    const std::vector<session::StylizeResult>& favouriteResults() const { return m_favouriteResults; }
     // The mixed result, shown after the samples, while the body mix is on and can be made.
-    const std::optional<document::StylizeResult>& mixResult() const { return m_mix; }
+    const std::optional<session::StylizeResult>& mixResult() const { return m_mix; }
     // Whether viewport `cell` shows the content or one of its results.
     bool showsStyling(int cell) const;
     // Results being computed (possibly several requests one after another), or the content read.
@@ -111,25 +111,25 @@ public:
     // Live updates shown so far (a dragged strength or towards slider).
     int liveUpdatesShown() const { return m_liveUpdatesShown; }
 
-    document::Workspace* workspace() const { return m_workspace; }
-    document::StylizeRunner* runner() const { return m_runner; }
+    session::Workspace* workspace() const { return m_workspace; }
+    session::StylizeRunner* runner() const { return m_runner; }
 
     // --- The results' actions (each an undo step) -------------------------------------------------
     void undo();
     void redo();
     // Keeps a sample as a favourite or drops a favourite (a sample that is one drops it too).
-    void toggleFavourite(document::ResultRef result);
+    void toggleFavourite(session::ResultRef result);
     // Sample `sample` again with a fresh seed; the other samples stay.
     void rerollSample(int sample);
     // The result becomes the content clip: written beside the project (or into the autosave's
     // scratch folder without one), so that the project reopens it.
-    bool useAsContent(document::ResultRef result);
+    bool useAsContent(session::ResultRef result);
     // The result's actions for viewport `cell` (viewport 1 holds the content, which has none).
     void showResultMenu(int cell, const QPoint& globalPos);
 
     // --- Export -----------------------------------------------------------------------------------
     // What Export lists, in order: the samples, the favourites, then the mix.
-    std::vector<const document::StylizeResult*> exportableResults() const;
+    std::vector<const session::StylizeResult*> exportableResults() const;
     // Writes exportableResults()[i] for each i of `which` (empty: all) into `dir` as STEM +
     // `extension` (".bvh", ".fbx", ".gltf", ".glb"; empty: the content's format, else BVH) on the
     // content's skeleton, each file through a temporary (atomic), after one question listing the
@@ -149,14 +149,14 @@ private:
     void showResultsList();
     // The full route: the workspace's state through the workspace stylizer.
     void restyle();
-    bool readyToStyle(const document::StyleSettings& style, bool full);
-    void onStylized(const document::WorkspaceResults& results, double seconds);
+    bool readyToStyle(const session::StyleSettings& style, bool full);
+    void onStylized(const session::WorkspaceResults& results, double seconds);
     // The live route, while a slider is dragged: the shown samples with the dock's weights.
     void restyleLive();
-    void onLiveUpdated(const std::vector<document::StylizeResult>& results, double seconds);
+    void onLiveUpdated(const std::vector<session::StylizeResult>& results, double seconds);
     // New samples of the same request in the viewports of the shown ones (no new layout, same clock).
-    bool replaceResults(const std::vector<document::StylizeResult>& samples);
-    bool sameFavourites(const std::vector<document::StylizeResult>& favourites) const;
+    bool replaceResults(const std::vector<session::StylizeResult>& samples);
+    bool sameFavourites(const std::vector<session::StylizeResult>& favourites) const;
     void showStyleLayout();
     void removeResults();
     // The body mix: remade from the dock's choice (`relayout` shows it in the grid), or in place.
@@ -167,24 +167,24 @@ private:
     void showStatus(const QString& text);
     void showError(const QString& text);
 
-    document::Document& m_doc;
+    session::Document& m_doc;
     render::SceneView& m_view;
     ViewSync& m_sync;
     Panels m_panels;
     ContentOpener m_openContent;
-    document::Workspace* m_workspace = nullptr;
-    document::StylizeRunner* m_runner = nullptr;
-    document::WorkspaceStylizer* m_stylizer = nullptr;
-    document::ResultMixer m_mixer;
+    session::Workspace* m_workspace = nullptr;
+    session::StylizeRunner* m_runner = nullptr;
+    session::WorkspaceStylizer* m_stylizer = nullptr;
+    session::ResultMixer m_mixer;
 
     std::shared_ptr<const io::Clip> m_contentClip;
     QString m_contentPath;
     int m_contentBatch = -1; // the load batch of the content's file
     QString m_loadingContent; // the workspace's content file while it loads
-    std::vector<document::StylizeResult> m_results;
-    std::vector<document::StylizeResult> m_favouriteResults;
+    std::vector<session::StylizeResult> m_results;
+    std::vector<session::StylizeResult> m_favouriteResults;
     std::vector<const io::Clip*> m_resultClips; // the samples' then the favourites' clips in the library
-    std::optional<document::StylizeResult> m_mix;
+    std::optional<session::StylizeResult> m_mix;
     const io::Clip* m_mixClip = nullptr; // the mix's clip in the library
 
     bool m_applying = false; // the docks are being set from the workspace

@@ -59,7 +59,7 @@ QString fromPath(const std::filesystem::path& p)
 
 } // namespace
 
-QString styleMapSummary(const document::StyleMapData& map)
+QString styleMapSummary(const session::StyleMapData& map)
 {
     QString s = QObject::tr("%1 clips of %2 files").arg(map.clips.size()).arg(map.files);
     if (!map.skipped.isEmpty())
@@ -87,7 +87,7 @@ StyleMapView::StyleMapView(QWidget* parent)
     m_message = tr("Choose a library folder to map its clips' styles.");
 }
 
-void StyleMapView::setMap(std::shared_ptr<const document::StyleMapData> map)
+void StyleMapView::setMap(std::shared_ptr<const session::StyleMapData> map)
 {
     m_map = std::move(map);
     m_hover = -1;
@@ -311,7 +311,7 @@ void StyleMapView::paintMap(QPainter& p, const QRectF& rect) const
         p.drawText(l.plot.adjusted(10, 10, -10, -10), Qt::AlignCenter | Qt::TextWordWrap, m_message);
         return;
     }
-    const document::StyleMapData& map = *m_map;
+    const session::StyleMapData& map = *m_map;
     p.setFont(l.titleFont);
     p.setPen(kInk);
     // A dock's title bar already says "Style Map".
@@ -496,16 +496,16 @@ StyleMapPanel::StyleMapPanel(QWidget* parent)
     m_status->setWordWrap(true);
     layout->addWidget(m_status);
 
-    m_runner = new document::StyleMapRunner(this);
+    m_runner = new session::StyleMapRunner(this);
     connect(m_folderButton, &QPushButton::clicked, this, &StyleMapPanel::chooseFolder);
     connect(m_pngButton, &QPushButton::clicked, this, &StyleMapPanel::onExportPng);
     connect(m_csvButton, &QPushButton::clicked, this, &StyleMapPanel::onExportCsv);
     connect(m_view, &StyleMapView::clipClicked, this, &StyleMapPanel::clipActivated);
-    connect(m_runner, &document::StyleMapRunner::progress, this,
+    connect(m_runner, &session::StyleMapRunner::progress, this,
         [this](int, int stage, int done, int total) { showProgress(stage, done, total); });
-    connect(m_runner, &document::StyleMapRunner::finished, this,
-        [this](int, std::shared_ptr<const document::StyleMapData> map) { onFinished(std::move(map)); });
-    connect(m_runner, &document::StyleMapRunner::failed, this, [this](int, const QString& message) {
+    connect(m_runner, &session::StyleMapRunner::finished, this,
+        [this](int, std::shared_ptr<const session::StyleMapData> map) { onFinished(std::move(map)); });
+    connect(m_runner, &session::StyleMapRunner::failed, this, [this](int, const QString& message) {
         m_progress->hide();
         m_status->setText(tr("The style map failed: %1").arg(message));
         if (!m_view->map())
@@ -519,10 +519,10 @@ void StyleMapPanel::setInputs(const QStringList& inputs)
     request();
 }
 
-void StyleMapPanel::setResults(const std::vector<document::StylizeResult>& results)
+void StyleMapPanel::setResults(const std::vector<session::StylizeResult>& results)
 {
     m_extras.clear();
-    for (const document::StylizeResult& r : results)
+    for (const session::StylizeResult& r : results)
         m_extras.push_back({ r.clip.path, r.clip.clip });
     if (!m_inputs.isEmpty())
         request();
@@ -532,7 +532,7 @@ void StyleMapPanel::request()
 {
     if (m_inputs.isEmpty())
         return;
-    document::StyleMapRequest r;
+    session::StyleMapRequest r;
     r.inputs = m_inputs;
     r.extras = m_extras;
     m_runner->request(r);
@@ -555,7 +555,7 @@ void StyleMapPanel::showProgress(int stage, int done, int total)
     m_progress->show();
 }
 
-void StyleMapPanel::onFinished(std::shared_ptr<const document::StyleMapData> map)
+void StyleMapPanel::onFinished(std::shared_ptr<const session::StyleMapData> map)
 {
     m_progress->hide();
     m_status->setText(styleMapSummary(*map));

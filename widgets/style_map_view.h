@@ -1,13 +1,13 @@
 #pragma once
-// The Style Map dock: the t-SNE map of a library folder's style codes (widgets/document/style_map_job.h)
+// The Style Map dock: the t-SNE map of a library folder's style codes (widgets/session/style_map_job.h)
 // as a scatter plot drawn with QPainter. Points are coloured by style label with a legend; hovering
 // a point shows its clip's name and label, clicking it emits the clip's file (the main window makes
 // it the style reference); the current results are drawn as outlined stars with their names. The
 // panel around the view has the "Library folder..." button, a progress bar while the map is
 // computed, and exports to PNG (the view rendered to an image) and CSV (`motionstyle map`'s format).
 
-#include "widgets/document/style_map_job.h"
-#include "widgets/document/stylize_job.h"
+#include "widgets/session/style_map_job.h"
+#include "widgets/session/stylize_job.h"
 
 #include <QColor>
 #include <QFont>
@@ -33,8 +33,8 @@ class StyleMapView : public QWidget
 public:
     explicit StyleMapView(QWidget* parent = nullptr);
 
-    void setMap(std::shared_ptr<const document::StyleMapData> map);
-    std::shared_ptr<const document::StyleMapData> map() const { return m_map; }
+    void setMap(std::shared_ptr<const session::StyleMapData> map);
+    std::shared_ptr<const session::StyleMapData> map() const { return m_map; }
     // Shown in place of the map when there is none.
     void setMessage(const QString& text);
 
@@ -84,7 +84,7 @@ private:
     void paintMap(QPainter& p, const QRectF& rect) const;
     void rebuildColours();
 
-    std::shared_ptr<const document::StyleMapData> m_map;
+    std::shared_ptr<const session::StyleMapData> m_map;
     std::vector<QString> m_labels; // sorted, "" first when present
     std::vector<int> m_counts;
     std::vector<QColor> m_colours;
@@ -101,13 +101,13 @@ public:
     explicit StyleMapPanel(QWidget* parent = nullptr);
 
     StyleMapView* view() const { return m_view; }
-    document::StyleMapRunner* runner() const { return m_runner; }
+    session::StyleMapRunner* runner() const { return m_runner; }
 
     // The library's folders (or clip files); the map is computed again off the GUI thread.
     void setInputs(const QStringList& inputs);
     QStringList inputs() const { return m_inputs; }
     // The current results, marked on the map (placed on it without moving the library's points).
-    void setResults(const std::vector<document::StylizeResult>& results);
+    void setResults(const std::vector<session::StylizeResult>& results);
 
     bool exportPng(const QString& file, const QSize& size = QSize(1280, 900));
     bool exportCsv(const QString& file);
@@ -123,20 +123,20 @@ private:
     void onExportPng();
     void onExportCsv();
     void showProgress(int stage, int done, int total);
-    void onFinished(std::shared_ptr<const document::StyleMapData> map);
+    void onFinished(std::shared_ptr<const session::StyleMapData> map);
 
     StyleMapView* m_view = nullptr;
-    document::StyleMapRunner* m_runner = nullptr;
+    session::StyleMapRunner* m_runner = nullptr;
     QPushButton* m_folderButton = nullptr;
     QPushButton* m_pngButton = nullptr;
     QPushButton* m_csvButton = nullptr;
     QProgressBar* m_progress = nullptr;
     QLabel* m_status = nullptr;
     QStringList m_inputs;
-    std::vector<document::StyleMapExtra> m_extras;
+    std::vector<session::StyleMapExtra> m_extras;
 };
 
 // "N clips of F files (k skipped); style codes X s, t-SNE Y s (Barnes-Hut)".
-QString styleMapSummary(const document::StyleMapData& map);
+QString styleMapSummary(const session::StyleMapData& map);
 
 } // namespace ms::widgets

@@ -2,8 +2,8 @@
 
 #include "io/clip_file.h"
 #include "io/limits.h"
-#include "widgets/document/clip_library.h"
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/clip_library.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -26,7 +26,7 @@ namespace ms::widgets {
 
 namespace {
 
-const QString kMime = QString::fromLatin1(document::ClipLibrary::kMimeType);
+const QString kMime = QString::fromLatin1(session::ClipLibrary::kMimeType);
 
 QStringList localFiles(const QMimeData* mime)
 {
@@ -153,7 +153,7 @@ StylePanel::StylePanel(QWidget* parent)
     m_label->setPlaceholderText(tr("loading the model..."));
     m_samples = new QSpinBox(this);
     m_samples->setObjectName(QStringLiteral("styleSamples"));
-    m_samples->setRange(1, document::kMaxSamples);
+    m_samples->setRange(1, session::kMaxSamples);
     m_samples->setValue(4);
     m_seed = new QSpinBox(this);
     m_seed->setObjectName(QStringLiteral("styleSeed"));
@@ -291,10 +291,10 @@ void StylePanel::setReferences(const QStringList& files)
         emit changed();
 }
 
-document::StyleSettings StylePanel::settings() const
+session::StyleSettings StylePanel::settings() const
 {
-    using Kind = document::StyleSettings::Source;
-    document::StyleSettings s;
+    using Kind = session::StyleSettings::Source;
+    session::StyleSettings s;
     s.source = source() == Source::Reference ? Kind::Reference : source() == Source::Prior ? Kind::Prior : Kind::Label;
     s.references = m_references;
     s.label = label();
@@ -310,9 +310,9 @@ document::StyleSettings StylePanel::settings() const
     return s;
 }
 
-void StylePanel::setSettings(const document::StyleSettings& s)
+void StylePanel::setSettings(const session::StyleSettings& s)
 {
-    using Kind = document::StyleSettings::Source;
+    using Kind = session::StyleSettings::Source;
     const QSignalBlocker block(this);
     const Source source = s.source == Kind::Reference ? Source::Reference
         : s.source == Kind::Prior                     ? Source::Prior

@@ -8,7 +8,7 @@
 // strength or towards slider is dragged, its moves emit liveChanged() instead (the main window
 // updates the shown results live) and its release emits changed(). A busy bar shows while a job runs.
 
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QFrame>
 #include <QStringList>
@@ -72,10 +72,10 @@ public:
     void setContentName(const QString& name);
 
     // The dock's whole state as the workspace holds it (an empty label: the labels are not loaded yet).
-    document::StyleSettings settings() const;
+    session::StyleSettings settings() const;
     // Shows `settings` without emitting changed() (what undo or a project hands the dock). Seeds are
     // within io/limits.h's range already (the project reader and the command line check them).
-    void setSettings(const document::StyleSettings& settings);
+    void setSettings(const session::StyleSettings& settings);
 
     Source source() const;
     void setSource(Source source);

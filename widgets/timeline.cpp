@@ -1,6 +1,6 @@
 #include "widgets/timeline.h"
 
-#include "widgets/document/document.h"
+#include "widgets/session/document.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -146,13 +146,13 @@ void Scrubber::mouseMoveEvent(QMouseEvent* event)
 
 // --- Timeline ------------------------------------------------------------------------------------
 
-Timeline::Timeline(document::Document& document, QWidget* parent)
+Timeline::Timeline(session::Document& document, QWidget* parent)
     : QWidget(parent)
     , m_doc(document)
 {
     setObjectName(QStringLiteral("timeline"));
-    document::Clock& clock = m_doc.clock();
-    document::ViewOptions& options = m_doc.options();
+    session::Clock& clock = m_doc.clock();
+    session::ViewOptions& options = m_doc.options();
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(6, 2, 6, 4);
     outer->setSpacing(2);
@@ -179,7 +179,7 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     noFocus(m_loop);
     m_speedBox = new QComboBox(this);
     m_speedBox->setObjectName(QStringLiteral("speedBox"));
-    for (double s : document::Clock::kSpeeds)
+    for (double s : session::Clock::kSpeeds)
         m_speedBox->addItem(QStringLiteral("%1x").arg(s), s);
     m_speedBox->setToolTip(tr("Playback speed"));
     noFocus(m_speedBox);
@@ -208,8 +208,8 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     auto* gridLabel = new QLabel(tr("Grid"), this);
     m_grid = new QSpinBox(this);
     m_grid->setObjectName(QStringLiteral("gridBox"));
-    m_grid->setRange(1, document::ViewOptions::kMaxCells);
-    m_grid->setToolTip(tr("Number of viewports (1 to %1)").arg(document::ViewOptions::kMaxCells));
+    m_grid->setRange(1, session::ViewOptions::kMaxCells);
+    m_grid->setToolTip(tr("Number of viewports (1 to %1)").arg(session::ViewOptions::kMaxCells));
     noFocus(m_grid);
     gridLabel->setBuddy(m_grid);
 
@@ -226,23 +226,23 @@ Timeline::Timeline(document::Document& document, QWidget* parent)
     row->addWidget(m_grid);
 
     // Widgets -> document.
-    connect(m_play, &QToolButton::clicked, &clock, &document::Clock::togglePlay);
-    connect(m_loop, &QToolButton::toggled, &clock, &document::Clock::setLoop);
+    connect(m_play, &QToolButton::clicked, &clock, &session::Clock::togglePlay);
+    connect(m_loop, &QToolButton::toggled, &clock, &session::Clock::setLoop);
     connect(m_speedBox, &QComboBox::activated, this,
         [this](int i) { m_doc.clock().setSpeed(m_speedBox->itemData(i).toDouble()); });
-    connect(m_frame, &QSpinBox::valueChanged, &clock, &document::Clock::seekFrame);
-    connect(m_inPlace, &QCheckBox::toggled, &options, &document::ViewOptions::setInPlace);
-    connect(m_follow, &QCheckBox::toggled, &options, &document::ViewOptions::setFollowRoot);
-    connect(m_link, &QCheckBox::toggled, &options, &document::ViewOptions::setLinkedCameras);
-    connect(m_grid, &QSpinBox::valueChanged, &options, &document::ViewOptions::setGridSize);
-    connect(m_scrubber, &Scrubber::seekRequested, &clock, &document::Clock::seek);
+    connect(m_frame, &QSpinBox::valueChanged, &clock, &session::Clock::seekFrame);
+    connect(m_inPlace, &QCheckBox::toggled, &options, &session::ViewOptions::setInPlace);
+    connect(m_follow, &QCheckBox::toggled, &options, &session::ViewOptions::setFollowRoot);
+    connect(m_link, &QCheckBox::toggled, &options, &session::ViewOptions::setLinkedCameras);
+    connect(m_grid, &QSpinBox::valueChanged, &options, &session::ViewOptions::setGridSize);
+    connect(m_scrubber, &Scrubber::seekRequested, &clock, &session::Clock::seek);
     // Document -> widgets.
-    connect(&clock, &document::Clock::rangeChanged, this, &Timeline::showClock);
-    connect(&clock, &document::Clock::loopChanged, this, &Timeline::showClock);
-    connect(&clock, &document::Clock::timeChanged, this, &Timeline::showClock);
-    connect(&clock, &document::Clock::playingChanged, this, &Timeline::showClock);
-    connect(&clock, &document::Clock::speedChanged, this, &Timeline::showClock);
-    connect(&options, &document::ViewOptions::changed, this, &Timeline::showOptions);
+    connect(&clock, &session::Clock::rangeChanged, this, &Timeline::showClock);
+    connect(&clock, &session::Clock::loopChanged, this, &Timeline::showClock);
+    connect(&clock, &session::Clock::timeChanged, this, &Timeline::showClock);
+    connect(&clock, &session::Clock::playingChanged, this, &Timeline::showClock);
+    connect(&clock, &session::Clock::speedChanged, this, &Timeline::showClock);
+    connect(&options, &session::ViewOptions::changed, this, &Timeline::showOptions);
     setFocusPolicy(Qt::ClickFocus);
     showClock();
     showOptions();
@@ -257,7 +257,7 @@ void Timeline::setContacts(std::vector<ContactRow> rows)
 
 void Timeline::showClock()
 {
-    const document::Clock& clock = m_doc.clock();
+    const session::Clock& clock = m_doc.clock();
     m_scrubber->setRange(clock.duration());
     m_scrubber->setTime(clock.time());
     m_play->setText(clock.isPlaying() ? tr("Pause") : tr("Play"));
@@ -276,7 +276,7 @@ void Timeline::showClock()
 
 void Timeline::showOptions()
 {
-    const document::ViewOptions& o = m_doc.options();
+    const session::ViewOptions& o = m_doc.options();
     const QSignalBlocker b1(m_inPlace), b2(m_follow), b3(m_link), b4(m_grid);
     m_inPlace->setChecked(o.inPlace());
     m_follow->setChecked(o.followRoot());
@@ -288,7 +288,7 @@ bool Timeline::handleKey(QKeyEvent* event)
 {
     if (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))
         return false;
-    document::Clock& clock = m_doc.clock();
+    session::Clock& clock = m_doc.clock();
     switch (event->key()) {
     case Qt::Key_Right: clock.step(1); return true;
     case Qt::Key_Left: clock.step(-1); return true;

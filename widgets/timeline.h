@@ -18,7 +18,7 @@ class QLabel;
 class QSpinBox;
 class QToolButton;
 
-namespace ms::document {
+namespace ms::session {
 class Document;
 }
 
@@ -75,7 +75,7 @@ class Timeline : public QWidget
     Q_OBJECT
 
 public:
-    explicit Timeline(document::Document& document, QWidget* parent = nullptr);
+    explicit Timeline(session::Document& document, QWidget* parent = nullptr);
     ~Timeline() override;
 
     void setContacts(std::vector<ContactRow> rows);
@@ -91,7 +91,7 @@ private:
     void showClock();
     void showOptions();
 
-    document::Document& m_doc;
+    session::Document& m_doc;
     Scrubber* m_scrubber = nullptr;
     QToolButton* m_play = nullptr;
     QToolButton* m_loop = nullptr;

@@ -2,22 +2,22 @@
 
 #include "render/palette.h"
 #include "render/scene_view.h"
-#include "widgets/document/document.h"
+#include "widgets/session/document.h"
 
 namespace ms::widgets {
 
-ViewSync::ViewSync(document::Document& doc, render::SceneView& view, QObject* parent)
+ViewSync::ViewSync(session::Document& doc, render::SceneView& view, QObject* parent)
     : QObject(parent)
     , m_doc(doc)
     , m_view(view)
-    , m_viewRows(document::ClipLibrary::kMaxCells)
+    , m_viewRows(session::ClipLibrary::kMaxCells)
 {
-    connect(&doc.library(), &document::ClipLibrary::cellsChanged, this, &ViewSync::sync);
-    connect(&doc.clock(), &document::Clock::timeChanged, this, &ViewSync::showFrames);
-    connect(&doc.clock(), &document::Clock::loopChanged, this, &ViewSync::showFrames);
-    connect(&doc.clock(), &document::Clock::rangeChanged, this, &ViewSync::showFrames);
-    connect(&doc.clock(), &document::Clock::playingChanged, &view, &render::SceneView::setPlaying);
-    connect(&doc.options(), &document::ViewOptions::changed, this, &ViewSync::applyOptions);
+    connect(&doc.library(), &session::ClipLibrary::cellsChanged, this, &ViewSync::sync);
+    connect(&doc.clock(), &session::Clock::timeChanged, this, &ViewSync::showFrames);
+    connect(&doc.clock(), &session::Clock::loopChanged, this, &ViewSync::showFrames);
+    connect(&doc.clock(), &session::Clock::rangeChanged, this, &ViewSync::showFrames);
+    connect(&doc.clock(), &session::Clock::playingChanged, &view, &render::SceneView::setPlaying);
+    connect(&doc.options(), &session::ViewOptions::changed, this, &ViewSync::applyOptions);
     applyOptions();
     sync();
 }
@@ -38,8 +38,8 @@ void ViewSync::sync()
         for (int c = grid; c < int(m_viewRows.size()); ++c)
             m_viewRows[std::size_t(c)].clear();
     }
-    const document::ClipLibrary& library = m_doc.library();
-    auto colour = [](const document::LibraryClip& clip) { return render::clipColour(clip.colourIndex); };
+    const session::ClipLibrary& library = m_doc.library();
+    auto colour = [](const session::LibraryClip& clip) { return render::clipColour(clip.colourIndex); };
     // Cell by cell: where the view shows other rows than the document, show the document's.
     int base = 0;
     for (int c = 0; c < grid; ++c) {
@@ -47,7 +47,7 @@ void ViewSync::sync()
         std::vector<int>& have = m_viewRows[std::size_t(c)];
         if (have.size() == want.size()) {
             for (std::size_t i = 0; i < want.size(); ++i) {
-                const document::LibraryClip& clip = library.at(want[i]);
+                const session::LibraryClip& clip = library.at(want[i]);
                 if (m_view.clip(base + int(i)) != clip.clip.get())
                     m_view.replaceClip(base + int(i), clip.geometry, clip.analysis, colour(clip));
             }
@@ -63,7 +63,7 @@ void ViewSync::sync()
             for (int i = int(have.size()) - 1; i >= int(kept); --i)
                 m_view.removeClip(base + i);
             for (std::size_t i = kept; i < want.size(); ++i) {
-                const document::LibraryClip& clip = library.at(want[i]);
+                const session::LibraryClip& clip = library.at(want[i]);
                 m_view.addClipToCell(c, clip.geometry, clip.analysis, colour(clip));
             }
             have = want;
@@ -82,7 +82,7 @@ void ViewSync::showFrames()
     for (int row : m_viewOrder)
         frames.push_back(m_doc.clipFrame(row));
     m_view.setClipFrames(frames);
-    const document::Clock& clock = m_doc.clock();
+    const session::Clock& clock = m_doc.clock();
     m_view.setStamp(clock.duration() > 0
             ? tr("frame %1 / %2   %3 s").arg(clock.frame()).arg(clock.frameCount() - 1).arg(clock.time(), 0, 'f', 3)
             : QString());
@@ -90,7 +90,7 @@ void ViewSync::showFrames()
 
 void ViewSync::applyOptions()
 {
-    const document::ViewOptions& o = m_doc.options();
+    const session::ViewOptions& o = m_doc.options();
     if (m_view.gridSize() != o.gridSize())
         sync();
     if (m_view.linkedCameras() != o.linkedCameras())

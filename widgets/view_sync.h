@@ -12,7 +12,7 @@ namespace ms::render {
 class SceneView;
 }
 
-namespace ms::document {
+namespace ms::session {
 class Document;
 }
 
@@ -24,7 +24,7 @@ class ViewSync : public QObject
 
 public:
     // Follows `doc`'s library, clock and options from now on (and shows them once).
-    ViewSync(document::Document& doc, render::SceneView& view, QObject* parent = nullptr);
+    ViewSync(session::Document& doc, render::SceneView& view, QObject* parent = nullptr);
 
     // The library's viewports into the view. A viewport that keeps its number of clips gets the new
     // ones in place (a restyle's results): its camera stays where the user left it.
@@ -46,7 +46,7 @@ signals:
     void synced();
 
 private:
-    document::Document& m_doc;
+    session::Document& m_doc;
     render::SceneView& m_view;
     // Library rows shown in each viewport of the view.
     std::vector<std::vector<int>> m_viewRows;

@@ -17,7 +17,7 @@ set_target_properties(bench_retarget PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC 
 # bench_live: one live update of the studio's strength and interpolation sliders on two 10-second
 # clips, against the full restyle (docs/benchmarks.md, README's speed section).
 add_executable(bench_live bench_live.cpp)
-target_link_libraries(bench_live PRIVATE ms_stylize_job ms_document ms_model ms_io ms_warnings)
+target_link_libraries(bench_live PRIVATE ms_stylize_job ms_session ms_model ms_io ms_warnings)
 target_compile_definitions(bench_live PRIVATE
   MS_BENCH_DEFAULT_DATA="${MS_SHARED_DATA}/bandai-namco/dataset-2" MS_BENCH_CMU="${MS_ASSIMP_MODELS}/BVH/01_01.bvh")
 set_target_properties(bench_live PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

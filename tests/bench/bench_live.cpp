@@ -5,7 +5,7 @@
 // Two 10-second clips: CMU 01_01 (120 fps, 31 joints; --cmu, default from assimp-testmodels) cut to
 // 10 s, and the first dataset-2 walk of at least 10 s (--data, default MS_BENCH_DEFAULT_DATA) cut to
 // 10 s. For each, 1 and 4 samples of the label "elderly" (the supervised model): the median and p90 of
-// one live update (document::StylizeSession::runLive, what the studio's worker runs while a slider is
+// one live update (session::StylizeSession::runLive, what the studio's worker runs while a slider is
 // dragged: the generator, decoder, regressor, clean-up, the results back on the content's skeleton
 // with the feet locked, and the studio's per-clip analysis) when the strength changes, and when the
 // interpolation weight towards "youthful" changes; and in the same run the full restyle of the same
@@ -18,8 +18,8 @@
 #include "model/live_stylizer.h"
 #include "model/model_rig.h"
 #include "model/stylizer.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/stylize_job.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/stylize_job.h"
 
 #include "io/clip_file.h"
 
@@ -167,22 +167,22 @@ int main(int argc, char** argv)
     std::printf("live updates, LibTorch on %d threads, %d updates each (wall-clock median / p90 ms, median CPU ms "
                 "of the process)\n",
         threads, runs);
-    document::StylizeSession session(threads);
+    session::StylizeSession session(threads);
     for (const Content& content : contents) {
         std::printf(
             "\n%s: %d frames, %.2f s\n", content.name.c_str(), content.clip->frameCount, content.clip->duration());
         for (int samples : { 1, 4 }) {
-            document::StylizeRequest r;
+            session::StylizeRequest r;
             r.contentPath = QString::fromStdString(content.path.string());
             r.content = content.clip;
-            r.source = document::StylizeRequest::Source::Label;
+            r.source = session::StylizeRequest::Source::Label;
             r.label = QStringLiteral("elderly");
             r.samples = samples;
             r.seed = 1;
             r.strength = 1.0;
             r.towardsLabel = QStringLiteral("youthful");
 
-            auto timeRuns = [&](document::StylizeRequest req, bool live, bool weight, int n) -> Runs {
+            auto timeRuns = [&](session::StylizeRequest req, bool live, bool weight, int n) -> Runs {
                 Runs ms;
                 for (int k = 0; k < n; ++k) {
                     // A different value each time, as a dragged slider gives.
@@ -190,7 +190,7 @@ int main(int argc, char** argv)
                     (weight ? req.towardsWeight : req.strength) = v;
                     const auto t = Clock::now();
                     const double cpu0 = cpuMs();
-                    Result<std::vector<document::StylizeResult>> out = live ? session.runLive(req) : session.run(req);
+                    Result<std::vector<session::StylizeResult>> out = live ? session.runLive(req) : session.run(req);
                     const double took = msSince(t);
                     ms.cpu.push_back(cpuMs() - cpu0);
                     if (!out || int(out->size()) != samples) {
@@ -207,7 +207,7 @@ int main(int argc, char** argv)
             timeRuns(r, true, false, 2);
             const Figures strength = figures(timeRuns(r, true, false, runs));
             const Figures full = figures(timeRuns(r, false, false, std::max(3, runs / 4)));
-            document::StylizeRequest ri = r;
+            session::StylizeRequest ri = r;
             ri.interpolate = true;
             timeRuns(ri, true, true, 2);
             const Figures mix = figures(timeRuns(ri, true, true, runs));
@@ -250,7 +250,7 @@ int main(int argc, char** argv)
                 back.push_back(msSince(t));
                 t = Clock::now();
                 for (io::Clip& c : onContent)
-                    document::libraryClip(std::move(c), QStringLiteral("result"));
+                    session::libraryClip(std::move(c), QStringLiteral("result"));
                 analysis.push_back(msSince(t));
                 style.push_back(tm.styleMs);
                 gen.push_back(tm.generateMs);

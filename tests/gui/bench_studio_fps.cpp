@@ -16,8 +16,8 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "render/vtk/scene.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/document.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/document.h"
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -102,12 +102,12 @@ int main(int argc, char** argv)
     QSurfaceFormat::setDefaultFormat(ms::render::SceneView::surfaceFormat());
     QApplication app(argc, argv);
 
-    ms::document::Document doc;
+    ms::session::Document doc;
     std::vector<std::string> names;
     for (const auto& p : candidates) {
         if (doc.library().count() == clipCount)
             break;
-        auto clip = ms::document::loadClip(QString::fromStdString(p.string()));
+        auto clip = ms::session::loadClip(QString::fromStdString(p.string()));
         if (clip) {
             doc.library().add(std::move(clip).value());
             names.push_back(p.filename().string());
@@ -148,7 +148,7 @@ int main(int argc, char** argv)
     auto measure = [&](int cells, int shown) {
         view.clearClips();
         view.setGridSize(cells);
-        for (int c = 0; c < ms::document::ClipLibrary::kMaxCells; ++c)
+        for (int c = 0; c < ms::session::ClipLibrary::kMaxCells; ++c)
             doc.library().clearCell(c);
         doc.options().setGridSize(cells);
         for (int i = 0; i < shown; ++i) {
@@ -158,7 +158,7 @@ int main(int argc, char** argv)
         std::vector<int> order;
         for (int c = 0; c < cells; ++c)
             for (int row : doc.library().rowsIn(c)) {
-                const ms::document::LibraryClip& lc = doc.library().at(row);
+                const ms::session::LibraryClip& lc = doc.library().at(row);
                 view.addClipToCell(c, lc.geometry, lc.analysis, ms::render::clipColour(int(order.size())));
                 order.push_back(row);
             }
@@ -270,7 +270,7 @@ int main(int argc, char** argv)
         }
         std::vector<std::pair<int, int>> where; // (cell, row)
         for (int i = 0; i < shown; ++i) {
-            const ms::document::LibraryClip& lc = doc.library().at(i % distinct);
+            const ms::session::LibraryClip& lc = doc.library().at(i % distinct);
             scenes[std::size_t(i % cells)]->addClip(lc.geometry, lc.analysis, ms::render::clipColour(i));
             where.emplace_back(i % cells, i % distinct);
         }

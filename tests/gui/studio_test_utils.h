@@ -6,7 +6,7 @@
 #include "io/clip.h"
 #include "io/clip_file.h"
 #include "io/kinematics.h"
-#include "widgets/document/stylize_job.h"
+#include "widgets/session/stylize_job.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -72,7 +72,7 @@ inline QStringList runStylize(const QString& cli, const QString& content, const 
 
 // The studio's results are the files `motionstyle stylize` wrote: the same names, and joint positions
 // within 1e-4 of the height (a failure is reported in the calling test).
-inline void compareWithFiles(const std::vector<document::StylizeResult>& results, const QStringList& files)
+inline void compareWithFiles(const std::vector<session::StylizeResult>& results, const QStringList& files)
 {
     QCOMPARE(int(results.size()), int(files.size()));
     for (std::size_t i = 0; i < results.size(); ++i) {

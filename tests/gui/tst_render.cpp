@@ -14,8 +14,8 @@
 #include "render/scene_view.h"
 #include "render/skeleton_geometry.h"
 #include "test_utils.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/document.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/document.h"
 
 #include <QApplication>
 #include <QFile>
@@ -41,10 +41,10 @@ std::filesystem::path baselineDir()
 // Shows `files` in cells 0, 1, ... of `view` at timeline frame `frame`, by the document's rules.
 bool show(ms::render::SceneView& view, const std::vector<std::filesystem::path>& files, int frame)
 {
-    ms::document::Document doc;
+    ms::session::Document doc;
     doc.options().setGridSize(view.gridSize());
     for (std::size_t i = 0; i < files.size(); ++i) {
-        auto clip = ms::document::loadClip(QString::fromStdString(files[i].string()));
+        auto clip = ms::session::loadClip(QString::fromStdString(files[i].string()));
         if (!clip)
             return false;
         doc.library().show(doc.library().add(std::move(clip).value()), int(i) % view.gridSize());
@@ -52,7 +52,7 @@ bool show(ms::render::SceneView& view, const std::vector<std::filesystem::path>&
     doc.clock().seekFrame(frame);
     std::vector<int> frames;
     for (int row : doc.visibleRows()) {
-        const ms::document::LibraryClip& c = doc.library().at(row);
+        const ms::session::LibraryClip& c = doc.library().at(row);
         view.addClipToCell(
             doc.library().cellsOf(row).front(), c.geometry, c.analysis, ms::render::clipColour(c.colourIndex));
         frames.push_back(doc.clipFrame(row));

@@ -6,9 +6,9 @@
 #include "render/scene_view.h"
 #include "render/skeleton_geometry.h"
 #include "test_utils.h"
-#include "widgets/document/clip_loader.h"
 #include "widgets/main_window.h"
 #include "widgets/message_bar.h"
+#include "widgets/session/clip_loader.h"
 
 #include <QAbstractItemView>
 #include <QApplication>
@@ -158,7 +158,7 @@ bool TestStudio::loadClip()
 // (which would draw a stick from the origin to the hips) are left out; units are guessed.
 void TestStudio::skeletonGeometrySkipsReferenceLinks()
 {
-    auto cmu = ms::document::loadClip(m_bvh);
+    auto cmu = ms::session::loadClip(m_bvh);
     QVERIFY(cmu.ok());
     const ms::render::SkeletonGeometry& cmuGeometry = *cmu->geometry;
     QVERIFY(cmuGeometry.scale().unit == ms::io::LengthUnit::CmuUnit);
@@ -180,7 +180,7 @@ void TestStudio::bandaiReferenceRootIsNotDrawn()
     const std::filesystem::path bandaiDir = ms::test::sharedData() / "bandai-namco" / "dataset-2" / "data";
     const std::filesystem::path bandai = bandaiDir / "dataset-2_run_normal_002.bvh";
     QVERIFY2(std::filesystem::exists(bandai), bandai.c_str());
-    auto clip = ms::document::loadClip(QString::fromStdString(bandai.string()));
+    auto clip = ms::session::loadClip(QString::fromStdString(bandai.string()));
     QVERIFY2(clip.ok(), clip.ok() ? "" : ms::toDisplayString(clip.error()).c_str());
     const ms::render::SkeletonGeometry& geometry = *clip->geometry;
     QVERIFY(geometry.scale().unit == ms::io::LengthUnit::Centimetre);
@@ -262,7 +262,7 @@ void TestStudio::renderShowsSkeleton()
 void TestStudio::frameChangesImage()
 {
     QVERIFY(loadClip());
-    ms::document::Clock& clock = m_window->document().clock();
+    ms::session::Clock& clock = m_window->document().clock();
     clock.seekFrame(0);
     const QImage first = view()->renderImage();
     clock.seekFrame(400);

@@ -13,8 +13,8 @@
 #include "model/synthetic_clip.h"
 #include "render/scene_view.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
 #include "widgets/main_window.h"
+#include "widgets/session/stylize_job.h"
 #include "widgets/style_panel.h"
 
 #include <QApplication>
@@ -56,7 +56,7 @@ private slots:
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
-    ms::document::StylizeRunner* runner() const { return m_window->styling().runner(); }
+    ms::session::StylizeRunner* runner() const { return m_window->styling().runner(); }
     QSlider* slider(const char* name) const { return panel()->findChild<QSlider*>(QString::fromLatin1(name)); }
     bool waitIdle()
     {
@@ -111,7 +111,7 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     QVERIFY(QTest::qWaitFor([&] { return !runner()->busy() && m_window->styling().results().size() == 2; }, 600000));
 
     // What stays while the slider moves: the grid, the library rows and colours, the clock.
-    ms::document::Document& doc = m_window->document();
+    ms::session::Document& doc = m_window->document();
     doc.clock().pause();
     doc.clock().seek(2.5);
     const int grid = m_window->sceneView()->gridSize();
@@ -126,7 +126,7 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     tick.start(10);
     std::vector<int> gridSeen, rowsSeen;
     // After the window's own slot (connected first) has shown each update.
-    const auto watch = connect(runner(), &ms::document::StylizeRunner::updated, this, [&] {
+    const auto watch = connect(runner(), &ms::session::StylizeRunner::updated, this, [&] {
         gridSeen.push_back(m_window->sceneView()->gridSize());
         rowsSeen.push_back(m_window->clipCount());
     });
@@ -150,13 +150,13 @@ void TestStudioLive::draggedStrengthUpdatesTheShownResults()
     QVERIFY(ticks > 0); // the GUI thread ran meanwhile
 
     // The shown results are the full path's for the final strength.
-    ms::document::StylizeRequest r;
+    ms::session::StylizeRequest r;
     r.contentPath = m_content;
     r.label = "elderly";
     r.samples = 2;
     r.seed = 4;
     r.strength = 0.35;
-    auto now = ms::document::StylizeRunner::runNow(r);
+    auto now = ms::session::StylizeRunner::runNow(r);
     QVERIFY(now.ok());
     QCOMPARE(m_window->styling().results().size(), now->size());
     for (std::size_t i = 0; i < now->size(); ++i) {

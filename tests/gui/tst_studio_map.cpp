@@ -149,7 +149,7 @@ void TestStudioMap::cleanupTestCase()
 void TestStudioMap::mapOfAFolderEqualsTheCommandLine()
 {
     int codes = 0, iterations = 0;
-    const auto c = connect(panel()->runner(), &ms::document::StyleMapRunner::progress, this,
+    const auto c = connect(panel()->runner(), &ms::session::StyleMapRunner::progress, this,
         [&](int, int stage, int, int) { ++(stage == 0 ? codes : iterations); });
     QCOMPARE(view()->pointCount(), 0);
     panel()->setInputs({ m_lib });
@@ -267,8 +267,8 @@ void TestStudioMap::resultsAreMarkedWithoutMovingTheLibrary()
 void TestStudioMap::newerFolderSupersedesTheRunningMap()
 {
     QStringList delivered;
-    const auto c = connect(panel()->runner(), &ms::document::StyleMapRunner::finished, this,
-        [&](int, std::shared_ptr<const ms::document::StyleMapData> map) { delivered << map->inputs.join('|'); });
+    const auto c = connect(panel()->runner(), &ms::session::StyleMapRunner::finished, this,
+        [&](int, std::shared_ptr<const ms::session::StyleMapData> map) { delivered << map->inputs.join('|'); });
     panel()->setResults({});
     panel()->setInputs({ m_other });
     panel()->setInputs({ m_lib });

@@ -13,11 +13,11 @@
 #include "model/synthetic_clip.h"
 #include "render/scene_view.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace.h"
 #include "widgets/export_dialog.h"
 #include "widgets/main_window.h"
 #include "widgets/mix_panel.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace.h"
 #include "widgets/style_panel.h"
 
 #include <QAbstractButton>
@@ -168,7 +168,7 @@ void TestStudioMix::mixShowsUpperSampleOverContentLegs()
     mixPanel()->lowerBox()->setCurrentIndex(mixPanel()->lowerBox()->findText("Content"));
     mixPanel()->enabledBox()->setChecked(true);
     QVERIFY(m_window->styling().mixResult());
-    const ms::document::StylizeResult& mix = *m_window->styling().mixResult();
+    const ms::session::StylizeResult& mix = *m_window->styling().mixResult();
     QCOMPARE(mix.style, QString::fromUtf8("mix: upper sample 1 \u00b7 lower content"));
     QCOMPARE(mix.fileStem, QString("generated_walk_mix_upper-label-elderly-s5_lower-content"));
     QCOMPARE(mix.extension, QString(".bvh"));
@@ -314,7 +314,7 @@ void TestStudioMix::exportAllWritesTheMix()
     const QString dir = QString::fromStdString((m_dir / "all").string());
     QVERIFY(m_window->styling().exportResults(dir, ".glb"));
     QStringList expected;
-    for (const ms::document::StylizeResult* r : m_window->styling().exportableResults())
+    for (const ms::session::StylizeResult* r : m_window->styling().exportableResults())
         expected << r->fileStem + ".glb";
     expected.sort();
     QCOMPARE(QDir(dir).entryList(QDir::Files, QDir::Name), expected);
@@ -334,8 +334,8 @@ void TestStudioMix::dockShowsAGivenMix()
     panel.setSampleCount(2);
     int changes = 0;
     connect(&panel, &ms::widgets::MixPanel::changed, this, [&] { ++changes; });
-    using Ref = ms::document::ResultRef;
-    const ms::document::BodyMix given { true, Ref { Ref::Kind::Favourite, 1 }, Ref { Ref::Kind::Sample, 3 } };
+    using Ref = ms::session::ResultRef;
+    const ms::session::BodyMix given { true, Ref { Ref::Kind::Favourite, 1 }, Ref { Ref::Kind::Sample, 3 } };
     panel.setBodyMix(given);
     QVERIFY(panel.bodyMix() == given);
     QCOMPARE(changes, 0);
@@ -348,7 +348,7 @@ void TestStudioMix::dockShowsAGivenMix()
     QCOMPARE(changes, 1);
     QCOMPARE(panel.bodyMix().lower.kind, Ref::Kind::Content);
     // A sample that is not there is an error the dock shows, not a mix.
-    ms::document::ResultMixer mixer;
+    ms::session::ResultMixer mixer;
     auto none = mixer.mix(m_content, std::make_shared<const ms::io::Clip>(content()), m_window->styling().results(),
         { true, Ref { Ref::Kind::Sample, 5 }, Ref {} });
     QVERIFY(!none.ok());

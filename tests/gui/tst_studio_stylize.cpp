@@ -11,8 +11,8 @@
 #include "model/synthetic_clip.h"
 #include "render/scene_view.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
 #include "widgets/main_window.h"
+#include "widgets/session/stylize_job.h"
 #include "widgets/style_panel.h"
 
 #include <QAbstractButton>
@@ -64,7 +64,7 @@ private slots:
 
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
-    ms::document::StylizeRunner* runner() const { return m_window->styling().runner(); }
+    ms::session::StylizeRunner* runner() const { return m_window->styling().runner(); }
     bool waitForResults(int samples, unsigned long long seed)
     {
         return QTest::qWaitFor(
@@ -139,8 +139,8 @@ void TestStudioStylize::newSeedSupersedesTheRunningJob()
     QVERIFY(!m_window->styling().results().empty());
     int finished = 0;
     unsigned long long finishedSeed = 0;
-    const auto c1 = connect(runner(), &ms::document::StylizeRunner::finished, this,
-        [&](int, const std::vector<ms::document::StylizeResult>& r, double) {
+    const auto c1 = connect(runner(), &ms::session::StylizeRunner::finished, this,
+        [&](int, const std::vector<ms::session::StylizeResult>& r, double) {
             ++finished;
             finishedSeed = r.front().seed;
         });
@@ -149,7 +149,7 @@ void TestStudioStylize::newSeedSupersedesTheRunningJob()
     panel()->setSeed(6);
     const int six = runner()->generation();
     bool sixStarted = false;
-    const auto c2 = connect(runner(), &ms::document::StylizeRunner::jobStarted, this, [&](int generation) {
+    const auto c2 = connect(runner(), &ms::session::StylizeRunner::jobStarted, this, [&](int generation) {
         if (generation == six) {
             sixStarted = true;
             panel()->setSeed(7);
@@ -254,7 +254,7 @@ void TestStudioStylize::referenceDraggedFromTheLibrary()
     QCOMPARE(m_window->document().library().at(row).path, reference);
     // What dragging the row from the library dock sends.
     QMimeData mime;
-    mime.setData(QString::fromLatin1(ms::document::ClipLibrary::kMimeType), QByteArray::number(row));
+    mime.setData(QString::fromLatin1(ms::session::ClipLibrary::kMimeType), QByteArray::number(row));
     QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(panel()->referenceSlot(), &enter);
     QVERIFY(enter.isAccepted());
@@ -272,13 +272,13 @@ void TestStudioStylize::referenceDraggedFromTheLibrary()
     QCOMPARE(int(results.size()), panel()->samples());
     QCOMPARE(results.front().fileStem, QString("generated_walk_10s_ref-generated_reference_s40"));
     // The same as the command line's work on the same request.
-    ms::document::StylizeRequest r;
+    ms::session::StylizeRequest r;
     r.contentPath = m_long;
-    r.source = ms::document::StylizeRequest::Source::Reference;
+    r.source = ms::session::StylizeRequest::Source::Reference;
     r.references = { reference };
     r.samples = panel()->samples();
     r.seed = 40;
-    auto now = ms::document::StylizeRunner::runNow(r);
+    auto now = ms::session::StylizeRunner::runNow(r);
     QVERIFY(now.ok());
     for (std::size_t i = 0; i < results.size(); ++i)
         QVERIFY(relativeError(*results[i].clip.clip, *(*now)[i].clip.clip) <= 1e-6);

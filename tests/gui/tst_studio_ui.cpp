@@ -115,7 +115,7 @@ private slots:
 private:
     ms::render::SceneView* view() const { return m_window->sceneView(); }
     ms::widgets::Timeline* timeline() const { return m_window->timeline(); }
-    ms::document::Clock& clock() const { return m_window->document().clock(); }
+    ms::session::Clock& clock() const { return m_window->document().clock(); }
     QAbstractItemView* library() const { return m_window->findChild<QAbstractItemView*>(QStringLiteral("clipList")); }
     // Opens files through the window and waits until they are loaded.
     bool load(const QStringList& files, bool distribute = false, int cell = -1)

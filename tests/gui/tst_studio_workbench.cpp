@@ -12,12 +12,12 @@
 #include "render/palette.h"
 #include "render/scene_view.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace.h"
 #include "widgets/export_dialog.h"
 #include "widgets/main_window.h"
 #include "widgets/message_bar.h"
 #include "widgets/results_panel.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace.h"
 #include "widgets/style_map_view.h"
 #include "widgets/style_panel.h"
 #include "widgets/timeline.h"
@@ -56,7 +56,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using ms::document::StylizeResult;
+using ms::session::StylizeResult;
 
 // Calls `f` with the first visible top-level widget for which `match` holds, polling every 20 ms.
 void whenShown(std::function<bool(QWidget*)> match, std::function<void(QWidget*)> f, int tries = 1500)
@@ -110,7 +110,7 @@ private slots:
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
     ms::render::SceneView* view() const { return m_window->sceneView(); }
-    ms::document::Clock& clock() const { return m_window->document().clock(); }
+    ms::session::Clock& clock() const { return m_window->document().clock(); }
     ms::widgets::MessageBar* bar() const
     {
         return m_window->findChild<ms::widgets::MessageBar*>(QStringLiteral("messageBar"));

@@ -6,7 +6,6 @@
 // giving the mean. Results are checked against StylizeRunner::runNow, the command
 // line's work, run here on its own.
 
-#include "document/crash_with_autosave.h"
 #include "gui/gui_test_main.h"
 #include "gui/studio_test_utils.h"
 #include "io/bvh.h"
@@ -14,11 +13,12 @@
 #include "io/kinematics.h"
 #include "model/synthetic_clip.h"
 #include "render/scene_view.h"
+#include "session/crash_with_autosave.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace.h"
 #include "widgets/main_window.h"
 #include "widgets/results_panel.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace.h"
 #include "widgets/style_panel.h"
 
 #include <QAbstractButton>
@@ -46,10 +46,10 @@ using ms::test::dropOn;
 using ms::test::relativeError;
 
 namespace fs = std::filesystem;
-using ms::document::ResultRef;
-using ms::document::StylizeRequest;
-using ms::document::StylizeResult;
-using ms::document::WorkspaceState;
+using ms::session::ResultRef;
+using ms::session::StylizeRequest;
+using ms::session::StylizeResult;
+using ms::session::WorkspaceState;
 
 // What the command line's code gives for one label request, run apart from the studio.
 std::vector<StylizeResult> reference(
@@ -62,7 +62,7 @@ std::vector<StylizeResult> reference(
     r.samples = samples;
     r.seed = seed;
     r.sampleAll = sampleAll;
-    auto now = ms::document::StylizeRunner::runNow(r);
+    auto now = ms::session::StylizeRunner::runNow(r);
     return now ? *now : std::vector<StylizeResult> {};
 }
 
@@ -77,7 +77,7 @@ std::vector<StylizeResult> referenceStyled(
     r.samples = samples;
     r.seed = seed;
     r.sampleAll = sampleAll;
-    auto now = ms::document::StylizeRunner::runNow(r);
+    auto now = ms::session::StylizeRunner::runNow(r);
     return now ? *now : std::vector<StylizeResult> {};
 }
 
@@ -276,8 +276,8 @@ void TestStudioWorkspace::rerollChangesOnlyThatSample()
     QCOMPARE(seedsOf(before), QStringList({ "5", "6" }));
     int requests = 0, samples = 0;
     const auto c
-        = connect(m_window->styling().runner(), &ms::document::StylizeRunner::jobStarted, this, [&] { ++requests; });
-    const auto d = connect(m_window->styling().runner(), &ms::document::StylizeRunner::finished, this,
+        = connect(m_window->styling().runner(), &ms::session::StylizeRunner::jobStarted, this, [&] { ++requests; });
+    const auto d = connect(m_window->styling().runner(), &ms::session::StylizeRunner::finished, this,
         [&](int, const std::vector<StylizeResult>& r, double) { samples += int(r.size()); });
     button("rerollButton_s0")->click();
     QVERIFY(waitIdle(*m_window));
@@ -409,20 +409,20 @@ void TestStudioWorkspace::staleAutosaveIsOfferedAndRestores()
     s.style.label = "elderly";
     s.style.samples = 2;
     s.style.seed = 3;
-    ms::document::resetSeeds(s);
-    ms::document::Favourite f;
+    ms::session::resetSeeds(s);
+    ms::session::Favourite f;
     f.style.label = m_other;
     f.style.samples = 1;
     f.style.seed = 11;
     f.seed = 11;
     s.favourites.push_back(f);
     const QString crashed = QString::fromStdString((m_dir / "crashed.msproj").string());
-    QVERIFY(ms::document::writeProject(s, crashed).ok());
+    QVERIFY(ms::session::writeProject(s, crashed).ok());
     QProcess child;
     child.start(QCoreApplication::applicationFilePath(), { "--crash-with-autosave", crashed });
     QVERIFY(child.waitForFinished(60000));
     QCOMPARE(child.exitCode(), 0);
-    QCOMPARE(int(ms::document::Workspace::leftoverAutosaves().size()), 1);
+    QCOMPARE(int(ms::session::Workspace::leftoverAutosaves().size()), 1);
 
     answerBox("restoreAutosaveQuestion", QMessageBox::Yes);
     ms::widgets::MainWindow restored;
@@ -435,7 +435,7 @@ void TestStudioWorkspace::staleAutosaveIsOfferedAndRestores()
     QVERIFY(restored.isWindowModified()); // not saved anywhere yet
     const std::vector<StylizeResult> expected = reference(m_content, m_other, 11, 1);
     QVERIFY(relativeError(*restored.styling().favouriteResults()[0].clip.clip, *expected[0].clip.clip) <= 1e-6);
-    QVERIFY(ms::document::Workspace::leftoverAutosaves().empty());
+    QVERIFY(ms::session::Workspace::leftoverAutosaves().empty());
 }
 
 void TestStudioWorkspace::declinedAutosaveIsDiscarded()
@@ -444,15 +444,15 @@ void TestStudioWorkspace::declinedAutosaveIsDiscarded()
     s.content = m_content;
     s.style.label = "elderly";
     const QString crashed = QString::fromStdString((m_dir / "crashed2.msproj").string());
-    QVERIFY(ms::document::writeProject(s, crashed).ok());
+    QVERIFY(ms::session::writeProject(s, crashed).ok());
     QProcess child;
     child.start(QCoreApplication::applicationFilePath(), { "--crash-with-autosave", crashed });
     QVERIFY(child.waitForFinished(60000));
-    QCOMPARE(int(ms::document::Workspace::leftoverAutosaves().size()), 1);
+    QCOMPARE(int(ms::session::Workspace::leftoverAutosaves().size()), 1);
     answerBox("restoreAutosaveQuestion", QMessageBox::Discard);
     ms::widgets::MainWindow window;
     window.show();
-    QVERIFY(QTest::qWaitFor([&] { return ms::document::Workspace::leftoverAutosaves().empty(); }, 30000));
+    QVERIFY(QTest::qWaitFor([&] { return ms::session::Workspace::leftoverAutosaves().empty(); }, 30000));
     QVERIFY(window.styling().workspace()->state().content.isEmpty());
     QVERIFY(window.styling().results().empty());
 }

@@ -7,7 +7,7 @@
 // dock are views of it.
 
 #include "io/error.h"
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QDateTime>
 #include <QObject>
@@ -22,7 +22,7 @@
 class QLockFile;
 class QTimer;
 
-namespace ms::document {
+namespace ms::session {
 
 // --- Edits of a state (pure functions) -----------------------------------------------------------
 
@@ -160,4 +160,4 @@ private:
     std::unique_ptr<QLockFile> m_lock;
 };
 
-} // namespace ms::document
+} // namespace ms::session

@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 // A clip as the studio holds it once it is loaded: everything derived from the whole clip is
 // computed by the loader, so the views only read it.
@@ -81,4 +81,4 @@ private:
     int m_nextColour = 0;
 };
 
-} // namespace ms::document
+} // namespace ms::session

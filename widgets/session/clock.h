@@ -7,7 +7,7 @@
 #include <QObject>
 #include <QTimer>
 
-namespace ms::document {
+namespace ms::session {
 
 class Clock : public QObject
 {
@@ -70,4 +70,4 @@ private:
     bool m_loop = true;
 };
 
-} // namespace ms::document
+} // namespace ms::session

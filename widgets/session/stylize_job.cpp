@@ -1,4 +1,4 @@
-#include "widgets/document/stylize_job.h"
+#include "widgets/session/stylize_job.h"
 
 #include "io/clip_file.h"
 #include "model/dataset.h"
@@ -6,7 +6,7 @@
 #include "model/model_rig.h"
 #include "model/style_sources.h"
 #include "model/stylizer.h"
-#include "widgets/document/clip_loader.h"
+#include "widgets/session/clip_loader.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -26,7 +26,7 @@
 #include <optional>
 #include <thread>
 
-namespace ms::document {
+namespace ms::session {
 
 namespace {
 
@@ -507,4 +507,4 @@ Result<std::vector<StylizeResult>> StylizeRunner::runNow(const StylizeRequest& r
     return session.run(request);
 }
 
-} // namespace ms::document
+} // namespace ms::session

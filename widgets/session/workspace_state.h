@@ -11,7 +11,7 @@
 #include <tuple>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 // Samples of one style in the studio: with the content, a mix and a favourite they fill the largest
 // grid (render::kMaxCells).
@@ -123,4 +123,4 @@ struct WorkspaceState {
     bool operator!=(const WorkspaceState& o) const { return !(*this == o); }
 };
 
-} // namespace ms::document
+} // namespace ms::session

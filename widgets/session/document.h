@@ -3,13 +3,13 @@
 // tie them (the clock's range follows the clips shown; each clip's frame follows the clock). The main
 // window, the timeline and the viewport are views of it. Qt Core only: testable without a display.
 
-#include "widgets/document/clip_library.h"
-#include "widgets/document/clock.h"
-#include "widgets/document/view_options.h"
+#include "widgets/session/clip_library.h"
+#include "widgets/session/clock.h"
+#include "widgets/session/view_options.h"
 
 #include <QObject>
 
-namespace ms::document {
+namespace ms::session {
 
 class Document : public QObject
 {
@@ -52,4 +52,4 @@ private:
 // that quotes a binary file stays readable.
 QString printable(const std::string& text);
 
-} // namespace ms::document
+} // namespace ms::session

@@ -1,4 +1,4 @@
-#include "widgets/document/workspace.h"
+#include "widgets/session/workspace.h"
 
 #include "io/json.h"
 #include "io/json_writer.h"
@@ -18,7 +18,7 @@
 #include <atomic>
 #include <cmath>
 
-namespace ms::document {
+namespace ms::session {
 
 namespace {
 
@@ -766,4 +766,4 @@ Status Workspace::restoreAutosave(const QString& path)
     return Ok {};
 }
 
-} // namespace ms::document
+} // namespace ms::session

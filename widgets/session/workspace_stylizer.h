@@ -6,8 +6,8 @@
 // samples is one request; anything else is one single-sample request per missing result, run one
 // after another. Qt Core only.
 
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace_state.h"
 
 #include <QObject>
 #include <QString>
@@ -17,7 +17,7 @@
 #include <memory>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 struct WorkspaceResults {
     std::vector<StylizeResult> samples; // one per sample of the state
@@ -49,7 +49,7 @@ public:
         std::shared_ptr<const io::Clip> content, unsigned long long seed, int samples, bool sampleAll);
 
 signals:
-    void finished(const ms::document::WorkspaceResults& results, double seconds);
+    void finished(const ms::session::WorkspaceResults& results, double seconds);
     void failed(const QString& message);
     void busyChanged(bool busy);
 
@@ -86,4 +86,4 @@ private:
     bool m_busy = false;
 };
 
-} // namespace ms::document
+} // namespace ms::session

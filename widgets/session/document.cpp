@@ -1,8 +1,8 @@
-#include "widgets/document/document.h"
+#include "widgets/session/document.h"
 
 #include <algorithm>
 
-namespace ms::document {
+namespace ms::session {
 
 Document::Document(QObject* parent)
     : QObject(parent)
@@ -107,4 +107,4 @@ QString printable(const std::string& text)
     return out;
 }
 
-} // namespace ms::document
+} // namespace ms::session

@@ -5,8 +5,8 @@
 #include "render/colour_index.h"
 #include "render/grid_layout.h"
 #include "test_utils.h"
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/document.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/document.h"
 
 #include <QCoreApplication>
 #include <QFile>
@@ -17,7 +17,7 @@
 
 #include <set>
 
-namespace doc = ms::document;
+namespace doc = ms::session;
 
 namespace {
 

@@ -22,7 +22,7 @@
 #include <memory>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 // A clip to mark on the map, not part of its library.
 struct StyleMapExtra {
@@ -81,7 +81,7 @@ signals:
     void busyChanged(bool busy);
     // From the running job: stage 0 = style codes (clips), 1 = t-SNE (iterations).
     void progress(int generation, int stage, int done, int total);
-    void finished(int generation, std::shared_ptr<const ms::document::StyleMapData> map);
+    void finished(int generation, std::shared_ptr<const ms::session::StyleMapData> map);
     void failed(int generation, const QString& message);
 
 private:
@@ -93,4 +93,4 @@ private:
     bool m_busy = false;
 };
 
-} // namespace ms::document
+} // namespace ms::session

@@ -1,4 +1,4 @@
-#include "widgets/document/clip_library.h"
+#include "widgets/session/clip_library.h"
 
 #include "render/colour_index.h"
 
@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-namespace ms::document {
+namespace ms::session {
 
 ClipLibrary::ClipLibrary(QObject* parent)
     : QAbstractListModel(parent)
@@ -163,4 +163,4 @@ std::vector<int> ClipLibrary::cellsOf(int row) const
     return out;
 }
 
-} // namespace ms::document
+} // namespace ms::session

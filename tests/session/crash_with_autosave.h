@@ -3,7 +3,7 @@
 // "--crash-with-autosave PROJECT", it writes the project's state as an autosave and exits without
 // running a destructor, as a crash does.
 
-#include "widgets/document/workspace.h"
+#include "widgets/session/workspace.h"
 
 #include <QString>
 
@@ -13,10 +13,10 @@ namespace ms::test {
 
 inline int crashWithAutosave(const QString& project)
 {
-    auto read = ms::document::readProject(project);
+    auto read = ms::session::readProject(project);
     if (!read)
         return 2;
-    auto* workspace = new ms::document::Workspace; // never deleted: a crash
+    auto* workspace = new ms::session::Workspace; // never deleted: a crash
     workspace->setAutosaveEnabled(true, 60000);
     workspace->edit(read->state);
     if (!workspace->writeAutosave())

@@ -1,4 +1,4 @@
-#include "widgets/document/style_map_job.h"
+#include "widgets/session/style_map_job.h"
 
 #include "model/stylizer.h"
 #include "model/tsne.h"
@@ -15,7 +15,7 @@
 #include <optional>
 #include <thread>
 
-namespace ms::document {
+namespace ms::session {
 
 namespace {
 
@@ -324,4 +324,4 @@ Result<std::shared_ptr<const StyleMapData>> StyleMapRunner::runNow(
     return runJob(state, request, never, never, progress);
 }
 
-} // namespace ms::document
+} // namespace ms::session

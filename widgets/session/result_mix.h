@@ -5,13 +5,13 @@
 // Qt Core only.
 
 #include "io/joint_map.h"
-#include "widgets/document/stylize_job.h"
-#include "widgets/document/workspace_state.h"
+#include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace_state.h"
 
 #include <memory>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 // "content", "sample 2", "favourite 1" (1-based, as the studio shows them).
 QString resultRefName(const ResultRef& ref);
@@ -33,4 +33,4 @@ private:
     Result<io::JointMap> m_map = io::JointMap();
 };
 
-} // namespace ms::document
+} // namespace ms::session

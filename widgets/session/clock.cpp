@@ -1,10 +1,10 @@
-#include "widgets/document/clock.h"
+#include "widgets/session/clock.h"
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 
-namespace ms::document {
+namespace ms::session {
 
 int Clock::frameAt(double seconds, double frameTime)
 {
@@ -143,4 +143,4 @@ void Clock::advance(double realSeconds)
     seek(t);
 }
 
-} // namespace ms::document
+} // namespace ms::session

@@ -6,16 +6,16 @@
 #include "io/kinematics.h"
 #include "model/synthetic_clip.h"
 #include "test_utils.h"
-#include "widgets/document/stylize_job.h"
+#include "widgets/session/stylize_job.h"
 
 #include <QCoreApplication>
 #include <QTest>
 
 #include <filesystem>
 
-using ms::document::StylizeRequest;
-using ms::document::StylizeResult;
-using ms::document::StylizeRunner;
+using ms::session::StylizeRequest;
+using ms::session::StylizeResult;
+using ms::session::StylizeRunner;
 
 class TestStylizeJob : public QObject
 {

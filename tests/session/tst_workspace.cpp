@@ -2,10 +2,10 @@
 // project file's round trip and its errors (file:line: what was expected), and the autosave a crashed
 // process leaves behind (a real child process that exits without cleaning up).
 
-#include "document/crash_with_autosave.h"
 #include "io/json.h"
+#include "session/crash_with_autosave.h"
 #include "test_utils.h"
-#include "widgets/document/workspace.h"
+#include "widgets/session/workspace.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -19,7 +19,7 @@
 #include <filesystem>
 #include <set>
 
-using namespace ms::document;
+using namespace ms::session;
 using ms::Result;
 using ms::toDisplayString;
 namespace fs = std::filesystem;

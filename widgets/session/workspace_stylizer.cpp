@@ -1,13 +1,13 @@
-#include "widgets/document/workspace_stylizer.h"
+#include "widgets/session/workspace_stylizer.h"
 
-#include "widgets/document/clip_loader.h"
-#include "widgets/document/workspace.h"
+#include "widgets/session/clip_loader.h"
+#include "widgets/session/workspace.h"
 
 #include <QFile>
 
 #include <algorithm>
 
-namespace ms::document {
+namespace ms::session {
 
 WorkspaceStylizer::WorkspaceStylizer(StylizeRunner* runner, QObject* parent)
     : QObject(parent)
@@ -218,4 +218,4 @@ void WorkspaceStylizer::setBusy(bool busy)
     emit busyChanged(busy);
 }
 
-} // namespace ms::document
+} // namespace ms::session

@@ -6,7 +6,7 @@
 #include "io/bvh.h"
 #include "model/synthetic_clip.h"
 #include "test_utils.h"
-#include "widgets/document/style_map_job.h"
+#include "widgets/session/style_map_job.h"
 
 #include <QCoreApplication>
 #include <QTest>
@@ -15,9 +15,9 @@
 #include <fstream>
 #include <memory>
 
-using ms::document::StyleMapData;
-using ms::document::StyleMapRequest;
-using ms::document::StyleMapRunner;
+using ms::session::StyleMapData;
+using ms::session::StyleMapRequest;
+using ms::session::StyleMapRunner;
 
 class TestStyleMapJob : public QObject
 {

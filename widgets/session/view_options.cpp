@@ -1,8 +1,8 @@
-#include "widgets/document/view_options.h"
+#include "widgets/session/view_options.h"
 
 #include <algorithm>
 
-namespace ms::document {
+namespace ms::session {
 
 void ViewOptions::setGridSize(int cells)
 {
@@ -14,4 +14,4 @@ void ViewOptions::setGridSize(int cells)
     emit changed();
 }
 
-} // namespace ms::document
+} // namespace ms::session

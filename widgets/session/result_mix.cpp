@@ -1,13 +1,13 @@
-#include "widgets/document/result_mix.h"
+#include "widgets/session/result_mix.h"
 
 #include "io/body_mix.h"
 #include "model/style_sources.h"
-#include "widgets/document/clip_loader.h"
+#include "widgets/session/clip_loader.h"
 
 #include <QFile>
 #include <QFileInfo>
 
-namespace ms::document {
+namespace ms::session {
 
 namespace {
 
@@ -97,4 +97,4 @@ Result<StylizeResult> ResultMixer::mix(const QString& contentPath, const std::sh
     return out;
 }
 
-} // namespace ms::document
+} // namespace ms::session

@@ -5,7 +5,7 @@
 
 #include <QObject>
 
-namespace ms::document {
+namespace ms::session {
 
 class ViewOptions : public QObject
 {
@@ -59,4 +59,4 @@ private:
     bool m_halfResolution = false;
 };
 
-} // namespace ms::document
+} // namespace ms::session

@@ -1,22 +1,22 @@
-#include "widgets/document/clip_loader.h"
+#include "widgets/session/clip_loader.h"
 
 #include "io/clip_file.h"
 #include "io/kinematics.h"
-#include "widgets/document/document.h"
+#include "widgets/session/document.h"
 
 #include <QCoreApplication>
 #include <QFile>
 #include <QFileInfo>
 #include <QtConcurrent/QtConcurrentRun>
 
-namespace ms::document {
+namespace ms::session {
 
 namespace {
 
 QString unitNameOf(const render::DisplayScale& scale)
 {
     if (scale.unit == io::LengthUnit::Unknown)
-        return QCoreApplication::translate("ms::document", "unknown unit (shown %1 m tall)")
+        return QCoreApplication::translate("ms::session", "unknown unit (shown %1 m tall)")
             .arg(scale.standingHeight, 0, 'f', 2);
     const std::string_view name = io::toString(scale.unit);
     return QString::fromUtf8(name.data(), qsizetype(name.size()));
@@ -48,7 +48,7 @@ LibraryClip libraryClip(io::Clip clip, const QString& path)
 
 QString clipSummary(const io::Clip& clip, const QString& unitName)
 {
-    return QCoreApplication::translate("ms::document", "%1 joints, %2 frames at %3 fps, %4")
+    return QCoreApplication::translate("ms::session", "%1 joints, %2 frames at %3 fps, %4")
         .arg(clip.skeleton.jointCountWithoutEndSites())
         .arg(clip.frameCount)
         .arg(clip.fps(), 0, 'g', 4)
@@ -115,4 +115,4 @@ void ClipLoader::onFinished()
     startNext();
 }
 
-} // namespace ms::document
+} // namespace ms::session

@@ -3,7 +3,7 @@
 // and the whole-clip analysis, all off the GUI thread, one file after another in the order asked.
 
 #include "io/error.h"
-#include "widgets/document/clip_library.h"
+#include "widgets/session/clip_library.h"
 
 #include <QFutureWatcher>
 #include <QObject>
@@ -12,7 +12,7 @@
 #include <deque>
 #include <optional>
 
-namespace ms::document {
+namespace ms::session {
 
 // Reads any supported clip file (io::readClip) and analyses it. Runs on any thread. The error's
 // display string names file:line:col.
@@ -43,7 +43,7 @@ public:
 signals:
     // A file starts loading: its size, for the progress shown on big files.
     void started(const QString& path, qint64 bytes);
-    void loaded(const ms::document::LibraryClip& clip, int cell, int batch);
+    void loaded(const ms::session::LibraryClip& clip, int cell, int batch);
     void failed(const QString& path, const QString& message, int cell, int batch);
     // Nothing left to load.
     void idle();
@@ -66,4 +66,4 @@ private:
     QFutureWatcher<Outcome> m_watcher;
 };
 
-} // namespace ms::document
+} // namespace ms::session

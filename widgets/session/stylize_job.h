@@ -10,7 +10,7 @@
 // Qt Core only: testable without a display.
 
 #include "io/error.h"
-#include "widgets/document/clip_library.h"
+#include "widgets/session/clip_library.h"
 
 #include <QObject>
 #include <QString>
@@ -19,7 +19,7 @@
 #include <memory>
 #include <vector>
 
-namespace ms::document {
+namespace ms::session {
 
 struct StylizeRequest {
     enum class Source { Reference, Label, Prior };
@@ -100,9 +100,9 @@ signals:
     // The worker began `generation` (posted from the worker: it may be superseded by the time it
     // arrives, and is then never finished()).
     void jobStarted(int generation);
-    void finished(int generation, const std::vector<ms::document::StylizeResult>& results, double seconds);
+    void finished(int generation, const std::vector<ms::session::StylizeResult>& results, double seconds);
     // A live update's results (requestLive()); the newest one of a drag arrives last.
-    void updated(int generation, const std::vector<ms::document::StylizeResult>& results, double seconds);
+    void updated(int generation, const std::vector<ms::session::StylizeResult>& results, double seconds);
     void failed(int generation, const QString& message);
     void labelsReady(const QStringList& labels);
 
@@ -140,4 +140,4 @@ private:
     std::unique_ptr<State> m_state;
 };
 
-} // namespace ms::document
+} // namespace ms::session
