@@ -186,7 +186,14 @@ struct SceneView::Impl {
         }
         if (!stamp.isEmpty()) {
             p.setPen(QColor(40, 40, 45));
-            const QRect all = q->rect().adjusted(8, 4, -10, -6);
+            QRect all = q->rect().adjusted(8, 4, -10, -6);
+            // Above the corner cell's scale bar (and its "0.5 m") when the two would meet.
+            const int corner = q->cellAt(QPoint(q->width() - 1, q->height() - 1));
+            if (corner >= 0 && showsAxes(corner)) {
+                const double barRight = scaleBarRect(corner).left() + std::max(scaleBarRect(corner).width(), 60.0);
+                if (all.right() - QFontMetrics(p.font()).horizontalAdvance(stamp) < barRight + 8)
+                    all.setBottom(all.bottom() - 26);
+            }
             p.drawText(all, Qt::AlignRight | Qt::AlignBottom, stamp);
         }
     }
@@ -232,12 +239,25 @@ struct SceneView::Impl {
         }
         return metres;
     }
+    // Where cell `c`'s floor-scale bar is drawn: from its left end to its right end, on its line.
+    QRectF scaleBarRect(int c) const
+    {
+        const QRect r = cellRect(c);
+        const double px = std::min(160.0, scaleBarMetres() * pixelsPerMetre(c));
+        return QRectF(QPointF(r.left() + 70, r.bottom() - 16), QSizeF(px, 0));
+    }
     // World axes as the cell's camera sees them (X red, Y green, Z blue) and a floor-scale bar sized
     // for the distance of the camera's focal point, labelled in metres.
+    // Cells too small for the axes and scale bar show the figures alone.
+    bool showsAxes(int c) const
+    {
+        const QRect r = cellRect(c);
+        return r.width() >= 120 && r.height() >= 90;
+    }
     void paintAxes(QPainter& p, int c)
     {
         const QRect r = cellRect(c);
-        if (r.width() < 120 || r.height() < 90)
+        if (!showsAxes(c))
             return;
         vtkCamera* camera = cells[std::size_t(c)]->renderer()->GetActiveCamera();
         vtkMatrix4x4* view = camera->GetViewTransformMatrix();
@@ -259,8 +279,9 @@ struct SceneView::Impl {
         }
         // One length for every cell's bar (figures compare at a glance), drawn at each cell's scale.
         const double metres = scaleBarMetres();
-        const double px = std::min(160.0, metres * pixelsPerMetre(c));
-        const QPointF a(r.left() + 70, r.bottom() - 16), b = a + QPointF(px, 0);
+        const QRectF bar = scaleBarRect(c);
+        const double px = bar.width();
+        const QPointF a = bar.bottomLeft(), b = bar.bottomRight();
         p.setPen(QPen(QColor(50, 50, 55), 2));
         p.drawLine(a, b);
         p.drawLine(a + QPointF(0, -4), a + QPointF(0, 4));
