@@ -14,9 +14,8 @@ inline constexpr int kPaletteSize = kLoadedColours + kResultColours;
 
 // The palette index of the `n`-th clip opened from a file (n = 0, 1, ...).
 int loadedColourIndex(int n);
-// The palette index of a result by its identity ("content · style · seed 3"): the same identity always
-// gives the same index, one of the result colours, and identities that differ only in a trailing
-// number (the seed) one apart take neighbouring colours.
-int resultColourIndex(const QString& identity);
+// The palette index of a result by what made it: the same origin ("content · style") and seed always
+// give the same index, one of the result colours, and seeds one apart of one origin neighbouring ones.
+int resultColourIndex(const QString& origin, unsigned long long seed);
 
 } // namespace ms::render

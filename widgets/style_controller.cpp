@@ -704,7 +704,7 @@ bool StyleController::exportResults(const QString& dir, const QString& extension
         const auto taken = std::find(paths.begin(), paths.end(), path);
         if (taken != paths.end()) {
             const session::StylizeResult* other = written[std::size_t(taken - paths.begin())];
-            if (other->clip.identity == r->clip.identity && other->clip.clip->frameCount == r->clip.clip->frameCount) {
+            if (other->clip.sameResult(r->clip) && other->clip.clip->frameCount == r->clip.clip->frameCount) {
                 ++sameAsAnother;
                 continue;
             }

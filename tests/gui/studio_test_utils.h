@@ -6,7 +6,10 @@
 #include "io/clip.h"
 #include "io/clip_file.h"
 #include "io/kinematics.h"
+#include "widgets/main_window.h"
 #include "widgets/session/stylize_job.h"
+#include "widgets/session/workspace.h"
+#include "widgets/style_controller.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -82,6 +85,20 @@ inline void compareWithFiles(const std::vector<session::StylizeResult>& results,
         const double e = relativeError(*results[i].clip.clip, *file);
         QVERIFY2(e <= 1e-4, qPrintable(QStringLiteral("sample %1: %2 of the height").arg(i).arg(e)));
     }
+}
+
+// Waits (up to 10 min: the first job loads the models) until `w` restyles no more and shows as many
+// samples and favourites as its workspace asks for.
+inline bool waitIdle(widgets::MainWindow& w)
+{
+    return QTest::qWaitFor(
+        [&] {
+            const widgets::StyleController& s = w.styling();
+            return !s.restyling() && !s.results().empty()
+                && int(s.results().size()) == s.workspace()->state().style.samples
+                && s.favouriteResults().size() == s.workspace()->state().favourites.size();
+        },
+        600000);
 }
 
 } // namespace ms::test

@@ -115,16 +115,6 @@ private:
     {
         return m_window->findChild<ms::widgets::MessageBar*>(QStringLiteral("messageBar"));
     }
-    static bool waitIdle(ms::widgets::MainWindow& w)
-    {
-        return QTest::qWaitFor(
-            [&] {
-                return !w.styling().restyling() && !w.styling().results().empty()
-                    && int(w.styling().results().size()) == w.styling().workspace()->state().style.samples
-                    && w.styling().favouriteResults().size() == w.styling().workspace()->state().favourites.size();
-            },
-            600000);
-    }
     // Types a seed into the dock's seed box, as a user does (select all, type, Enter).
     void typeSeed(int seed)
     {
@@ -149,7 +139,7 @@ private:
         panel()->setSamples(samples);
         panel()->setSeed(seed);
         QVERIFY(ms::test::dropOn(*panel()->contentSlot(), content));
-        QVERIFY(waitIdle(*m_window));
+        QVERIFY(ms::test::waitIdle(*m_window));
     }
 
     fs::path m_dir;
@@ -202,7 +192,7 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
     const QVector3D camera = view()->cameraPosition();
 
     typeSeed(9);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().results()[0].seed, 9ULL);
     QCOMPARE(clock().time(), time);
     QCOMPARE(view()->activeCell(), 1);
@@ -217,7 +207,7 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
     QTest::keyClick(m_window->windowHandle(), Qt::Key_Space);
     QVERIFY(clock().isPlaying());
     typeSeed(12);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().results()[0].seed, 12ULL);
     QVERIFY(clock().isPlaying());
     m_window->activateWindow();
@@ -232,7 +222,7 @@ void TestStudioWorkbench::restyleKeepsTimeCamerasAndPlaying()
 void TestStudioWorkbench::eachResultKeepsOneReadableColour()
 {
     typeSeed(5);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const int content = colourOf(view()->clip(0)); // viewport 1 holds the content
     const int first = colourOf(m_window->styling().results()[0].clip.clip.get());
     const int second = colourOf(m_window->styling().results()[1].clip.clip.get());
@@ -242,7 +232,7 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
 
     // Star sample 2: the favourite is drawn in sample 2's colour.
     button("favouriteButton_s1")->click();
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
     QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().favouriteResults()[0].clip.clip.get())),
         ms::render::clipColour(second));
@@ -250,20 +240,20 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
         ms::render::clipColour(second));
     // Re-roll sample 1: sample 2 keeps its colour.
     button("rerollButton_s0")->click();
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(m_window->styling().results()[0].seed != 5ULL);
     QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[1].clip.clip.get())),
         ms::render::clipColour(second));
     // Another seed and back: the same results, the same colours.
     QAction* undo = m_window->findChild<QAction*>(QStringLiteral("undoAction"));
     undo->trigger(); // the re-roll
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     undo->trigger(); // the star
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     typeSeed(30);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     typeSeed(5);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[0].clip.clip.get())),
         ms::render::clipColour(first));
     QCOMPARE(ms::render::clipColour(colourOf(m_window->styling().results()[1].clip.clip.get())),
@@ -294,7 +284,7 @@ void TestStudioWorkbench::eachResultKeepsOneReadableColour()
 // style, the results and their names stay, and the banner says why; the next success clears it.
 void TestStudioWorkbench::referenceSlotRefusesAPicture()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const QString png = QString::fromStdString((m_dir / "clips" / "picture.png").string());
     QImage(16, 16, QImage::Format_RGB32).save(png);
     const ms::io::Clip* shown = m_window->styling().results()[0].clip.clip.get();
@@ -309,7 +299,7 @@ void TestStudioWorkbench::referenceSlotRefusesAPicture()
     QVERIFY2(bar()->text().contains("picture.png") && bar()->text().contains("not a motion clip"),
         qPrintable(bar()->text()));
     typeSeed(6);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(!bar()->isVisible());
 }
 
@@ -329,7 +319,7 @@ void TestStudioWorkbench::failedRestyleBannerGoesAfterASuccess()
     source->setFocus();
     QTest::keyClick(source, Qt::Key_Down); // Reference -> Style label
     QCOMPARE(panel()->source(), ms::widgets::StylePanel::Source::Label);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(QTest::qWaitFor([&] { return !bar()->isVisible(); }, 5000));
 }
 
@@ -337,10 +327,10 @@ void TestStudioWorkbench::failedRestyleBannerGoesAfterASuccess()
 // many files it wrote.
 void TestStudioWorkbench::exportSaysWhatItWrote()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     if (m_window->styling().favouriteResults().empty()) {
         button("favouriteButton_s0")->click();
-        QVERIFY(waitIdle(*m_window));
+        QVERIFY(ms::test::waitIdle(*m_window));
     }
     QCOMPARE(int(m_window->styling().exportableResults().size()), 3);
     const QString dir = QString::fromStdString((m_dir / "export").string());
@@ -364,7 +354,7 @@ void TestStudioWorkbench::exportSaysWhatItWrote()
 // Defect 6: File > Open with a result's viewport active loads the clip into a viewport of its own.
 void TestStudioWorkbench::openNeverLoadsOverAResult()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const int grid = view()->gridSize();
     QTest::mouseClick(view(), Qt::LeftButton, {}, view()->cellRect(1).center());
     QCOMPARE(view()->activeCell(), 1);
@@ -395,14 +385,15 @@ void TestStudioWorkbench::openNeverLoadsOverAResult()
 void TestStudioWorkbench::titlesKeepStyleAndSeed()
 {
     for (int chain = 0; chain < 3; ++chain) {
-        QVERIFY(waitIdle(*m_window));
+        QVERIFY(ms::test::waitIdle(*m_window));
         QToolButton* use = button("useAsContentButton_s0");
         QVERIFY(use);
         use->click();
-        QVERIFY(QTest::qWaitFor([&] { return m_window->styling().restyling(); }, 5000) || waitIdle(*m_window));
+        QVERIFY(
+            QTest::qWaitFor([&] { return m_window->styling().restyling(); }, 5000) || ms::test::waitIdle(*m_window));
     }
     panel()->findChild<QSpinBox*>(QStringLiteral("styleSamples"))->setValue(8);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY2(QFileInfo(m_window->styling().contentPath()).completeBaseName().size() > 60,
         qPrintable(m_window->styling().contentPath()));
     // Favourites' names are "★ " and their sample's name.
@@ -429,7 +420,7 @@ void TestStudioWorkbench::titlesKeepStyleAndSeed()
 // scale bar measures the same length.
 void TestStudioWorkbench::defaultFramingShowsTheFigures()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     for (int i = 0; i < view()->clipCount(); ++i) {
         const QRectF figure = view()->clipScreenRect(i);
         const QRect cell = view()->cellRect(view()->clipCell(i));
@@ -635,7 +626,7 @@ void TestStudioWorkbench::panelsAgreeWithTheViewAtStartUp()
     window.startStyling(start);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     QTest::qWait(300);
     QCOMPARE(window.sceneView()->clipCount(), 5);
     QCOMPARE(window.resultsPanel()->sampleRows(), 4);

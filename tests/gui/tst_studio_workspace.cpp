@@ -120,16 +120,6 @@ private slots:
 private:
     ms::widgets::StylePanel* panel() const { return m_window->stylePanel(); }
     const WorkspaceState& state() const { return m_window->styling().workspace()->state(); }
-    static bool waitIdle(ms::widgets::MainWindow& w)
-    {
-        return QTest::qWaitFor(
-            [&] {
-                return !w.styling().restyling() && !w.styling().results().empty()
-                    && int(w.styling().results().size()) == w.styling().workspace()->state().style.samples
-                    && w.styling().favouriteResults().size() == w.styling().workspace()->state().favourites.size();
-            },
-            600000);
-    }
     static QStringList seedsOf(const std::vector<StylizeResult>& results)
     {
         QStringList out;
@@ -179,7 +169,7 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     panel()->setSamples(2);
     panel()->setSeed(5);
     QVERIFY(dropOn(*panel()->contentSlot(), m_content));
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "5", "6" }));
     const std::vector<StylizeResult> elderly5 = m_window->styling().results();
     QVERIFY(m_window->isWindowModified());
@@ -187,10 +177,10 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
 
     const int steps = m_window->styling().workspace()->undoCount();
     QVERIFY(panel()->setLabel(m_other));
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().results()[0].style, "label " + m_other);
     panel()->setSeed(9);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "9", "10" }));
     const std::vector<StylizeResult> other9 = m_window->styling().results();
     QCOMPARE(m_window->styling().workspace()->undoCount(), steps + 2); // label, seed: a step each
@@ -201,13 +191,13 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     trigger("undoAction");
     QCOMPARE(panel()->seed(), 5);
     QCOMPARE(panel()->label(), m_other);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(seedsOf(m_window->styling().results()), QStringList({ "5", "6" }));
     QCOMPARE(m_window->styling().results()[0].style, "label " + m_other);
     trigger("undoAction");
     QCOMPARE(panel()->label(), QString("elderly"));
     QCOMPARE(panel()->seed(), 5);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     // Elderly seed 5 again, as the command line's code computes it.
     const std::vector<StylizeResult> expected = reference(m_content, "elderly", 5, 2);
     QCOMPARE(int(expected.size()), 2);
@@ -220,27 +210,27 @@ void TestStudioWorkspace::undoRedoRestoresThePanelAndTheResults()
     trigger("redoAction");
     QCOMPARE(panel()->label(), m_other);
     QCOMPARE(panel()->seed(), 9);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(!m_window->findChild<QAction*>("redoAction")->isEnabled());
     for (std::size_t i = 0; i < 2; ++i)
         QVERIFY(relativeError(*m_window->styling().results()[i].clip.clip, *other9[i].clip.clip) <= 1e-9);
     // Back to elderly seed 5 for the next tests (undo restores the dock, not a new step).
     trigger("undoAction");
     trigger("undoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(panel()->label(), QString("elderly"));
 }
 
 void TestStudioWorkspace::favouriteSurvivesALabelChange()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const std::shared_ptr<const ms::io::Clip> sample1 = m_window->styling().results()[1].clip.clip;
     QToolButton* star = button("favouriteButton_s1");
     QVERIFY(star);
     QVERIFY(!star->isChecked());
     star->click();
     QCOMPARE(int(state().favourites.size()), 1);
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
     // The grid: content, 2 samples, the favourite labelled with its style and seed.
     QCOMPARE(m_window->sceneView()->gridSize(), 4);
@@ -253,7 +243,7 @@ void TestStudioWorkspace::favouriteSurvivesALabelChange()
 
     // Another label: the samples change, the favourite stays and is not computed again.
     QVERIFY(panel()->setLabel(m_other));
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().results()[1].style, "label " + m_other);
     QCOMPARE(int(m_window->styling().favouriteResults().size()), 1);
     QCOMPARE(m_window->styling().favouriteResults()[0].style, QString("label elderly"));
@@ -266,12 +256,12 @@ void TestStudioWorkspace::favouriteSurvivesALabelChange()
     QTest::qWait(100);
     m_window->grab().save(QString::fromStdString((m_dir / "window_with_favourite.png").string()));
     QVERIFY(panel()->setLabel("elderly"));
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
 }
 
 void TestStudioWorkspace::rerollChangesOnlyThatSample()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const std::vector<StylizeResult> before = m_window->styling().results();
     QCOMPARE(seedsOf(before), QStringList({ "5", "6" }));
     int requests = 0, samples = 0;
@@ -280,7 +270,7 @@ void TestStudioWorkspace::rerollChangesOnlyThatSample()
     const auto d = connect(m_window->styling().runner(), &ms::session::StylizeRunner::finished, this,
         [&](int, const std::vector<StylizeResult>& r, double) { samples += int(r.size()); });
     button("rerollButton_s0")->click();
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     disconnect(c);
     disconnect(d);
     QCOMPARE(requests, 1);
@@ -298,21 +288,21 @@ void TestStudioWorkspace::rerollChangesOnlyThatSample()
     QVERIFY(relativeError(*after[0].clip.clip, *expected[0].clip.clip) <= 1e-6);
     // Undo gives the old seed back, at once.
     trigger("undoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(m_window->styling().results()[0].clip.clip == before[0].clip.clip);
     qInfo("undo of the re-roll (kept results): shown in %.3f s", m_window->styling().lastRestyleSeconds());
     trigger("redoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().results()[0].seed, fresh);
 }
 
 void TestStudioWorkspace::resultSentToTheContentSlot()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     const StylizeResult sent = m_window->styling().results()[1];
     button("useAsContentButton_s1")->click();
     QVERIFY(QTest::qWaitFor([&] { return m_window->styling().contentPath() != m_content; }, 60000));
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     // Written into the scratch folder (there is no project yet), read back as the content.
     const QString content = m_window->styling().contentPath();
     QCOMPARE(state().content, content);
@@ -329,19 +319,19 @@ void TestStudioWorkspace::resultSentToTheContentSlot()
     QVERIFY(relativeError(*m_window->styling().results()[1].clip.clip, *expected[0].clip.clip) <= 1e-6);
     // Undo: the first content again.
     trigger("undoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().contentPath(), m_content);
     trigger("redoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().contentPath(), content);
 }
 
 void TestStudioWorkspace::projectReopensInAFreshWindow()
 {
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     // Undone to the first content with the re-rolled sample and the favourite.
     trigger("undoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QCOMPARE(m_window->styling().contentPath(), m_content);
     QVERIFY(state().seeds[0] != 5);
     QCOMPARE(int(state().favourites.size()), 1);
@@ -357,7 +347,7 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     fresh.show();
     QVERIFY(QTest::qWaitForWindowExposed(&fresh));
     QVERIFY(fresh.openProject(project));
-    QVERIFY(waitIdle(fresh));
+    QVERIFY(ms::test::waitIdle(fresh));
     QVERIFY(fresh.styling().workspace()->state() == saved);
     QCOMPARE(fresh.styling().contentPath(), m_content);
     QTRY_COMPARE_WITH_TIMEOUT(fresh.stylePanel()->label(), QString("elderly"), 120000); // once the labels are in
@@ -375,7 +365,7 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
 
     // The sent-to-content clip, saved with the project, reopens from beside it.
     trigger("redoAction");
-    QVERIFY(waitIdle(*m_window));
+    QVERIFY(ms::test::waitIdle(*m_window));
     QVERIFY(m_window->saveProject(project));
     const QString moved = state().content;
     QCOMPARE(QFileInfo(moved).absolutePath(), QString::fromStdString((m_dir / "project" / "study_clips").string()));
@@ -383,7 +373,7 @@ void TestStudioWorkspace::projectReopensInAFreshWindow()
     ms::widgets::MainWindow third;
     third.show();
     QVERIFY(third.openProject(project));
-    QVERIFY(waitIdle(third));
+    QVERIFY(ms::test::waitIdle(third));
     QCOMPARE(third.styling().contentPath(), moved);
     for (std::size_t i = 0; i < m_window->styling().results().size(); ++i)
         QVERIFY(relativeError(*third.styling().results()[i].clip.clip, *m_window->styling().results()[i].clip.clip)
@@ -428,7 +418,7 @@ void TestStudioWorkspace::staleAutosaveIsOfferedAndRestores()
     ms::widgets::MainWindow restored;
     restored.show();
     QVERIFY(QTest::qWaitFor([&] { return restored.styling().workspace()->state().content == m_content; }, 60000));
-    QVERIFY(waitIdle(restored));
+    QVERIFY(ms::test::waitIdle(restored));
     QVERIFY(restored.styling().workspace()->state() == s);
     QCOMPARE(restored.stylePanel()->seed(), 3);
     QCOMPARE(seedsOf(restored.styling().results()), QStringList({ "3", "4" }));
@@ -469,12 +459,12 @@ void TestStudioWorkspace::rerolledReferenceMeanDrawsFromTheSpread()
     start.seed = 5;
     window.startStyling(start);
     window.show();
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     const std::vector<StylizeResult> mean = referenceStyled(m_content, clip, 5, 2, false);
     QCOMPARE(int(mean.size()), 2);
     QVERIFY(relativeError(*window.styling().results()[0].clip.clip, *mean[0].clip.clip) <= 1e-6); // the mean
     window.styling().rerollSample(0);
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     const unsigned long long fresh = window.styling().results()[0].seed;
     QVERIFY(fresh != 5 && fresh != 6);
     QVERIFY(window.styling().workspace()->state().sampleAll[0]);
@@ -494,7 +484,7 @@ void TestStudioWorkspace::closingWithUnsavedChangesAsks()
     start.samples = 1;
     window.startStyling(start);
     window.show();
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     QVERIFY(!window.isWindowModified()); // the command line's start is no change
     QVERIFY(window.close());
     window.show();
@@ -519,7 +509,7 @@ void TestStudioWorkspace::viewportMenuKeepsAFavourite()
     window.startStyling(start);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     ms::render::SceneView* view = window.sceneView();
     QCOMPARE(view->gridSize(), 3);
     const QPoint inCell = view->cellRect(2).center(); // sample 2 of 2: seed 4
@@ -539,7 +529,7 @@ void TestStudioWorkspace::viewportMenuKeepsAFavourite()
     QCOMPARE(shown, QString("Keep as Favourite;Re-roll;Use as Content;"));
     QCOMPARE(int(window.styling().workspace()->state().favourites.size()), 1);
     QCOMPARE(window.styling().workspace()->state().favourites[0].seed, 4ULL);
-    QVERIFY(waitIdle(window));
+    QVERIFY(ms::test::waitIdle(window));
     QCOMPARE(view->gridSize(), 4);
     // A right drag (the zoom) opens nothing.
     QTest::mousePress(view, Qt::RightButton, {}, inCell);

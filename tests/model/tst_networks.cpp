@@ -39,6 +39,22 @@ FeatureClip syntheticClip(int rows, unsigned seed)
     return c;
 }
 
+// Training clips of `trainRows` rows (clip i seeded i) and validation clips of (rows, seed),
+// normalised on the training clips.
+TrainingSet syntheticSet(const std::vector<int>& trainRows, const std::vector<std::pair<int, unsigned>>& val = {})
+{
+    TrainingSet set;
+    for (std::size_t i = 0; i < trainRows.size(); ++i)
+        set.train.push_back(syntheticClip(trainRows[i], unsigned(i)));
+    for (const auto& [rows, seed] : val)
+        set.val.push_back(syntheticClip(rows, seed));
+    std::vector<const FeatureClip*> ptrs;
+    for (const FeatureClip& c : set.train)
+        ptrs.push_back(&c);
+    set.norm = computeNormalisation(ptrs);
+    return set;
+}
+
 NetSizes tinySizes()
 {
     NetSizes s;
@@ -245,14 +261,7 @@ void TestNetworks::tinyTrainingLowersTheLoss_data()
 void TestNetworks::tinyTrainingLowersTheLoss()
 {
     QFETCH(int, kind);
-    TrainingSet set;
-    for (unsigned i = 0; i < 6; ++i)
-        set.train.push_back(syntheticClip(40 + int(i) * 7, i));
-    set.val.push_back(syntheticClip(50, 99));
-    std::vector<const FeatureClip*> ptrs;
-    for (const FeatureClip& c : set.train)
-        ptrs.push_back(&c);
-    set.norm = computeNormalisation(ptrs);
+    const TrainingSet set = syntheticSet({ 40, 47, 54, 61, 68, 75 }, { { 50, 99 } });
     TrainOptions o;
     o.kind = NetKind(kind);
     o.sizes = tinySizes();
@@ -299,14 +308,7 @@ void TestNetworks::tinyTrainingLowersTheLoss()
 
 void TestNetworks::resumeContinuesTheRun()
 {
-    TrainingSet set;
-    for (unsigned i = 0; i < 4; ++i)
-        set.train.push_back(syntheticClip(48, i));
-    set.val.push_back(syntheticClip(40, 42));
-    std::vector<const FeatureClip*> ptrs;
-    for (const FeatureClip& c : set.train)
-        ptrs.push_back(&c);
-    set.norm = computeNormalisation(ptrs);
+    const TrainingSet set = syntheticSet({ 48, 48, 48, 48 }, { { 40, 42 } });
     TrainOptions o;
     o.sizes = tinySizes();
     o.steps = 40;
@@ -359,14 +361,7 @@ void TestNetworks::interruptedRunResumesExactly()
         = test::outputDir("tst_networks") / (std::string("interrupt-") + toString(NetKind(kind)));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    TrainingSet set;
-    for (unsigned i = 0; i < 4; ++i)
-        set.train.push_back(syntheticClip(48 + 8 * int(i), i));
-    set.val.push_back(syntheticClip(40, 42));
-    std::vector<const FeatureClip*> ptrs;
-    for (const FeatureClip& c : set.train)
-        ptrs.push_back(&c);
-    set.norm = computeNormalisation(ptrs);
+    const TrainingSet set = syntheticSet({ 48, 56, 64, 72 }, { { 40, 42 } });
     TrainOptions o;
     o.kind = NetKind(kind);
     o.sizes = tinySizes();
@@ -388,13 +383,7 @@ void TestNetworks::interruptedRunResumesExactly()
 // weights are the model, and the checkpoint is written at the last step.
 void TestNetworks::withoutValidationTheLastStepIsTheModel()
 {
-    TrainingSet set;
-    for (unsigned i = 0; i < 3; ++i)
-        set.train.push_back(syntheticClip(48, i));
-    std::vector<const FeatureClip*> ptrs;
-    for (const FeatureClip& c : set.train)
-        ptrs.push_back(&c);
-    set.norm = computeNormalisation(ptrs);
+    const TrainingSet set = syntheticSet({ 48, 48, 48 });
     TrainOptions o;
     o.sizes = tinySizes();
     o.steps = 12;

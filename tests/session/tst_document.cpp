@@ -64,19 +64,19 @@ private:
 // opened clip's colour, and eight consecutive seeds of one content and style eight different colours.
 void TestDocument::resultColoursFollowIdentityAndSeed()
 {
-    const QString family = QStringLiteral("/clips/walk.bvh \u00b7 label elderly \u00b7 seed ");
-    QCOMPARE(ms::render::resultColourIndex(family + "7"), ms::render::resultColourIndex(family + "7"));
+    const QString origin = QStringLiteral("/clips/walk.bvh \u00b7 label elderly");
+    QCOMPARE(ms::render::resultColourIndex(origin, 7), ms::render::resultColourIndex(origin, 7));
     for (unsigned long long first : { 1ULL, 5ULL, 2147483640ULL }) {
         std::set<int> colours;
         for (unsigned long long seed = first; seed < first + ms::render::kResultColours; ++seed) {
-            const int c = ms::render::resultColourIndex(family + QString::number(seed));
+            const int c = ms::render::resultColourIndex(origin, seed);
             QVERIFY(c >= ms::render::kLoadedColours && c < ms::render::kPaletteSize);
             colours.insert(c);
         }
         QCOMPARE(int(colours.size()), ms::render::kResultColours);
     }
-    // A mix (no seed) also takes a result colour.
-    const int mix = ms::render::resultColourIndex(QStringLiteral("/clips/walk.bvh \u00b7 mix"));
+    // A mix (seed 0) also takes a result colour.
+    const int mix = ms::render::resultColourIndex(QStringLiteral("/clips/walk.bvh \u00b7 mix"), 0);
     QVERIFY(mix >= ms::render::kLoadedColours && mix < ms::render::kPaletteSize);
 }
 

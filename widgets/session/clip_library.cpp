@@ -65,8 +65,8 @@ QMimeData* ClipLibrary::mimeData(const QModelIndexList& indexes) const
 
 int ClipLibrary::add(LibraryClip clip)
 {
-    clip.colourIndex = clip.identity.isEmpty() ? render::loadedColourIndex(m_nextColour++)
-                                               : render::resultColourIndex(clip.identity);
+    clip.colourIndex = clip.origin.isEmpty() ? render::loadedColourIndex(m_nextColour++)
+                                             : render::resultColourIndex(clip.origin, clip.seed);
     const int row = count();
     beginInsertRows({}, row, row);
     m_clips.push_back(std::move(clip));
@@ -78,8 +78,8 @@ bool ClipLibrary::replace(int row, LibraryClip clip)
 {
     if (row < 0 || row >= count())
         return false;
-    clip.colourIndex
-        = clip.identity.isEmpty() ? m_clips[std::size_t(row)].colourIndex : render::resultColourIndex(clip.identity);
+    clip.colourIndex = clip.origin.isEmpty() ? m_clips[std::size_t(row)].colourIndex
+                                             : render::resultColourIndex(clip.origin, clip.seed);
     m_clips[std::size_t(row)] = std::move(clip);
     emit dataChanged(index(row), index(row));
     emit cellsChanged();

@@ -24,9 +24,12 @@ struct LibraryClip {
     std::shared_ptr<const render::ClipAnalysis> analysis; // root path, foot contacts, bounds
     QString unitName; // "cm", "CMU units", "unknown unit (shown 1.75 m tall)"
     int colourIndex = 0; // into the studio's palette (render/palette.h); set by ClipLibrary::add()
-    // What made a result ("content · style · seed"): its colour comes from it. Empty for opened files,
-    // which take the next of the opened clips' colours.
-    QString identity;
+    // What made a result: its content and style ("content · style", resultOrigin()) and its seed (0
+    // for the mix); its colour comes from them. Empty for opened files, which take the next of the
+    // opened clips' colours.
+    QString origin;
+    unsigned long long seed = 0;
+    bool sameResult(const LibraryClip& o) const { return origin == o.origin && seed == o.seed; }
 };
 
 class ClipLibrary : public QAbstractListModel
@@ -50,10 +53,10 @@ public:
     Qt::DropActions supportedDragActions() const override { return Qt::CopyAction; }
 
     int count() const { return int(m_clips.size()); }
-    // Appends a clip and returns its row; its colour is the next opened clip's, or its identity's.
+    // Appends a clip and returns its row; its colour is the next opened clip's, or its origin's and seed's.
     int add(LibraryClip clip);
     // Puts `clip` in row `row` in place of the clip there, with its viewports (a live restyle's new
-    // result): rows and cells stay as they are; the colour follows the new clip's identity.
+    // result): rows and cells stay as they are; the colour follows the new clip's origin and seed.
     bool replace(int row, LibraryClip clip);
     // Removes row `row` and every viewport's showing of it.
     bool remove(int row);

@@ -93,7 +93,7 @@ Result<StylizeResult> ResultMixer::mix(const QString& contentPath, const std::sh
     // The viewport's label shows the file name of the clip's source: here, the mix's name.
     mixed->sourcePath = std::filesystem::path(QFile::encodeName(display).toStdString());
     out.clip = libraryClip(std::move(mixed).value(), display);
-    out.clip.identity = QFileInfo(contentPath).absoluteFilePath() + QStringLiteral(" \u00b7 ") + out.style;
+    out.clip.origin = resultOrigin(contentPath, out.style);
     return out;
 }
 

@@ -246,7 +246,8 @@ Result<std::vector<StylizeResult>> runJob(
             // The viewport's label shows the file name of the clip's source: here, the result's name.
             onContent.sourcePath = toPath(display);
             res.clip = libraryClip(std::move(onContent), display);
-            res.clip.identity = resultIdentity(r.contentPath, res.style, s.seed);
+            res.clip.origin = resultOrigin(r.contentPath, res.style);
+            res.clip.seed = s.seed;
         }
     };
     if (out.size() > 1) {
@@ -286,11 +287,9 @@ QString resultName(const QString& contentPath, const QString& style, unsigned lo
         QStringLiteral(" \u00b7 %1 \u00b7 seed %2").arg(style).arg(seed), QStringLiteral("\u2026"));
 }
 
-QString resultIdentity(const QString& contentPath, const QString& style, unsigned long long seed)
+QString resultOrigin(const QString& contentPath, const QString& style)
 {
-    return QStringLiteral("%1 \u00b7 %2 \u00b7 seed %3")
-        .arg(QFileInfo(contentPath).absoluteFilePath(), style)
-        .arg(seed);
+    return QFileInfo(contentPath).absoluteFilePath() + QStringLiteral(" \u00b7 ") + style;
 }
 
 struct StylizeSession::State {

@@ -60,8 +60,9 @@ QString boundedName(const QString& content, const QString& rest, const QString& 
 
 // The display name of a result: "01_01 · label elderly · seed 2".
 QString resultName(const QString& contentPath, const QString& style, unsigned long long seed);
-// What made a result, as LibraryClip::identity (its colour): the content's absolute path, style and seed.
-QString resultIdentity(const QString& contentPath, const QString& style, unsigned long long seed);
+// What made a result, as LibraryClip::origin (with its seed, its colour): the content's absolute path
+// and the style.
+QString resultOrigin(const QString& contentPath, const QString& style);
 
 class StylizeRunner : public QObject
 {

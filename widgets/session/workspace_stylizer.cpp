@@ -191,9 +191,11 @@ void WorkspaceStylizer::deliver()
         const QString name = QStringLiteral("\u2605 ") + r.clip.path;
         io::Clip clip = *r.clip.clip;
         clip.sourcePath = std::filesystem::path(QFile::encodeName(name).toStdString());
-        const QString identity = r.clip.identity; // the sample's colour too
+        const QString origin = r.clip.origin; // the sample's colour too
+        const unsigned long long seed = r.clip.seed;
         r.clip = libraryClip(std::move(clip), name);
-        r.clip.identity = identity;
+        r.clip.origin = origin;
+        r.clip.seed = seed;
         out.favourites.push_back(std::move(r));
         used.push_back(it.key);
     }
